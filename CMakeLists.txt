@@ -1,0 +1,131 @@
+cmake_minimum_required(VERSION 3.22)
+
+project(saltus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS Debug Release RelWithDebInfo MinSizeRel)
+endif()
+
+option(SALTUS_BUILD_TESTS "Build the tests" ON)
+option(SALTUS_BUILD_EXAMPLES "Build the examples" ON)
+option(SALTUS_BUILD_BENCHMARKS "Build the benchmarks (needs bench/CMakeLists.txt)" OFF)
+option(SALTUS_WERROR "Treat compiler warnings as errors" OFF)
+option(SALTUS_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# Debian's yaml-cpp 0.7 exports the plain target `yaml-cpp`; newer upstream
+# releases export `yaml-cpp::yaml-cpp`. Use whichever exists.
+if(TARGET yaml-cpp::yaml-cpp)
+  set(SALTUS_YAML_TARGET yaml-cpp::yaml-cpp)
+elseif(TARGET yaml-cpp)
+  set(SALTUS_YAML_TARGET yaml-cpp)
+else()
+  message(FATAL_ERROR "find_package(yaml-cpp) succeeded but defined neither "
+                      "yaml-cpp::yaml-cpp nor yaml-cpp")
+endif()
+message(STATUS "saltus: yaml-cpp target = ${SALTUS_YAML_TARGET}")
+
+# ---------------------------------------------------------------------------
+# Global sanitizer flags (apply to everything built in this tree)
+# ---------------------------------------------------------------------------
+if(SALTUS_SANITIZE)
+  set(_saltus_san_flags -fsanitize=address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=all)
+  add_compile_options(${_saltus_san_flags})
+  add_link_options(${_saltus_san_flags})
+endif()
+
+# ---------------------------------------------------------------------------
+# Warnings (build-tree only; never installed or exported)
+# ---------------------------------------------------------------------------
+add_library(saltus_warnings INTERFACE)
+target_compile_options(saltus_warnings INTERFACE -Wall -Wextra -Wpedantic
+                                                 $<$<BOOL:${SALTUS_WERROR}>:-Werror>)
+
+# ---------------------------------------------------------------------------
+# saltus_core: header-only dynamics (include/saltus/**)
+# ---------------------------------------------------------------------------
+add_library(saltus_core INTERFACE)
+add_library(saltus::core ALIAS saltus_core)
+set_target_properties(saltus_core PROPERTIES EXPORT_NAME core)
+target_include_directories(saltus_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(saltus_core INTERFACE Eigen3::Eigen)
+target_compile_features(saltus_core INTERFACE cxx_std_20)
+
+# Generated version header
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/saltus/version.hpp @ONLY)
+
+# ---------------------------------------------------------------------------
+# Compiled library + CLI
+# ---------------------------------------------------------------------------
+add_subdirectory(src)
+
+# ---------------------------------------------------------------------------
+# Examples / tests / benchmarks
+# ---------------------------------------------------------------------------
+if(SALTUS_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(SALTUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(SALTUS_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+elseif(SALTUS_BUILD_BENCHMARKS)
+  message(WARNING "SALTUS_BUILD_BENCHMARKS=ON but bench/CMakeLists.txt does not exist")
+endif()
+
+# ---------------------------------------------------------------------------
+# Install + package config
+# ---------------------------------------------------------------------------
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/saltus
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.ipp")
+install(FILES ${PROJECT_BINARY_DIR}/include/saltus/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/saltus)
+
+install(TARGETS saltus_core saltus
+        EXPORT saltusTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS saltus_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+set(SALTUS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/saltus)
+install(EXPORT saltusTargets
+        NAMESPACE saltus::
+        DESTINATION ${SALTUS_INSTALL_CMAKEDIR})
+
+configure_package_config_file(
+  ${PROJECT_SOURCE_DIR}/cmake/saltusConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/saltusConfig.cmake
+  INSTALL_DESTINATION ${SALTUS_INSTALL_CMAKEDIR})
+write_basic_package_version_file(
+  ${PROJECT_BINARY_DIR}/saltusConfigVersion.cmake
+  VERSION ${PROJECT_VERSION}
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/saltusConfig.cmake
+              ${PROJECT_BINARY_DIR}/saltusConfigVersion.cmake
+        DESTINATION ${SALTUS_INSTALL_CMAKEDIR})

@@ -1,0 +1,13 @@
+# saltus_add_example(<name> <source>)
+# Builds ${PROJECT_BINARY_DIR}/examples/<name> linked to saltus::saltus with warnings enabled.
+function(saltus_add_example name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE saltus::saltus $<BUILD_INTERFACE:saltus_warnings>)
+  set_target_properties(${name} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+endfunction()
+
+# Picked up automatically once the file exists (re-run cmake after adding it).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/impulse_case2.cpp)
+  saltus_add_example(impulse_case2 impulse_case2.cpp)
+endif()

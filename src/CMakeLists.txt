@@ -1,0 +1,27 @@
+# Compiled part of saltus. Add new translation units to SALTUS_SOURCES.
+set(SALTUS_SOURCES
+  version.cpp
+)
+
+add_library(saltus STATIC ${SALTUS_SOURCES})
+add_library(saltus::saltus ALIAS saltus)
+set_target_properties(saltus PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME saltus)
+target_link_libraries(saltus
+  PUBLIC
+    saltus_core
+    SUNDIALS::cvode
+    SUNDIALS::nvecserial
+    SUNDIALS::sunmatrixdense
+    SUNDIALS::sunlinsoldense
+  PRIVATE
+    ${SALTUS_YAML_TARGET}
+    $<BUILD_INTERFACE:saltus_warnings>)
+
+# Command-line tool: build/saltus
+add_executable(saltus_cli cli/main.cpp)
+set_target_properties(saltus_cli PROPERTIES
+  OUTPUT_NAME saltus
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(saltus_cli PRIVATE saltus::saltus $<BUILD_INTERFACE:saltus_warnings>)

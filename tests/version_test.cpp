@@ -1,0 +1,18 @@
+#include <gtest/gtest.h>
+
+#include <string_view>
+
+#include <saltus/version.hpp>
+
+#ifndef SALTUS_EXPECTED_VERSION
+#error "SALTUS_EXPECTED_VERSION must be defined by the build system"
+#endif
+
+TEST(Version, LibraryMatchesProjectVersion) {
+  EXPECT_EQ(std::string_view(saltus::version_string()), std::string_view(SALTUS_EXPECTED_VERSION));
+}
+
+TEST(Version, HeaderMatchesProjectVersion) {
+  EXPECT_EQ(std::string_view(saltus::kVersionString), std::string_view(SALTUS_EXPECTED_VERSION));
+  EXPECT_EQ(std::string_view(SALTUS_VERSION_STRING), std::string_view(SALTUS_EXPECTED_VERSION));
+}
