@@ -68,14 +68,15 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Sc
   return data.rhs;
 }
 
-/// dW/dt (and Gamma_1 when pinned) for the state (U, W) under link torques N_i (3 x N, body
-/// frames). In contact the 18 x 18 system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] is solved
-/// through the Schur complement S = Hd' M^-1 Hd. Returns data.Wdot.
-template <typename Scalar, int N, typename DU, typename DW, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& forward_dynamics(
-    const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
-    const Eigen::MatrixBase<DW>& W, const Eigen::MatrixBase<DN>& Ni, Contact contact) {
-  forward_kinematics(model, data, U, W);
+/// dW/dt (and Gamma_1 when pinned) for the state whose kinematics data already holds
+/// (forward_kinematics), under link torques N_i (3 x N, body frames). In contact the 18 x 18
+/// system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] is solved through the Schur complement
+/// S = Hd' M^-1 Hd. Returns data.Wdot.
+template <typename Scalar, int N, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar, N>& model,
+                                                           DataTpl<Scalar, N>& data,
+                                                           const Eigen::MatrixBase<DN>& Ni,
+                                                           Contact contact) {
   mass_matrix(model, data);
   generalized_forces(model, data, Ni);
   data.llt.compute(data.M);
@@ -97,6 +98,16 @@ const typename DataTpl<Scalar, N>::VectorW& forward_dynamics(
   data.Gamma1 = data.S.llt().solve(resid);
   data.Wdot.noalias() += data.MinvHd * data.Gamma1;
   return data.Wdot;
+}
+
+/// dW/dt (and Gamma_1 when pinned) for the state (U, W) under link torques N_i (3 x N, body
+/// frames): forward_kinematics followed by solve_dynamics. Returns data.Wdot.
+template <typename Scalar, int N, typename DU, typename DW, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& forward_dynamics(
+    const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
+    const Eigen::MatrixBase<DW>& W, const Eigen::MatrixBase<DN>& Ni, Contact contact) {
+  forward_kinematics(model, data, U, W);
+  return solve_dynamics(model, data, Ni, contact);
 }
 
 /// Internal joint forces Gamma_2..Gamma_N and the CoG accelerations, from the free-body

@@ -1,0 +1,69 @@
+#pragma once
+/// Muscle-like actuator pairs (section 3.1, eq. 20). Per rotation axis (roll, pitch, yaw) a
+/// moment-arm matrix E (bodies x pairs) and a co-activation gain per pair give the position gain
+/// K = E diag(gain) E' and the velocity gain L = ratio K.
+
+#include <Eigen/Core>
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace saltus {
+
+/// At most this many pairs per axis (so pair torques live on the stack).
+inline constexpr int kMaxPairs = 16;
+
+template <int N>
+struct MusclesTpl {
+  using MomentArms = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kMaxPairs>;
+  using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1>;
+
+  /// E per axis [roll, pitch, yaw]: column k holds pair k's unit moment arms on bodies 1..N.
+  std::array<MomentArms, 3> E;
+  /// Co-activation stiffness of each pair per axis, N m/rad.
+  std::array<PairVector, 3> gain;
+  /// Names of the pairs (for outputs), e.g. "toes", "ankle".
+  std::array<std::string, kMaxPairs> names;
+
+  int pairs() const { return static_cast<int>(E[1].cols()); }
+
+  /// K = E diag(gain) E' for one axis (N x N, N m/rad).
+  Eigen::Matrix<double, N, N> K(int axis) const {
+    return E[axis] * gain[axis].asDiagonal() * E[axis].transpose();
+  }
+
+  /// A pair whose moment arms do not sum to zero pushes on something outside the body (the
+  /// ground, for the toe pair).
+  bool is_external(int axis, int k) const { return std::abs(E[axis].col(k).sum()) > 1e-12; }
+
+  /// The N single-joint pairs' block of E (its first N columns): joint torques u from link
+  /// torques by u = E_N^-1 N.
+  Eigen::Matrix<double, N, N> single_joint_block(int axis) const {
+    if (pairs() < N) throw std::invalid_argument("fewer pairs than bodies: no single-joint block");
+    return E[axis].template leftCols<N>();
+  }
+};
+
+using Muscles = MusclesTpl<4>;
+
+/// The paper's six pairs per axis: toes, ankle, knee, hip, foot-thigh (gastrocnemius-like),
+/// leg-trunk (rectus femoris / hamstrings); gains [50 250 150 150 150 150] N m/rad on every axis.
+inline Muscles paper_muscles() {
+  Muscles m;
+  Muscles::MomentArms E(4, 6);
+  E << 1, -1, 0, 0, 1, 0,  //
+      0, 1, -1, 0, 0, -1,  //
+      0, 0, 1, -1, -1, 0,  //
+      0, 0, 0, 1, 0, 1;
+  Muscles::PairVector g(6);
+  g << 50, 250, 150, 150, 150, 150;
+  for (int a = 0; a < 3; ++a) {
+    m.E[a] = E;
+    m.gain[a] = g;
+  }
+  const char* names[6] = {"toes", "ankle", "knee", "hip", "foot_thigh", "leg_trunk"};
+  for (int k = 0; k < 6; ++k) m.names[k] = names[k];
+  return m;
+}
+
+}  // namespace saltus

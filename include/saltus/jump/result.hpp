@@ -1,0 +1,80 @@
+#pragma once
+/// What a jump run returns: the sampled trajectory and a summary, as data.
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "saltus/control/muscles.hpp"
+#include "saltus/core/data.hpp"
+
+namespace saltus {
+
+enum class Phase { squat, liftoff, airborne };
+const char* to_string(Phase p);
+
+/// How a run ended.
+enum class Status { apex, end, slip, fall, no_liftoff, error };
+const char* to_string(Status s);
+
+/// One output sample (every output step and every event).
+struct Sample {
+  double t = 0;
+  Phase phase = Phase::squat;
+  VectorU<double, 4> U, W;            ///< coordinates and velocities (Omega in body frames)
+  Eigen::Vector3d gamma1;             ///< Gamma_1, force of the ground on the toe, N
+  Eigen::Vector3d com, com_v;         ///< whole-body CoG, m, and its velocity, m/s
+  double kinetic = 0, potential = 0;  ///< J
+  double work = 0;                    ///< work done by the actuators since t = 0 (impulses too), J
+  Eigen::Matrix<double, 3, 4> link_torque;                            ///< N_i, body frames, N m
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> u_pitch;  ///< pair torques, pitch, N m
+  Eigen::Vector4d joint_torque_pitch;     ///< toes, ankle, knee, hip: u = E4^-1 N (pitch), N m
+  Eigen::Vector3d external_torque;        ///< net actuator torque from outside the body, N m
+  std::array<Eigen::Vector3d, 5> points;  ///< toe, ankle, knee, hip, head (top of trunk), m
+};
+
+/// CVODE statistics of one phase (or a whole run).
+struct PhaseStats {
+  long steps = 0, rhs_evals = 0, root_evals = 0, jac_evals = 0, error_test_failures = 0,
+       nonlinear_failures = 0;
+  PhaseStats& operator+=(const PhaseStats& o);
+};
+
+struct ImpulseReport {
+  Eigen::Vector3d gamma_d;      ///< impulsive contact force, N s
+  Eigen::Vector4d nd_pitch;     ///< impulsive pitch link torques, N m s
+  Eigen::Vector3d v1;           ///< foot CoG velocity after the impulse, m/s
+  Eigen::Vector4d pitch_rates;  ///< body-y angular velocities after the impulse, rad/s
+  double energy = 0;            ///< kinetic energy the impulse added, J
+};
+
+struct Summary {
+  Status status = Status::end;
+  std::string message;  ///< why the run ended (an error's flag, time and phase)
+  std::optional<double> energise_time, liftoff_time, apex_time;
+  double final_time = 0;
+  double foot_rise = 0;  ///< max foot CoG z minus its initial value, m
+  double com_apex = 0;   ///< max CoG z, m
+  Eigen::Vector3d com_takeoff_velocity = Eigen::Vector3d::Zero();  ///< at lift-off, m/s
+  Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();    ///< max |Gamma_1| per axis, N
+  std::optional<ImpulseReport> impulse;
+  /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z > 5% of the weight, and the first
+  /// time it passed 1 (a pinned toe needs that much friction).
+  double max_friction_ratio = 0;
+  std::optional<double> friction_ratio_above_1_time;
+  /// Vertical momentum balance over contact: integral (Gamma_z - weight) dt, and the vertical
+  /// momentum at lift-off minus that at t = 0 (N s).
+  double contact_impulse_z = 0, momentum_gain_z = 0;
+  std::array<PhaseStats, 3> phase_stats;  ///< per Phase
+  PhaseStats stats;                       ///< total
+};
+
+struct JumpResult {
+  std::vector<Sample> trajectory;
+  Summary summary;
+  std::vector<std::string> warnings;  ///< model warnings (e.g. non-physical inertia)
+};
+
+}  // namespace saltus

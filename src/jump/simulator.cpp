@@ -1,0 +1,513 @@
+// The phase machine of a jump, integrated with CVODE.
+#include "saltus/jump/simulator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "saltus/control/controller.hpp"
+#include "saltus/core.hpp"
+
+namespace saltus {
+namespace {
+
+constexpr int kN = 4;
+constexpr int kDof = 3 + 3 * kN;
+// CVODE state: U (15), W (15), actuator work (1), integral of (Gamma_1 + m g) over contact (3).
+constexpr int kU = 0;
+constexpr int kW = kDof;
+constexpr int kWork = 2 * kDof;
+constexpr int kImpulse = kWork + 1;
+constexpr int kStates = kImpulse + 3;
+
+using Vec15 = VectorU<double, kN>;
+
+/// What ended an integration segment.
+enum class Event { reached, liftoff, apex, slip, fall, failed };
+
+class JumpRun {
+ public:
+  explicit JumpRun(const Scenario& sc) : sc_(sc), model_(sc.model), data_(model_) {
+    result_.warnings = validate(model_);
+    const auto& ms = sc_.control.muscles;
+    for (int c = 0; c < 3; ++c) {
+      if (ms.E[c].cols() != ms.gain[c].size())
+        throw ScenarioValueError("muscles: E and gains have different numbers of pairs");
+      if (ms.E[c].cols() < kN)
+        throw ScenarioValueError("muscles: at least 4 pairs (the single-joint ones) are needed");
+      Eigen::FullPivLU<Eigen::Matrix4d> lu(ms.single_joint_block(c));
+      if (!lu.isInvertible())
+        throw ScenarioValueError(
+            "muscles: the first four columns of E (single-joint pairs) must be invertible");
+      E4inv_[c] = lu.inverse();
+    }
+    const auto& in = sc_.integrator;
+    if (!(in.rtol > 0) || !(in.atol > 0) || !(in.output_step > 0) || in.max_steps <= 0)
+      throw ScenarioValueError("integrator: rtol, atol, output_step and max_steps must be > 0");
+    if (!(sc_.stop.time > 0)) throw ScenarioValueError("stop.time must be > 0 s");
+    if (!(sc_.squat.duration >= 0)) throw ScenarioValueError("squat.duration must be >= 0 s");
+    weight_ = model_.weight();
+  }
+
+  ~JumpRun() {
+    if (ls_) SUNLinSolFree(ls_);
+    if (jac_) SUNMatDestroy(jac_);
+    if (y_) N_VDestroy(y_);
+    if (mem_) CVodeFree(&mem_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  JumpRun(const JumpRun&) = delete;
+  JumpRun& operator=(const JumpRun&) = delete;
+
+  JumpResult run();
+
+  // CVODE callbacks.
+  static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
+  static int root_cb(double t, N_Vector y, double* g, void* self);
+  static void err_cb(int code, const char* module, const char* fn, char* msg, void* self);
+
+ private:
+  // --- evaluation ---
+  bool contact() const { return phase_ != Phase::airborne; }
+  /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
+  /// result is not finite.
+  bool evaluate(double t, const double* y);
+  ControllerCommand command(double t) const;
+  void init_cvode();
+  void enter_phase(Phase p, double t);
+  void collect_stats();
+  Event advance(double t_target);
+  void record(double t);
+  void energise(double t);
+  void fail(int flag, double t);
+  std::string where(double t) const;
+
+  const Scenario& sc_;
+  Model model_;
+  Data data_;
+  ControllerOutput ctl_;
+  std::array<Eigen::Matrix4d, 3> E4inv_;
+  double weight_ = 0;
+
+  Phase phase_ = Phase::squat;
+  double t_energise_ = 0, t_pulse_end_ = -1;
+  bool energised_ = false;
+  int n_roots_ = 0;
+  bool stop_requested_ = false;
+  std::string cvode_message_;
+
+  SUNContext ctx_ = nullptr;
+  void* mem_ = nullptr;
+  N_Vector y_ = nullptr;
+  SUNMatrix jac_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  long next_output_ = 0;
+
+  JumpResult result_;
+  double foot_z0_ = 0, pz0_ = 0;
+};
+
+std::string JumpRun::where(double t) const {
+  std::ostringstream os;
+  os << "at t = " << t << " s in phase " << to_string(phase_);
+  return os.str();
+}
+
+ControllerCommand JumpRun::command(double t) const {
+  const auto& c = sc_.control;
+  ControllerCommand cmd;
+  cmd.velocity_gain_ratio = c.velocity_gain_ratio;
+  cmd.gravity_compensation = c.gravity_compensation != GravityCompensation::none;
+  cmd.nc_pinned = c.gravity_compensation == GravityCompensation::pinned;
+  cmd.internal_only = phase_ == Phase::airborne && c.flight == FlightControl::internal;
+  if (phase_ == Phase::squat) {
+    cmd.gain_scale = c.gain_scale_squat;
+    cmd.desired.row(kRoll) = sc_.squat.roll.transpose();
+    cmd.desired.row(kPitch) = sc_.squat.pitch.transpose();
+    cmd.desired.row(kYaw) = sc_.squat.yaw.transpose();
+  } else {
+    cmd.gain_scale = c.gain_scale_after_squat;
+    cmd.desired = c.desired_after_squat;
+  }
+  const auto type = sc_.energise.type;
+  const bool pulse = type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
+  if (pulse && energised_ && t < t_pulse_end_) {
+    const int P = c.muscles.pairs();
+    cmd.feedforward = PairTorques::Zero(3, P);
+    const Eigen::Vector4d u = type == EnergiseType::pulse_joint
+                                  ? Eigen::Vector4d(sc_.energise.values)
+                                  : Eigen::Vector4d(E4inv_[kPitch] * sc_.energise.values);
+    cmd.feedforward.row(kPitch).head<kN>() = u.transpose();
+  }
+  return cmd;
+}
+
+bool JumpRun::evaluate(double t, const double* y) {
+  Vec15 U = Eigen::Map<const Vec15>(y + kU), W = Eigen::Map<const Vec15>(y + kW);
+  if (contact()) pin_toe(model_, U, W);
+  forward_kinematics(model_, data_, U, W);
+  controller_torques(model_, data_, sc_.control.muscles, U, W, command(t), ctl_);
+  solve_dynamics(model_, data_, ctl_.N, contact() ? Contact::pinned : Contact::flight);
+  return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
+}
+
+int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  double* dv = N_VGetArrayPointer(ydot);
+  if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
+  Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
+  if (run->contact()) pin_toe(run->model_, U, W);
+  Eigen::Map<Vec15>(dv + kU) = configuration_rates<double, kN>(U, W);
+  Eigen::Map<Vec15>(dv + kW) = run->data_.Wdot;
+  double power = 0;
+  for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
+  dv[kWork] = power;
+  const Eigen::Vector3d net =
+      run->contact()
+          ? Eigen::Vector3d(run->data_.Gamma1 + run->model_.total_mass() * run->model_.gravity)
+          : Eigen::Vector3d::Zero();
+  Eigen::Map<Eigen::Vector3d>(dv + kImpulse) = net;
+  return std::isfinite(power) && U.allFinite() ? 0 : 1;
+}
+
+int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  if (!run->evaluate(t, yv)) return 1;
+  const auto& d = run->data_;
+  const Eigen::Vector3d com = center_of_mass(run->model_, d);
+  g[0] = com.z() - run->sc_.fall.com_below;
+  g[1] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
+  if (run->contact()) {
+    const double gz = d.Gamma1.z(), gh = d.Gamma1.head<2>().norm();
+    g[2] = gz;  // lift-off
+    const auto& mu = run->sc_.friction.mu;
+    g[3] = mu ? *mu * gz - gh : gz - gh;  // slip, or where |Gamma_h|/Gamma_z passes 1
+  } else {
+    g[2] = com_velocity(run->model_, d).z();  // apex
+  }
+  return 0;
+}
+
+void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  run->cvode_message_ = std::string(fn) + ": " + msg;
+}
+
+void JumpRun::init_cvode() {
+  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+  y_ = N_VNew_Serial(kStates, ctx_);
+  const int lmm = sc_.integrator.method == IntegratorMethod::adams ? CV_ADAMS : CV_BDF;
+  mem_ = CVodeCreate(lmm, ctx_);
+  if (!y_ || !mem_) throw std::runtime_error("CVODE: out of memory");
+  N_VConst(0.0, y_);
+  auto check = [&](int flag, const char* what) {
+    if (flag != CV_SUCCESS)
+      throw std::runtime_error(std::string("CVODE ") + what + ": " + CVodeGetReturnFlagName(flag));
+  };
+  check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
+  check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(mem_, err_cb, this), "CVodeSetErrHandlerFn");
+  check(CVodeSStolerances(mem_, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
+  jac_ = SUNDenseMatrix(kStates, kStates, ctx_);
+  ls_ = SUNLinSol_Dense(y_, jac_, ctx_);
+  if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
+  check(CVodeSetLinearSolver(mem_, ls_, jac_), "CVodeSetLinearSolver");
+  check(CVodeSetMaxNumSteps(mem_, sc_.integrator.max_steps), "CVodeSetMaxNumSteps");
+  if (sc_.integrator.max_step > 0)
+    check(CVodeSetMaxStep(mem_, sc_.integrator.max_step), "CVodeSetMaxStep");
+  check(CVodeSetMaxHnilWarns(mem_, -1), "CVodeSetMaxHnilWarns");
+}
+
+void JumpRun::collect_stats() {
+  PhaseStats s;
+  long nfe = 0, nfels = 0;
+  CVodeGetNumSteps(mem_, &s.steps);
+  CVodeGetNumRhsEvals(mem_, &nfe);
+  CVodeGetNumLinRhsEvals(mem_, &nfels);
+  s.rhs_evals = nfe + nfels;
+  CVodeGetNumGEvals(mem_, &s.root_evals);
+  CVodeGetNumJacEvals(mem_, &s.jac_evals);
+  CVodeGetNumErrTestFails(mem_, &s.error_test_failures);
+  CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
+  result_.summary.phase_stats[static_cast<int>(phase_)] += s;
+  result_.summary.stats += s;
+}
+
+/// (Re)starts CVODE at t from the current y_ in phase p: the right-hand side changes at every
+/// phase boundary and pulse edge, so the integrator never steps across one.
+void JumpRun::enter_phase(Phase p, double t) {
+  if (phase_ != p || t > 0) collect_stats();
+  phase_ = p;
+  double* y = N_VGetArrayPointer(y_);
+  if (contact()) {
+    Eigen::Map<Vec15> U(y + kU), W(y + kW);
+    pin_toe(model_, U, W);
+  }
+  int flag = CVodeReInit(mem_, t, y_);
+  if (flag == CV_SUCCESS) {
+    n_roots_ = contact() ? 4 : 3;
+    flag = CVodeRootInit(mem_, n_roots_, root_cb);
+  }
+  if (flag == CV_SUCCESS) {
+    int dirs[4] = {-1, -1, -1, -1};
+    flag = CVodeSetRootDirection(mem_, dirs);
+  }
+  if (flag != CV_SUCCESS) fail(flag, t);
+}
+
+void JumpRun::fail(int flag, double t) {
+  auto& s = result_.summary;
+  s.status = Status::error;
+  std::ostringstream os;
+  os << "CVODE " << CVodeGetReturnFlagName(flag) << " " << where(t);
+  if (!cvode_message_.empty()) os << " (" << cvode_message_ << ")";
+  s.message = os.str();
+  stop_requested_ = true;
+}
+
+void JumpRun::record(double t) {
+  const double* y = N_VGetArrayPointer(y_);
+  evaluate(t, y);
+  Sample smp;
+  smp.t = t;
+  smp.phase = phase_;
+  smp.U = Eigen::Map<const Vec15>(y + kU);
+  smp.W = Eigen::Map<const Vec15>(y + kW);
+  if (contact()) pin_toe(model_, smp.U, smp.W);
+  smp.gamma1 = data_.Gamma1;
+  smp.com = center_of_mass(model_, data_);
+  smp.com_v = com_velocity(model_, data_);
+  smp.kinetic = kinetic_energy(model_, data_);
+  smp.potential = potential_energy(model_, data_);
+  smp.work = y[kWork];
+  smp.link_torque = ctl_.N;
+  // Nc is not a pair torque: attribute its pitch part to the single-joint pairs.
+  smp.u_pitch = ctl_.u.row(kPitch).transpose();
+  const Eigen::Vector4d nc_pairs = E4inv_[kPitch] * ctl_.Nc.row(kPitch).transpose();
+  smp.u_pitch.head<kN>() += nc_pairs;
+  smp.joint_torque_pitch = E4inv_[kPitch] * ctl_.N.row(kPitch).transpose();
+  smp.external_torque = ctl_.external_torque;
+  for (int k = 0; k <= kN; ++k) smp.points[k] = chain_point(model_, data_, k);
+
+  auto& s = result_.summary;
+  if (result_.trajectory.empty()) {
+    foot_z0_ = smp.U(2);
+    pz0_ = linear_momentum(model_, data_).z();
+  }
+  s.foot_rise = std::max(s.foot_rise, smp.U(2) - foot_z0_);
+  s.com_apex = std::max(s.com_apex, smp.com.z());
+  if (contact()) {
+    s.peak_contact_force = s.peak_contact_force.cwiseMax(smp.gamma1.cwiseAbs());
+    if (smp.gamma1.z() > 0.05 * weight_)
+      s.max_friction_ratio =
+          std::max(s.max_friction_ratio, smp.gamma1.head<2>().norm() / smp.gamma1.z());
+  }
+  s.final_time = t;
+  result_.trajectory.push_back(std::move(smp));
+}
+
+void JumpRun::energise(double t) {
+  energised_ = true;
+  auto& s = result_.summary;
+  s.energise_time = t;
+  double* y = N_VGetArrayPointer(y_);
+  Eigen::Map<Vec15> U(y + kU), W(y + kW);
+  const auto type = sc_.energise.type;
+  if (type == EnergiseType::impulse_rates || type == EnergiseType::impulse_torques) {
+    forward_kinematics(model_, data_, U, W);
+    const double ke_minus = kinetic_energy(model_, data_);
+    ImpulseTpl<double, kN> imp;
+    if (type == EnergiseType::impulse_rates) {
+      Eigen::Matrix<double, 12, 1> omega = W.tail<12>();
+      for (int i = 0; i < kN; ++i) omega(3 * i + kPitch) = sc_.energise.values(i);
+      imp = impulse_from_rates(model_, data_, U, Vec15(W), omega);
+    } else {
+      LinkTorques<double, kN> Nd = LinkTorques<double, kN>::Zero();
+      Nd.row(kPitch) = sc_.energise.values.transpose();
+      imp = impulse_from_torques(model_, data_, U, Vec15(W), Nd);
+    }
+    W = imp.W_plus;
+    forward_kinematics(model_, data_, U, W);
+    ImpulseReport rep;
+    rep.gamma_d = imp.Gamma_d;
+    rep.nd_pitch = imp.Nd.row(kPitch).transpose();
+    rep.v1 = W.head<3>();
+    for (int i = 0; i < kN; ++i) rep.pitch_rates(i) = W(3 + 3 * i + kPitch);
+    rep.energy = kinetic_energy(model_, data_) - ke_minus;
+    y[kWork] += rep.energy;  // the impulsive torques do this work
+    Eigen::Map<Eigen::Vector3d>(y + kImpulse) += imp.Gamma_d;
+    s.impulse = rep;
+  } else if (type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint) {
+    t_pulse_end_ = t + sc_.energise.width;
+  }
+}
+
+/// Integrates the current phase up to t_target (a CVODE stop time), sampling on the output grid.
+Event JumpRun::advance(double t_target) {
+  const double h = sc_.integrator.output_step;
+  auto& s = result_.summary;
+  int flag = CVodeSetStopTime(mem_, t_target);
+  if (flag != CV_SUCCESS) {
+    fail(flag, t_target);
+    return Event::failed;
+  }
+  double t = s.final_time;
+  while (true) {
+    const double t_grid = static_cast<double>(next_output_) * h;
+    const double tout = std::min(t_grid, t_target);
+    if (tout > t) {
+      cvode_message_.clear();
+      flag = CVode(mem_, tout, y_, &t, CV_NORMAL);
+      if (flag < 0) {
+        fail(flag, t);
+        return Event::failed;
+      }
+    } else {
+      flag = CV_SUCCESS;
+    }
+    if (flag == CV_ROOT_RETURN) {
+      int found[4] = {0, 0, 0, 0};
+      CVodeGetRootInfo(mem_, found);
+      record(t);
+      if (found[0] || found[1]) return Event::fall;
+      if (contact()) {
+        if (found[2]) return Event::liftoff;
+        if (found[3]) {
+          if (sc_.friction.mu) return Event::slip;
+          if (!s.friction_ratio_above_1_time && data_.Gamma1.z() > 0.05 * weight_)
+            s.friction_ratio_above_1_time = t;
+        }
+      } else if (found[2]) {
+        if (!s.apex_time) s.apex_time = t;
+        if (sc_.stop.at == StopAt::apex) return Event::apex;
+      }
+      continue;
+    }
+    // Reached tout.
+    const bool on_grid = tout == t_grid;
+    if (on_grid) ++next_output_;
+    if (on_grid || tout == t_target) {
+      if (result_.trajectory.empty() || result_.trajectory.back().t != t ||
+          result_.trajectory.back().phase != phase_)
+        record(t);
+    }
+    if (tout == t_target) return Event::reached;
+  }
+}
+
+JumpResult JumpRun::run() {
+  init_cvode();
+  auto& s = result_.summary;
+  // Initial state: the squat posture with the toe pinned.
+  double* y = N_VGetArrayPointer(y_);
+  {
+    Eigen::Matrix<double, 3, kN> theta;
+    theta.row(kRoll) = sc_.squat.roll.transpose();
+    theta.row(kPitch) = sc_.squat.pitch.transpose();
+    theta.row(kYaw) = sc_.squat.yaw.transpose();
+    Eigen::Map<Vec15> U(y + kU), W(y + kW);
+    U = pinned_posture<kN>(model_, theta);
+    W.setZero();
+    for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
+    pin_toe(model_, U, W);
+  }
+  const double t_end = sc_.stop.time;
+  t_energise_ = std::min(sc_.squat.duration, t_end);
+  phase_ = Phase::squat;
+  enter_phase(Phase::squat, 0.0);
+  record(0.0);
+  next_output_ = 1;
+
+  // A contact phase starts by checking the contact force it inherits.
+  auto check_contact_start = [&](double t) -> Event {
+    evaluate(t, N_VGetArrayPointer(y_));
+    const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
+    if (gz <= 0.0) return Event::liftoff;
+    if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
+    return Event::reached;
+  };
+
+  Event ev = check_contact_start(0.0);
+  if (ev == Event::reached && t_energise_ > 0) ev = advance(t_energise_);
+  double t = s.final_time;
+  if (ev == Event::reached && t < t_end) {
+    // Energise at the end of the squat.
+    energise(t);
+    enter_phase(Phase::liftoff, t);
+    record(t);
+    ev = check_contact_start(t);
+  }
+  // Contact (lift-off) until the force vanishes, with pulse edges as stop times.
+  while (ev == Event::reached && t < t_end && !stop_requested_) {
+    const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
+    ev = advance(edge);
+    t = s.final_time;
+    if (ev == Event::reached && t < t_end) {
+      enter_phase(phase_, t);  // pulse edge: restart across the discontinuity
+      ev = check_contact_start(t);
+    }
+  }
+  if (ev == Event::liftoff) {
+    t = s.final_time;
+    s.liftoff_time = t;
+    const double* yv = N_VGetArrayPointer(y_);
+    s.contact_impulse_z = yv[kImpulse + 2];
+    evaluate(t, yv);
+    s.com_takeoff_velocity = com_velocity(model_, data_);
+    s.momentum_gain_z = linear_momentum(model_, data_).z() - pz0_;
+    enter_phase(Phase::airborne, t);
+    record(t);
+    ev = Event::reached;
+    while (ev == Event::reached && t < t_end && !stop_requested_) {
+      const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
+      ev = advance(edge);
+      t = s.final_time;
+      if (ev == Event::reached && t < t_end) enter_phase(phase_, t);
+    }
+  }
+  collect_stats();
+  if (s.status != Status::error) {
+    switch (ev) {
+      case Event::apex:
+        s.status = Status::apex;
+        s.message = "apex reached " + where(s.final_time);
+        break;
+      case Event::slip:
+        s.status = Status::slip;
+        s.message = "the contact force left the friction cone " + where(s.final_time);
+        break;
+      case Event::fall:
+        s.status = Status::fall;
+        s.message = "the body fell below the bound " + where(s.final_time);
+        break;
+      default:
+        if (phase_ == Phase::airborne) {
+          s.status = Status::end;
+          s.message = "end time reached in the air";
+        } else {
+          s.status = Status::no_liftoff;
+          s.message = "end time reached without lift-off";
+        }
+    }
+  }
+  return std::move(result_);
+}
+
+}  // namespace
+
+JumpResult simulate(const Scenario& scenario) {
+  JumpRun run(scenario);
+  return run.run();
+}
+
+}  // namespace saltus
