@@ -1,0 +1,57 @@
+#pragma once
+/// Run outputs: the sampled trajectory as CSV, the summary as JSON, and both written atomically
+/// into an output directory.
+
+#include <filesystem>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "saltus/control/muscles.hpp"
+#include "saltus/jump/result.hpp"
+#include "saltus/jump/scenario.hpp"
+
+namespace saltus {
+
+/// Writing a run's outputs failed (I/O error, bad output directory, or a non-finite number that
+/// would have been written). The message names the path or the column and time.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// File names write_run_outputs() creates inside its directory.
+inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
+inline constexpr const char* kSummaryFileName = "summary.json";
+
+/// The CSV header of write_trajectory_csv() for `pairs` pitch pairs (68 + pairs columns):
+/// t, phase, foot_x..z, com_x..z, com_vx..vz, pitch_1..4, pitch_rate_1..4, roll_1..4, yaw_1..4,
+/// roll_rate_1..4, yaw_rate_1..4, gamma_x..z, kinetic, potential, energy, work,
+/// u_pitch_1..u_pitch_<pairs>, joint_torque_toes, joint_torque_ankle, joint_torque_knee,
+/// joint_torque_hip, n_pitch_1..4, external_torque_x..z, toe_x..z, ankle_x..z, knee_x..z,
+/// hip_x..z, head_x..z.
+std::vector<std::string> trajectory_columns(int pairs);
+
+/// One header row, then one row per Sample. Numbers with 10 significant digits (classic locale,
+/// default float format; the stream's formatting state is restored afterwards); the phase as its
+/// name. Every sample must carry muscles.pairs() pitch pair torques, and every number must be
+/// finite: otherwise OutputError (naming the column and time) is thrown before anything is
+/// written.
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles);
+
+/// The summary as a pretty-printed JSON object, numbers with 12 significant digits; absent
+/// optionals are null. A non-finite number is written as null and the object then carries
+/// "nonfinite": true (write_run_outputs() refuses such a result instead).
+void write_summary_json(std::ostream& os, const JumpResult& result, const Scenario& scenario);
+
+/// Writes `dir`/trajectory.csv and `dir`/summary.json, creating `dir` (and its parents) if
+/// needed. All or nothing: every number is checked to be finite first; each file is written to a
+/// temporary in `dir`, flushed and synced, and only when both are complete are they renamed over
+/// the targets (trajectory first). On failure OutputError is thrown and the temporaries are
+/// removed; outputs from an earlier call then stay untouched, except if the failure comes after
+/// the first rename: then both targets are removed, so no mismatched pair remains.
+void write_run_outputs(const std::filesystem::path& dir, const JumpResult& result,
+                       const Scenario& scenario);
+
+}  // namespace saltus

@@ -1,0 +1,591 @@
+#include "saltus/io/output.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <locale>
+#include <ostream>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace saltus {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Stream formatting
+// ---------------------------------------------------------------------------
+
+/// Sets classic locale, default float format and the given precision on a stream; restores the
+/// caller's state on destruction.
+class StreamFormat {
+ public:
+  StreamFormat(std::ostream& os, int precision)
+      : os_(os),
+        flags_(os.flags()),
+        precision_(os.precision()),
+        fill_(os.fill()),
+        locale_(os.imbue(std::locale::classic())) {
+    os_.flags(std::ios_base::dec);
+    os_.precision(precision);
+  }
+  ~StreamFormat() {
+    os_.imbue(locale_);
+    os_.fill(fill_);
+    os_.precision(precision_);
+    os_.flags(flags_);
+  }
+  StreamFormat(const StreamFormat&) = delete;
+  StreamFormat& operator=(const StreamFormat&) = delete;
+
+ private:
+  std::ostream& os_;
+  std::ios_base::fmtflags flags_;
+  std::streamsize precision_;
+  char fill_;
+  std::locale locale_;
+};
+
+std::string format_time(double t) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::setprecision(10) << t;
+  return s.str();
+}
+
+// ---------------------------------------------------------------------------
+// Trajectory columns: one list of (name, getter) so header, rows and checks cannot disagree.
+// ---------------------------------------------------------------------------
+
+struct Column {
+  std::string name;
+  std::function<double(const Sample&)> get;
+};
+
+/// Every numeric column after "t" and "phase".
+std::vector<Column> numeric_columns(int pairs) {
+  if (pairs < 0 || pairs > kMaxPairs) {
+    throw std::invalid_argument("trajectory_columns: pairs must be in [0, " +
+                                std::to_string(kMaxPairs) + "], got " + std::to_string(pairs));
+  }
+  std::vector<Column> c;
+  c.reserve(66 + static_cast<std::size_t>(pairs));
+  const char* const xyz[3] = {"x", "y", "z"};
+  const auto add = [&c](std::string name, std::function<double(const Sample&)> get) {
+    c.push_back({std::move(name), std::move(get)});
+  };
+  const auto body = [](const char* prefix, int i) {
+    return std::string(prefix) + "_" + std::to_string(i + 1);
+  };
+
+  for (int a = 0; a < 3; ++a)
+    add(std::string("foot_") + xyz[a], [a](const Sample& s) { return s.U(a); });
+  for (int a = 0; a < 3; ++a)
+    add(std::string("com_") + xyz[a], [a](const Sample& s) { return s.com(a); });
+  for (int a = 0; a < 3; ++a) {
+    add(std::string("com_v") + xyz[a], [a](const Sample& s) { return s.com_v(a); });
+  }
+  for (int i = 0; i < 4; ++i)
+    add(body("pitch", i), [i](const Sample& s) { return s.U(3 + 3 * i + 1); });
+  for (int i = 0; i < 4; ++i) {
+    add(body("pitch_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i + 1); });
+  }
+  for (int i = 0; i < 4; ++i) add(body("roll", i), [i](const Sample& s) { return s.U(3 + 3 * i); });
+  for (int i = 0; i < 4; ++i)
+    add(body("yaw", i), [i](const Sample& s) { return s.U(3 + 3 * i + 2); });
+  for (int i = 0; i < 4; ++i)
+    add(body("roll_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i); });
+  for (int i = 0; i < 4; ++i) {
+    add(body("yaw_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i + 2); });
+  }
+  for (int a = 0; a < 3; ++a) {
+    add(std::string("gamma_") + xyz[a], [a](const Sample& s) { return s.gamma1(a); });
+  }
+  add("kinetic", [](const Sample& s) { return s.kinetic; });
+  add("potential", [](const Sample& s) { return s.potential; });
+  add("energy", [](const Sample& s) { return s.kinetic + s.potential; });
+  add("work", [](const Sample& s) { return s.work; });
+  for (int k = 0; k < pairs; ++k)
+    add(body("u_pitch", k), [k](const Sample& s) { return s.u_pitch(k); });
+  const char* const joints[4] = {"toes", "ankle", "knee", "hip"};
+  for (int i = 0; i < 4; ++i) {
+    add(std::string("joint_torque_") + joints[i],
+        [i](const Sample& s) { return s.joint_torque_pitch(i); });
+  }
+  for (int i = 0; i < 4; ++i) {
+    add(body("n_pitch", i), [i](const Sample& s) { return s.link_torque(1, i); });
+  }
+  for (int a = 0; a < 3; ++a) {
+    add(std::string("external_torque_") + xyz[a],
+        [a](const Sample& s) { return s.external_torque(a); });
+  }
+  const char* const points[5] = {"toe", "ankle", "knee", "hip", "head"};
+  for (int p = 0; p < 5; ++p) {
+    for (int a = 0; a < 3; ++a) {
+      add(std::string(points[p]) + "_" + xyz[a],
+          [p, a](const Sample& s) { return s.points[static_cast<std::size_t>(p)](a); });
+    }
+  }
+  return c;
+}
+
+/// Throws OutputError unless every sample has `pairs` pitch pair torques and every number that
+/// would be written is finite.
+void check_trajectory(const JumpResult& result, int pairs, const std::vector<Column>& cols) {
+  for (std::size_t r = 0; r < result.trajectory.size(); ++r) {
+    const Sample& s = result.trajectory[r];
+    if (!std::isfinite(s.t)) {
+      throw OutputError("trajectory: non-finite time t = " + format_time(s.t) + " in sample " +
+                        std::to_string(r));
+    }
+    if (s.u_pitch.size() != pairs) {
+      throw OutputError("trajectory: sample at t = " + format_time(s.t) + " has " +
+                        std::to_string(s.u_pitch.size()) + " pitch pair torques, expected " +
+                        std::to_string(pairs) + " (the muscles' pairs)");
+    }
+    for (const Column& c : cols) {
+      const double v = c.get(s);
+      if (!std::isfinite(v)) {
+        throw OutputError("trajectory: non-finite value " + format_time(v) + " in column '" +
+                          c.name + "' at t = " + format_time(s.t) + " (sample " +
+                          std::to_string(r) + ")");
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// A small pretty-printing JSON emitter
+// ---------------------------------------------------------------------------
+
+/// Writes s as a JSON string literal: quotes, backslashes and control characters escaped,
+/// invalid UTF-8 replaced by U+FFFD.
+void write_json_string(std::ostream& os, std::string_view s) {
+  static const char* const hex = "0123456789abcdef";
+  os << '"';
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      switch (c) {
+        case '"':
+          os << "\\\"";
+          break;
+        case '\\':
+          os << "\\\\";
+          break;
+        case '\b':
+          os << "\\b";
+          break;
+        case '\f':
+          os << "\\f";
+          break;
+        case '\n':
+          os << "\\n";
+          break;
+        case '\r':
+          os << "\\r";
+          break;
+        case '\t':
+          os << "\\t";
+          break;
+        default:
+          if (c < 0x20 || c == 0x7f) {
+            os << "\\u00" << hex[c >> 4] << hex[c & 0xf];
+          } else {
+            os << static_cast<char>(c);
+          }
+      }
+      ++i;
+      continue;
+    }
+    // Multi-byte UTF-8: validate the lead byte, the continuation bytes and the ranges (no
+    // overlong forms, no surrogates, nothing above U+10FFFF).
+    std::size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // allowed range of the second byte
+    if (c >= 0xc2 && c <= 0xdf) {
+      len = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      len = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      len = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    }
+    bool valid = len != 0 && i + len <= s.size();
+    for (std::size_t k = 1; valid && k < len; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      valid = k == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xbf);
+    }
+    if (valid) {
+      os.write(s.data() + i, static_cast<std::streamsize>(len));
+      i += len;
+    } else {
+      os << "\\ufffd";
+      ++i;
+    }
+  }
+  os << '"';
+}
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(std::ostream& os) : os_(os) {}
+
+  void begin_object() { open('{', false); }
+  void end_object() { close('}'); }
+  /// compact: all elements on one line ("[1, 2, 3]").
+  void begin_array(bool compact) { open('[', compact); }
+  void end_array() { close(']'); }
+
+  void key(std::string_view k) {
+    Frame& f = stack_.back();
+    if (f.count > 0) os_ << ',';
+    newline(stack_.size());
+    write_json_string(os_, k);
+    os_ << ": ";
+    f.key = std::string(k);
+    ++f.count;
+  }
+
+  void value(double v) {
+    before_value();
+    if (std::isfinite(v)) {
+      os_ << v;
+    } else {
+      if (first_nonfinite_.empty()) first_nonfinite_ = path();
+      os_ << "null";
+    }
+  }
+  void value(long v) {
+    before_value();
+    os_ << v;
+  }
+  void value(bool v) {
+    before_value();
+    os_ << (v ? "true" : "false");
+  }
+  void value(std::string_view v) {
+    before_value();
+    write_json_string(os_, v);
+  }
+  void value(const char* v) { value(std::string_view(v)); }
+  void null() {
+    before_value();
+    os_ << "null";
+  }
+  void value(const std::optional<double>& v) {
+    if (v) {
+      value(*v);
+    } else {
+      null();
+    }
+  }
+  template <typename Derived>
+  void array(const Eigen::MatrixBase<Derived>& v) {
+    begin_array(true);
+    for (Eigen::Index i = 0; i < v.size(); ++i) value(static_cast<double>(v(i)));
+    end_array();
+  }
+
+  template <typename T>
+  void member(std::string_view k, const T& v) {
+    key(k);
+    value(v);
+  }
+  template <typename Derived>
+  void array_member(std::string_view k, const Eigen::MatrixBase<Derived>& v) {
+    key(k);
+    array(v);
+  }
+
+  /// Where the first non-finite number went (e.g. "impulse.gamma_d[2]"); empty if none.
+  const std::string& first_nonfinite() const { return first_nonfinite_; }
+
+ private:
+  struct Frame {
+    bool object = true, compact = false;
+    long count = 0;
+    std::string key;  ///< last key (objects)
+  };
+
+  void newline(std::size_t depth) {
+    os_ << '\n';
+    for (std::size_t d = 0; d < depth; ++d) os_ << "  ";
+  }
+
+  void before_value() {
+    if (stack_.empty() || stack_.back().object) return;  // root, or the key wrote the separator
+    Frame& f = stack_.back();
+    if (f.count > 0) os_ << ',';
+    if (f.compact) {
+      if (f.count > 0) os_ << ' ';
+    } else {
+      newline(stack_.size());
+    }
+    ++f.count;
+  }
+
+  void open(char c, bool compact) {
+    before_value();
+    os_ << c;
+    stack_.push_back(Frame{c == '{', compact, 0, {}});
+  }
+
+  void close(char c) {
+    const Frame f = stack_.back();
+    stack_.pop_back();
+    if (f.count > 0 && !f.compact) newline(stack_.size());
+    os_ << c;
+    if (stack_.empty()) os_ << '\n';
+  }
+
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : stack_) {
+      if (f.object) {
+        if (!p.empty()) p += '.';
+        p += f.key;
+      } else {
+        p += '[' + std::to_string(f.count - 1) + ']';
+      }
+    }
+    return p;
+  }
+
+  std::ostream& os_;
+  std::vector<Frame> stack_;
+  std::string first_nonfinite_;
+};
+
+void write_stats(JsonWriter& w, const PhaseStats& s) {
+  w.member("steps", s.steps);
+  w.member("rhs_evals", s.rhs_evals);
+  w.member("root_evals", s.root_evals);
+  w.member("jac_evals", s.jac_evals);
+  w.member("error_test_failures", s.error_test_failures);
+  w.member("nonlinear_failures", s.nonlinear_failures);
+}
+
+/// Writes the summary JSON; returns where the first non-finite number is (empty if none).
+std::string write_summary(std::ostream& os, const JumpResult& result, const Scenario& scenario) {
+  const StreamFormat format(os, 12);
+  const Summary& s = result.summary;
+  JsonWriter w(os);
+  w.begin_object();
+  w.member("status", to_string(s.status));
+  w.member("message", s.message);
+  w.member("scenario", scenario.name);
+  w.member("energise_time", s.energise_time);
+  w.member("liftoff_time", s.liftoff_time);
+  w.member("apex_time", s.apex_time);
+  w.member("final_time", s.final_time);
+  w.member("foot_rise", s.foot_rise);
+  w.member("com_apex", s.com_apex);
+  w.array_member("com_takeoff_velocity", s.com_takeoff_velocity);
+  w.array_member("peak_contact_force", s.peak_contact_force);
+  if (s.impulse) {
+    const ImpulseReport& im = *s.impulse;
+    w.key("impulse");
+    w.begin_object();
+    w.array_member("gamma_d", im.gamma_d);
+    w.array_member("nd_pitch", im.nd_pitch);
+    w.array_member("v1", im.v1);
+    w.array_member("pitch_rates", im.pitch_rates);
+    w.member("energy", im.energy);
+    w.end_object();
+  }
+  w.key("friction");
+  w.begin_object();
+  w.member("max_ratio", s.max_friction_ratio);
+  w.member("ratio_above_1_time", s.friction_ratio_above_1_time);
+  w.end_object();
+  w.key("momentum_balance");
+  w.begin_object();
+  w.member("contact_impulse_z", s.contact_impulse_z);
+  w.member("momentum_gain_z", s.momentum_gain_z);
+  w.end_object();
+  w.key("stats");
+  w.begin_object();
+  write_stats(w, s.stats);
+  w.key("phases");
+  w.begin_object();
+  for (Phase p : {Phase::squat, Phase::liftoff, Phase::airborne}) {
+    w.key(to_string(p));
+    w.begin_object();
+    write_stats(w, s.phase_stats[static_cast<std::size_t>(p)]);
+    w.end_object();
+  }
+  w.end_object();
+  w.end_object();
+  w.key("warnings");
+  w.begin_array(false);
+  for (const std::string& warning : result.warnings) w.value(warning);
+  w.end_array();
+  const std::string nonfinite = w.first_nonfinite();
+  if (!nonfinite.empty()) w.member("nonfinite", true);
+  w.end_object();
+  return nonfinite;
+}
+
+// ---------------------------------------------------------------------------
+// Atomic file output
+// ---------------------------------------------------------------------------
+
+std::string system_message(int err) {
+  return std::error_code(err, std::generic_category()).message();
+}
+
+[[noreturn]] void throw_io(const std::string& what, const fs::path& p, int err) {
+  throw OutputError("saltus: " + what + " '" + p.string() + "': " + system_message(err));
+}
+
+/// Creates (or truncates) p and writes data to it, synced to disk.
+void write_file(const fs::path& p, const std::string& data) {
+  int fd;
+  do {
+    fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  } while (fd < 0 && errno == EINTR);
+  if (fd < 0) throw_io("cannot create", p, errno);
+  std::size_t off = 0;
+  while (off < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw_io("cannot write", p, err);
+    }
+    off += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw_io("cannot sync", p, err);
+  }
+  if (::close(fd) != 0) throw_io("cannot close", p, errno);
+}
+
+/// Best effort: make the renames durable.
+void sync_directory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+std::atomic<unsigned long> temp_counter{0};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public API
+// ---------------------------------------------------------------------------
+
+std::vector<std::string> trajectory_columns(int pairs) {
+  std::vector<std::string> names{"t", "phase"};
+  for (Column& c : numeric_columns(pairs)) names.push_back(std::move(c.name));
+  return names;
+}
+
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles) {
+  const int pairs = muscles.pairs();
+  const std::vector<Column> cols = numeric_columns(pairs);
+  check_trajectory(result, pairs, cols);
+
+  const StreamFormat format(os, 10);
+  os << "t,phase";
+  for (const Column& c : cols) os << ',' << c.name;
+  os << '\n';
+  for (const Sample& s : result.trajectory) {
+    os << s.t << ',' << to_string(s.phase);
+    for (const Column& c : cols) os << ',' << c.get(s);
+    os << '\n';
+  }
+}
+
+void write_summary_json(std::ostream& os, const JumpResult& result, const Scenario& scenario) {
+  write_summary(os, result, scenario);
+}
+
+void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scenario& scenario) {
+  if (dir.empty()) throw OutputError("saltus: empty output directory path");
+
+  // Render (and check) everything first: nothing touches the file system unless the whole
+  // output is good.
+  std::ostringstream csv, json;
+  write_trajectory_csv(csv, result, scenario.control.muscles);
+  const std::string nonfinite = write_summary(json, result, scenario);
+  if (!nonfinite.empty()) {
+    throw OutputError("summary: non-finite value at '" + nonfinite +
+                      "' (final_time = " + format_time(result.summary.final_time) + ")");
+  }
+  if (!csv || !json) throw OutputError("saltus: formatting the outputs failed");
+
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (st.type() == fs::file_type::not_found) {
+    fs::create_directories(dir, ec);
+    if (ec) {
+      throw OutputError("saltus: cannot create output directory '" + dir.string() +
+                        "': " + ec.message());
+    }
+  } else if (ec) {
+    throw OutputError("saltus: cannot access output directory '" + dir.string() +
+                      "': " + ec.message());
+  } else if (!fs::is_directory(st)) {
+    throw OutputError("saltus: output path '" + dir.string() + "' exists and is not a directory");
+  }
+
+  struct Output {
+    fs::path target, temp;
+    const std::string* data;
+  };
+  const std::string tag =
+      std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1));
+  const std::string csv_data = std::move(csv).str();
+  const std::string json_data = std::move(json).str();
+  const auto temp_name = [&tag](const char* name) {
+    // appended piecewise: GCC 12 warns falsely (-Wrestrict) about "." + std::string(...)
+    std::string s(".");
+    s.append(name).append(".tmp-").append(tag);
+    return s;
+  };
+  Output outputs[2] = {
+      {dir / kTrajectoryFileName, dir / temp_name(kTrajectoryFileName), &csv_data},
+      {dir / kSummaryFileName, dir / temp_name(kSummaryFileName), &json_data},
+  };
+
+  std::size_t renamed = 0;
+  try {
+    for (const Output& o : outputs) write_file(o.temp, *o.data);
+    for (const Output& o : outputs) {
+      if (::rename(o.temp.c_str(), o.target.c_str()) != 0) {
+        throw_io("cannot rename '" + o.temp.string() + "' to", o.target, errno);
+      }
+      ++renamed;
+    }
+  } catch (...) {
+    for (const Output& o : outputs) ::unlink(o.temp.c_str());
+    if (renamed > 0) {
+      // One target is already new, the other still old: remove both so that no mismatched pair
+      // remains (unlink never removes a directory).
+      for (const Output& o : outputs) ::unlink(o.target.c_str());
+    }
+    throw;
+  }
+  sync_directory(dir);
+}
+
+}  // namespace saltus

@@ -1,0 +1,45 @@
+#include "saltus/jump/result.hpp"
+
+namespace saltus {
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::squat:
+      return "squat";
+    case Phase::liftoff:
+      return "liftoff";
+    case Phase::airborne:
+      return "airborne";
+  }
+  return "unknown";
+}
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::apex:
+      return "apex";
+    case Status::end:
+      return "end";
+    case Status::slip:
+      return "slip";
+    case Status::fall:
+      return "fall";
+    case Status::no_liftoff:
+      return "no_liftoff";
+    case Status::error:
+      return "error";
+  }
+  return "unknown";
+}
+
+PhaseStats& PhaseStats::operator+=(const PhaseStats& o) {
+  steps += o.steps;
+  rhs_evals += o.rhs_evals;
+  root_evals += o.root_evals;
+  jac_evals += o.jac_evals;
+  error_test_failures += o.error_test_failures;
+  nonlinear_failures += o.nonlinear_failures;
+  return *this;
+}
+
+}  // namespace saltus

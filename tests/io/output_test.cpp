@@ -1,0 +1,602 @@
+// Tests of the run outputs (saltus/io/output.hpp) and the result helpers (to_string, PhaseStats).
+
+#include "saltus/io/output.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <locale>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace saltus;
+
+namespace {
+
+constexpr int kPairs = 6;                      // paper_muscles()
+constexpr std::size_t kColumns = 68 + kPairs;  // see expected_header()
+
+/// Sample r (0, 1, 2) with a distinct, known number in every field.
+Sample make_sample(int r) {
+  Sample s;
+  s.t = 0.001 * r;
+  s.phase = r == 0 ? Phase::squat : (r == 1 ? Phase::liftoff : Phase::airborne);
+  const double base = 10.0 * (r + 1);
+  for (int k = 0; k < s.U.size(); ++k) s.U(k) = base + 0.01 * (k + 1);
+  for (int k = 0; k < s.W.size(); ++k) s.W(k) = -base - 0.02 * (k + 1);
+  s.gamma1 = Eigen::Vector3d(1.5 + r, -2.25, 1234.5 + r);
+  s.com = Eigen::Vector3d(0.01, 0.02, 0.95 + 0.001 * r);
+  s.com_v = Eigen::Vector3d(0.1, -0.2, 0.3 * r);
+  s.kinetic = 12.5 + r;
+  s.potential = 700.125 - r;
+  s.work = 3.0 / 7.0 + r;  // not a short decimal: round-trips to 10 digits only
+  for (int c = 0; c < 4; ++c) {
+    for (int a = 0; a < 3; ++a) s.link_torque(a, c) = 100.0 * a + c + 0.5 * r;
+  }
+  s.u_pitch.resize(kPairs);
+  for (int k = 0; k < kPairs; ++k) s.u_pitch(k) = -5.0 * (k + 1) + r;
+  s.joint_torque_pitch = Eigen::Vector4d(1.25, 2.5, 3.75, 5.0 + r);
+  s.external_torque = Eigen::Vector3d(0.0, 42.0 + r, -1e-7);
+  for (int p = 0; p < 5; ++p) {
+    s.points[static_cast<std::size_t>(p)] =
+        Eigen::Vector3d(0.1 * p, -0.05 * p, 0.25 * p + 0.001 * r);
+  }
+  return s;
+}
+
+JumpResult make_result() {
+  JumpResult res;
+  for (int r = 0; r < 3; ++r) res.trajectory.push_back(make_sample(r));
+  Summary& s = res.summary;
+  s.status = Status::apex;
+  s.message = "reached \"apex\"\nline 2\\ tab\t";
+  s.energise_time = 0.14;
+  s.liftoff_time = 0.21;
+  // apex_time left unset: must be written as null
+  s.final_time = 0.002;
+  s.foot_rise = 0.0625;
+  s.com_apex = 1.125;
+  s.com_takeoff_velocity = Eigen::Vector3d(0.0, 0.5, 2.75);
+  s.peak_contact_force = Eigen::Vector3d(10.0, 20.0, 1500.0);
+  s.max_friction_ratio = 0.375;
+  s.contact_impulse_z = 120.5;
+  s.momentum_gain_z = 120.25;
+  s.stats.steps = 1234;
+  s.stats.rhs_evals = 5678;
+  s.phase_stats[0].steps = 1000;
+  s.phase_stats[1].steps = 200;
+  s.phase_stats[2].steps = 34;
+  res.warnings = {"non-physical inertia of body 2", "second warning"};
+  return res;
+}
+
+Scenario make_scenario() {
+  Scenario sc = paper_impulse_scenario();
+  sc.name = "unit \"test\"";
+  return sc;
+}
+
+/// The header as the brief lists it, written out independently of the library.
+std::vector<std::string> expected_header(int pairs) {
+  std::vector<std::string> h{"t",     "phase", "foot_x", "foot_y", "foot_z", "com_x",
+                             "com_y", "com_z", "com_vx", "com_vy", "com_vz"};
+  for (const char* g : {"pitch", "pitch_rate", "roll", "yaw", "roll_rate", "yaw_rate"}) {
+    for (int i = 1; i <= 4; ++i) h.push_back(std::string(g) + "_" + std::to_string(i));
+  }
+  for (const char* n :
+       {"gamma_x", "gamma_y", "gamma_z", "kinetic", "potential", "energy", "work"}) {
+    h.push_back(n);
+  }
+  for (int k = 1; k <= pairs; ++k) h.push_back("u_pitch_" + std::to_string(k));
+  for (const char* n :
+       {"joint_torque_toes", "joint_torque_ankle", "joint_torque_knee", "joint_torque_hip"}) {
+    h.push_back(n);
+  }
+  for (int i = 1; i <= 4; ++i) h.push_back("n_pitch_" + std::to_string(i));
+  for (const char* n : {"external_torque_x", "external_torque_y", "external_torque_z"}) {
+    h.push_back(n);
+  }
+  for (const char* p : {"toe", "ankle", "knee", "hip", "head"}) {
+    for (const char* a : {"_x", "_y", "_z"}) h.push_back(std::string(p) + a);
+  }
+  return h;
+}
+
+/// The numeric fields of one row as the brief specifies them (everything but "phase").
+std::vector<double> expected_values(const Sample& s) {
+  std::vector<double> v{s.t};
+  for (int a = 0; a < 3; ++a) v.push_back(s.U(a));
+  for (int a = 0; a < 3; ++a) v.push_back(s.com(a));
+  for (int a = 0; a < 3; ++a) v.push_back(s.com_v(a));
+  for (int i = 0; i < 4; ++i) v.push_back(s.U(3 + 3 * i + 1));
+  for (int i = 0; i < 4; ++i) v.push_back(s.W(3 + 3 * i + 1));
+  for (int i = 0; i < 4; ++i) v.push_back(s.U(3 + 3 * i));
+  for (int i = 0; i < 4; ++i) v.push_back(s.U(3 + 3 * i + 2));
+  for (int i = 0; i < 4; ++i) v.push_back(s.W(3 + 3 * i));
+  for (int i = 0; i < 4; ++i) v.push_back(s.W(3 + 3 * i + 2));
+  for (int a = 0; a < 3; ++a) v.push_back(s.gamma1(a));
+  v.push_back(s.kinetic);
+  v.push_back(s.potential);
+  v.push_back(s.kinetic + s.potential);
+  v.push_back(s.work);
+  for (int k = 0; k < s.u_pitch.size(); ++k) v.push_back(s.u_pitch(k));
+  for (int i = 0; i < 4; ++i) v.push_back(s.joint_torque_pitch(i));
+  for (int i = 0; i < 4; ++i) v.push_back(s.link_torque(1, i));
+  for (int a = 0; a < 3; ++a) v.push_back(s.external_torque(a));
+  for (const auto& p : s.points) {
+    for (int a = 0; a < 3; ++a) v.push_back(p(a));
+  }
+  return v;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, sep)) out.push_back(field);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+std::string csv_of(const JumpResult& r) {
+  std::ostringstream os;
+  write_trajectory_csv(os, r, paper_muscles());
+  return os.str();
+}
+
+std::string json_of(const JumpResult& r, const Scenario& sc) {
+  std::ostringstream os;
+  write_summary_json(os, r, sc);
+  return os.str();
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::set<std::string> entries(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+/// Braces and brackets balance outside string literals, and strings are closed.
+bool json_balanced(const std::string& s) {
+  std::vector<char> stack;
+  bool in_string = false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        return false;  // raw control character inside a string
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      stack.push_back(c);
+    } else if (c == '}' || c == ']') {
+      if (stack.empty() || stack.back() != (c == '}' ? '{' : '[')) return false;
+      stack.pop_back();
+    }
+  }
+  return stack.empty() && !in_string;
+}
+
+/// A numpunct that would write 1234.5 as "1.234,5".
+struct CommaDecimal : std::numpunct<char> {
+  char do_decimal_point() const override { return ','; }
+  char do_thousands_sep() const override { return '.'; }
+  std::string do_grouping() const override { return "\3"; }
+};
+
+class OutputDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("saltus-output-test-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(root_, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add, ec);
+    }
+    fs::remove_all(root_, ec);
+  }
+  fs::path root_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// result.hpp helpers
+// ---------------------------------------------------------------------------
+
+TEST(ResultStrings, PhaseAndStatusNames) {
+  EXPECT_STREQ(to_string(Phase::squat), "squat");
+  EXPECT_STREQ(to_string(Phase::liftoff), "liftoff");
+  EXPECT_STREQ(to_string(Phase::airborne), "airborne");
+  EXPECT_STREQ(to_string(Status::apex), "apex");
+  EXPECT_STREQ(to_string(Status::end), "end");
+  EXPECT_STREQ(to_string(Status::slip), "slip");
+  EXPECT_STREQ(to_string(Status::fall), "fall");
+  EXPECT_STREQ(to_string(Status::no_liftoff), "no_liftoff");
+  EXPECT_STREQ(to_string(Status::error), "error");
+}
+
+TEST(ResultStrings, PhaseStatsAccumulate) {
+  PhaseStats a{1, 2, 3, 4, 5, 6};
+  const PhaseStats b{10, 20, 30, 40, 50, 60};
+  PhaseStats& ref = (a += b);
+  EXPECT_EQ(&ref, &a);
+  EXPECT_EQ(a.steps, 11);
+  EXPECT_EQ(a.rhs_evals, 22);
+  EXPECT_EQ(a.root_evals, 33);
+  EXPECT_EQ(a.jac_evals, 44);
+  EXPECT_EQ(a.error_test_failures, 55);
+  EXPECT_EQ(a.nonlinear_failures, 66);
+}
+
+// ---------------------------------------------------------------------------
+// CSV
+// ---------------------------------------------------------------------------
+
+TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
+  const auto cols = trajectory_columns(kPairs);
+  EXPECT_EQ(cols.size(), kColumns);
+  EXPECT_EQ(cols, expected_header(kPairs));
+  EXPECT_EQ(cols.front(), "t");
+  EXPECT_EQ(cols[1], "phase");
+  EXPECT_EQ(cols[11], "pitch_1");
+  EXPECT_EQ(cols.back(), "head_z");
+  EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size()) << "unique";
+  EXPECT_EQ(trajectory_columns(0).size(), 68u);
+  EXPECT_EQ(trajectory_columns(kMaxPairs).size(), 68u + kMaxPairs);
+  EXPECT_THROW(trajectory_columns(-1), std::invalid_argument);
+  EXPECT_THROW(trajectory_columns(kMaxPairs + 1), std::invalid_argument);
+}
+
+TEST(TrajectoryCsv, HeaderRowsAndValuesRoundTrip) {
+  const JumpResult res = make_result();
+  const auto lines = lines_of(csv_of(res));
+  ASSERT_EQ(lines.size(), 1 + res.trajectory.size());
+  EXPECT_EQ(split(lines[0], ','), expected_header(kPairs));
+
+  const char* phases[3] = {"squat", "liftoff", "airborne"};
+  for (std::size_t r = 0; r < res.trajectory.size(); ++r) {
+    const auto fields = split(lines[r + 1], ',');
+    ASSERT_EQ(fields.size(), kColumns) << "row " << r;
+    EXPECT_EQ(fields[1], phases[r]);
+    const auto expected = expected_values(res.trajectory[r]);
+    ASSERT_EQ(expected.size() + 1, kColumns);
+    for (std::size_t c = 0, e = 0; c < fields.size(); ++c) {
+      if (c == 1) continue;  // phase
+      const double x = expected[e++];
+      const double parsed = std::stod(fields[c]);
+      EXPECT_NEAR(parsed, x, 1e-9 * std::max(1.0, std::abs(x)))
+          << "row " << r << " column " << lines[0] << " #" << c << " = " << fields[c];
+    }
+  }
+}
+
+TEST(TrajectoryCsv, SpotChecksByName) {
+  const JumpResult res = make_result();
+  const auto lines = lines_of(csv_of(res));
+  const auto cols = trajectory_columns(kPairs);
+  const auto at = [&](const std::vector<std::string>& row, const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return std::stod(row[static_cast<std::size_t>(it - cols.begin())]);
+  };
+  const Sample& s = res.trajectory[2];
+  const auto row = split(lines[3], ',');
+  EXPECT_DOUBLE_EQ(at(row, "t"), 0.002);
+  EXPECT_DOUBLE_EQ(at(row, "foot_y"), s.U(1));
+  EXPECT_DOUBLE_EQ(at(row, "pitch_2"), s.U(7));
+  EXPECT_DOUBLE_EQ(at(row, "pitch_rate_3"), s.W(10));
+  EXPECT_DOUBLE_EQ(at(row, "roll_4"), s.U(12));
+  EXPECT_DOUBLE_EQ(at(row, "yaw_1"), s.U(5));
+  EXPECT_DOUBLE_EQ(at(row, "roll_rate_2"), s.W(6));
+  EXPECT_DOUBLE_EQ(at(row, "yaw_rate_4"), s.W(14));
+  EXPECT_DOUBLE_EQ(at(row, "gamma_z"), 1236.5);
+  EXPECT_DOUBLE_EQ(at(row, "energy"), s.kinetic + s.potential);
+  EXPECT_DOUBLE_EQ(at(row, "u_pitch_6"), s.u_pitch(5));
+  EXPECT_DOUBLE_EQ(at(row, "joint_torque_hip"), 7.0);
+  EXPECT_DOUBLE_EQ(at(row, "n_pitch_2"), s.link_torque(1, 1));
+  EXPECT_DOUBLE_EQ(at(row, "external_torque_z"), -1e-7);
+  EXPECT_DOUBLE_EQ(at(row, "knee_x"), 0.2);
+  EXPECT_DOUBLE_EQ(at(row, "head_z"), 1.002);
+  // 10 significant digits, default float format
+  const auto fields = split(lines[1], ',');
+  const auto work = std::find(cols.begin(), cols.end(), "work") - cols.begin();
+  EXPECT_EQ(fields[static_cast<std::size_t>(work)], "0.4285714286");
+}
+
+TEST(TrajectoryCsv, ClassicLocaleAndStreamStateRestored) {
+  const JumpResult res = make_result();
+  std::ostringstream os;
+  os.imbue(std::locale(std::locale::classic(), new CommaDecimal));
+  os << std::fixed << std::setprecision(3);
+  write_trajectory_csv(os, res, paper_muscles());
+  const auto lines = lines_of(os.str());
+  ASSERT_EQ(lines.size(), 4u);
+  for (std::size_t r = 1; r < lines.size(); ++r) EXPECT_EQ(split(lines[r], ',').size(), kColumns);
+  EXPECT_NE(lines[1].find(",1234.5,"), std::string::npos) << lines[1];
+  // the caller's formatting is back
+  EXPECT_EQ(std::use_facet<std::numpunct<char>>(os.getloc()).decimal_point(), ',');
+  EXPECT_EQ(os.precision(), 3);
+  EXPECT_TRUE(os.flags() & std::ios_base::fixed);
+}
+
+TEST(TrajectoryCsv, EmptyTrajectoryWritesHeaderOnly) {
+  JumpResult res;
+  const auto lines = lines_of(csv_of(res));
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(split(lines[0], ','), expected_header(kPairs));
+}
+
+TEST(TrajectoryCsv, RejectsNonFiniteAndRaggedSamples) {
+  JumpResult res = make_result();
+  res.trajectory[1].W(7) = std::numeric_limits<double>::quiet_NaN();  // pitch_rate_2
+  std::ostringstream os;
+  try {
+    write_trajectory_csv(os, res, paper_muscles());
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pitch_rate_2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 0.001"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(os.str().empty()) << "nothing written before the check";
+
+  JumpResult ragged = make_result();
+  ragged.trajectory[2].u_pitch.resize(kPairs - 1);
+  EXPECT_THROW(csv_of(ragged), OutputError);
+}
+
+// ---------------------------------------------------------------------------
+// JSON
+// ---------------------------------------------------------------------------
+
+TEST(SummaryJson, KeysNullsAndEscaping) {
+  const std::string j = json_of(make_result(), make_scenario());
+  EXPECT_TRUE(json_balanced(j)) << j;
+  EXPECT_EQ(j.front(), '{');
+  for (const char* key : {"status",
+                          "message",
+                          "scenario",
+                          "energise_time",
+                          "liftoff_time",
+                          "apex_time",
+                          "final_time",
+                          "foot_rise",
+                          "com_apex",
+                          "com_takeoff_velocity",
+                          "peak_contact_force",
+                          "friction",
+                          "max_ratio",
+                          "ratio_above_1_time",
+                          "momentum_balance",
+                          "contact_impulse_z",
+                          "momentum_gain_z",
+                          "stats",
+                          "steps",
+                          "rhs_evals",
+                          "root_evals",
+                          "jac_evals",
+                          "error_test_failures",
+                          "nonlinear_failures",
+                          "phases",
+                          "squat",
+                          "liftoff",
+                          "airborne",
+                          "warnings"}) {
+    std::string quoted("\"");  // not "\"" + std::string(key): GCC 12 -Wrestrict false positive
+    quoted.append(key).append("\": ");
+    EXPECT_NE(j.find(quoted), std::string::npos) << key;
+  }
+  EXPECT_NE(j.find("\"status\": \"apex\""), std::string::npos);
+  EXPECT_NE(j.find("\"apex_time\": null"), std::string::npos);
+  EXPECT_NE(j.find("\"ratio_above_1_time\": null"), std::string::npos);
+  EXPECT_NE(j.find("\"energise_time\": 0.14,"), std::string::npos);
+  EXPECT_NE(j.find("\"com_takeoff_velocity\": [0, 0.5, 2.75]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"steps\": 1234"), std::string::npos);
+  EXPECT_NE(j.find("\"scenario\": \"unit \\\"test\\\"\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"message\": \"reached \\\"apex\\\"\\nline 2\\\\ tab\\t\""), std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"non-physical inertia of body 2\""), std::string::npos);
+  EXPECT_EQ(j.find("\"impulse\""), std::string::npos) << "no impulse report: no key";
+  EXPECT_EQ(j.find("nonfinite"), std::string::npos);
+  // phases in order, each with its own steps
+  const auto squat = j.find("\"squat\"");
+  const auto liftoff = j.find("\"liftoff\"");
+  const auto airborne = j.find("\"airborne\"");
+  EXPECT_LT(squat, liftoff);
+  EXPECT_LT(liftoff, airborne);
+  EXPECT_NE(j.find("\"steps\": 1000", squat), std::string::npos);
+  EXPECT_NE(j.find("\"steps\": 34", airborne), std::string::npos);
+}
+
+TEST(SummaryJson, ImpulseAndTwelveDigits) {
+  JumpResult res = make_result();
+  res.summary.apex_time = 0.4;
+  res.summary.foot_rise = 1.0 / 3.0;
+  ImpulseReport im;
+  im.gamma_d = Eigen::Vector3d(1, 2, 3);
+  im.nd_pitch = Eigen::Vector4d(4, 5, 6, 7);
+  im.v1 = Eigen::Vector3d(0, 0, 1.5);
+  im.pitch_rates = Eigen::Vector4d(2.7, -2.7, 3.6, -2.7);
+  im.energy = 81.25;
+  res.summary.impulse = im;
+  res.warnings.clear();
+  const std::string j = json_of(res, make_scenario());
+  EXPECT_TRUE(json_balanced(j)) << j;
+  EXPECT_NE(j.find("\"apex_time\": 0.4,"), std::string::npos);
+  EXPECT_NE(j.find("\"foot_rise\": 0.333333333333,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"impulse\": {"), std::string::npos);
+  EXPECT_NE(j.find("\"nd_pitch\": [4, 5, 6, 7]"), std::string::npos);
+  EXPECT_NE(j.find("\"pitch_rates\": [2.7, -2.7, 3.6, -2.7]"), std::string::npos);
+  EXPECT_NE(j.find("\"energy\": 81.25"), std::string::npos);
+  EXPECT_NE(j.find("\"warnings\": []"), std::string::npos) << j;
+}
+
+TEST(SummaryJson, NonFiniteWrittenAsNullAndFlagged) {
+  JumpResult res = make_result();
+  res.summary.foot_rise = std::numeric_limits<double>::quiet_NaN();
+  res.summary.peak_contact_force(1) = std::numeric_limits<double>::infinity();
+  const std::string j = json_of(res, make_scenario());
+  EXPECT_TRUE(json_balanced(j)) << j;
+  EXPECT_NE(j.find("\"foot_rise\": null"), std::string::npos);
+  EXPECT_NE(j.find("\"peak_contact_force\": [10, null, 1500]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"nonfinite\": true"), std::string::npos);
+  EXPECT_EQ(j.find("nan"), std::string::npos);
+  EXPECT_EQ(j.find("inf"), std::string::npos);
+}
+
+TEST(SummaryJson, InvalidUtf8AndControlCharactersEscaped) {
+  JumpResult res = make_result();
+  res.summary.message = std::string("ok \xc3\xa9 bad \xff\x01 end");
+  const std::string j = json_of(res, make_scenario());
+  EXPECT_TRUE(json_balanced(j));
+  EXPECT_NE(j.find("\"ok \xc3\xa9 bad \\ufffd\\u0001 end\""), std::string::npos) << j;
+}
+
+// ---------------------------------------------------------------------------
+// write_run_outputs
+// ---------------------------------------------------------------------------
+
+TEST_F(OutputDir, WritesBothFilesCreatingParents) {
+  const JumpResult res = make_result();
+  const Scenario sc = make_scenario();
+  const fs::path dir = root_ / "a" / "b";
+  write_run_outputs(dir, res, sc);
+  EXPECT_EQ(entries(dir), (std::set<std::string>{"trajectory.csv", "summary.json"}));
+  EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_of(res));
+  EXPECT_EQ(read_file(dir / kSummaryFileName), json_of(res, sc));
+  // overwriting works too
+  JumpResult res2 = make_result();
+  res2.trajectory.pop_back();
+  write_run_outputs(dir, res2, sc);
+  EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_of(res2));
+  EXPECT_EQ(entries(dir).size(), 2u);
+}
+
+TEST_F(OutputDir, RegularFileAsDirectoryThrowsAndWritesNothing) {
+  const fs::path file = root_ / "not-a-dir";
+  std::ofstream(file) << "keep me";
+  try {
+    write_run_outputs(file, make_result(), make_scenario());
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries(root_), std::set<std::string>{"not-a-dir"});
+  EXPECT_EQ(read_file(file), "keep me");
+  // ... and a regular file as a parent of the directory
+  EXPECT_THROW(write_run_outputs(file / "sub", make_result(), make_scenario()), OutputError);
+  EXPECT_EQ(entries(root_), std::set<std::string>{"not-a-dir"});
+}
+
+// A NaN is reported before anything is touched: an earlier run's outputs stay as they were
+// (nothing was renamed), and a new directory is not even created.
+TEST_F(OutputDir, NonFiniteSampleThrowsAndLeavesEarlierOutputsUntouched) {
+  const Scenario sc = make_scenario();
+  const fs::path dir = root_ / "run";
+  const JumpResult good = make_result();
+  write_run_outputs(dir, good, sc);
+  const std::string csv_before = read_file(dir / kTrajectoryFileName);
+  const std::string json_before = read_file(dir / kSummaryFileName);
+
+  JumpResult bad = make_result();
+  bad.trajectory[2].points[3](1) = std::numeric_limits<double>::quiet_NaN();  // hip_y
+  try {
+    write_run_outputs(dir, bad, sc);
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hip_y"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 0.002"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries(dir), (std::set<std::string>{"trajectory.csv", "summary.json"}));
+  EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_before);
+  EXPECT_EQ(read_file(dir / kSummaryFileName), json_before);
+
+  const fs::path fresh = root_ / "fresh";
+  EXPECT_THROW(write_run_outputs(fresh, bad, sc), OutputError);
+  EXPECT_FALSE(fs::exists(fresh));
+}
+
+TEST_F(OutputDir, NonFiniteSummaryThrowsNamingTheKey) {
+  JumpResult bad = make_result();
+  ImpulseReport im;
+  im.gamma_d = Eigen::Vector3d(1, 2, std::numeric_limits<double>::infinity());
+  im.nd_pitch.setZero();
+  im.v1.setZero();
+  im.pitch_rates.setZero();
+  bad.summary.impulse = im;
+  const fs::path dir = root_ / "run";
+  try {
+    write_run_outputs(dir, bad, make_scenario());
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("impulse.gamma_d[2]"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// The second rename fails (summary.json is a directory): the trajectory already renamed in this
+// call is removed again and no temporary remains. Works as root too.
+TEST_F(OutputDir, FailureAfterFirstRenameRollsBack) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir / kSummaryFileName);
+  std::ofstream(dir / kSummaryFileName / "inside") << "x";  // non-empty: rename cannot replace it
+  EXPECT_THROW(write_run_outputs(dir, make_result(), make_scenario()), OutputError);
+  EXPECT_EQ(entries(dir), std::set<std::string>{"summary.json"});
+  EXPECT_TRUE(fs::is_directory(dir / kSummaryFileName));
+  EXPECT_EQ(read_file(dir / kSummaryFileName / "inside"), "x");
+}
+
+TEST_F(OutputDir, UnwritableDirectoryThrows) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root bypasses permissions";
+  const fs::path dir = root_ / "locked";
+  fs::create_directories(dir);
+  ASSERT_EQ(::chmod(dir.c_str(), 0500), 0);
+  try {
+    write_run_outputs(dir, make_result(), make_scenario());
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ermission denied"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(entries(dir).empty());
+  EXPECT_THROW(write_run_outputs(dir / "sub", make_result(), make_scenario()), OutputError);
+  EXPECT_TRUE(entries(dir).empty());
+}
