@@ -1,0 +1,111 @@
+#pragma once
+/// Reading a jump Scenario (saltus/jump/scenario.hpp) from YAML.
+///
+/// Every key is optional; an absent key keeps the Scenario default (paper_impulse_scenario()
+/// apart from the name). Every value is checked for type, unit and range, unknown and duplicated
+/// keys are errors, and all problems in a file are reported at once as Diagnostics. The keys:
+///
+///   name: paper-impulse                # string
+///   model: hemami_wyman_2012           # or hemami_wyman_2012_physical
+///   bodies:                            # exactly 4 maps (foot, leg, thigh, trunk); each key
+///     - {name: foot, mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, -0.15],
+///        s: [0, 0, 0.15]}              # optional: kg (0, 1e3], kg m^2 (0, 1e3], m |x| <= 10
+///   gravity: 9.81                      # m/s^2, (0, 100], acts along -z
+///   squat: {pitch: [4], roll: [4], yaw: [4],   # rad, finite; |roll| < 1.5
+///           omega: [[3], [3], [3], [3]],       # rad/s, body frames, one [roll, pitch, yaw] per
+///           body duration: 0.14}                    # s, [0, 100]
+///   energise: {type: impulse, pitch_rates: [4]}        # rad/s  -> EnergiseType::impulse_rates
+///           | {type: impulse, torques: [4]}            # N m s  -> impulse_torques
+///           | {type: pulse, torques: [4], width: 0.05} # N m    -> pulse_link
+///           | {type: pulse, joint_torques: [4], width} # N m    -> pulse_joint
+///           | {type: none}
+///     # `type` is required when `energise` is given; values finite, |value| <= 1e5; width s,
+///     # (0, 10], pulse only, default 0.05.
+///   control: {gravity_compensation: pinned|literal|none, flight: paper|internal,
+///             gain_scale_squat: 1.0, gain_scale_after_squat: 0.5, velocity_gain_ratio: 0.25,
+///             desired_after_squat: {pitch: [4], roll: [4], yaw: [4]},   # rad, finite
+///             muscles: {E: [[P], [P], [P], [P]],  # 4 rows, 4 <= P <= 16, |value| <= 100,
+///                                                 # the same E on every axis
+///                       gains: [P] | {roll: [P], pitch: [P], yaw: [P]},  # N m/rad, [0, 1e6]
+///                       names: [P strings]}}
+///     # scales and ratio in [0, 100]. Without E the paper's six pairs are kept (P = 6). With E,
+///     # gains are required; names default to pair1..pairP. With energise pulse joint_torques the
+///     # first 4 columns of E (the single-joint pairs) must be invertible.
+///   friction: {mu: 0.8}                # (0, 100]; absent = unbounded friction
+///   fall: {com_below: 0.35, trunk_below: 0.25}   # m, finite
+///   stop: {at: end|apex, time: 0.75}   # s, (0, 1000]
+///   integrator: {method: bdf|adams, rtol: 1e-9, atol: 1e-11, output_step: 0.001,
+///                max_steps: 100000, max_step: 0}
+///     # rtol [1e-14, 1e-2], atol [1e-16, 1], output_step s (0, 1], max_steps an integer in
+///     # [10, 1e8], max_step s >= 0 (0 = no limit)
+///
+/// Numbers must be plain YAML scalars: quoted numbers ("1.5") are strings and a type error;
+/// .nan / .inf are errors ("must be finite"). After the Scenario is built, saltus::validate()
+/// checks the model: a ModelError becomes an error and its warnings become warnings, on key
+/// `bodies` (or `model` when no bodies are given; the paper's own model has two warnings). Also
+/// warned: output_step > stop.time / 10, squat.duration >= stop.time.
+///
+/// Diagnostics come in file order; at most 100 errors are listed (then one "too many errors").
+/// Input limits: at most 1 MiB, UTF-8 text without NUL bytes, one YAML document whose top level is
+/// a mapping, collections nested at most 16 levels deep.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "saltus/jump/scenario.hpp"
+
+namespace saltus {
+
+/// One problem found in a scenario file.
+struct Diagnostic {
+  enum class Severity { error, warning };
+  Severity severity = Severity::error;
+  std::string file;
+  int line = 0;    ///< 1-based; 0 = the file as a whole (no position)
+  int column = 0;  ///< 1-based; 0 = no position
+  /// Dotted path of the offending key, list indices 0-based: "energise.width",
+  /// "control.muscles.gains.pitch.2", "bodies.0.mass". Empty for file-level problems.
+  std::string key;
+  /// The rule broken, with unit and allowed range, e.g. "must be a number > 0 and <= 10 s (got
+  /// -0.1)".
+  std::string message;
+};
+
+/// "file:line:column: error: key: message" (warning for warnings). Without a position the
+/// ":line:column" part is left out, without a key the "key: " part.
+std::string to_string(const Diagnostic& d);
+
+/// Thrown by load_scenario / parse_scenario when a file has at least one error. what() lists
+/// every error, one to_string() per line; diagnostics() holds errors and warnings.
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const noexcept { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
+};
+
+/// Checks a scenario given as YAML text; `filename` is only used in the diagnostics. Never
+/// throws for bad input: returns every error and warning found (empty = clean). If there is no
+/// error and `out` is not null, stores the Scenario in *out (otherwise *out is left untouched).
+std::vector<Diagnostic> check_scenario(const std::string& text, const std::string& filename,
+                                       Scenario* out = nullptr);
+
+/// check_scenario() for a file: a missing or unreadable file is an error "cannot open", a file
+/// larger than 1 MiB an error without being read.
+std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file,
+                                            Scenario* out = nullptr);
+
+/// Parses YAML text. Throws ScenarioError on any error; the warnings go to *warnings if given.
+Scenario parse_scenario(const std::string& text, const std::string& filename,
+                        std::vector<Diagnostic>* warnings = nullptr);
+
+/// Reads a scenario file. Throws ScenarioError on any error (including a missing file); the
+/// warnings go to *warnings if given.
+Scenario load_scenario(const std::filesystem::path& file,
+                       std::vector<Diagnostic>* warnings = nullptr);
+
+}  // namespace saltus

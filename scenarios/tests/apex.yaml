@@ -1,0 +1,23 @@
+# Jump test: the paper impulse (section 4.1), stopping at the apex of the flight.
+name: apex
+model: hemami_wyman_2012
+squat:
+  pitch: [-1.1781, 0.7854, -1.0472, 1.0472]   # rad, foot..trunk (-3pi/8, pi/4, -pi/3, pi/3)
+  duration: 0.14                              # s
+energise:
+  type: impulse
+  pitch_rates: [2.70, -2.70, 3.6, -2.70]      # rad/s after the impulse
+control:
+  gravity_compensation: pinned
+  gain_scale_squat: 1.0
+  gain_scale_after_squat: 0.5
+  velocity_gain_ratio: 0.25
+  flight: paper
+stop:
+  at: apex
+  time: 0.75                                  # s
+integrator:
+  method: bdf
+  rtol: 1.0e-9
+  atol: 1.0e-11
+  output_step: 0.001                          # s

@@ -1,0 +1,23 @@
+# Jump test: no energising, no gravity compensation and weak gains after the squat: the body
+# should collapse (status "fall"). Runs to 2 s.
+name: fall
+model: hemami_wyman_2012
+squat:
+  pitch: [-1.1781, 0.7854, -1.0472, 1.0472]   # rad, foot..trunk (-3pi/8, pi/4, -pi/3, pi/3)
+  duration: 0.14                              # s
+energise:
+  type: none
+control:
+  gravity_compensation: none
+  gain_scale_squat: 1.0
+  gain_scale_after_squat: 0.05
+  velocity_gain_ratio: 0.25
+  flight: paper
+stop:
+  at: end
+  time: 2.0                                   # s
+integrator:
+  method: bdf
+  rtol: 1.0e-9
+  atol: 1.0e-11
+  output_step: 0.001                          # s

@@ -1,0 +1,1092 @@
+#include "saltus/io/scenario_yaml.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
+namespace saltus {
+
+namespace {
+
+constexpr std::size_t kMaxBytes = std::size_t{1} << 20;  // 1 MiB
+constexpr int kMaxDepth = 16;
+constexpr int kMaxErrors = 100;  // more are summarised in one diagnostic
+
+// ---------------------------------------------------------------------------------------------
+// Positions and the diagnostic sink
+// ---------------------------------------------------------------------------------------------
+
+struct Pos {
+  int line = 0;
+  int column = 0;
+  bool valid() const { return line > 0; }
+};
+
+Pos pos_of(const YAML::Mark& m) {
+  if (m.line < 0 || m.column < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+class Sink {
+ public:
+  explicit Sink(std::string file) : file_(std::move(file)) {}
+
+  void error(Pos p, std::string key, std::string message) {
+    ++errors_;
+    if (errors_ <= kMaxErrors) {
+      add(Diagnostic::Severity::error, p, std::move(key), std::move(message));
+    }
+  }
+  void warning(Pos p, std::string key, std::string message) {
+    add(Diagnostic::Severity::warning, p, std::move(key), std::move(message));
+  }
+  int errors() const { return errors_; }
+  /// The diagnostics in file order (file-level ones first).
+  std::vector<Diagnostic> take() {
+    std::stable_sort(diags_.begin(), diags_.end(), [](const Diagnostic& a, const Diagnostic& b) {
+      return a.line != b.line ? a.line < b.line : a.column < b.column;
+    });
+    if (errors_ > kMaxErrors)
+      add(Diagnostic::Severity::error, {}, "",
+          "too many errors: " + std::to_string(errors_ - kMaxErrors) + " more are not reported");
+    return std::move(diags_);
+  }
+
+ private:
+  void add(Diagnostic::Severity sev, Pos p, std::string key, std::string message) {
+    Diagnostic d;
+    d.severity = sev;
+    d.file = file_;
+    d.line = p.line;
+    d.column = p.column;
+    d.key = std::move(key);
+    d.message = std::move(message);
+    diags_.push_back(std::move(d));
+  }
+
+  std::string file_;
+  std::vector<Diagnostic> diags_;
+  int errors_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Formatting helpers
+// ---------------------------------------------------------------------------------------------
+
+/// %g without the "e+0" noise: 1e8, 1e-14, 0.25, 100000.
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  std::string s = buf;
+  const auto e = s.find('e');
+  if (e != std::string::npos) {
+    std::string mant = s.substr(0, e);
+    std::string exp = s.substr(e + 1);
+    bool neg = false;
+    if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
+      neg = exp[0] == '-';
+      exp.erase(0, 1);
+    }
+    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
+    s = mant + "e" + (neg ? "-" : "") + exp;
+  }
+  return s;
+}
+
+std::string clip(const std::string& s) {
+  constexpr std::size_t kMax = 40;
+  if (s.size() <= kMax) return s;
+  return s.substr(0, kMax) + "...";
+}
+
+bool is_quoted(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  return tag == "!" || tag == "tag:yaml.org,2002:str";
+}
+
+/// What a node is, for "(got ...)".
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Scalar:
+      if (is_quoted(n)) return "string \"" + clip(n.Scalar()) + "\"";
+      return clip(n.Scalar());
+  }
+  return "?";
+}
+
+std::string join_path(const std::string& path, const std::string& name) {
+  return path.empty() ? name : path + "." + name;
+}
+
+std::string join_list(std::initializer_list<std::string_view> names) {
+  std::string s;
+  for (auto n : names) {
+    if (!s.empty()) s += ", ";
+    s += n;
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Numbers and ranges
+// ---------------------------------------------------------------------------------------------
+
+struct Range {
+  std::optional<double> lo, hi;
+  bool lo_open = false, hi_open = false;
+  bool absolute = false;  ///< the bound hi applies to |value|
+
+  bool contains(double v) const {
+    const double x = absolute ? std::abs(v) : v;
+    if (lo && (lo_open ? !(x > *lo) : !(x >= *lo))) return false;
+    if (hi && (hi_open ? !(x < *hi) : !(x <= *hi))) return false;
+    return true;
+  }
+  std::string text() const {
+    const std::string var = absolute ? "with |value| " : "";
+    std::string s;
+    if (lo) s += var + (lo_open ? "> " : ">= ") + fmt(*lo);
+    if (hi) {
+      if (!s.empty()) s += " and ";
+      s += (s.empty() ? var : std::string()) + (hi_open ? "< " : "<= ") + fmt(*hi);
+    }
+    return s;
+  }
+};
+
+Range any() { return {}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false, false}; }
+Range open_closed(double lo, double hi) { return {lo, hi, true, false, false}; }
+Range at_least(double lo) { return {lo, std::nullopt, false, false, false}; }
+Range abs_le(double hi) { return {std::nullopt, hi, false, false, true}; }
+Range abs_lt(double hi) { return {std::nullopt, hi, false, true, true}; }
+
+std::string number_rule(const Range& r, const std::string& unit) {
+  const std::string cond = r.text();
+  std::string s = "a number";
+  if (!cond.empty()) {
+    s += " " + cond;
+    if (!unit.empty()) s += " " + unit;
+  } else if (!unit.empty()) {
+    s += " in " + unit;
+  }
+  return s;
+}
+
+enum class NumStatus { ok, not_a_number, not_finite };
+
+NumStatus parse_number(const YAML::Node& n, double& out) {
+  if (!n.IsScalar() || is_quoted(n)) return NumStatus::not_a_number;
+  std::string_view s = n.Scalar();
+  static constexpr std::string_view kSpecial[] = {".inf",  ".Inf",  ".INF",  "+.inf",
+                                                  "+.Inf", "+.INF", "-.inf", "-.Inf",
+                                                  "-.INF", ".nan",  ".NaN",  ".NAN"};
+  for (auto sp : kSpecial)
+    if (s == sp) return NumStatus::not_finite;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return NumStatus::not_a_number;
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ptr != s.data() + s.size()) return NumStatus::not_a_number;
+  if (ec == std::errc::result_out_of_range) return NumStatus::not_finite;
+  if (ec != std::errc()) return NumStatus::not_a_number;
+  if (!std::isfinite(v)) return NumStatus::not_finite;
+  out = v;
+  return NumStatus::ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pre-parse checks: binary content and nesting depth
+// ---------------------------------------------------------------------------------------------
+
+/// Offset of the first byte that is not part of valid UTF-8, or npos.
+std::size_t invalid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  const std::size_t n = s.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    int len = 0;
+    std::uint32_t cp = 0;
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+      cp = c & 0x1Fu;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      cp = c & 0x0Fu;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      cp = c & 0x07u;
+    } else {
+      return i;
+    }
+    if (i + static_cast<std::size_t>(len) > n) return i;
+    for (int k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+      if ((cc & 0xC0u) != 0x80u) return i;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    if (len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) return i;
+    if (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)) return i;
+    i += static_cast<std::size_t>(len);
+  }
+  return std::string_view::npos;
+}
+
+Pos pos_of_offset(std::string_view s, std::size_t offset) {
+  Pos p{1, 1};
+  for (std::size_t i = 0; i < offset && i < s.size(); ++i) {
+    if (s[i] == '\n') {
+      ++p.line;
+      p.column = 1;
+    } else {
+      ++p.column;
+    }
+  }
+  return p;
+}
+
+/// Walks the event stream (no tree is built, aliases are not followed) and records the first
+/// collection nested deeper than kMaxDepth, with its dotted path, and the number of documents.
+class DepthCheck : public YAML::EventHandler {
+ public:
+  bool too_deep = false;
+  Pos deep_pos;
+  std::string deep_path;
+  int documents = 0;
+  Pos second_document;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    ++documents;
+    if (documents == 2) second_document = pos_of(mark);
+    stack_.clear();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { leaf(""); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { leaf("*"); }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    leaf(value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    open(mark, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    open(mark, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool expect_key = true;
+    int index = 0;
+    std::string key;
+  };
+
+  void leaf(const std::string& value) {
+    if (!stack_.empty() && stack_.back().map && stack_.back().expect_key) stack_.back().key = value;
+    done();
+  }
+  void open(const YAML::Mark& mark, bool map) {
+    if (!stack_.empty() && stack_.back().map && stack_.back().expect_key) stack_.back().key = "?";
+    if (!too_deep && static_cast<int>(stack_.size()) + 1 > kMaxDepth) {
+      too_deep = true;
+      deep_pos = pos_of(mark);
+      for (const auto& f : stack_) {
+        const std::string part = f.map ? f.key : std::to_string(f.index);
+        deep_path = join_path(deep_path, part);
+      }
+    }
+    Frame f;
+    f.map = map;
+    stack_.push_back(f);
+  }
+  void close() {
+    if (!stack_.empty()) stack_.pop_back();
+    done();
+  }
+  /// A child of the top frame is complete.
+  void done() {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    if (f.map) {
+      f.expect_key = !f.expect_key;
+    } else {
+      ++f.index;
+    }
+  }
+
+  std::vector<Frame> stack_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The schema walker
+// ---------------------------------------------------------------------------------------------
+
+/// A value in the tree with its dotted path and where to report problems with it.
+struct Field {
+  YAML::Node node;
+  std::string path;
+  Pos at;      ///< the value (or its key when the value has no position, e.g. null)
+  Pos key_at;  ///< its key
+};
+
+using Fields = std::map<std::string, Field>;
+
+class Reader {
+ public:
+  explicit Reader(Sink& sink) : sink_(sink) {}
+
+  void read(const YAML::Node& root, Scenario& s);
+
+ private:
+  // -- generic ---------------------------------------------------------------------------------
+  void err(const Field& f, const std::string& msg) { sink_.error(f.at, f.path, msg); }
+
+  Field element(const Field& parent, const YAML::Node& el, std::size_t i) const {
+    Field f;
+    f.node = el;
+    f.path = join_path(parent.path, std::to_string(i));
+    const Pos p = pos_of(el.Mark());
+    f.at = (p.valid() && !el.IsNull()) ? p : parent.at;
+    f.key_at = f.at;
+    return f;
+  }
+
+  /// The entries of a mapping; reports non-mappings, non-string, duplicated and unknown keys.
+  Fields fields(const Field& map, std::initializer_list<std::string_view> allowed) {
+    Fields out;
+    if (!map.node.IsMap()) {
+      err(map, "must be a mapping with keys " + join_list(allowed) + " (got " + describe(map.node) +
+                   ")");
+      return out;
+    }
+    std::map<std::string, int> first_line;
+    for (auto it = map.node.begin(); it != map.node.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      const Pos kp = pos_of(key.Mark()).valid() ? pos_of(key.Mark()) : map.at;
+      if (!key.IsScalar()) {
+        sink_.error(kp, map.path, "keys must be strings (got " + describe(key) + ")");
+        continue;
+      }
+      const std::string name = key.Scalar();
+      const std::string path = join_path(map.path, name);
+      if (auto seen = first_line.find(name); seen != first_line.end()) {
+        sink_.error(kp, path,
+                    "duplicate key (first given at line " + std::to_string(seen->second) + ")");
+        continue;
+      }
+      first_line[name] = kp.line;
+      bool ok = false;
+      for (auto a : allowed) ok = ok || a == name;
+      if (!ok) {
+        sink_.error(kp, path,
+                    "unknown key \"" + clip(name) + "\"; allowed keys: " + join_list(allowed));
+        continue;
+      }
+      Field f;
+      f.node = value;
+      f.path = path;
+      f.key_at = kp;
+      const Pos vp = pos_of(value.Mark());
+      f.at = (vp.valid() && !value.IsNull()) ? vp : kp;
+      out.emplace(name, std::move(f));
+    }
+    return out;
+  }
+
+  static const Field* get(const Fields& fs, const std::string& name) {
+    auto it = fs.find(name);
+    return it == fs.end() ? nullptr : &it->second;
+  }
+
+  bool number(const Field& f, const Range& r, const std::string& unit, double& out) {
+    double v = 0;
+    switch (parse_number(f.node, v)) {
+      case NumStatus::not_a_number:
+        err(f, "must be " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
+        return false;
+      case NumStatus::not_finite:
+        err(f, "must be finite: " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
+        return false;
+      case NumStatus::ok:
+        break;
+    }
+    if (!r.contains(v)) {
+      err(f, "must be " + number_rule(r, unit) + " (got " + clip(f.node.Scalar()) + ")");
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  /// A list of n numbers (n < 0: any length); nullopt if anything is wrong.
+  std::optional<std::vector<double>> numbers(const Field& f, int n, const Range& r,
+                                             const std::string& unit,
+                                             const std::string& what = "") {
+    const std::string list_rule = "must be a list of " + (n >= 0 ? std::to_string(n) + " " : "") +
+                                  "numbers" + (unit.empty() ? "" : " in " + unit) + what;
+    if (!f.node.IsSequence()) {
+      err(f, list_rule + " (got " + describe(f.node) + ")");
+      return std::nullopt;
+    }
+    if (n >= 0 && f.node.size() != static_cast<std::size_t>(n)) {
+      err(f, list_rule + " (got " + describe(f.node) + ")");
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    bool ok = true;
+    for (std::size_t i = 0; i < f.node.size(); ++i) {
+      double v = 0;
+      ok = number(element(f, f.node[i], i), r, unit, v) && ok;
+      out.push_back(v);
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+
+  bool vec4(const Field& f, const Range& r, const std::string& unit, Eigen::Vector4d& out,
+            const std::string& what = ", foot..trunk") {
+    auto v = numbers(f, 4, r, unit, what);
+    if (!v) return false;
+    for (int i = 0; i < 4; ++i) out(i) = (*v)[static_cast<std::size_t>(i)];
+    return true;
+  }
+
+  bool vec3(const Field& f, const Range& r, const std::string& unit, Vector3<double>& out,
+            const std::string& what = "") {
+    auto v = numbers(f, 3, r, unit, what);
+    if (!v) return false;
+    for (int i = 0; i < 3; ++i) out(i) = (*v)[static_cast<std::size_t>(i)];
+    return true;
+  }
+
+  bool string(const Field& f, std::string& out) {
+    if (!f.node.IsScalar()) {
+      err(f, "must be a string (got " + describe(f.node) + ")");
+      return false;
+    }
+    out = f.node.Scalar();
+    return true;
+  }
+
+  template <typename E>
+  bool choice(const Field& f, std::initializer_list<std::pair<std::string_view, E>> options,
+              E& out) {
+    std::string names;
+    for (const auto& o : options) names += (names.empty() ? "" : ", ") + std::string(o.first);
+    if (f.node.IsScalar()) {
+      for (const auto& o : options) {
+        if (f.node.Scalar() == o.first) {
+          out = o.second;
+          return true;
+        }
+      }
+    }
+    err(f, "must be one of " + names + " (got " + describe(f.node) + ")");
+    return false;
+  }
+
+  // -- sections --------------------------------------------------------------------------------
+  void read_bodies(const Field& f, Model& model);
+  void read_squat(const Field& f, SquatSpec& squat);
+  void read_energise(const Field& f, EnergiseSpec& e);
+  void read_control(const Field& f, ControlSpec& c);
+  void read_muscles(const Field& f, Muscles& m);
+  void read_integrator(const Fields& fs, IntegratorSpec& integ);
+
+  Sink& sink_;
+  const Field* muscles_E_ = nullptr;  // where E was given (for cross checks)
+  Field muscles_E_store_;
+};
+
+void Reader::read_bodies(const Field& f, Model& model) {
+  const std::string rule = "must be a list of exactly 4 mappings (foot, leg, thigh, trunk)";
+  if (!f.node.IsSequence() || f.node.size() != 4) {
+    err(f, rule + " (got " + describe(f.node) + ")");
+    return;
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Field el = element(f, f.node[i], i);
+    auto& b = model.bodies[i];
+    const Fields fs = fields(el, {"name", "mass", "inertia", "r", "s"});
+    if (auto* x = get(fs, "name")) string(*x, b.name);
+    if (auto* x = get(fs, "mass")) number(*x, open_closed(0, 1e3), "kg", b.mass);
+    if (auto* x = get(fs, "inertia"))
+      vec3(*x, open_closed(0, 1e3), "kg m^2", b.inertia, " (principal moments I_xx, I_yy, I_zz)");
+    if (auto* x = get(fs, "r")) vec3(*x, abs_le(10), "m", b.r, " (lower connection point)");
+    if (auto* x = get(fs, "s")) vec3(*x, abs_le(10), "m", b.s, " (upper connection point)");
+  }
+}
+
+void Reader::read_squat(const Field& f, SquatSpec& squat) {
+  const Fields fs = fields(f, {"pitch", "roll", "yaw", "omega", "duration"});
+  if (auto* x = get(fs, "pitch")) vec4(*x, any(), "rad", squat.pitch);
+  if (auto* x = get(fs, "roll")) vec4(*x, abs_lt(1.5), "rad", squat.roll);
+  if (auto* x = get(fs, "yaw")) vec4(*x, any(), "rad", squat.yaw);
+  if (auto* x = get(fs, "omega")) {
+    const std::string rule =
+        "must be a list of 4 lists [roll, pitch, yaw] in rad/s (body frames), one per body";
+    if (!x->node.IsSequence() || x->node.size() != 4) {
+      err(*x, rule + " (got " + describe(x->node) + ")");
+    } else {
+      for (std::size_t i = 0; i < 4; ++i) {
+        Vector3<double> w;
+        if (vec3(element(*x, x->node[i], i), any(), "rad/s", w, " [roll, pitch, yaw]"))
+          squat.omega.col(static_cast<Eigen::Index>(i)) = w;
+      }
+    }
+  }
+  if (auto* x = get(fs, "duration")) number(*x, closed(0, 100), "s", squat.duration);
+}
+
+void Reader::read_energise(const Field& f, EnergiseSpec& e) {
+  const Fields fs = fields(f, {"type", "pitch_rates", "torques", "joint_torques", "width"});
+  if (!f.node.IsMap()) return;
+  const Field* type = get(fs, "type");
+  if (!type) {
+    sink_.error(f.key_at, join_path(f.path, "type"),
+                "missing required key (one of impulse, pulse, none)");
+    return;
+  }
+  enum class Kind { impulse, pulse, none } kind{};
+  if (!choice(*type, {{"impulse", Kind::impulse}, {"pulse", Kind::pulse}, {"none", Kind::none}},
+              kind))
+    return;
+  const Field* rates = get(fs, "pitch_rates");
+  const Field* torques = get(fs, "torques");
+  const Field* joint = get(fs, "joint_torques");
+  const Field* width = get(fs, "width");
+  const Range values = abs_le(1e5);
+  auto not_for = [&](const Field* x, const std::string& only) {
+    if (x) err(*x, "only allowed with type " + only + " (type is " + type->node.Scalar() + ")");
+  };
+  switch (kind) {
+    case Kind::none:
+      for (const Field* x : {rates, torques, joint, width})
+        if (x) err(*x, "not allowed with type none");
+      e.type = EnergiseType::none;
+      e.values.setZero();
+      break;
+    case Kind::impulse:
+      not_for(joint, "pulse");
+      not_for(width, "pulse");
+      if ((rates != nullptr) == (torques != nullptr)) {
+        sink_.error(type->key_at, f.path,
+                    "type impulse needs exactly one of pitch_rates (rad/s) or torques (N m s)");
+      } else if (rates) {
+        e.type = EnergiseType::impulse_rates;
+        vec4(*rates, values, "rad/s", e.values, ", pitch rates after the impulse, foot..trunk");
+      } else {
+        e.type = EnergiseType::impulse_torques;
+        vec4(*torques, values, "N m s", e.values, ", impulsive pitch link torques, foot..trunk");
+      }
+      break;
+    case Kind::pulse:
+      not_for(rates, "impulse");
+      if ((torques != nullptr) == (joint != nullptr)) {
+        sink_.error(type->key_at, f.path,
+                    "type pulse needs exactly one of torques or joint_torques (N m)");
+      } else if (torques) {
+        e.type = EnergiseType::pulse_link;
+        vec4(*torques, values, "N m", e.values, ", pitch link torques, foot..trunk");
+      } else {
+        e.type = EnergiseType::pulse_joint;
+        vec4(*joint, values, "N m", e.values, ", pitch joint torques, pairs 1..4");
+      }
+      e.width = 0.05;
+      if (width) number(*width, open_closed(0, 10), "s", e.width);
+      break;
+  }
+}
+
+void Reader::read_muscles(const Field& f, Muscles& m) {
+  const Fields fs = fields(f, {"E", "gains", "names"});
+  if (!f.node.IsMap()) return;
+  Muscles out = m;
+  int P = out.pairs();
+  bool p_known = true;
+  bool ok = true;
+  const Field* E = get(fs, "E");
+  if (E) {
+    muscles_E_store_ = *E;
+    muscles_E_ = &muscles_E_store_;
+    const std::string rule =
+        "must be a list of 4 rows (bodies foot..trunk) of P numbers, one per pair, 4 <= P <= 16";
+    if (!E->node.IsSequence() || E->node.size() != 4) {
+      err(*E, rule + " (got " + describe(E->node) + ")");
+      p_known = false;
+      ok = false;
+    } else {
+      std::vector<std::vector<double>> rows;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const Field row = element(*E, E->node[i], i);
+        if (!row.node.IsSequence()) {
+          err(row, "must be a list of P numbers (moment arms, one per pair) (got " +
+                       describe(row.node) + ")");
+          ok = false;
+          p_known = false;
+          continue;
+        }
+        const int cols = static_cast<int>(row.node.size());
+        if (i == 0) {
+          if (cols < 4 || cols > kMaxPairs) {
+            err(row,
+                "must have 4 <= P <= 16 columns, one per pair (got " + describe(row.node) + ")");
+            ok = false;
+            p_known = false;
+            continue;
+          }
+          P = cols;
+        } else if (p_known && cols != P) {
+          err(row, "must have P = " + std::to_string(P) + " columns like row 0 (got " +
+                       describe(row.node) + ")");
+          ok = false;
+          continue;
+        }
+        auto v = numbers(row, cols, abs_le(100), "", " (moment arms)");
+        if (!v) {
+          ok = false;
+          continue;
+        }
+        rows.push_back(*v);
+      }
+      if (ok) {
+        Muscles::MomentArms M(4, P);
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < P; ++k)
+            M(i, k) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+        for (int a = 0; a < 3; ++a) out.E[static_cast<std::size_t>(a)] = M;
+      }
+    }
+  }
+  const int n = p_known ? P : -1;
+  const std::string per_pair =
+      p_known ? " (one per pair, P = " + std::to_string(P) + (E ? " from E)" : " paper pairs)")
+              : " (one per pair)";
+  const Range gain_range = closed(0, 1e6);
+  auto set_gains = [&](int axis, const std::vector<double>& g) {
+    Muscles::PairVector v(static_cast<Eigen::Index>(g.size()));
+    for (std::size_t k = 0; k < g.size(); ++k) v(static_cast<Eigen::Index>(k)) = g[k];
+    out.gain[static_cast<std::size_t>(axis)] = v;
+  };
+  if (const Field* gains = get(fs, "gains")) {
+    if (gains->node.IsMap()) {
+      const Fields gs = fields(*gains, {"roll", "pitch", "yaw"});
+      const char* axes[3] = {"roll", "pitch", "yaw"};
+      for (int a = 0; a < 3; ++a) {
+        const Field* g = get(gs, axes[a]);
+        if (!g) {
+          sink_.error(gains->key_at, join_path(gains->path, axes[a]),
+                      "missing required key (gains per axis need roll, pitch and yaw)");
+          ok = false;
+          continue;
+        }
+        auto v = numbers(*g, n, gain_range, "N m/rad", per_pair);
+        if (v)
+          set_gains(a, *v);
+        else
+          ok = false;
+      }
+    } else if (gains->node.IsSequence()) {
+      auto v = numbers(*gains, n, gain_range, "N m/rad", per_pair);
+      if (v)
+        for (int a = 0; a < 3; ++a) set_gains(a, *v);
+      else
+        ok = false;
+    } else {
+      err(*gains,
+          "must be a list of P numbers in N m/rad or a mapping {roll, pitch, yaw} of "
+          "such lists (got " +
+              describe(gains->node) + ")");
+      ok = false;
+    }
+  } else if (E) {
+    sink_.error(E->key_at, join_path(f.path, "gains"),
+                "missing required key: gains must be given with E (P numbers in N m/rad)");
+    ok = false;
+  }
+  if (const Field* names = get(fs, "names")) {
+    const std::string rule =
+        "must be a list of " + (p_known ? std::to_string(P) + " " : "") + "pair names" + per_pair;
+    if (!names->node.IsSequence() ||
+        (p_known && names->node.size() != static_cast<std::size_t>(P))) {
+      err(*names, rule + " (got " + describe(names->node) + ")");
+      ok = false;
+    } else {
+      for (std::size_t k = 0; k < names->node.size(); ++k) {
+        std::string s;
+        const Field el = element(*names, names->node[k], k);
+        if (!string(el, s)) {
+          ok = false;
+        } else if (s.empty()) {
+          err(el, "must be a non-empty string");
+          ok = false;
+        } else if (k < static_cast<std::size_t>(kMaxPairs)) {
+          out.names[k] = s;
+        }
+      }
+    }
+  } else if (E && p_known) {
+    for (int k = 0; k < kMaxPairs; ++k)
+      out.names[static_cast<std::size_t>(k)] = k < P ? "pair" + std::to_string(k + 1) : "";
+  }
+  if (ok) m = out;
+}
+
+void Reader::read_control(const Field& f, ControlSpec& c) {
+  const Fields fs = fields(f, {"gravity_compensation", "gain_scale_squat", "gain_scale_after_squat",
+                               "velocity_gain_ratio", "flight", "desired_after_squat", "muscles"});
+  if (auto* x = get(fs, "gravity_compensation"))
+    choice(*x,
+           {{"pinned", GravityCompensation::pinned},
+            {"literal", GravityCompensation::literal},
+            {"none", GravityCompensation::none}},
+           c.gravity_compensation);
+  if (auto* x = get(fs, "gain_scale_squat")) number(*x, closed(0, 100), "", c.gain_scale_squat);
+  if (auto* x = get(fs, "gain_scale_after_squat"))
+    number(*x, closed(0, 100), "", c.gain_scale_after_squat);
+  if (auto* x = get(fs, "velocity_gain_ratio"))
+    number(*x, closed(0, 100), "s", c.velocity_gain_ratio);
+  if (auto* x = get(fs, "flight"))
+    choice(*x, {{"paper", FlightControl::paper}, {"internal", FlightControl::internal}}, c.flight);
+  if (auto* x = get(fs, "desired_after_squat")) {
+    const Fields ds = fields(*x, {"roll", "pitch", "yaw"});
+    const char* axes[3] = {"roll", "pitch", "yaw"};
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector4d v;
+      if (auto* d = get(ds, axes[a]); d && vec4(*d, any(), "rad", v))
+        c.desired_after_squat.row(a) = v.transpose();
+    }
+  }
+  if (auto* x = get(fs, "muscles")) read_muscles(*x, c.muscles);
+}
+
+void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
+  if (auto* x = get(fs, "method"))
+    choice(*x, {{"bdf", IntegratorMethod::bdf}, {"adams", IntegratorMethod::adams}}, integ.method);
+  if (auto* x = get(fs, "rtol")) number(*x, closed(1e-14, 1e-2), "", integ.rtol);
+  if (auto* x = get(fs, "atol")) number(*x, closed(1e-16, 1), "", integ.atol);
+  if (auto* x = get(fs, "output_step")) number(*x, open_closed(0, 1), "s", integ.output_step);
+  if (auto* x = get(fs, "max_steps")) {
+    double v = 0;
+    if (number(*x, closed(10, 1e8), "", v)) {
+      if (v != std::floor(v))
+        err(*x, "must be an integer >= 10 and <= 1e8 (got " + clip(x->node.Scalar()) + ")");
+      else
+        integ.max_steps = static_cast<long>(v);
+    }
+  }
+  if (auto* x = get(fs, "max_step")) number(*x, at_least(0), "s (0 = no limit)", integ.max_step);
+}
+
+void Reader::read(const YAML::Node& root, Scenario& s) {
+  Field top;
+  top.node = root;
+  top.at = pos_of(root.Mark()).valid() ? pos_of(root.Mark()) : Pos{1, 1};
+  top.key_at = top.at;
+  const Fields fs = fields(top, {"name", "model", "bodies", "gravity", "squat", "energise",
+                                 "control", "friction", "fall", "stop", "integrator"});
+
+  if (auto* x = get(fs, "name")) string(*x, s.name);
+
+  // The model: base model, body overrides, gravity; then saltus::validate.
+  const int errors_before_model = sink_.errors();
+  const Field* model = get(fs, "model");
+  const Field* bodies = get(fs, "bodies");
+  const Field* gravity = get(fs, "gravity");
+  if (model) {
+    enum class Base { paper, physical } base = Base::paper;
+    if (choice(*model,
+               {{"hemami_wyman_2012", Base::paper}, {"hemami_wyman_2012_physical", Base::physical}},
+               base))
+      s.model = base == Base::paper ? hemami_wyman_2012() : hemami_wyman_2012_physical();
+  }
+  if (bodies) read_bodies(*bodies, s.model);
+  if (gravity) {
+    double g = 0;
+    if (number(*gravity, open_closed(0, 100), "m/s^2", g))
+      s.model.gravity = Vector3<double>(0, 0, -g);
+  }
+  if (sink_.errors() == errors_before_model) {
+    const std::string key = bodies ? "bodies" : "model";
+    const Pos at = bodies ? bodies->key_at : (model ? model->key_at : Pos{});
+    try {
+      for (const auto& w : validate(s.model)) sink_.warning(at, key, w);
+    } catch (const ModelError& e) {
+      sink_.error(at, key, e.what());
+    }
+  }
+
+  if (auto* x = get(fs, "squat")) read_squat(*x, s.squat);
+  if (auto* x = get(fs, "energise")) read_energise(*x, s.energise);
+  if (auto* x = get(fs, "control")) read_control(*x, s.control);
+
+  if (auto* x = get(fs, "friction")) {
+    const Fields ff = fields(*x, {"mu"});
+    if (auto* mu = get(ff, "mu")) {
+      double v = 0;
+      if (number(*mu, open_closed(0, 100), "", v)) s.friction.mu = v;
+    }
+  }
+  if (auto* x = get(fs, "fall")) {
+    const Fields ff = fields(*x, {"com_below", "trunk_below"});
+    if (auto* y = get(ff, "com_below")) number(*y, any(), "m", s.fall.com_below);
+    if (auto* y = get(ff, "trunk_below")) number(*y, any(), "m", s.fall.trunk_below);
+  }
+  const Field* stop_time = nullptr;
+  Fields stop_fields;
+  if (auto* x = get(fs, "stop")) {
+    stop_fields = fields(*x, {"at", "time"});
+    if (auto* y = get(stop_fields, "at"))
+      choice(*y, {{"end", StopAt::end}, {"apex", StopAt::apex}}, s.stop.at);
+    if ((stop_time = get(stop_fields, "time")))
+      if (!number(*stop_time, open_closed(0, 1000), "s", s.stop.time)) stop_time = nullptr;
+  }
+  const Field* integrator = get(fs, "integrator");
+  Fields integ_fields;
+  if (integrator) {
+    integ_fields =
+        fields(*integrator, {"method", "rtol", "atol", "output_step", "max_steps", "max_step"});
+    read_integrator(integ_fields, s.integrator);
+  }
+
+  // Cross checks.
+  if (sink_.errors() == 0) {
+    if (s.energise.type == EnergiseType::pulse_joint) {
+      const Eigen::Matrix4d block = s.control.muscles.E[1].leftCols<4>();
+      if (!(std::abs(block.determinant()) > 1e-9)) {
+        if (muscles_E_)
+          err(*muscles_E_,
+              "its first 4 columns (the single-joint pairs) must be invertible for energise "
+              "joint_torques");
+      }
+    }
+    if (s.integrator.output_step > s.stop.time / 10) {
+      const Field* step = get(integ_fields, "output_step");
+      const Pos at = step ? step->at : (integrator ? integrator->key_at : Pos{});
+      sink_.warning(at, "integrator.output_step",
+                    "output step " + fmt(s.integrator.output_step) +
+                        " s is larger than stop.time / 10 = " + fmt(s.stop.time / 10) +
+                        " s: fewer than 10 output samples");
+    }
+    if (s.squat.duration >= s.stop.time) {
+      const Pos at = stop_time ? stop_time->at : Pos{};
+      sink_.warning(at, "stop.time",
+                    "stop time " + fmt(s.stop.time) + " s is not after the squat (" +
+                        fmt(s.squat.duration) + " s): the run ends before energising");
+    }
+  }
+}
+
+std::string format_errors(const std::vector<Diagnostic>& diags) {
+  std::string s;
+  for (const auto& d : diags) {
+    if (d.severity != Diagnostic::Severity::error) continue;
+    if (!s.empty()) s += '\n';
+    s += to_string(d);
+  }
+  return s.empty() ? "scenario error" : s;
+}
+
+bool has_error(const std::vector<Diagnostic>& diags) {
+  for (const auto& d : diags)
+    if (d.severity == Diagnostic::Severity::error) return true;
+  return false;
+}
+
+std::vector<Diagnostic> warnings_of(const std::vector<Diagnostic>& diags) {
+  std::vector<Diagnostic> w;
+  for (const auto& d : diags)
+    if (d.severity == Diagnostic::Severity::warning) w.push_back(d);
+  return w;
+}
+
+std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario* out) {
+  if (text.size() > kMaxBytes) {
+    sink.error({}, "",
+               "file is larger than 1 MiB (" + std::to_string(text.size()) + " bytes); not parsed");
+    return sink.take();
+  }
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    sink.error(pos_of_offset(text, nul), "",
+               "binary file: NUL byte at offset " + std::to_string(nul) + "; not parsed");
+    return sink.take();
+  }
+  if (const auto bad = invalid_utf8(text); bad != std::string_view::npos) {
+    sink.error(pos_of_offset(text, bad), "",
+               "binary file: invalid UTF-8 at offset " + std::to_string(bad) + "; not parsed");
+    return sink.take();
+  }
+
+  // Pass 1: events only, for syntax errors, nesting depth and the number of documents.
+  DepthCheck depth;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(depth)) {
+    }
+  } catch (const YAML::Exception& e) {
+    if (!depth.too_deep) {
+      Pos p = pos_of(e.mark);
+      sink.error(p, "", "YAML syntax error: " + e.msg);
+      return sink.take();
+    }
+  }
+  if (depth.too_deep) {
+    sink.error(depth.deep_pos, depth.deep_path,
+               "nesting deeper than " + std::to_string(kMaxDepth) + " levels; not read");
+    return sink.take();
+  }
+  if (depth.documents > 1) {
+    sink.error(depth.second_document, "",
+               "more than one YAML document; a scenario file holds exactly one");
+    return sink.take();
+  }
+
+  // Pass 2: the tree.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    sink.error(pos_of(e.mark), "", "YAML syntax error: " + e.msg);
+    return sink.take();
+  }
+  if (!root.IsMap()) {
+    const Pos p = pos_of(root.Mark());
+    sink.error(p.valid() ? p : Pos{1, 1}, "",
+               "expected a mapping of scenario keys (got " +
+                   (root.IsNull() ? std::string("an empty document") : describe(root)) + ")");
+    return sink.take();
+  }
+
+  Scenario s;
+  s.name.clear();
+  try {
+    Reader reader(sink);
+    reader.read(root, s);
+  } catch (const YAML::Exception& e) {
+    sink.error(pos_of(e.mark), "", std::string("cannot read the YAML tree: ") + e.what());
+  } catch (const std::exception& e) {
+    sink.error({}, "", std::string("internal error reading the scenario: ") + e.what());
+  }
+  if (sink.errors() == 0 && out) *out = std::move(s);
+  return sink.take();
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+// Public API
+// -----------------------------------------------------------------------------------------------
+
+std::string to_string(const Diagnostic& d) {
+  std::string s = d.file;
+  if (d.line > 0) {
+    s += ":" + std::to_string(d.line);
+    if (d.column > 0) s += ":" + std::to_string(d.column);
+  }
+  s += d.severity == Diagnostic::Severity::error ? ": error: " : ": warning: ";
+  if (!d.key.empty()) s += d.key + ": ";
+  s += d.message;
+  return s;
+}
+
+ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(format_errors(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+std::vector<Diagnostic> check_scenario(const std::string& text, const std::string& filename,
+                                       Scenario* out) {
+  Sink sink(filename);
+  return check_text(text, sink, out);
+}
+
+std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, Scenario* out) {
+  namespace fs = std::filesystem;
+  const std::string name = file.string();
+  Sink sink(name);
+  std::error_code ec;
+  const auto st = fs::status(file, ec);
+  if (ec || !fs::exists(st)) {
+    sink.error({}, "", "cannot open: no such file");
+    return sink.take();
+  }
+  if (fs::is_directory(st)) {
+    sink.error({}, "", "cannot open: is a directory");
+    return sink.take();
+  }
+  if (fs::is_regular_file(st)) {
+    const auto size = fs::file_size(file, ec);
+    if (!ec && size > kMaxBytes) {
+      sink.error({}, "",
+                 "file is larger than 1 MiB (" + std::to_string(size) + " bytes); not parsed");
+      return sink.take();
+    }
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    sink.error({}, "", std::string("cannot open: ") + std::strerror(errno));
+    return sink.take();
+  }
+  // Read at most one byte more than the limit (the size may change, or not be known).
+  std::string text;
+  char buf[65536];
+  while (in && text.size() <= kMaxBytes) {
+    in.read(buf, sizeof buf);
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) {
+    sink.error({}, "", "cannot open: read error");
+    return sink.take();
+  }
+  return check_text(text, sink, out);
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& filename,
+                        std::vector<Diagnostic>* warnings) {
+  Scenario s;
+  auto diags = check_scenario(text, filename, &s);
+  if (has_error(diags)) throw ScenarioError(std::move(diags));
+  if (warnings) *warnings = warnings_of(diags);
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& file, std::vector<Diagnostic>* warnings) {
+  Scenario s;
+  auto diags = check_scenario_file(file, &s);
+  if (has_error(diags)) throw ScenarioError(std::move(diags));
+  if (warnings) *warnings = warnings_of(diags);
+  return s;
+}
+
+}  // namespace saltus

@@ -1,0 +1,655 @@
+#include "saltus/io/scenario_yaml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using saltus::Diagnostic;
+using saltus::Scenario;
+using Sev = Diagnostic::Severity;
+
+const std::filesystem::path kDir = SALTUS_SCENARIO_DIR;
+
+std::vector<Diagnostic> errors_of(const std::vector<Diagnostic>& d) {
+  std::vector<Diagnostic> e;
+  for (const auto& x : d)
+    if (x.severity == Sev::error) e.push_back(x);
+  return e;
+}
+
+std::vector<Diagnostic> check(const std::string& text, Scenario* out = nullptr) {
+  return saltus::check_scenario(text, "t.yaml", out);
+}
+
+/// The first diagnostic with this key, or nullptr.
+const Diagnostic* with_key(const std::vector<Diagnostic>& d, const std::string& key) {
+  for (const auto& x : d)
+    if (x.key == key) return &x;
+  return nullptr;
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+std::string dump(const std::vector<Diagnostic>& d) {
+  std::string s;
+  for (const auto& x : d) s += saltus::to_string(x) + "\n";
+  return s;
+}
+
+/// Expects exactly one error, on `key` at `line`, whose message contains `part`.
+void expect_single_error(const std::string& yaml, const std::string& key, int line,
+                         const std::string& part) {
+  SCOPED_TRACE(yaml);
+  const auto d = check(yaml);
+  const auto e = errors_of(d);
+  ASSERT_EQ(e.size(), 1u) << dump(d);
+  EXPECT_EQ(e[0].key, key) << dump(d);
+  EXPECT_EQ(e[0].line, line) << dump(d);
+  EXPECT_TRUE(contains(e[0].message, part)) << dump(d);
+  EXPECT_EQ(e[0].file, "t.yaml");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Shipped files
+// ----------------------------------------------------------------------------------------------
+
+void expect_paper_common(const Scenario& s) {
+  EXPECT_NEAR(s.squat.pitch(0), -1.1781, 1e-12);
+  EXPECT_NEAR(s.squat.pitch(1), 0.7854, 1e-12);
+  EXPECT_NEAR(s.squat.pitch(2), -1.0472, 1e-12);
+  EXPECT_NEAR(s.squat.pitch(3), 1.0472, 1e-12);
+  EXPECT_TRUE(s.squat.roll.isZero());
+  EXPECT_DOUBLE_EQ(s.squat.duration, 0.14);
+  EXPECT_EQ(s.control.gravity_compensation, saltus::GravityCompensation::pinned);
+  EXPECT_DOUBLE_EQ(s.control.gain_scale_squat, 1.0);
+  EXPECT_DOUBLE_EQ(s.control.gain_scale_after_squat, 0.5);
+  EXPECT_DOUBLE_EQ(s.control.velocity_gain_ratio, 0.25);
+  EXPECT_EQ(s.control.flight, saltus::FlightControl::paper);
+  EXPECT_EQ(s.control.muscles.pairs(), 6);
+  EXPECT_EQ(s.stop.at, saltus::StopAt::end);
+  EXPECT_DOUBLE_EQ(s.stop.time, 0.75);
+  EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::bdf);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-9);
+  EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-11);
+  EXPECT_DOUBLE_EQ(s.integrator.output_step, 0.001);
+  EXPECT_FALSE(s.friction.mu.has_value());
+  EXPECT_DOUBLE_EQ(s.model.bodies[3].mass, 46.0);
+}
+
+TEST(ScenarioYaml, PaperImpulseLoads) {
+  std::vector<Diagnostic> warnings;
+  const Scenario s = saltus::load_scenario(kDir / "paper-impulse.yaml", &warnings);
+  EXPECT_EQ(s.name, "paper-impulse");
+  EXPECT_EQ(s.energise.type, saltus::EnergiseType::impulse_rates);
+  EXPECT_TRUE(s.energise.values.isApprox(Eigen::Vector4d(2.70, -2.70, 3.6, -2.70)));
+  expect_paper_common(s);
+  // The paper's leg and trunk break the triangle inequality: validate() warns, on key "model".
+  ASSERT_FALSE(warnings.empty());
+  for (const auto& w : warnings) {
+    EXPECT_EQ(w.severity, Sev::warning);
+    EXPECT_EQ(w.key, "model");
+    EXPECT_EQ(w.line, 4);
+    EXPECT_TRUE(contains(w.message, "triangle")) << w.message;
+  }
+}
+
+TEST(ScenarioYaml, PaperPulseLoads) {
+  const Scenario s = saltus::load_scenario(kDir / "paper-pulse.yaml");
+  EXPECT_EQ(s.name, "paper-pulse");
+  EXPECT_EQ(s.energise.type, saltus::EnergiseType::pulse_link);
+  EXPECT_TRUE(s.energise.values.isApprox(Eigen::Vector4d(1200, -1680, 1500, -920)));
+  EXPECT_DOUBLE_EQ(s.energise.width, 0.05);
+  expect_paper_common(s);
+  // The same as the built-in scenario apart from the rounded squat angles.
+  const Scenario ref = saltus::paper_pulse_scenario();
+  EXPECT_EQ(s.energise.type, ref.energise.type);
+  EXPECT_TRUE(s.energise.values.isApprox(ref.energise.values));
+  EXPECT_TRUE(s.squat.pitch.isApprox(ref.squat.pitch, 1e-4));
+}
+
+TEST(ScenarioYaml, JumpTestScenariosLoad) {
+  const Scenario slip = saltus::load_scenario(kDir / "tests/slip.yaml");
+  ASSERT_TRUE(slip.friction.mu.has_value());
+  EXPECT_DOUBLE_EQ(*slip.friction.mu, 0.3);
+  EXPECT_EQ(slip.energise.type, saltus::EnergiseType::impulse_rates);
+
+  const Scenario nl = saltus::load_scenario(kDir / "tests/no-liftoff.yaml");
+  EXPECT_EQ(nl.energise.type, saltus::EnergiseType::pulse_link);
+  EXPECT_TRUE(nl.energise.values.isApprox(Eigen::Vector4d(120, -168, 150, -92)));
+  EXPECT_DOUBLE_EQ(nl.stop.time, 0.6);
+  EXPECT_EQ(nl.stop.at, saltus::StopAt::end);
+
+  const Scenario apex = saltus::load_scenario(kDir / "tests/apex.yaml");
+  EXPECT_EQ(apex.stop.at, saltus::StopAt::apex);
+  EXPECT_EQ(apex.energise.type, saltus::EnergiseType::impulse_rates);
+
+  const Scenario fall = saltus::load_scenario(kDir / "tests/fall.yaml");
+  EXPECT_EQ(fall.energise.type, saltus::EnergiseType::none);
+  EXPECT_EQ(fall.control.gravity_compensation, saltus::GravityCompensation::none);
+  EXPECT_DOUBLE_EQ(fall.control.gain_scale_after_squat, 0.05);
+  EXPECT_DOUBLE_EQ(fall.stop.time, 2.0);
+}
+
+// ----------------------------------------------------------------------------------------------
+// Defaults and the full key set
+// ----------------------------------------------------------------------------------------------
+
+TEST(ScenarioYaml, DefaultsApplyWhenKeysAreAbsent) {
+  Scenario s;
+  s.name = "unchanged";
+  const auto d = check("name: only-a-name\n", &s);
+  EXPECT_TRUE(errors_of(d).empty()) << dump(d);
+  const Scenario def;
+  EXPECT_EQ(s.name, "only-a-name");
+  EXPECT_TRUE(s.squat.pitch.isApprox(def.squat.pitch));
+  EXPECT_DOUBLE_EQ(s.squat.duration, def.squat.duration);
+  EXPECT_EQ(s.energise.type, def.energise.type);
+  EXPECT_TRUE(s.energise.values.isApprox(def.energise.values));
+  EXPECT_EQ(s.control.muscles.pairs(), 6);
+  EXPECT_EQ(s.control.muscles.names[0], "toes");
+  EXPECT_TRUE(s.control.muscles.gain[1].isApprox(def.control.muscles.gain[1]));
+  EXPECT_DOUBLE_EQ(s.control.velocity_gain_ratio, def.control.velocity_gain_ratio);
+  EXPECT_FALSE(s.friction.mu.has_value());
+  EXPECT_DOUBLE_EQ(s.fall.com_below, def.fall.com_below);
+  EXPECT_EQ(s.stop.at, def.stop.at);
+  EXPECT_DOUBLE_EQ(s.stop.time, def.stop.time);
+  EXPECT_EQ(s.integrator.max_steps, def.integrator.max_steps);
+  EXPECT_DOUBLE_EQ(s.integrator.max_step, def.integrator.max_step);
+  EXPECT_DOUBLE_EQ(s.model.gravity.z(), -9.81);
+
+  // A pulse without width gets 0.05 s; sections given partially keep their other defaults.
+  const Scenario p = saltus::parse_scenario(
+      "energise: {type: pulse, joint_torques: [1, 2, 3, 4]}\nstop: {time: 1.5}\n", "p.yaml");
+  EXPECT_EQ(p.energise.type, saltus::EnergiseType::pulse_joint);
+  EXPECT_DOUBLE_EQ(p.energise.width, 0.05);
+  EXPECT_EQ(p.stop.at, saltus::StopAt::end);
+  EXPECT_DOUBLE_EQ(p.stop.time, 1.5);
+}
+
+TEST(ScenarioYaml, EveryKeyIsRead) {
+  const std::string yaml = R"(name: full
+model: hemami_wyman_2012_physical
+bodies:
+  - {name: f, mass: 2.5}
+  - {}
+  - {inertia: [0.3, 0.2, 0.2]}
+  - {r: [0, 0, -0.3], s: [0, 0, 0.3]}
+gravity: 9.0
+squat:
+  pitch: [-1, 0.5, -0.5, 0.5]
+  roll: [0.1, 0, 0, -0.1]
+  yaw: [0, 0, 0, 0.2]
+  omega: [[0, 1, 0], [0, 0, 0], [0, 0, 0], [0.5, 0, 0]]
+  duration: 0.2
+energise: {type: impulse, torques: [10, -20, 30, -40]}
+control:
+  gravity_compensation: literal
+  gain_scale_squat: 2
+  gain_scale_after_squat: 0.75
+  velocity_gain_ratio: 0.1
+  flight: internal
+  desired_after_squat: {pitch: [0.1, 0.2, 0.3, 0.4], roll: [0, 0, 0, 0.01], yaw: [0, 0, 0, 0]}
+  muscles:
+    E: [[1, -1, 0, 0], [0, 1, -1, 0], [0, 0, 1, -1], [0, 0, 0, 1]]
+    gains: {roll: [1, 2, 3, 4], pitch: [5, 6, 7, 8], yaw: [9, 10, 11, 12]}
+friction: {mu: 0.8}
+fall: {com_below: 0.3, trunk_below: 0.2}
+stop: {at: apex, time: 1.0}
+integrator: {method: adams, rtol: 1.0e-6, atol: 1e-8, output_step: 0.01, max_steps: 5000, max_step: 0.001}
+)";
+  Scenario s;
+  const auto d = check(yaml, &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_EQ(s.name, "full");
+  EXPECT_EQ(s.model.bodies[0].name, "f");
+  EXPECT_DOUBLE_EQ(s.model.bodies[0].mass, 2.5);
+  EXPECT_EQ(s.model.bodies[1].name, "leg");
+  EXPECT_DOUBLE_EQ(s.model.bodies[1].inertia(2), 0.40);  // the physical model
+  EXPECT_DOUBLE_EQ(s.model.bodies[2].inertia(0), 0.3);
+  EXPECT_DOUBLE_EQ(s.model.bodies[3].s(2), 0.3);
+  EXPECT_DOUBLE_EQ(s.model.gravity.z(), -9.0);
+  EXPECT_DOUBLE_EQ(s.squat.roll(3), -0.1);
+  EXPECT_DOUBLE_EQ(s.squat.yaw(3), 0.2);
+  EXPECT_DOUBLE_EQ(s.squat.omega(1, 0), 1.0);  // body 1 pitch rate
+  EXPECT_DOUBLE_EQ(s.squat.omega(0, 3), 0.5);  // body 4 roll rate
+  EXPECT_DOUBLE_EQ(s.squat.duration, 0.2);
+  EXPECT_EQ(s.energise.type, saltus::EnergiseType::impulse_torques);
+  EXPECT_DOUBLE_EQ(s.energise.values(3), -40);
+  EXPECT_EQ(s.control.gravity_compensation, saltus::GravityCompensation::literal);
+  EXPECT_DOUBLE_EQ(s.control.gain_scale_squat, 2.0);
+  EXPECT_DOUBLE_EQ(s.control.gain_scale_after_squat, 0.75);
+  EXPECT_DOUBLE_EQ(s.control.velocity_gain_ratio, 0.1);
+  EXPECT_EQ(s.control.flight, saltus::FlightControl::internal);
+  EXPECT_DOUBLE_EQ(s.control.desired_after_squat(1, 3), 0.4);  // pitch row, trunk
+  EXPECT_DOUBLE_EQ(s.control.desired_after_squat(0, 3), 0.01);
+  EXPECT_EQ(s.control.muscles.pairs(), 4);
+  EXPECT_DOUBLE_EQ(s.control.muscles.gain[0](1), 2);
+  EXPECT_DOUBLE_EQ(s.control.muscles.gain[1](3), 8);
+  EXPECT_DOUBLE_EQ(s.control.muscles.gain[2](0), 9);
+  EXPECT_EQ(s.control.muscles.E[2](2, 3), -1);
+  EXPECT_EQ(s.control.muscles.names[0], "pair1");
+  EXPECT_EQ(s.control.muscles.names[3], "pair4");
+  EXPECT_DOUBLE_EQ(*s.friction.mu, 0.8);
+  EXPECT_DOUBLE_EQ(s.fall.com_below, 0.3);
+  EXPECT_DOUBLE_EQ(s.fall.trunk_below, 0.2);
+  EXPECT_EQ(s.stop.at, saltus::StopAt::apex);
+  EXPECT_DOUBLE_EQ(s.stop.time, 1.0);
+  EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::adams);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
+  EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-8);
+  EXPECT_DOUBLE_EQ(s.integrator.output_step, 0.01);
+  EXPECT_EQ(s.integrator.max_steps, 5000);
+  EXPECT_DOUBLE_EQ(s.integrator.max_step, 0.001);
+}
+
+TEST(ScenarioYaml, MusclesWithSixPairsNamesAndSharedGains) {
+  const std::string yaml = R"(control:
+  muscles:
+    E: [[1, -1, 0, 0, 1, 0], [0, 1, -1, 0, 0, -1], [0, 0, 1, -1, -1, 0], [0, 0, 0, 1, 0, 1]]
+    gains: [1, 2, 3, 4, 5, 6]
+    names: [a, b, c, d, e, f]
+)";
+  const Scenario s = saltus::parse_scenario(yaml, "m.yaml");
+  EXPECT_EQ(s.control.muscles.pairs(), 6);
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(s.control.muscles.gain[a](5), 6);
+  EXPECT_EQ(s.control.muscles.names[5], "f");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Bad input: one class at a time
+// ----------------------------------------------------------------------------------------------
+
+TEST(ScenarioYaml, NotAMapping) {
+  for (const std::string yaml : {"", "# only a comment\n", "- a\n- b\n", "42\n", "just text\n"}) {
+    SCOPED_TRACE(yaml);
+    const auto e = errors_of(check(yaml));
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_TRUE(contains(e[0].message, "expected a mapping of scenario keys")) << e[0].message;
+  }
+}
+
+TEST(ScenarioYaml, TooLarge) {
+  std::string big = "name: x\n# ";
+  big += std::string(std::size_t{1} << 20, 'a');
+  const auto e = errors_of(check(big));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(contains(e[0].message, "larger than 1 MiB")) << e[0].message;
+
+  const auto path = std::filesystem::temp_directory_path() / "saltus_scenario_big.yaml";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << big;
+  }
+  const auto f = errors_of(saltus::check_scenario_file(path));
+  std::filesystem::remove(path);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_TRUE(contains(f[0].message, "larger than 1 MiB")) << f[0].message;
+}
+
+TEST(ScenarioYaml, BinaryFile) {
+  const std::string nul = std::string("name: a\ngravity: 9") + '\0' + "\n";
+  const auto e1 = errors_of(check(nul));
+  ASSERT_EQ(e1.size(), 1u);
+  EXPECT_TRUE(contains(e1[0].message, "binary file")) << e1[0].message;
+  EXPECT_EQ(e1[0].line, 2);
+  EXPECT_EQ(e1[0].column, 11);
+
+  const auto e2 = errors_of(check("name: a\nname2: \xff\xfe\n"));
+  ASSERT_EQ(e2.size(), 1u);
+  EXPECT_TRUE(contains(e2[0].message, "binary file")) << e2[0].message;
+  EXPECT_EQ(e2[0].line, 2);
+
+  // Overlong encoding and a lone continuation byte are invalid too; real UTF-8 is fine.
+  EXPECT_EQ(errors_of(check("name: \xc0\xaf\n")).size(), 1u);
+  EXPECT_EQ(errors_of(check("name: \x80\n")).size(), 1u);
+  Scenario s;
+  EXPECT_TRUE(errors_of(check("name: \"saut \xc3\xa0 pieds joints\"\n", &s)).empty());
+  EXPECT_EQ(s.name, "saut \xc3\xa0 pieds joints");
+}
+
+TEST(ScenarioYaml, NestingTooDeep) {
+  std::string yaml = "control:\n  muscles:\n    E: ";
+  yaml += std::string(20, '[') + std::string(20, ']') + "\n";
+  const auto e = errors_of(check(yaml));
+  ASSERT_EQ(e.size(), 1u) << dump(e);
+  EXPECT_TRUE(contains(e[0].message, "nesting deeper than 16 levels")) << e[0].message;
+  EXPECT_EQ(e[0].line, 3);
+  EXPECT_EQ(e[0].key.rfind("control.muscles.E.0.0", 0), 0u) << e[0].key;
+
+  // Very deep input does not crash the parser either.
+  const std::string deep = "a: " + std::string(100000, '[') + "\n";
+  EXPECT_EQ(errors_of(check(deep)).size(), 1u);
+  // 16 levels are fine as far as depth goes (the value is still the wrong shape).
+  std::string ok = "squat:\n  omega: " + std::string(14, '[') + std::string(14, ']') + "\n";
+  const auto e2 = errors_of(check(ok));
+  ASSERT_FALSE(e2.empty());
+  EXPECT_FALSE(contains(e2[0].message, "nesting")) << dump(e2);
+}
+
+TEST(ScenarioYaml, SyntaxError) {
+  const auto e = errors_of(check("name: a\nsquat:\n  pitch: [1, 2\n  duration: 0.1\n"));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(contains(e[0].message, "YAML syntax error")) << e[0].message;
+  EXPECT_GE(e[0].line, 3);
+  EXPECT_GT(e[0].column, 0);
+
+  const auto e2 = errors_of(check("name: a\n  bad indent: [\n"));
+  ASSERT_EQ(e2.size(), 1u);
+  EXPECT_EQ(e2[0].line, 2);
+}
+
+TEST(ScenarioYaml, MissingFile) {
+  const auto e = errors_of(saltus::check_scenario_file(kDir / "does-not-exist.yaml"));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(contains(e[0].message, "cannot open")) << e[0].message;
+  EXPECT_TRUE(contains(e[0].file, "does-not-exist.yaml"));
+  EXPECT_THROW(saltus::load_scenario(kDir / "does-not-exist.yaml"), saltus::ScenarioError);
+  EXPECT_TRUE(contains(errors_of(saltus::check_scenario_file(kDir))[0].message, "cannot open"));
+}
+
+TEST(ScenarioYaml, NumbersGivenAsStrings) {
+  expect_single_error("name: a\ngravity: abc\n", "gravity", 2,
+                      "must be a number > 0 and <= 100 m/s^2 (got abc)");
+  expect_single_error("squat:\n  duration: \"0.1\"\n", "squat.duration", 2, "got string \"0.1\"");
+  expect_single_error("squat:\n  pitch: [0, 0, x, 0]\n", "squat.pitch.2", 2, "must be a number");
+  expect_single_error("stop: {time: true}\n", "stop.time", 1, "must be a number");
+  expect_single_error("stop: {time: [1]}\n", "stop.time", 1, "got a list of 1");
+  expect_single_error("stop:\n  time:\n", "stop.time", 2, "got null");
+  expect_single_error("fall: {com_below: 0x10}\n", "fall.com_below", 1, "must be a number");
+}
+
+TEST(ScenarioYaml, NonFiniteNumbers) {
+  expect_single_error("gravity: .nan\n", "gravity", 1, "must be finite");
+  expect_single_error("fall:\n  com_below: -.inf\n", "fall.com_below", 2, "must be finite");
+  expect_single_error("squat:\n  pitch: [0, .inf, 0, 0]\n", "squat.pitch.1", 2, "must be finite");
+  expect_single_error("squat:\n  yaw: [0, 0, 0, 1e999]\n", "squat.yaw.3", 2, "must be finite");
+}
+
+TEST(ScenarioYaml, DuplicateKeys) {
+  expect_single_error("name: a\nstop: {time: 1}\nname: b\n", "name", 3,
+                      "duplicate key (first given at line 1)");
+  expect_single_error("stop:\n  time: 1\n  at: end\n  time: 2\n", "stop.time", 4, "duplicate key");
+}
+
+TEST(ScenarioYaml, UnknownKeys) {
+  expect_single_error("name: a\nsquatt: {}\n", "squatt", 2, "unknown key \"squatt\"");
+  const auto e =
+      errors_of(check("energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  widht: 1\n"));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "energise.widht");
+  EXPECT_EQ(e[0].line, 4);
+  EXPECT_TRUE(contains(e[0].message,
+                       "allowed keys: type, pitch_rates, torques, joint_torques, "
+                       "width"))
+      << e[0].message;
+  expect_single_error("bodies: [{}, {}, {masss: 1}, {}]\n", "bodies.2.masss", 1, "unknown key");
+}
+
+TEST(ScenarioYaml, RangesAndUnits) {
+  expect_single_error("energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  width: -0.1\n",
+                      "energise.width", 4, "must be a number > 0 and <= 10 s (got -0.1)");
+  expect_single_error("squat: {roll: [0, 1.5, 0, 0]}\n", "squat.roll.1", 1,
+                      "with |value| < 1.5 rad");
+  expect_single_error("squat: {duration: 101}\n", "squat.duration", 1, ">= 0 and <= 100 s");
+  expect_single_error("friction: {mu: 0}\n", "friction.mu", 1, "> 0 and <= 100");
+  expect_single_error("stop: {time: 1001}\n", "stop.time", 1, "> 0 and <= 1000 s");
+  expect_single_error("integrator: {rtol: 1}\n", "integrator.rtol", 1, ">= 1e-14 and <= 0.01");
+  expect_single_error("integrator: {atol: 0}\n", "integrator.atol", 1, ">= 1e-16 and <= 1");
+  expect_single_error("integrator: {output_step: 2}\n", "integrator.output_step", 1,
+                      "> 0 and <= 1 s");
+  expect_single_error("integrator: {max_steps: 5}\n", "integrator.max_steps", 1,
+                      ">= 10 and <= 1e8");
+  expect_single_error("integrator: {max_steps: 100.5}\n", "integrator.max_steps", 1,
+                      "must be an integer");
+  expect_single_error("integrator: {max_step: -1}\n", "integrator.max_step", 1, ">= 0 s");
+  expect_single_error("control: {velocity_gain_ratio: -1}\n", "control.velocity_gain_ratio", 1,
+                      ">= 0 and <= 100");
+  expect_single_error("energise: {type: impulse, pitch_rates: [0, 0, 0, 2e5]}\n",
+                      "energise.pitch_rates.3", 1, "|value| <= 100000 rad/s");
+  expect_single_error("squat: {pitch: [1, 2, 3]}\n", "squat.pitch", 1,
+                      "must be a list of 4 numbers in rad");
+  expect_single_error("squat: {omega: [[0, 0, 0], [0, 0], [0, 0, 0], [0, 0, 0]]}\n",
+                      "squat.omega.1", 1, "must be a list of 3 numbers in rad/s");
+  // Integer max_steps given in exponent form is fine.
+  Scenario s;
+  EXPECT_TRUE(errors_of(check("integrator: {max_steps: 1e6}\n", &s)).empty());
+  EXPECT_EQ(s.integrator.max_steps, 1000000);
+}
+
+TEST(ScenarioYaml, Choices) {
+  expect_single_error("stop: {at: top}\n", "stop.at", 1, "must be one of end, apex (got top)");
+  expect_single_error("model: hemami\n", "model", 1,
+                      "must be one of hemami_wyman_2012, hemami_wyman_2012_physical");
+  expect_single_error("control:\n  flight: air\n", "control.flight", 2, "paper, internal");
+  expect_single_error("control: {gravity_compensation: [pinned]}\n", "control.gravity_compensation",
+                      1, "pinned, literal, none");
+  expect_single_error("integrator: {method: rk4}\n", "integrator.method", 1, "bdf, adams");
+}
+
+TEST(ScenarioYaml, EnergiseRules) {
+  expect_single_error("energise: {pitch_rates: [1, 2, 3, 4]}\n", "energise.type", 1,
+                      "missing required key");
+  expect_single_error("energise: {type: kick}\n", "energise.type", 1, "impulse, pulse, none");
+  expect_single_error("energise:\n  type: impulse\n", "energise", 2, "exactly one of pitch_rates");
+  expect_single_error(
+      "energise:\n  type: impulse\n  pitch_rates: [1, 2, 3, 4]\n  torques: [1, 2, 3, 4]\n",
+      "energise", 2, "exactly one of pitch_rates");
+  expect_single_error("energise:\n  type: impulse\n  pitch_rates: [1, 2, 3, 4]\n  width: 0.1\n",
+                      "energise.width", 4, "only allowed with type pulse");
+  expect_single_error(
+      "energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  pitch_rates: [1, 2, 3, "
+      "4]\n",
+      "energise.pitch_rates", 4, "only allowed with type impulse");
+  expect_single_error("energise: {type: none, width: 0.1}\n", "energise.width", 1,
+                      "not allowed with type none");
+  expect_single_error("energise: [impulse]\n", "energise", 1, "must be a mapping");
+}
+
+TEST(ScenarioYaml, MuscleRules) {
+  expect_single_error(
+      "control:\n  muscles:\n    gains:\n      pitch: [1, 2, -3, 4, 5, 6]\n      "
+      "roll: [1, 2, 3, 4, 5, 6]\n      yaw: [1, 2, 3, 4, 5, 6]\n",
+      "control.muscles.gains.pitch.2", 4, ">= 0 and <= 1e6 N m/rad (got -3)");
+  expect_single_error("control:\n  muscles:\n    gains: [1, 2, 3]\n", "control.muscles.gains", 3,
+                      "must be a list of 6 numbers in N m/rad (one per pair, P = 6 paper pairs)");
+  expect_single_error(
+      "control:\n  muscles:\n    E: [[1, 2, 3], [1, 2, 3], [1, 2, 3], [1, 2, 3]]\n"
+      "    gains: [1, 2, 3]\n",
+      "control.muscles.E.0", 3, "4 <= P <= 16");
+  expect_single_error(
+      "control:\n  muscles:\n    E: [[1, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"
+      "    gains: [1, 2, 3, 4]\n",
+      "control.muscles.E.1", 3, "P = 4 columns like row 0");
+  expect_single_error(
+      "control:\n  muscles:\n    E: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], "
+      "[0, 0, 0, 1]]\n    gains: [1, 2, 3, 4, 5, 6]\n",
+      "control.muscles.gains", 4, "P = 4 from E");
+  expect_single_error(
+      "control:\n  muscles:\n    E: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], "
+      "[0, 0, 0, 1]]\n",
+      "control.muscles.gains", 3, "must be given with E");
+  expect_single_error(
+      "control:\n  muscles:\n    gains: {roll: [1, 2, 3, 4, 5, 6], pitch: [1, 2, "
+      "3, 4, 5, 6]}\n",
+      "control.muscles.gains.yaw", 3, "missing required key");
+  expect_single_error("control:\n  muscles:\n    names: [a, b]\n", "control.muscles.names", 3,
+                      "list of 6 pair names");
+  // Pulse joint torques need an invertible single-joint block.
+  expect_single_error(
+      "energise: {type: pulse, joint_torques: [1, 2, 3, 4]}\ncontrol:\n  muscles:\n"
+      "    E: [[1, 1, 0, 0], [1, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"
+      "    gains: [1, 2, 3, 4]\n",
+      "control.muscles.E", 4, "must be invertible");
+}
+
+TEST(ScenarioYaml, BodiesAndModelValidation) {
+  expect_single_error("bodies: [{}, {}, {}]\n", "bodies", 1, "exactly 4 mappings");
+  expect_single_error("bodies:\n  - {}\n  - {mass: -6}\n  - {}\n  - {}\n", "bodies.1.mass", 3,
+                      "> 0 and <= 1000 kg (got -6)");
+  expect_single_error("bodies:\n  - {}\n  - {}\n  - {}\n  - {inertia: [1, 0, 1]}\n",
+                      "bodies.3.inertia.1", 5, "kg m^2");
+  // What only saltus::validate() finds: a zero-length link. Error on `bodies`, with its line.
+  expect_single_error(
+      "name: z\nbodies:\n  - {r: [0, 0, 0.1], s: [0, 0, 0.1]}\n  - {}\n  - {}\n"
+      "  - {}\n",
+      "bodies", 2, "zero-length link");
+  // validate() warnings on overridden bodies go to key `bodies`; a physical model has none.
+  const auto w = check("model: hemami_wyman_2012_physical\nbodies: [{}, {}, {}, {}]\n");
+  EXPECT_TRUE(w.empty()) << dump(w);
+  const auto w2 = check(
+      "model: hemami_wyman_2012_physical\nbodies:\n  - {}\n  - {}\n  - {}\n"
+      "  - {inertia: [3, 0.9, 0.457]}\n");
+  ASSERT_EQ(w2.size(), 1u) << dump(w2);
+  EXPECT_EQ(w2[0].severity, Sev::warning);
+  EXPECT_EQ(w2[0].key, "bodies");
+  EXPECT_EQ(w2[0].line, 2);
+  EXPECT_TRUE(contains(w2[0].message, "triangle inequality"));
+}
+
+TEST(ScenarioYaml, Warnings) {
+  std::vector<Diagnostic> warnings;
+  const Scenario s = saltus::parse_scenario(
+      "model: hemami_wyman_2012_physical\nstop: {time: 0.005}\nsquat: {duration: 0}\n"
+      "integrator:\n  output_step: 0.001\n",
+      "w.yaml", &warnings);
+  EXPECT_DOUBLE_EQ(s.stop.time, 0.005);
+  ASSERT_EQ(warnings.size(), 1u) << dump(warnings);
+  EXPECT_EQ(warnings[0].key, "integrator.output_step");
+  EXPECT_EQ(warnings[0].line, 5);
+  EXPECT_TRUE(contains(warnings[0].message, "stop.time / 10"));
+
+  const auto d = check("model: hemami_wyman_2012_physical\nstop: {time: 0.1}\n");
+  ASSERT_EQ(d.size(), 1u) << dump(d);
+  EXPECT_EQ(d[0].severity, Sev::warning);
+  EXPECT_EQ(d[0].key, "stop.time");
+}
+
+TEST(ScenarioYaml, MultipleDocumentsAndOddKeys) {
+  const auto e = errors_of(check("name: a\n---\nname: b\n"));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(contains(e[0].message, "more than one YAML document"));
+  expect_single_error("name: a\n[1, 2]: 3\n", "", 2, "keys must be strings");
+  // Anchors and aliases are followed by value, and a cycle is only a wrong shape.
+  Scenario s;
+  EXPECT_TRUE(
+      errors_of(check("squat: {pitch: &p [0.1, 0.2, 0.3, 0.4]}\ncontrol:\n  desired_after_squat: "
+                      "{pitch: *p}\n",
+                      &s))
+          .empty());
+  EXPECT_DOUBLE_EQ(s.control.desired_after_squat(1, 2), 0.3);
+  const auto c = errors_of(check("squat: &a {pitch: *a}\n"));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].key, "squat.pitch");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Several errors at once, formatting, exceptions
+// ----------------------------------------------------------------------------------------------
+
+TEST(ScenarioYaml, AllErrorsAreReported) {
+  const std::string yaml = R"(name: many
+gravity: -1
+squat:
+  duration: abc
+energise:
+  type: pulse
+  torques: [1, 2, 3, 4]
+  width: 0
+colour: blue
+stop: {at: top, time: .nan}
+)";
+  const auto d = check(yaml);
+  const auto e = errors_of(d);
+  ASSERT_EQ(e.size(), 6u) << dump(d);
+  struct Expect {
+    const char* key;
+    int line;
+  };
+  for (const Expect x :
+       {Expect{"gravity", 2}, Expect{"squat.duration", 4}, Expect{"energise.width", 8},
+        Expect{"colour", 9}, Expect{"stop.at", 10}, Expect{"stop.time", 10}}) {
+    const Diagnostic* p = with_key(e, x.key);
+    ASSERT_NE(p, nullptr) << x.key << "\n" << dump(d);
+    EXPECT_EQ(p->line, x.line) << x.key;
+  }
+
+  try {
+    saltus::parse_scenario(yaml, "many.yaml");
+    FAIL() << "no ScenarioError";
+  } catch (const saltus::ScenarioError& err) {
+    const std::string what = err.what();
+    EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 5) << what;
+    EXPECT_TRUE(contains(what,
+                         "many.yaml:2:10: error: gravity: must be a number > 0 and <= 100 "
+                         "m/s^2 (got -1)"))
+        << what;
+    EXPECT_TRUE(contains(what, "many.yaml:9:1: error: colour: unknown key")) << what;
+    EXPECT_EQ(errors_of(err.diagnostics()).size(), 6u);
+  }
+}
+
+TEST(ScenarioYaml, ErrorsAreInFileOrderAndCapped) {
+  const auto d = check("stop: {time: -1}\ngravity: x\nname: [a]\n");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[0].line, 1);
+  EXPECT_EQ(d[1].line, 2);
+  EXPECT_EQ(d[2].line, 3);
+
+  std::string many;
+  for (int i = 0; i < 150; ++i) {
+    many += 'k';
+    many += std::to_string(i);
+    many += ": 1\n";
+  }
+  const auto e = errors_of(check(many));
+  ASSERT_EQ(e.size(), 101u);
+  EXPECT_EQ(e[0].key, "k0");
+  EXPECT_TRUE(contains(e.back().message, "too many errors: 50 more")) << e.back().message;
+}
+
+TEST(ScenarioYaml, ToString) {
+  const Diagnostic d{Sev::error, "a.yaml",         3,
+                     7,          "energise.width", "must be a number > 0 and <= 10 s (got -0.1)"};
+  EXPECT_EQ(saltus::to_string(d),
+            "a.yaml:3:7: error: energise.width: must be a number > 0 and <= 10 s (got -0.1)");
+  const Diagnostic w{Sev::warning, "a.yaml", 0, 0, "", "m"};
+  EXPECT_EQ(saltus::to_string(w), "a.yaml: warning: m");
+}
+
+TEST(ScenarioYaml, CheckNeverThrowsAndLeavesOutAloneOnError) {
+  Scenario s;
+  s.name = "keep";
+  const std::vector<std::string> junk = {"{",
+                                         "]",
+                                         "a: b: c",
+                                         "? ? ?",
+                                         "&a *a",
+                                         "!!binary zz",
+                                         "squat: !!map 3",
+                                         "\t\t",
+                                         "%YAML 9\n",
+                                         "bodies: *nope",
+                                         "control: {muscles: {E: [[], [], [], []]}}",
+                                         "name: [",
+                                         "- - - - -"};
+  for (const auto& j : junk) {
+    SCOPED_TRACE(j);
+    std::vector<Diagnostic> d;
+    EXPECT_NO_THROW(d = check(j, &s));
+    if (!errors_of(d).empty()) {
+      EXPECT_EQ(s.name, "keep");
+    }
+    s.name = "keep";
+  }
+  EXPECT_THROW(saltus::parse_scenario("gravity: x\n", "x.yaml"), saltus::ScenarioError);
+}
+
+}  // namespace
