@@ -1,18 +1,36 @@
-// saltus command-line entry point.
+// saltus command-line entry point: run, check and describe jump scenarios.
 #include <cstdio>
-#include <string_view>
-
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <optional>
 #include <saltus/version.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cli/commands.hpp"
 
 namespace {
 
 void print_usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: saltus <command> ...\n"
+               "usage: saltus <command> [arguments]\n"
                "\n"
                "commands:\n"
-               "  --version    print the saltus version\n"
-               "  --help       print this message\n");
+               "  run SCENARIO.yaml --out DIR [--paper] [--plot]\n"
+               "                 simulate one jump; write DIR/trajectory.csv and DIR/summary.json\n"
+               "                 (--paper: print the paper's reported values beside the results;\n"
+               "                 --plot: also render the figures into DIR)\n"
+               "  check SCENARIO.yaml\n"
+               "                 validate a scenario without running it (every problem at once)\n"
+               "  describe SCENARIO.yaml\n"
+               "                 print the model, the squat and the gains that would be simulated\n"
+               "  plot DIR       render the figures of a run written by `saltus run`\n"
+               "  --version      print the saltus version\n"
+               "  --help         print this message\n"
+               "\n"
+               "exit status: 0 success, 1 simulation or output failure, 2 bad input\n");
 }
 
 }  // namespace
@@ -23,13 +41,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string_view cmd = argv[1];
-  if (cmd == "--version" || cmd == "version") {
-    std::printf("saltus %s\n", saltus::version_string());
-    return 0;
-  }
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-    print_usage(stdout);
-    return 0;
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    if (cmd == "--version" || cmd == "version") {
+      std::printf("saltus %s\n", saltus::version_string());
+      return 0;
+    }
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      print_usage(stdout);
+      return 0;
+    }
+    if (cmd == "run") return saltus::cli::run_command(args);
+    if (cmd == "check") return saltus::cli::check_command(args);
+    if (cmd == "describe") return saltus::cli::describe_command(args);
+    if (cmd == "plot") return saltus::cli::plot_command(args);
+  } catch (const saltus::cli::UsageError& e) {
+    std::fprintf(stderr, "saltus %s: %s\n\n", argv[1], e.what());
+    print_usage(stderr);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "saltus %s: error: %s\n", argv[1], e.what());
+    return 1;
   }
   std::fprintf(stderr, "saltus: unknown command '%s'\n\n", argv[1]);
   print_usage(stderr);

@@ -1,0 +1,44 @@
+#pragma once
+/// Figures of a run: reads DIR/trajectory.csv and DIR/summary.json (as written by
+/// write_run_outputs()) and renders PNG figures and an animated GIF into DIR/figures/ with
+/// gnuplot (pngcairo and gif terminals).
+
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+namespace saltus {
+
+/// Rendering the figures failed: gnuplot missing or failing (the message carries its stderr),
+/// the run's data missing or malformed, or the figures directory could not be written.
+class PlotError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct PlotOptions {
+  /// The gnuplot executable: a name looked up on PATH, or a path (anything with a '/').
+  std::filesystem::path gnuplot = "gnuplot";
+};
+
+/// File names render_figures() creates inside DIR/figures/, in the order returned.
+/// frontal_strip.png only when the run has out-of-plane motion (any |roll_i| or |yaw_i| > 1e-6).
+inline constexpr const char* kFiguresDirName = "figures";
+
+/// Renders the figures of the run in `run_dir` and returns their paths (inside
+/// run_dir/figures/): contact_forces.png, pitch_angles.png, pitch_rates.png, cog.png,
+/// energy.png, joint_torques.png, stick_strip.png, [frontal_strip.png,] jump.gif.
+///
+/// gnuplot is checked first: if it cannot be found, PlotError("gnuplot not found: install it
+/// with `apt-get install gnuplot-nox`") is thrown before anything is read or written. Columns are
+/// found by their header names. summary.json provides the event times (energise, lift-off,
+/// apex); without it they are taken from the phase column (no apex then).
+///
+/// All or nothing: the figures are rendered into run_dir/figures.tmp-<pid>, checked (every
+/// expected file exists and is non-empty), and only then renamed to run_dir/figures, replacing
+/// an older one. On failure PlotError is thrown, the temporaries are removed and an older
+/// run_dir/figures stays untouched; the run's data files are never modified.
+std::vector<std::filesystem::path> render_figures(const std::filesystem::path& run_dir,
+                                                  const PlotOptions& options = {});
+
+}  // namespace saltus

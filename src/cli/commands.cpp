@@ -1,0 +1,205 @@
+// saltus run, check and describe.
+#include "cli/commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "saltus/core.hpp"
+#include "saltus/io/output.hpp"
+#include "saltus/io/scenario_yaml.hpp"
+#include "saltus/jump/simulator.hpp"
+
+namespace saltus::cli {
+namespace {
+
+/// Loads a scenario, printing every diagnostic to stderr. Returns nothing on errors.
+std::optional<Scenario> load(const std::string& file) {
+  Scenario sc;
+  const auto diags = check_scenario_file(file, &sc);
+  bool error = false;
+  for (const auto& d : diags) {
+    std::fprintf(stderr, "%s\n", to_string(d).c_str());
+    error = error || d.severity == Diagnostic::Severity::error;
+  }
+  if (error) return std::nullopt;
+  return sc;
+}
+
+std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
+  if (!v) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, *v);
+  return buf;
+}
+
+std::string num(double v, const char* fmt = "%.4f") { return opt(std::optional<double>(v), fmt); }
+
+std::string vec(const Eigen::VectorXd& v, const char* fmt = "%.4f") {
+  std::string s = "(";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i), fmt);
+  return s + ")";
+}
+
+void row(const std::string& what, const std::string& saltus, const std::string& paper = "") {
+  if (paper.empty())
+    std::printf("  %-38s %s\n", what.c_str(), saltus.c_str());
+  else
+    std::printf("  %-38s %-34s %s\n", what.c_str(), saltus.c_str(), paper.c_str());
+}
+
+/// The summary of a run, optionally beside the values the paper reports (sections 4.1, 4.2).
+void print_summary(const Scenario& sc, const JumpResult& r, bool paper) {
+  const auto& s = r.summary;
+  const bool impulse = sc.energise.type == EnergiseType::impulse_rates ||
+                       sc.energise.type == EnergiseType::impulse_torques;
+  auto p = [&](const char* impulse_value, const char* pulse_value) -> std::string {
+    if (!paper) return "";
+    return impulse ? impulse_value : pulse_value;
+  };
+  std::printf("%s: %s (%s)\n", sc.name.empty() ? "run" : sc.name.c_str(), to_string(s.status),
+              s.message.c_str());
+  if (paper) std::printf("  %-38s %-34s %s\n", "", "saltus", "paper");
+  std::optional<double> after;
+  if (s.liftoff_time && s.energise_time) after = *s.liftoff_time - *s.energise_time;
+  row("energise at (s)", opt(s.energise_time), p("0.14", "0.14"));
+  row("lift-off at (s)", opt(s.liftoff_time), p("~0.26", "-"));
+  row("lift-off after energising (s)", opt(after), p("~0.12", "-"));
+  row("apex at (s)", opt(s.apex_time), p("~0.6", "~0.6"));
+  row("foot rise (m)", num(s.foot_rise), p("~0.30", "-"));
+  row("CoG apex height (m)", num(s.com_apex), p("-", "-"));
+  row("CoG take-off velocity (m/s)", vec(s.com_takeoff_velocity), p("-", "-"));
+  row("peak contact force |x|, |z| (N)",
+      num(s.peak_contact_force.x(), "%.1f") + ", " + num(s.peak_contact_force.z(), "%.1f"),
+      p("100-140, 1100-1200", "-, ~4 x weight (2750)"));
+  if (s.impulse) {
+    const auto& i = *s.impulse;
+    row("foot CoG velocity after impulse (m/s)", vec(i.v1), p("(0.1560, 0, 0.3737)", ""));
+    row("impulsive contact force Gamma_d (N s)", vec(i.gamma_d), p("(-14.8850, 0, 222.5888)", ""));
+    row("impulsive torques Nd, pitch (N m s)", vec(i.nd_pitch),
+        p("(59.6840, -84.1700, 74.9272, -45.9776)", ""));
+    row("energy of the impulse (J)", num(i.energy, "%.2f"), p("-", ""));
+  }
+  row("max |Gamma_h|/Gamma_z in contact", num(s.max_friction_ratio, "%.3f"));
+  row("|Gamma_h| first exceeds Gamma_z at (s)", opt(s.friction_ratio_above_1_time));
+  row("CVODE steps, rhs evaluations",
+      std::to_string(s.stats.steps) + ", " + std::to_string(s.stats.rhs_evals));
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  std::string file, out;
+  bool paper = false, plot = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out") {
+      if (i + 1 >= args.size()) throw UsageError("--out needs a directory");
+      out = args[++i];
+    } else if (args[i] == "--paper") {
+      paper = true;
+    } else if (args[i] == "--plot") {
+      plot = true;
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      throw UsageError("unknown option " + args[i]);
+    } else if (file.empty()) {
+      file = args[i];
+    } else {
+      throw UsageError("one scenario file only");
+    }
+  }
+  if (file.empty()) throw UsageError("missing SCENARIO.yaml");
+  if (out.empty()) throw UsageError("missing --out DIR");
+  const auto sc = load(file);
+  if (!sc) return 2;
+  JumpResult result;
+  try {
+    result = simulate(*sc);
+  } catch (const std::invalid_argument& e) {  // ScenarioValueError, ModelError
+    std::fprintf(stderr, "%s: error: %s\n", file.c_str(), e.what());
+    return 2;
+  }
+  try {
+    write_run_outputs(out, result, *sc);
+  } catch (const OutputError& e) {
+    std::fprintf(stderr, "saltus run: %s\n", e.what());
+    return 1;
+  }
+  print_summary(*sc, result, paper);
+  std::printf("wrote %s/%s and %s/%s\n", out.c_str(), kTrajectoryFileName, out.c_str(),
+              kSummaryFileName);
+  int status = result.summary.status == Status::error ? 1 : 0;
+  if (plot && plot_command({out}) != 0) status = 1;
+  return status;
+}
+
+int check_command(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw UsageError("check takes one SCENARIO.yaml");
+  Scenario sc;
+  const auto diags = check_scenario_file(args[0], &sc);
+  int errors = 0, warnings = 0;
+  for (const auto& d : diags) {
+    std::printf("%s\n", to_string(d).c_str());
+    (d.severity == Diagnostic::Severity::error ? errors : warnings)++;
+  }
+  std::printf("%s: %d error(s), %d warning(s)\n", args[0].c_str(), errors, warnings);
+  return errors ? 2 : 0;
+}
+
+int describe_command(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw UsageError("describe takes one SCENARIO.yaml");
+  const auto sc = load(args[0]);
+  if (!sc) return 2;
+  const Model& m = sc->model;
+  std::printf("model: %d bodies, total mass %.3f kg, weight %.2f N, g = %s m/s^2\n", 4,
+              m.total_mass(), m.weight(), vec(m.gravity, "%.3f").c_str());
+  std::printf("\n  %-6s %8s  %-28s %-22s %-22s %8s\n", "body", "mass kg", "inertia kg m^2", "r (m)",
+              "s (m)", "length m");
+  for (const auto& b : m.bodies)
+    std::printf("  %-6s %8.3f  %-28s %-22s %-22s %8.3f\n", b.name.c_str(), b.mass,
+                vec(b.inertia).c_str(), vec(b.r, "%.3f").c_str(), vec(b.s, "%.3f").c_str(),
+                (b.s - b.r).norm());
+  for (const auto& w : validate(m)) std::printf("  warning: %s\n", w.c_str());
+
+  Eigen::Matrix<double, 3, 4> theta;
+  theta.row(kRoll) = sc->squat.roll.transpose();
+  theta.row(kPitch) = sc->squat.pitch.transpose();
+  theta.row(kYaw) = sc->squat.yaw.transpose();
+  const auto U = pinned_posture<4>(m, theta);
+  Data data(m);
+  forward_kinematics(m, data, U, VectorU<double, 4>::Zero());
+  std::printf("\nsquat (held %.3f s), angles rad [roll, pitch, yaw]:\n", sc->squat.duration);
+  const char* point_names[5] = {"toe", "ankle", "knee", "hip", "head"};
+  for (int i = 0; i < 4; ++i)
+    std::printf("  %-6s angles %-28s CoG %s m\n", m.bodies[i].name.c_str(),
+                vec(theta.col(i)).c_str(), vec(data.X[i]).c_str());
+  for (int k = 0; k <= 4; ++k)
+    std::printf("  %-6s at %s m\n", point_names[k], vec(chain_point(m, data, k)).c_str());
+  std::printf("  whole-body CoG %s m\n", vec(center_of_mass(m, data)).c_str());
+
+  const auto& ms = sc->control.muscles;
+  const char* axes[3] = {"roll", "pitch", "yaw"};
+  std::printf("\nmuscle pairs (%d per axis):", ms.pairs());
+  for (int k = 0; k < ms.pairs(); ++k) std::printf(" %s", ms.names[k].c_str());
+  std::printf("\n");
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Matrix4d K = ms.K(c);
+    std::printf("  %s: gains %s N m/rad\n", axes[c], vec(ms.gain[c], "%.0f").c_str());
+    std::printf("    K = E diag(gain) E' (N m/rad)          L = %.3f K (N m s/rad)\n",
+                sc->control.velocity_gain_ratio);
+    for (int i = 0; i < 4; ++i) {
+      std::printf("    ");
+      for (int j = 0; j < 4; ++j) std::printf("%8.1f", K(i, j));
+      std::printf("    ");
+      for (int j = 0; j < 4; ++j) std::printf("%8.2f", sc->control.velocity_gain_ratio * K(i, j));
+      std::printf("\n");
+    }
+  }
+  std::printf("  gain scale: %.3f in the squat, %.3f after\n", sc->control.gain_scale_squat,
+              sc->control.gain_scale_after_squat);
+  return 0;
+}
+
+}  // namespace saltus::cli

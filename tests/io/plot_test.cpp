@@ -1,0 +1,275 @@
+// Tests of the figures (saltus/io/plot.hpp): a short paper-impulse run is simulated, written
+// with write_run_outputs() and rendered with gnuplot.
+
+#include "saltus/io/plot.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <locale>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "saltus/io/output.hpp"
+#include "saltus/jump/simulator.hpp"
+
+namespace fs = std::filesystem;
+using namespace saltus;
+
+namespace {
+
+const std::vector<std::string> kExpected = {
+    "contact_forces.png", "pitch_angles.png",  "pitch_rates.png", "cog.png",
+    "energy.png",         "joint_torques.png", "stick_strip.png", "jump.gif"};
+
+bool have_gnuplot() {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const fs::path p = fs::path(dir.empty() ? "." : dir) / "gnuplot";
+    if (::access(p.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return std::move(s).str();
+}
+
+void write_bytes(const fs::path& p, const std::string& data) {
+  std::ofstream out(p, std::ios::binary);
+  out << data;
+  ASSERT_TRUE(out.good()) << p;
+}
+
+/// A fresh, empty directory under the system temp dir.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("saltus-plot-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Simulates the paper-impulse scenario up to `stop_time` and writes its outputs into `dir`.
+void make_run(const fs::path& dir, double stop_time) {
+  Scenario s = paper_impulse_scenario();
+  s.stop.time = stop_time;
+  const JumpResult r = simulate(s);
+  write_run_outputs(dir, r, s);
+}
+
+std::uint32_t be32(const std::string& b, std::size_t at) {
+  return (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) << 24) |
+         (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 16) |
+         (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 2])) << 8) |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3]));
+}
+
+/// The number of image descriptors in a GIF (-1 if it is malformed).
+int gif_frames(const std::string& b) {
+  const auto u8 = [&b](std::size_t i) { return static_cast<unsigned char>(b[i]); };
+  if (b.size() < 13 || b.compare(0, 6, "GIF89a") != 0) return -1;
+  std::size_t i = 13;
+  if (u8(10) & 0x80) i += 3u * (1u << ((u8(10) & 7) + 1));
+  const auto skip_sub_blocks = [&](std::size_t& k) {
+    while (k < b.size() && u8(k) != 0) k += u8(k) + 1u;
+    ++k;
+  };
+  int frames = 0;
+  while (i < b.size()) {
+    const unsigned char tag = u8(i);
+    if (tag == 0x3B) return frames;  // trailer
+    if (tag == 0x21) {               // extension: label, then sub-blocks
+      i += 2;
+      skip_sub_blocks(i);
+    } else if (tag == 0x2C) {  // image descriptor
+      if (i + 10 > b.size()) return -1;
+      ++frames;
+      const unsigned char flags = u8(i + 9);
+      i += 10;
+      if (flags & 0x80) i += 3u * (1u << ((flags & 7) + 1));
+      ++i;  // LZW minimum code size
+      skip_sub_blocks(i);
+    } else {
+      return -1;
+    }
+  }
+  return -1;
+}
+
+/// Multiplies every value of the CSV column `name` by `factor`.
+void scale_column(const fs::path& csv, const std::string& name, double factor) {
+  std::istringstream in(read_bytes(csv));
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::setprecision(10);
+  std::string line;
+  std::getline(in, line);
+  out << line << '\n';
+  std::vector<std::string> header;
+  {
+    std::stringstream h(line);
+    std::string cell;
+    while (std::getline(h, cell, ',')) header.push_back(cell);
+  }
+  std::size_t col = header.size();
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name) col = k;
+  ASSERT_LT(col, header.size()) << "no column " << name;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::string cell;
+    std::size_t k = 0;
+    while (std::getline(r, cell, ',')) {
+      if (k) out << ',';
+      if (k == col) out << std::stod(cell) * factor;
+      else out << cell;
+      ++k;
+    }
+    out << '\n';
+  }
+  write_bytes(csv, out.str());
+}
+
+void expect_valid_figure(const fs::path& p) {
+  ASSERT_TRUE(fs::is_regular_file(p)) << p;
+  const std::string b = read_bytes(p);
+  EXPECT_GT(b.size(), 5u * 1024u) << p;
+  if (p.extension() == ".png") {
+    ASSERT_GE(b.size(), 24u) << p;
+    EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << p;
+    EXPECT_EQ(b.substr(12, 4), "IHDR") << p;
+    EXPECT_GE(be32(b, 16), 400u) << p << " width";
+    EXPECT_GE(be32(b, 20), 300u) << p << " height";
+  } else {
+    EXPECT_EQ(b.substr(0, 6), "GIF89a") << p;
+  }
+}
+
+class PlotTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!have_gnuplot()) return;
+    run_ = new fs::path(fresh_dir("run04"));
+    make_run(*run_, 0.4);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("saltus-plot-test-" + std::to_string(::getpid())),
+                   ec);
+    delete run_;
+    run_ = nullptr;
+  }
+  void SetUp() override {
+    if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  }
+  /// A copy of the 0.4 s run's data files in a fresh directory.
+  static fs::path copy_run(const std::string& name) {
+    const fs::path d = fresh_dir(name);
+    fs::copy_file(*run_ / kTrajectoryFileName, d / kTrajectoryFileName);
+    fs::copy_file(*run_ / kSummaryFileName, d / kSummaryFileName);
+    return d;
+  }
+  static fs::path* run_;
+};
+
+fs::path* PlotTest::run_ = nullptr;
+
+TEST_F(PlotTest, RendersEveryFigure) {
+  const fs::path dir = copy_run("all");
+  const std::vector<fs::path> files = render_figures(dir);
+  std::set<std::string> names;
+  for (const fs::path& p : files) {
+    EXPECT_EQ(p.parent_path(), dir / "figures");
+    names.insert(p.filename().string());
+  }
+  for (const std::string& f : kExpected) {
+    EXPECT_EQ(names.count(f), 1u) << f;
+    expect_valid_figure(dir / "figures" / f);
+  }
+  // A planar run has no frontal strip.
+  EXPECT_FALSE(fs::exists(dir / "figures" / "frontal_strip.png"));
+  EXPECT_EQ(files.size(), kExpected.size());
+  // The GIF is an animation.
+  EXPECT_GT(gif_frames(read_bytes(dir / "figures" / "jump.gif")), 10);
+  // No temporaries are left behind.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find("figures."), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(PlotTest, LongerRunGivesLargerAnimation) {
+  const fs::path short_dir = fresh_dir("run02");
+  make_run(short_dir, 0.2);
+  render_figures(short_dir);
+  const fs::path long_dir = copy_run("long");
+  render_figures(long_dir);
+  const std::string a = read_bytes(short_dir / "figures" / "jump.gif");
+  const std::string b = read_bytes(long_dir / "figures" / "jump.gif");
+  EXPECT_GT(gif_frames(b), gif_frames(a));
+  EXPECT_GT(b.size(), a.size());
+}
+
+TEST_F(PlotTest, FigureFollowsTheData) {
+  const fs::path dir = copy_run("changed");
+  render_figures(dir);
+  const std::string before = read_bytes(dir / "figures" / "contact_forces.png");
+  scale_column(dir / kTrajectoryFileName, "gamma_z", 2.0);
+  render_figures(dir);  // replaces the older figures/
+  const std::string after = read_bytes(dir / "figures" / "contact_forces.png");
+  EXPECT_FALSE(before.empty());
+  EXPECT_NE(before, after);
+  for (const std::string& f : kExpected) expect_valid_figure(dir / "figures" / f);
+}
+
+TEST_F(PlotTest, MissingGnuplotLeavesTheRunIntact) {
+  const fs::path dir = copy_run("nognuplot");
+  const std::string csv = read_bytes(dir / kTrajectoryFileName);
+  const std::string json = read_bytes(dir / kSummaryFileName);
+  PlotOptions options;
+  options.gnuplot = "/nonexistent/gnuplot";
+  try {
+    render_figures(dir, options);
+    FAIL() << "expected PlotError";
+  } catch (const PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("apt-get install gnuplot-nox"), std::string::npos)
+        << e.what();
+  }
+  options.gnuplot = "saltus-no-such-gnuplot";  // looked up on PATH
+  EXPECT_THROW(render_figures(dir, options), PlotError);
+  EXPECT_EQ(read_bytes(dir / kTrajectoryFileName), csv);
+  EXPECT_EQ(read_bytes(dir / kSummaryFileName), json);
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 2u);  // no figures directory, no temporaries
+}
+
+TEST_F(PlotTest, DirectoryWithoutDataIsAnError) {
+  const fs::path dir = fresh_dir("empty");
+  EXPECT_THROW(render_figures(dir), PlotError);
+  EXPECT_THROW(render_figures(dir / "does-not-exist"), PlotError);
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST_F(PlotTest, MalformedDataIsAnErrorAndKeepsOldFigures) {
+  const fs::path dir = copy_run("malformed");
+  render_figures(dir);
+  const std::string old = read_bytes(dir / "figures" / "cog.png");
+  write_bytes(dir / kTrajectoryFileName, "t,phase,gamma_x\n0,squat,1\n");  // columns missing
+  EXPECT_THROW(render_figures(dir), PlotError);
+  EXPECT_EQ(read_bytes(dir / "figures" / "cog.png"), old);
+}
+
+}  // namespace
