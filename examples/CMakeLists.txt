@@ -7,7 +7,5 @@ function(saltus_add_example name source)
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
 endfunction()
 
-# Picked up automatically once the file exists (re-run cmake after adding it).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/impulse_case2.cpp)
-  saltus_add_example(impulse_case2 impulse_case2.cpp)
-endif()
+saltus_add_example(impulse_case2 impulse_case2.cpp)
+saltus_add_example(jump jump.cpp)

@@ -1,6 +1,11 @@
 # Compiled part of saltus. Add new translation units to SALTUS_SOURCES.
 set(SALTUS_SOURCES
   version.cpp
+  io/scenario_yaml.cpp
+  io/output.cpp
+  io/plot.cpp
+  jump/result.cpp
+  jump/simulator.cpp
 )
 
 add_library(saltus STATIC ${SALTUS_SOURCES})
@@ -20,7 +25,8 @@ target_link_libraries(saltus
     $<BUILD_INTERFACE:saltus_warnings>)
 
 # Command-line tool: build/saltus
-add_executable(saltus_cli cli/main.cpp)
+add_executable(saltus_cli cli/main.cpp cli/commands.cpp cli/plot_command.cpp)
+target_include_directories(saltus_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(saltus_cli PROPERTIES
   OUTPUT_NAME saltus
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -27,8 +27,31 @@ set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
 
 # --- core tests ---------------------------------------------------------------
-# Add dynamics tests here, one saltus_add_test() per test executable, e.g.
-#   saltus_add_test(NAME kinematics_test SOURCES kinematics_test.cpp LABELS core)
-#   saltus_add_test(NAME jump_test SOURCES jump_test.cpp LABELS core slow TIMEOUT 900)
+# One saltus_add_test() per test executable (sources in tests/core/, helpers in test_util.hpp).
+saltus_add_test(NAME attitude_test SOURCES core/attitude_test.cpp LABELS invariants)
+saltus_add_test(NAME kinematics_test SOURCES core/kinematics_test.cpp LABELS invariants)
 
 # --- end core tests -----------------------------------------------------------
+
+# --- jump tests ---------------------------------------------------------------
+saltus_add_test(NAME jump_regression_test SOURCES jump/jump_regression_test.cpp LABELS regression)
+saltus_add_test(NAME jump_invariants_test SOURCES jump/jump_invariants_test.cpp LABELS invariants)
+saltus_add_test(NAME jump_events_test SOURCES jump/jump_events_test.cpp LABELS regression)
+saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli)
+target_compile_definitions(cli_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
+  SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_test saltus_cli)
+# --- end jump tests -----------------------------------------------------------
+
+# --- io tests -----------------------------------------------------------------
+saltus_add_test(NAME scenario_yaml_test SOURCES io/scenario_yaml_test.cpp LABELS unit)
+target_compile_definitions(scenario_yaml_test PRIVATE
+  SALTUS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+# --- end io tests -------------------------------------------------------------
+
+# --- output tests -------------------------------------------------------------
+
+saltus_add_test(NAME output_test SOURCES io/output_test.cpp LABELS unit)
+
+# --- plot tests ---------------------------------------------------------------
+saltus_add_test(NAME plot_test SOURCES io/plot_test.cpp LABELS unit)

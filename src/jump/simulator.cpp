@@ -247,12 +247,12 @@ void JumpRun::collect_stats() {
 /// phase boundary and pulse edge, so the integrator never steps across one.
 void JumpRun::enter_phase(Phase p, double t) {
   if (phase_ != p || t > 0) collect_stats();
-  phase_ = p;
+  // In contact X_1 and V_1 follow from the pin; make the stored state say so before and after.
   double* y = N_VGetArrayPointer(y_);
-  if (contact()) {
-    Eigen::Map<Vec15> U(y + kU), W(y + kW);
-    pin_toe(model_, U, W);
-  }
+  Eigen::Map<Vec15> U(y + kU), W(y + kW);
+  if (contact()) pin_toe(model_, U, W);
+  phase_ = p;
+  if (contact()) pin_toe(model_, U, W);
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
     n_roots_ = contact() ? 4 : 3;

@@ -1,0 +1,170 @@
+// The saltus command as a user runs it: exit status, messages and files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// 'text' for the shell (built with += : GCC 12 warns falsely on "'" + s + "'").
+std::string shell_quoted(const std::string& text) {
+  std::string q(1, '\'');
+  q += text;
+  q += '\'';
+  return q;
+}
+
+struct Output {
+  int status;
+  std::string text;  // stdout and stderr
+};
+
+Output saltus(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / ("saltus-cli-" + std::to_string(::getpid()));
+  std::string cmd = shell_quoted(SALTUS_CLI);
+  cmd += ' ';
+  cmd += args;
+  cmd += " > ";
+  cmd += shell_quoted(log.string());
+  cmd += " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::remove(log);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("saltus-cli-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string scenario(const std::string& name) {
+  std::string path = SALTUS_SOURCE_DIR;
+  path += "/scenarios/";
+  path += name;
+  return shell_quoted(path);
+}
+
+std::string write_file(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return shell_quoted(p.string());
+}
+
+TEST(Cli, RunWritesTrajectoryAndSummary) {
+  for (const char* name : {"paper-impulse.yaml", "paper-pulse.yaml"}) {
+    const fs::path out = fresh_dir(name);
+    const auto r = saltus("run " + scenario(name) + " --out " + shell_quoted(out.string()));
+    EXPECT_EQ(r.status, 0) << r.text;
+    ASSERT_TRUE(fs::exists(out / "trajectory.csv")) << r.text;
+    ASSERT_TRUE(fs::exists(out / "summary.json"));
+    std::ifstream csv(out / "trajectory.csv");
+    std::string header;
+    std::getline(csv, header);
+    for (const char* col : {"t,", "phase", "foot_x", "com_vz", "pitch_rate_4", "roll_1", "yaw_4",
+                            "gamma_z", "energy", "u_pitch_6", "external_torque_z"})
+      EXPECT_NE(header.find(col), std::string::npos) << col;
+    int rows = 0;
+    for (std::string line; std::getline(csv, line);) ++rows;
+    EXPECT_GT(rows, 750);
+    std::ifstream js(out / "summary.json");
+    std::stringstream ss;
+    ss << js.rdbuf();
+    for (const char* key : {"\"status\"", "\"liftoff_time\"", "\"apex_time\"", "\"foot_rise\"",
+                            "\"com_apex\"", "\"com_takeoff_velocity\"", "\"peak_contact_force\"",
+                            "\"final_time\"", "\"steps\"", "\"rhs_evals\""})
+      EXPECT_NE(ss.str().find(key), std::string::npos) << key;
+    EXPECT_NE(ss.str().find("\"status\": \"end\""), std::string::npos) << ss.str().substr(0, 200);
+    fs::remove_all(out);
+  }
+}
+
+TEST(Cli, RunPrintsThePaperBesideTheResults) {
+  const fs::path out = fresh_dir("paper");
+  const auto r = saltus("run " + scenario("paper-impulse.yaml") + " --out " +
+                        shell_quoted(out.string()) + " --paper");
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("paper"), std::string::npos);
+  EXPECT_NE(r.text.find("222.5888"), std::string::npos) << r.text;
+  fs::remove_all(out);
+}
+
+TEST(Cli, BadScenarioIsRejectedWithFileLineKeyAndNoFiles) {
+  const fs::path dir = fresh_dir("bad");
+  fs::create_directories(dir);
+  const fs::path out = dir / "out";
+  const std::string bad = write_file(dir / "bad.yaml",
+                                     "squat: {duration: 0.14}\n"
+                                     "energise: {type: pulse, torques: [1, 2, 3, 4], width: -1}\n"
+                                     "colour: blue\n");
+  const auto r = saltus("run " + bad + " --out " + shell_quoted(out.string()));
+  EXPECT_EQ(r.status, 2) << r.text;
+  EXPECT_NE(r.text.find("bad.yaml:2"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("energise.width"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("colour"), std::string::npos) << r.text;  // unknown keys are errors
+  EXPECT_FALSE(fs::exists(out)) << "no output may be left behind";
+  fs::remove_all(dir);
+}
+
+TEST(Cli, MissingScenarioAndUsageErrors) {
+  EXPECT_EQ(saltus("run /nonexistent.yaml --out /tmp/x-saltus-none").status, 2);
+  EXPECT_FALSE(fs::exists("/tmp/x-saltus-none"));
+  EXPECT_EQ(saltus("run").status, 2);
+  EXPECT_EQ(saltus("run " + scenario("paper-impulse.yaml")).status, 2);  // no --out
+  EXPECT_EQ(saltus("frobnicate").status, 2);
+  EXPECT_EQ(saltus("--version").status, 0);
+}
+
+TEST(Cli, CheckReportsEveryProblemAtOnce) {
+  const fs::path dir = fresh_dir("check");
+  fs::create_directories(dir);
+  const std::string bad = write_file(dir / "bad.yaml",
+                                     "stop: {at: sometime, time: -2}\n"
+                                     "integrator: {rtol: 5}\n");
+  const auto r = saltus("check " + bad);
+  EXPECT_EQ(r.status, 2) << r.text;
+  EXPECT_NE(r.text.find("stop.at"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("stop.time"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("integrator.rtol"), std::string::npos) << r.text;
+  const auto ok = saltus("check " + scenario("paper-impulse.yaml"));
+  EXPECT_EQ(ok.status, 0) << ok.text;
+  EXPECT_NE(ok.text.find("triangle inequality"), std::string::npos) << ok.text;  // a warning
+  fs::remove_all(dir);
+}
+
+TEST(Cli, DescribePrintsTheModelAndTheGains) {
+  const auto r = saltus("describe " + scenario("paper-impulse.yaml"));
+  EXPECT_EQ(r.status, 0) << r.text;
+  for (const char* s : {"foot", "trunk", "70.000", "-0.0837", "0.7174", "450.0", "-250.0", "550.0"})
+    EXPECT_NE(r.text.find(s), std::string::npos) << s << "\n" << r.text;
+}
+
+TEST(Cli, EventScenariosEndWithTheirStatus) {
+  const std::pair<const char*, const char*> cases[] = {{"tests/apex.yaml", "apex"},
+                                                       {"tests/slip.yaml", "slip"},
+                                                       {"tests/fall.yaml", "fall"},
+                                                       {"tests/no-liftoff.yaml", "no_liftoff"}};
+  for (const auto& [file, status] : cases) {
+    const fs::path out = fresh_dir("event");
+    const auto r = saltus("run " + scenario(file) + " --out " + shell_quoted(out.string()));
+    EXPECT_EQ(r.status, 0) << file << "\n" << r.text;
+    std::ifstream js(out / "summary.json");
+    std::stringstream ss;
+    ss << js.rdbuf();
+    EXPECT_NE(ss.str().find(std::string("\"status\": \"") + status + "\""), std::string::npos)
+        << file << "\n"
+        << ss.str().substr(0, 300);
+    fs::remove_all(out);
+  }
+}
+
+}  // namespace

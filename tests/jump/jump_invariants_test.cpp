@@ -1,0 +1,154 @@
+// Physical invariants of whole jump runs (SPEC section 5).
+#include <gtest/gtest.h>
+
+#include "jump_test_util.hpp"
+#include "saltus/core.hpp"
+
+namespace saltus {
+namespace {
+
+/// Energy balance: kinetic + potential - actuator work (impulses included) stays constant.
+void expect_energy_balance(const JumpResult& r, double rel) {
+  const double e0 = r.trajectory.front().kinetic + r.trajectory.front().potential;
+  for (const auto& s : r.trajectory)
+    ASSERT_NEAR(s.kinetic + s.potential - s.work, e0, rel * e0) << "t = " << s.t;
+}
+
+TEST(JumpInvariants, EnergyBalanceImpulse) {
+  const auto r = simulate(paper_impulse_scenario());
+  expect_energy_balance(r, 1e-6);
+  // Something happened: the impulse added about 390 J.
+  ASSERT_TRUE(r.summary.impulse);
+  EXPECT_GT(r.summary.impulse->energy, 300.0);
+}
+
+TEST(JumpInvariants, EnergyBalancePulseInternalFlight) {
+  auto sc = paper_pulse_scenario();
+  sc.control.flight = FlightControl::internal;
+  expect_energy_balance(simulate(sc), 1e-6);
+}
+
+TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {
+  for (const auto& sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+    const auto r = simulate(sc);
+    const auto& s = r.summary;
+    ASSERT_TRUE(s.liftoff_time);
+    // integral (Gamma_z - weight) dt (+ Gamma_d) = vertical momentum at lift-off.
+    EXPECT_NEAR(s.contact_impulse_z, s.momentum_gain_z, 1e-6 * std::abs(s.momentum_gain_z));
+    // ... which is the total mass times the take-off velocity.
+    EXPECT_NEAR(s.momentum_gain_z, 70.0 * s.com_takeoff_velocity.z(), 1e-9);
+  }
+}
+
+TEST(JumpInvariants, SquatHoldsStillForOneSecond) {
+  auto sc = paper_impulse_scenario();
+  sc.squat.duration = 1.0;
+  sc.stop.time = 1.0;
+  const auto r = simulate(sc);
+  EXPECT_EQ(r.summary.status, Status::no_liftoff);
+  const auto& U0 = r.trajectory.front().U;
+  for (const auto& s : r.trajectory) {
+    ASSERT_LT((s.U - U0).cwiseAbs().maxCoeff(), 1e-10) << "t = " << s.t;
+    ASSERT_LT(s.W.cwiseAbs().maxCoeff(), 1e-9) << "t = " << s.t;
+    ASSERT_NEAR(s.gamma1.z(), 686.7, 1e-8);
+    ASSERT_LT(s.points[0].norm(), 1e-12);  // toe at the origin
+  }
+}
+
+TEST(JumpInvariants, SagittalSymmetryKeepsRollAndYawZero) {
+  const auto r = simulate(paper_impulse_scenario());
+  for (const auto& s : r.trajectory) {
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_LT(std::abs(s.U(3 + 3 * i + kRoll)), 1e-12);
+      ASSERT_LT(std::abs(s.U(3 + 3 * i + kYaw)), 1e-12);
+      ASSERT_LT(std::abs(s.W(3 + 3 * i + kRoll)), 1e-12);
+      ASSERT_LT(std::abs(s.W(3 + 3 * i + kYaw)), 1e-12);
+    }
+    ASSERT_LT(std::abs(s.U(1)), 1e-12);
+    ASSERT_LT(std::abs(s.gamma1.y()), 1e-9);
+  }
+}
+
+TEST(JumpInvariants, PerturbedRollAndYawRecoverUnderTheFeedback) {
+  auto sc = paper_impulse_scenario();
+  sc.energise.type = EnergiseType::none;
+  sc.squat.duration = 20.0;
+  sc.stop.time = 20.0;
+  sc.integrator.output_step = 0.01;
+  sc.squat.omega(kRoll, 3) = 0.5;
+  sc.squat.omega(kYaw, 2) = -0.4;
+  sc.squat.omega(kRoll, 1) = 0.3;
+  const auto r = simulate(sc);
+  auto off_plane = [](const Sample& s) {
+    double m = 0;
+    for (int i = 0; i < 4; ++i)
+      m = std::max({m, std::abs(s.U(3 + 3 * i + kRoll)), std::abs(s.U(3 + 3 * i + kYaw))});
+    return m;
+  };
+  const double early = test::max_abs(r, 0.0, 3.0, off_plane);
+  const double late = test::max_abs(r, 17.0, 20.0, off_plane);
+  EXPECT_GT(early, 0.1);  // the perturbation was felt
+  EXPECT_LT(late, 0.15 * early);
+  EXPECT_EQ(r.summary.status, Status::no_liftoff);
+}
+
+TEST(JumpInvariants, InternalFlightTorquesConserveAngularMomentum) {
+  auto sc = paper_impulse_scenario();
+  sc.control.flight = FlightControl::internal;
+  sc.squat.omega(kRoll, 3) = 0.2;  // make it 3-D
+  sc.squat.omega(kYaw, 1) = -0.3;
+  sc.model = hemami_wyman_2012_physical();
+  const auto r = simulate(sc);
+  ASSERT_TRUE(r.summary.liftoff_time);
+  Data data(sc.model);
+  std::optional<Eigen::Vector3d> h0;
+  int airborne = 0;
+  for (const auto& s : r.trajectory) {
+    if (s.phase != Phase::airborne) continue;
+    ++airborne;
+    EXPECT_LT(s.external_torque.norm(), 1e-9) << "t = " << s.t;
+    forward_kinematics(sc.model, data, s.U, s.W);
+    const Eigen::Vector3d h = angular_momentum(sc.model, data, center_of_mass(sc.model, data));
+    if (!h0) h0 = h;
+    EXPECT_LT((h - *h0).norm(), 1e-6 * std::max(1.0, h0->norm())) << "t = " << s.t;
+  }
+  EXPECT_GT(airborne, 100);
+}
+
+TEST(JumpInvariants, PaperFlightModeReportsTheExternalTorque) {
+  const auto r = simulate(paper_impulse_scenario());
+  double in_air = 0;
+  for (const auto& s : r.trajectory)
+    if (s.phase == Phase::airborne) in_air = std::max(in_air, s.external_torque.norm());
+  EXPECT_GT(in_air, 1.0);  // pair 1 and Nc push on nothing in the air
+}
+
+TEST(JumpInvariants, PairTorquesComposeTheLinkTorques) {
+  const auto r = simulate(paper_pulse_scenario());
+  const auto E = paper_muscles().E[kPitch];
+  for (const auto& s : r.trajectory) {
+    const Eigen::Vector4d n = E * s.u_pitch;
+    for (int i = 0; i < 4; ++i)
+      ASSERT_NEAR(n(i), s.link_torque(kPitch, i), 1e-8 * (1 + std::abs(n(i)))) << "t = " << s.t;
+    // Joint torques: the four single-joint pairs carrying the same link torques.
+    const Eigen::Vector4d nj = E.leftCols<4>() * s.joint_torque_pitch;
+    ASSERT_LT((nj - s.link_torque.row(kPitch).transpose()).norm(), 1e-8 * (1 + nj.norm()));
+  }
+  // During the pulse the joint torques include the paper's [100, -1100, 580, -920] N m.
+  const auto& mid = test::sample_at(r, 0.141);
+  EXPECT_GT(mid.joint_torque_pitch(1), -1100.0 - 400.0);
+  EXPECT_LT(mid.joint_torque_pitch(1), -1100.0 + 400.0);
+}
+
+TEST(JumpInvariants, TighterToleranceAgrees) {
+  auto loose = paper_impulse_scenario(), tight = loose;
+  tight.integrator.rtol = 1e-11;
+  tight.integrator.atol = 1e-13;
+  const auto a = simulate(loose).summary, b = simulate(tight).summary;
+  EXPECT_NEAR(*a.liftoff_time, *b.liftoff_time, 1e-7);
+  EXPECT_NEAR(*a.apex_time, *b.apex_time, 1e-7);
+  EXPECT_NEAR(a.foot_rise, b.foot_rise, 1e-7);
+}
+
+}  // namespace
+}  // namespace saltus
