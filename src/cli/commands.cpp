@@ -11,6 +11,7 @@
 #include "saltus/core.hpp"
 #include "saltus/io/output.hpp"
 #include "saltus/io/scenario_yaml.hpp"
+#include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
 
 namespace saltus::cli {
@@ -143,6 +144,23 @@ int check_command(const std::vector<std::string>& args) {
   for (const auto& d : diags) {
     std::printf("%s\n", to_string(d).c_str());
     (d.severity == Diagnostic::Severity::error ? errors : warnings)++;
+  }
+  if (!errors) {
+    try {
+      const SquatAnalysis a = analyse_squat(sc);
+      for (const auto& w : squat_warnings(a)) {
+        std::printf("%s: warning: squat: %s\n", args[0].c_str(), w.c_str());
+        ++warnings;
+      }
+      std::printf(
+          "%s: squat: CoG x %.4f m over the base [%.4f, %.4f] m; linearised squat: "
+          "largest eigenvalue real part %.4g 1/s (%s)\n",
+          args[0].c_str(), a.com.x(), a.base_min_x, a.base_max_x, a.max_real_part,
+          a.max_real_part > 1e-6 ? "unstable" : "stable");
+    } catch (const std::invalid_argument& e) {
+      std::printf("%s: error: %s\n", args[0].c_str(), e.what());
+      ++errors;
+    }
   }
   std::printf("%s: %d error(s), %d warning(s)\n", args[0].c_str(), errors, warnings);
   return errors ? 2 : 0;

@@ -15,6 +15,7 @@
 
 #include "saltus/control/controller.hpp"
 #include "saltus/core.hpp"
+#include "saltus/jump/analysis.hpp"
 
 namespace saltus {
 namespace {
@@ -123,20 +124,7 @@ std::string JumpRun::where(double t) const {
 
 ControllerCommand JumpRun::command(double t) const {
   const auto& c = sc_.control;
-  ControllerCommand cmd;
-  cmd.velocity_gain_ratio = c.velocity_gain_ratio;
-  cmd.gravity_compensation = c.gravity_compensation != GravityCompensation::none;
-  cmd.nc_pinned = c.gravity_compensation == GravityCompensation::pinned;
-  cmd.internal_only = phase_ == Phase::airborne && c.flight == FlightControl::internal;
-  if (phase_ == Phase::squat) {
-    cmd.gain_scale = c.gain_scale_squat;
-    cmd.desired.row(kRoll) = sc_.squat.roll.transpose();
-    cmd.desired.row(kPitch) = sc_.squat.pitch.transpose();
-    cmd.desired.row(kYaw) = sc_.squat.yaw.transpose();
-  } else {
-    cmd.gain_scale = c.gain_scale_after_squat;
-    cmd.desired = c.desired_after_squat;
-  }
+  ControllerCommand cmd = phase_command(sc_, phase_);
   const auto type = sc_.energise.type;
   const bool pulse = type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
   if (pulse && energised_ && t < t_pulse_end_) {
@@ -153,9 +141,8 @@ ControllerCommand JumpRun::command(double t) const {
 bool JumpRun::evaluate(double t, const double* y) {
   Vec15 U = Eigen::Map<const Vec15>(y + kU), W = Eigen::Map<const Vec15>(y + kW);
   if (contact()) pin_toe(model_, U, W);
-  forward_kinematics(model_, data_, U, W);
-  controller_torques(model_, data_, sc_.control.muscles, U, W, command(t), ctl_);
-  solve_dynamics(model_, data_, ctl_.N, contact() ? Contact::pinned : Contact::flight);
+  closed_loop_dynamics(model_, data_, sc_.control.muscles, U, W, command(t),
+                       contact() ? Contact::pinned : Contact::flight, ctl_);
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
 

@@ -99,4 +99,16 @@ void controller_torques(const ModelTpl<double, N>& model, const DataTpl<double, 
   for (int i = 0; i < N; ++i) out.external_torque += data.A[i] * out.N.col(i);
 }
 
+/// The closed loop at (U, W): kinematics, controller torques and dynamics in one call (the toe
+/// pinned or free). Returns data.Wdot; Gamma_1 is in data.Gamma1, the torques in out.
+template <int N>
+const typename DataTpl<double, N>::VectorW& closed_loop_dynamics(
+    const ModelTpl<double, N>& model, DataTpl<double, N>& data, const MusclesTpl<N>& muscles,
+    const VectorU<double, N>& U, const VectorU<double, N>& W, const ControllerCommand& cmd,
+    Contact contact, ControllerOutput& out) {
+  forward_kinematics(model, data, U, W);
+  controller_torques(model, data, muscles, U, W, cmd, out);
+  return solve_dynamics(model, data, out.N, contact);
+}
+
 }  // namespace saltus

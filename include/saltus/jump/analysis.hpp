@@ -1,0 +1,39 @@
+#pragma once
+/// Checks of a scenario that need the dynamics but no integration: the controller command of
+/// each phase, and the squat as an equilibrium (is the CoG over the foot, can the gains hold it).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "saltus/control/controller.hpp"
+#include "saltus/jump/result.hpp"
+#include "saltus/jump/scenario.hpp"
+
+namespace saltus {
+
+/// The controller command of a phase, before any pulse: squat gains and the squat as desired
+/// posture while squatting; after-squat gains and desired posture after; in the air with the
+/// "internal" flight mode, no external pair and no Nc.
+ControllerCommand phase_command(const Scenario& scenario, Phase phase);
+
+struct SquatAnalysis {
+  Eigen::Vector3d com;                    ///< whole-body CoG in the squat, m
+  double base_min_x = 0, base_max_x = 0;  ///< the foot's ground projection, toe to ankle, m
+  bool com_over_base = true;
+  Eigen::Vector3d contact_force;     ///< Gamma_1 at rest in the squat, N
+  double residual_acceleration = 0;  ///< max |dW/dt| at rest: 0 when the squat is an equilibrium
+  /// Eigenvalues of the squat linearised about the posture (24 states: Theta, Omega; toe pinned,
+  /// squat gains), 1/s.
+  Eigen::VectorXcd eigenvalues;
+  double max_real_part = 0;  ///< 1/s; > 0: the gains cannot hold the squat
+};
+
+/// Linearises the squat phase by central differences of the closed loop at rest.
+SquatAnalysis analyse_squat(const Scenario& scenario);
+
+/// Warnings for a legal but suspicious squat (CoG outside the base, not an equilibrium,
+/// unstable gains), each a sentence with the numbers.
+std::vector<std::string> squat_warnings(const SquatAnalysis& a);
+
+}  // namespace saltus
