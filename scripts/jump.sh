@@ -1,13 +1,9 @@
 #!/usr/bin/env bash
-# Build, then run the jump example.
+# Installs what is missing, builds, and runs the paper's impulse jump (section 4.1): writes
+# out/paper-impulse/{trajectory.csv,summary.json} and its figures, and prints the results beside
+# the paper's.
 set -euo pipefail
-
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-
 scripts/build.sh
-if [[ ! -x build/examples/impulse_case2 ]]; then
-  echo "jump.sh: build/examples/impulse_case2 was not built (examples/impulse_case2.cpp missing?)" >&2
-  exit 1
-fi
-build/examples/impulse_case2 "$@"
+build/saltus run scenarios/paper-impulse.yaml --out out/paper-impulse --paper --plot
