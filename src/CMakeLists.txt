@@ -6,6 +6,7 @@ set(SALTUS_SOURCES
   io/plot.cpp
   jump/result.cpp
   jump/simulator.cpp
+  jump/analysis.cpp
 )
 
 add_library(saltus STATIC ${SALTUS_SOURCES})
