@@ -87,9 +87,9 @@ TEST(Attitude, RatesFromOmegaMatchesFiniteDifferences) {
 }
 
 TEST(Attitude, FlatFootIsRegular) {
-  for (const Vector3d& th : {Vector3d(0, -std::numbers::pi / 2, 0),
-                             Vector3d(0.13, -std::numbers::pi / 2, -0.11),
-                             Vector3d(-0.07, -std::numbers::pi / 2, 0.17)}) {
+  for (const Vector3d& th :
+       {Vector3d(0, -std::numbers::pi / 2, 0), Vector3d(0.13, -std::numbers::pi / 2, -0.11),
+        Vector3d(-0.07, -std::numbers::pi / 2, 0.17)}) {
     const Matrix3d B = saltus::rates_from_omega(th);
     ASSERT_TRUE(B.allFinite());
     EXPECT_LT(B.norm(), 3.0);

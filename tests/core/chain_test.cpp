@@ -113,9 +113,10 @@ TYPED_TEST(Chain, EnergyIsConservedInContact) {
     for (int i = 0; i < N; ++i)
       reg = std::min(reg, saltus::attitude_regularity(U.template segment<3>(3 + 3 * i)));
   }
-  std::printf("N = %d: E0 = %.4g J, rel energy drift %.3g, toe drift %.3g m, |q - q0| = %.3g, "
-              "min |cos roll| %.3f\n",
-              N, E0, drift, toe, (U - U0).norm(), reg);
+  std::printf(
+      "N = %d: E0 = %.4g J, rel energy drift %.3g, toe drift %.3g m, |q - q0| = %.3g, "
+      "min |cos roll| %.3f\n",
+      N, E0, drift, toe, (U - U0).norm(), reg);
   EXPECT_GT((U - U0).norm(), 0.1);
   EXPECT_GT(reg, 0.05);
   EXPECT_LT(drift, 1e-8);

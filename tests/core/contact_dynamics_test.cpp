@@ -30,8 +30,8 @@ std::vector<Case> pinned_cases() {
   Torques t0;
   t0 << 3.1, -7.4, 12.0, -0.6, 1.9, 4.4, -2.2, 0.5, -8.8, 6.3, -1.7, 2.5;
   out.push_back({"general", saltus_test::general_U4(), saltus_test::general_W4(), t0});
-  out.push_back({"general-no-torque", saltus_test::general_U4(), saltus_test::general_W4(),
-                 Torques::Zero()});
+  out.push_back(
+      {"general-no-torque", saltus_test::general_U4(), saltus_test::general_W4(), Torques::Zero()});
   for (int k = 0; k < 8; ++k)
     out.push_back({"random" + std::to_string(k), gen.U<N>(), gen.W<N>(3.0), gen.torques<N>(40)});
   for (auto& c : out) saltus::pin_toe(kModel, c.U, c.W);
@@ -44,7 +44,8 @@ TEST(ContactDynamics, ToeAccelerationIsZero) {
   for (const Case& c : pinned_cases()) {
     ASSERT_LT(saltus_test::ref_pose<N>(kModel, c.U).toe.norm(), 1e-15);
     ASSERT_LT(saltus_test::ref_toe_velocity<N>(kModel, c.U, c.W).norm(), 1e-15);
-    const Vec Wdot = saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
+    const Vec Wdot =
+        saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
     const auto Hd = saltus::Hd_matrix(kModel, data);
     EXPECT_EIGEN_NEAR(Vector3d(Hd.transpose() * Wdot), saltus::He_vector(kModel, data), 1e-11)
         << c.name;
@@ -74,7 +75,8 @@ TEST(ContactDynamics, ToeAccelerationIsZero) {
 TEST(ContactDynamics, MatchesTheDenseSaddlePointSystem) {
   saltus::Data data(kModel);
   for (const Case& c : pinned_cases()) {
-    const Vec Wdot = saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
+    const Vec Wdot =
+        saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
     const Vector3d G1 = data.Gamma1;
     Eigen::Matrix<double, 18, 18> K = Eigen::Matrix<double, 18, 18>::Zero();
     const auto Hd = saltus::Hd_matrix(kModel, data);
@@ -116,8 +118,8 @@ TEST(ContactDynamics, FreeBodyEquationsHoldWithTheJointForces) {
 TEST(ContactDynamics, HeldPostureCarriesTheWeight) {
   saltus::Data data(kModel);
   saltus_test::StateGen gen(29);
-  std::vector<Vec> postures = {saltus_test::general_U4(),
-                               saltus::pinned_pitch_posture<4>(kModel, saltus::paper_squat_pitch())};
+  std::vector<Vec> postures = {saltus_test::general_U4(), saltus::pinned_pitch_posture<4>(
+                                                              kModel, saltus::paper_squat_pitch())};
   for (int k = 0; k < 4; ++k) postures.push_back(gen.U<N>());
   for (Vec U : postures) {
     Vec W = Vec::Zero();
@@ -147,7 +149,8 @@ TEST(FlightDynamics, NoContactForceAndTheCoGFalls) {
   saltus::Data data(kModel);
   saltus_test::StateGen gen(31);
   std::vector<Case> cs = pinned_cases();
-  for (int k = 0; k < 4; ++k) cs.push_back({"free" + std::to_string(k), gen.U<N>(), gen.W<N>(3.0), gen.torques<N>(40)});
+  for (int k = 0; k < 4; ++k)
+    cs.push_back({"free" + std::to_string(k), gen.U<N>(), gen.W<N>(3.0), gen.torques<N>(40)});
   std::array<double, 2> worst{0, 0};
   for (const Case& c : cs) {
     saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::flight);

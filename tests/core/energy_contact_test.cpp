@@ -23,12 +23,13 @@ struct RunStats {
 };
 
 RunStats integrate(const saltus::Model& model, Vec U, Vec W, bool repin, double T = 0.5,
-              double dt = 1e-4) {
+                   double dt = 1e-4) {
   saltus::Data data(model);
   saltus::pin_toe(model, U, W);
   const Vec U0 = U;
   auto accel = [&](const Vec& u, const Vec& w) {
-    return Vec(saltus::forward_dynamics(model, data, u, w, Torques::Zero(), saltus::Contact::pinned));
+    return Vec(
+        saltus::forward_dynamics(model, data, u, w, Torques::Zero(), saltus::Contact::pinned));
   };
   RunStats run;
   const double E0 = saltus_test::ref_energy<N>(model, U, W);
@@ -39,8 +40,7 @@ RunStats integrate(const saltus::Model& model, Vec U, Vec W, bool repin, double 
     if (repin) saltus::pin_toe(model, U, W);
     const double E = saltus_test::ref_energy<N>(model, U, W);
     run.max_rel_energy_drift = std::max(run.max_rel_energy_drift, std::abs(E - E0) / std::abs(E0));
-    run.max_toe_drift =
-        std::max(run.max_toe_drift, saltus_test::ref_pose<N>(model, U).toe.norm());
+    run.max_toe_drift = std::max(run.max_toe_drift, saltus_test::ref_pose<N>(model, U).toe.norm());
     run.max_toe_speed =
         std::max(run.max_toe_speed, saltus_test::ref_toe_velocity<N>(model, U, W).norm());
     for (int i = 0; i < N; ++i) {
@@ -51,9 +51,9 @@ RunStats integrate(const saltus::Model& model, Vec U, Vec W, bool repin, double 
     }
     if (k % 500 == 0) {
       saltus::forward_kinematics(model, data, U, W);
-      run.api_energy_mismatch = std::max(
-          run.api_energy_mismatch,
-          std::abs(saltus::kinetic_energy(model, data) + saltus::potential_energy(model, data) - E));
+      run.api_energy_mismatch =
+          std::max(run.api_energy_mismatch, std::abs(saltus::kinetic_energy(model, data) +
+                                                     saltus::potential_energy(model, data) - E));
     }
   }
   return run;
@@ -74,7 +74,8 @@ void report(const char* what, const RunStats& r) {
 TEST(EnergyContact, GeneralStateWithoutRepinning) {
   for (const saltus::Model& model :
        {saltus::hemami_wyman_2012(), saltus::hemami_wyman_2012_physical()}) {
-    const RunStats r = integrate(model, saltus_test::general_U4(), saltus_test::general_W4(), false);
+    const RunStats r =
+        integrate(model, saltus_test::general_U4(), saltus_test::general_W4(), false);
     report("no re-pin", r);
     EXPECT_GT(r.max_pitch_change, 0.3);  // the motion is not trivial
     EXPECT_GT(r.min_regularity, 0.05);   // never crossed the roll singularity

@@ -41,7 +41,8 @@ void run_flight(const saltus::Model& model, Vec U, Vec W, const char* label) {
   const double m = model.total_mass();
   const Vector3d g = model.gravity;
   auto accel = [&](const Vec& u, const Vec& w) {
-    return Vec(saltus::forward_dynamics(model, data, u, w, Torques::Zero(), saltus::Contact::flight));
+    return Vec(
+        saltus::forward_dynamics(model, data, u, w, Torques::Zero(), saltus::Contact::flight));
   };
   const Totals t0 = ref_totals(model, U, W);
   const Vector3d v0 = t0.p / m;

@@ -57,10 +57,10 @@ TEST(Impulse, Case2ThenCase1RecoversTheVelocitiesIn3D) {
       // the pin holds after the impulse
       EXPECT_LT(saltus_test::ref_toe_velocity<N>(model, U, c2.W_plus).norm(), 1e-14);
       // Gamma_d is the change in total linear momentum
-      EXPECT_EIGEN_NEAR(c2.Gamma_d,
-                        Vector3d(ref_linear_momentum(model, U, c2.W_plus) -
-                                 ref_linear_momentum(model, U, Wm)),
-                        1e-10);
+      EXPECT_EIGEN_NEAR(
+          c2.Gamma_d,
+          Vector3d(ref_linear_momentum(model, U, c2.W_plus) - ref_linear_momentum(model, U, Wm)),
+          1e-10);
       // angular impulse about the toe: the link torques (rotated to inertial) change the
       // angular momentum about the origin; Gamma_d acts at the origin and adds nothing
       Vector3d torque_impulse = Vector3d::Zero();
@@ -110,8 +110,8 @@ TEST(Impulse, PaperCase2Numbers) {
 
   const Vector3d v1(0.1560, 0, 0.3737), gd(-14.8850, 0, 222.5888);
   const double nd[4] = {59.6840, -84.1700, 74.9272, -45.9776};
-  std::printf("foot CoG velocity  %9.4f %9.4f %9.4f   (paper %9.4f %9.4f %9.4f)\n",
-              c2.W_plus(0), c2.W_plus(1), c2.W_plus(2), v1(0), v1(1), v1(2));
+  std::printf("foot CoG velocity  %9.4f %9.4f %9.4f   (paper %9.4f %9.4f %9.4f)\n", c2.W_plus(0),
+              c2.W_plus(1), c2.W_plus(2), v1(0), v1(1), v1(2));
   std::printf("Gamma_d            %9.4f %9.4f %9.4f   (paper %9.4f %9.4f %9.4f)\n", c2.Gamma_d(0),
               c2.Gamma_d(1), c2.Gamma_d(2), gd(0), gd(1), gd(2));
   std::printf("Nd pitch           %9.4f %9.4f %9.4f %9.4f (paper %9.4f %9.4f %9.4f %9.4f)\n",

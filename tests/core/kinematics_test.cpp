@@ -46,8 +46,7 @@ Free free_velocity_fd(const Vec& U, const Vec& dU) {
   for (int i = 0; i < N; ++i) {
     const Matrix3d dA = saltus_test::fd1(
         [&](double t) {
-          return Matrix3d(
-              saltus_test::ref_attitude(Vector3d((U + t * dU).segment<3>(3 + 3 * i))));
+          return Matrix3d(saltus_test::ref_attitude(Vector3d((U + t * dU).segment<3>(3 + 3 * i))));
         },
         h);
     v.segment<3>(3 * N + 3 * i) = saltus_test::vee(p0.A[i].transpose() * dA);
@@ -128,10 +127,10 @@ TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
       worst = std::max(worst, (acc.head<3 * N>() - fd).cwiseAbs().maxCoeff());
       // rotational rows: dOmega/dt = Wdot, nothing centripetal
       EXPECT_EIGEN_NEAR(acc.tail<3 * N>(), Wd.tail<3 * N>(), 1e-15);
-      for (int i = 0; i < N; ++i) EXPECT_EIGEN_NEAR(data.Hb[i], acc.segment<3>(3 * i) -
-                                                                    (saltus::Ha_matrix(data) * Wd)
-                                                                        .segment<3>(3 * i),
-                                                    1e-12);
+      for (int i = 0; i < N; ++i)
+        EXPECT_EIGEN_NEAR(data.Hb[i],
+                          acc.segment<3>(3 * i) - (saltus::Ha_matrix(data) * Wd).segment<3>(3 * i),
+                          1e-12);
     }
   }
   std::printf("Hb: max |Ha Wdot + Hb - FD2| = %.3g\n", worst);
@@ -174,11 +173,11 @@ TEST(Kinematics, HeMakesTheToeAccelerationZero) {
     const Vector3d He = saltus::He_vector(kModel, data);
     // He = -A_1 Omega~_1 Omega~_1 r_1, by hand
     const Vector3d w1 = c.W.segment<3>(3);
-    EXPECT_EIGEN_NEAR(He,
-                      Vector3d(-saltus_test::ref_attitude(c.U.segment<3>(3)) *
-                               saltus_test::ref_skew(w1) * saltus_test::ref_skew(w1) *
-                               kModel.bodies[0].r),
-                      1e-14);
+    EXPECT_EIGEN_NEAR(
+        He,
+        Vector3d(-saltus_test::ref_attitude(c.U.segment<3>(3)) * saltus_test::ref_skew(w1) *
+                 saltus_test::ref_skew(w1) * kModel.bodies[0].r),
+        1e-14);
     Vec Wdot = gen.W<N>(4.0);
     for (int pass = 0; pass < 2; ++pass) {
       const Vector3d fd = saltus_test::fd1(

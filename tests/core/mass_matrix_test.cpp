@@ -41,7 +41,6 @@ std::vector<Case> cases() {
   return out;
 }
 
-
 TEST(MassMatrix, EqualsDenseHaTransposeJHa) {
   for (const saltus::Model& model :
        {saltus::hemami_wyman_2012(), saltus::hemami_wyman_2012_physical()}) {

@@ -28,9 +28,8 @@ template <typename DA, typename DB>
                                       const Eigen::MatrixBase<DA>& a,
                                       const Eigen::MatrixBase<DB>& b, double tol) {
   if (a.rows() != b.rows() || a.cols() != b.cols())
-    return ::testing::AssertionFailure()
-           << ea << " is " << a.rows() << "x" << a.cols() << " but " << eb << " is " << b.rows()
-           << "x" << b.cols();
+    return ::testing::AssertionFailure() << ea << " is " << a.rows() << "x" << a.cols() << " but "
+                                         << eb << " is " << b.rows() << "x" << b.cols();
   const Eigen::MatrixXd da = a.template cast<double>(), db = b.template cast<double>();
   const double err = (da - db).cwiseAbs().maxCoeff();
   if (da.allFinite() && db.allFinite() && err <= tol) return ::testing::AssertionSuccess();
@@ -64,7 +63,8 @@ using VecU = saltus::VectorU<double, N>;
 /// and yaw on every body (columns [roll, pitch, yaw]).
 inline Eigen::Matrix<double, 3, 4> general_theta4() {
   Eigen::Matrix<double, 3, 4> th;
-  const Eigen::Vector4d pitch = saltus::paper_squat_pitch() + Eigen::Vector4d(0.03, -0.05, 0.04, -0.02);
+  const Eigen::Vector4d pitch =
+      saltus::paper_squat_pitch() + Eigen::Vector4d(0.03, -0.05, 0.04, -0.02);
   th.row(0) << 0.13, -0.07, 0.21, 0.05;
   th.row(1) = pitch.transpose();
   th.row(2) << -0.11, 0.17, 0.04, -0.19;
@@ -103,7 +103,9 @@ class StateGen {
  public:
   explicit StateGen(unsigned seed = 20120528u) : rng_(seed) {}
 
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
 
   /// U with |roll| <= 0.3, |yaw| <= 0.4, pitch in [-1.3, 1.3], X_1 within 0.1 m of the origin.
   template <int N>
@@ -142,7 +144,9 @@ class StateGen {
 template <int N>
 saltus::ModelTpl<double, N> make_chain(unsigned seed = 7u) {
   std::mt19937_64 rng(seed);
-  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto u = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   saltus::ModelTpl<double, N> m;
   for (int i = 0; i < N; ++i) {
     auto& b = m.bodies[i];
@@ -218,7 +222,8 @@ Eigen::Vector3d ref_com(const saltus::ModelTpl<double, N>& model, const RefPose<
   return c / m;
 }
 
-/// Fourth-order central difference of f at t = 0 with step h: (-f(2h) + 8f(h) - 8f(-h) + f(-2h))/12h.
+/// Fourth-order central difference of f at t = 0 with step h: (-f(2h) + 8f(h) - 8f(-h) +
+/// f(-2h))/12h.
 template <typename F>
 auto fd1(F&& f, double h) {
   using R = std::decay_t<decltype(f(0.0))>;
@@ -290,8 +295,8 @@ std::array<Eigen::Vector3d, N> ref_velocities(const saltus::ModelTpl<double, N>&
   for (int i = 0; i + 1 < N; ++i) {
     const Eigen::Vector3d wi = W.template segment<3>(3 + 3 * i);
     const Eigen::Vector3d wn = W.template segment<3>(6 + 3 * i);
-    V[i + 1] = V[i] + p.A[i] * wi.cross(model.bodies[i].s) -
-               p.A[i + 1] * wn.cross(model.bodies[i + 1].r);
+    V[i + 1] =
+        V[i] + p.A[i] * wi.cross(model.bodies[i].s) - p.A[i + 1] * wn.cross(model.bodies[i + 1].r);
   }
   return V;
 }
@@ -335,7 +340,8 @@ std::array<double, 2> free_body_residuals(const saltus::ModelTpl<double, N>& mod
   for (int i = 0; i < N; ++i) {
     const auto& b = model.bodies[i];
     const Eigen::Vector3d Gi = data.Gamma[i];
-    const Eigen::Vector3d Gn = i + 1 < N ? Eigen::Vector3d(data.Gamma[i + 1]) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d Gn =
+        i + 1 < N ? Eigen::Vector3d(data.Gamma[i + 1]) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d a = acc.template segment<3>(3 * i);
     const Eigen::Vector3d tr = b.mass * a - (b.mass * model.gravity + Gi - Gn);
     const Eigen::Matrix3d A = data.A[i];
