@@ -50,9 +50,11 @@ struct DataTpl {
   MatrixW M;                         ///< M = Ha' J Ha (mass_matrix)
   VectorW rhs;                       ///< Ha'(f + N + G) - Ha' J Hb (generalized_forces)
   std::array<Vector3<Scalar>, N> F;  ///< G_i - m_i Hb_i, N
-  Eigen::LLT<MatrixW> llt;           ///< Cholesky factor of M
-  Eigen::Matrix<Scalar, kDof, 3> MinvHd;
-  Matrix3<Scalar> S;       ///< Hd' M^-1 Hd (contact Schur complement)
+  Eigen::LLT<MatrixW> llt;           ///< Cholesky factor of M (impulses)
+  /// The 3N x 3N system left for dOmega/dt once V_1 is eliminated (solve_dynamics), and its
+  /// Cholesky factor.
+  Eigen::Matrix<Scalar, 3 * N, 3 * N> M_reduced;
+  Eigen::LLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
   VectorW Wdot;            ///< dW/dt
   Vector3<Scalar> Gamma1;  ///< Gamma_1: force of the ground on the toe, inertial, N
   /// Gamma_i, i = 1..N: force body i-1 exerts on body i at r_i (Gamma[0] = Gamma_1), inertial, N.

@@ -69,34 +69,62 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Sc
 }
 
 /// dW/dt (and Gamma_1 when pinned) for the state whose kinematics data already holds
-/// (forward_kinematics), under link torques N_i (3 x N, body frames). In contact the 18 x 18
-/// system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] is solved through the Schur complement
-/// S = Hd' M^-1 Hd. Returns data.Wdot.
+/// (forward_kinematics), under link torques N_i (3 x N, body frames). Returns data.Wdot.
+///
+/// Both modes solve a 3N x 3N system for the angular accelerations, eliminating V_1:
+/// - flight: M_00 = m I, so dOmega/dt solves (M_ww - M_w0 M_0w / m) dOmega/dt = rhs_w - M_w0
+/// rhs_0/m
+///   and dV_1/dt = (rhs_0 - M_0w dOmega/dt) / m;
+/// - contact: the pin gives V_1 = B Omega_1 with B = A_1 r~_1, so W = T Omega and
+///   dV_1/dt = B dOmega_1/dt + He. Since T' Hd = 0, Gamma_1 drops out of T'(M dW/dt - rhs) = 0,
+///   leaving (T' M T) dOmega/dt = T'(rhs - M [He; 0]); then Gamma_1 = (M dW/dt - rhs)_0. This is
+///   the 18 x 18 system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] of eqs. 15-18, solved exactly.
 template <typename Scalar, int N, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar, N>& model,
                                                            DataTpl<Scalar, N>& data,
                                                            const Eigen::MatrixBase<DN>& Ni,
                                                            Contact contact) {
+  constexpr int kW = 3 * N;
   mass_matrix(model, data);
   generalized_forces(model, data, Ni);
-  data.llt.compute(data.M);
-  data.Wdot = data.llt.solve(data.rhs);
+  const Scalar m = model.total_mass();
+  const auto& M = data.M;
+  const auto M0w = M.template block<3, kW>(0, 3);  // = M_w0'
+  const auto Mww = M.template block<kW, kW>(3, 3);
+  const Vector3<Scalar> rhs0 = data.rhs.template head<3>();
+  auto& Mr = data.M_reduced;
+  Eigen::Matrix<Scalar, kW, 1> rr;
   if (contact == Contact::flight) {
-    data.Gamma1.setZero();
+    Mr = Mww;
+    Mr.noalias() -= (M0w.transpose() * M0w) / m;
+    rr = data.rhs.template tail<kW>();
+    rr.noalias() -= M0w.transpose() * rhs0 / m;
+  } else {
+    const Matrix3<Scalar> B = data.A[0] * skew(model.bodies[0].r);
+    const Vector3<Scalar> He = He_vector(model, data);
+    const Eigen::Matrix<Scalar, 3, kW> BtM0w = B.transpose() * M0w;
+    Mr = Mww;
+    Mr.template topRows<3>() += BtM0w;
+    Mr.template leftCols<3>() += BtM0w.transpose();
+    Mr.template topLeftCorner<3, 3>().noalias() += m * (B.transpose() * B);
+    rr = data.rhs.template tail<kW>();
+    rr.noalias() -= M0w.transpose() * He;
+    rr.template head<3>().noalias() += B.transpose() * (rhs0 - m * He);
+    data.llt_reduced.compute(Mr);
+    data.Wdot.template tail<kW>() = data.llt_reduced.solve(rr);
+    Vector3<Scalar> v1dot = He;
+    v1dot.noalias() += B * data.Wdot.template segment<3>(3);
+    data.Wdot.template head<3>() = v1dot;
+    data.Gamma1 = m * v1dot - rhs0;
+    data.Gamma1.noalias() += M0w * data.Wdot.template tail<kW>();
     return data.Wdot;
   }
-  const Matrix3<Scalar> r1A1t = skew(model.bodies[0].r) * data.A[0].transpose();  // Hd rows 3..5
-  Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd;
-  Hd.setZero();
-  Hd.template topRows<3>().setIdentity();
-  Hd.template middleRows<3>(3) = r1A1t;
-  data.MinvHd = data.llt.solve(Hd);
-  data.S = data.MinvHd.template topRows<3>();
-  data.S.noalias() += r1A1t.transpose() * data.MinvHd.template middleRows<3>(3);
-  Vector3<Scalar> resid = He_vector(model, data) - data.Wdot.template head<3>();
-  resid.noalias() -= r1A1t.transpose() * data.Wdot.template segment<3>(3);
-  data.Gamma1 = data.S.llt().solve(resid);
-  data.Wdot.noalias() += data.MinvHd * data.Gamma1;
+  data.llt_reduced.compute(Mr);
+  data.Wdot.template tail<kW>() = data.llt_reduced.solve(rr);
+  Vector3<Scalar> v1dot = rhs0;
+  v1dot.noalias() -= M0w * data.Wdot.template tail<kW>();
+  data.Wdot.template head<3>() = v1dot / m;
+  data.Gamma1.setZero();
   return data.Wdot;
 }
 
