@@ -86,7 +86,11 @@ class JumpRun {
   void enter_phase(Phase p, double t);
   void collect_stats();
   Event advance(double t_target);
-  void record(double t);
+  /// Appends the sample at t; false (and status error) if the state is not finite.
+  bool record(double t);
+  /// record(t) unless the last sample already is (t, phase); evaluates the state either way.
+  bool record_once(double t);
+  void fail_nonfinite(double t);
   void energise(double t);
   void fail(int flag, double t);
   std::string where(double t) const;
@@ -169,7 +173,13 @@ int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
 int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
-  if (!run->evaluate(t, yv)) return 1;
+  if (run->contact()) {
+    if (!run->evaluate(t, yv)) return 1;  // the contact force needs the dynamics
+  } else {
+    // In the air every root function is kinematic.
+    const Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
+    forward_kinematics(run->model_, run->data_, U, W);
+  }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
   g[0] = com.z() - run->sc_.fall.com_below;
@@ -262,9 +272,25 @@ void JumpRun::fail(int flag, double t) {
   stop_requested_ = true;
 }
 
-void JumpRun::record(double t) {
+bool JumpRun::record_once(double t) {
+  const auto& tr = result_.trajectory;
+  if (tr.empty() || tr.back().t != t || tr.back().phase != phase_) return record(t);
+  return evaluate(t, N_VGetArrayPointer(y_));
+}
+
+void JumpRun::fail_nonfinite(double t) {
+  auto& s = result_.summary;
+  s.status = Status::error;
+  s.message = "the state or the dynamics became non-finite (NaN or Inf) " + where(t);
+  stop_requested_ = true;
+}
+
+bool JumpRun::record(double t) {
   const double* y = N_VGetArrayPointer(y_);
-  evaluate(t, y);
+  if (!evaluate(t, y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
+    fail_nonfinite(t);
+    return false;
+  }
   Sample smp;
   smp.t = t;
   smp.phase = phase_;
@@ -301,6 +327,7 @@ void JumpRun::record(double t) {
   }
   s.final_time = t;
   result_.trajectory.push_back(std::move(smp));
+  return true;
 }
 
 void JumpRun::energise(double t) {
@@ -365,7 +392,7 @@ Event JumpRun::advance(double t_target) {
     if (flag == CV_ROOT_RETURN) {
       int found[4] = {0, 0, 0, 0};
       CVodeGetRootInfo(mem_, found);
-      record(t);
+      if (!record(t)) return Event::failed;
       if (found[0] || found[1]) return Event::fall;
       if (contact()) {
         if (found[2]) return Event::liftoff;
@@ -383,11 +410,7 @@ Event JumpRun::advance(double t_target) {
     // Reached tout.
     const bool on_grid = tout == t_grid;
     if (on_grid) ++next_output_;
-    if (on_grid || tout == t_target) {
-      if (result_.trajectory.empty() || result_.trajectory.back().t != t ||
-          result_.trajectory.back().phase != phase_)
-        record(t);
-    }
+    if ((on_grid || tout == t_target) && !record_once(t)) return Event::failed;
     if (tout == t_target) return Event::reached;
   }
 }
@@ -412,12 +435,11 @@ JumpResult JumpRun::run() {
   t_energise_ = std::min(sc_.squat.duration, t_end);
   phase_ = Phase::squat;
   enter_phase(Phase::squat, 0.0);
-  record(0.0);
   next_output_ = 1;
 
   // A contact phase starts by checking the contact force it inherits.
   auto check_contact_start = [&](double t) -> Event {
-    evaluate(t, N_VGetArrayPointer(y_));
+    if (stop_requested_ || !record_once(t)) return Event::failed;
     const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
     if (gz <= 0.0) return Event::liftoff;
     if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
@@ -431,7 +453,6 @@ JumpResult JumpRun::run() {
     // Energise at the end of the squat.
     energise(t);
     enter_phase(Phase::liftoff, t);
-    record(t);
     ev = check_contact_start(t);
   }
   // Contact (lift-off) until the force vanishes, with pulse edges as stop times.
@@ -449,12 +470,11 @@ JumpResult JumpRun::run() {
     s.liftoff_time = t;
     const double* yv = N_VGetArrayPointer(y_);
     s.contact_impulse_z = yv[kImpulse + 2];
-    evaluate(t, yv);
-    s.com_takeoff_velocity = com_velocity(model_, data_);
-    s.momentum_gain_z = linear_momentum(model_, data_).z() - pz0_;
+    const Sample& at_liftoff = result_.trajectory.back();
+    s.com_takeoff_velocity = at_liftoff.com_v;
+    s.momentum_gain_z = model_.total_mass() * at_liftoff.com_v.z() - pz0_;
     enter_phase(Phase::airborne, t);
-    record(t);
-    ev = Event::reached;
+    ev = record(t) ? Event::reached : Event::failed;
     while (ev == Event::reached && t < t_end && !stop_requested_) {
       const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
       ev = advance(edge);
