@@ -551,9 +551,9 @@ void Reader::read_bodies(const Field& f, Model& model) {
 
 void Reader::read_squat(const Field& f, SquatSpec& squat) {
   const Fields fs = fields(f, {"pitch", "roll", "yaw", "omega", "duration"});
-  if (auto* x = get(fs, "pitch")) vec4(*x, any(), "rad", squat.pitch);
+  if (auto* x = get(fs, "pitch")) vec4(*x, abs_le(10), "rad", squat.pitch);
   if (auto* x = get(fs, "roll")) vec4(*x, abs_lt(1.5), "rad", squat.roll);
-  if (auto* x = get(fs, "yaw")) vec4(*x, any(), "rad", squat.yaw);
+  if (auto* x = get(fs, "yaw")) vec4(*x, abs_le(10), "rad", squat.yaw);
   if (auto* x = get(fs, "omega")) {
     const std::string rule =
         "must be a list of 4 lists [roll, pitch, yaw] in rad/s (body frames), one per body";
@@ -562,7 +562,7 @@ void Reader::read_squat(const Field& f, SquatSpec& squat) {
     } else {
       for (std::size_t i = 0; i < 4; ++i) {
         Vector3<double> w;
-        if (vec3(element(*x, x->node[i], i), any(), "rad/s", w, " [roll, pitch, yaw]"))
+        if (vec3(element(*x, x->node[i], i), abs_le(1e3), "rad/s", w, " [roll, pitch, yaw]"))
           squat.omega.col(static_cast<Eigen::Index>(i)) = w;
       }
     }
@@ -785,7 +785,7 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
     const char* axes[3] = {"roll", "pitch", "yaw"};
     for (int a = 0; a < 3; ++a) {
       Eigen::Vector4d v;
-      if (auto* d = get(ds, axes[a]); d && vec4(*d, any(), "rad", v))
+      if (auto* d = get(ds, axes[a]); d && vec4(*d, abs_le(10), "rad", v))
         c.desired_after_squat.row(a) = v.transpose();
     }
   }
@@ -892,6 +892,13 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
               "joint_torques");
       }
     }
+    if (s.stop.time / s.integrator.output_step > 1e6) {
+      const Field* step = get(integ_fields, "output_step");
+      const Pos at = step ? step->at : (integrator ? integrator->key_at : Pos{});
+      sink_.error(at, "integrator.output_step",
+                  "must give at most 1e6 output samples: stop.time / output_step = " +
+                      fmt(s.stop.time / s.integrator.output_step));
+    }
     if (s.integrator.output_step > s.stop.time / 10) {
       const Field* step = get(integ_fields, "output_step");
       const Pos at = step ? step->at : (integrator ? integrator->key_at : Pos{});
@@ -954,7 +961,14 @@ std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(depth)) {
+    // Two documents are enough to know the file is not one scenario; stopping there also avoids
+    // yaml-cpp 0.7 handing back the same broken document forever (a file starting with ',').
+    int handled = 0;
+    while (handled < 2 && parser.HandleNextDocument(depth)) ++handled;
+    if (handled == 2 && depth.documents < 2) {
+      sink.error(Pos{1, 1}, "",
+                 "not a YAML mapping of scenario keys (the parser found no document)");
+      return sink.take();
     }
   } catch (const YAML::Exception& e) {
     if (!depth.too_deep) {
