@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Build, then run the test suite. Arguments go to ctest, e.g. scripts/test.sh -L unit
+# Build, then run the test suite; then the same suite under AddressSanitizer + UBSan in
+# ./build-asan (without the valgrind memcheck test: valgrind and ASan do not mix).
+# Arguments go to both ctest runs, e.g. scripts/test.sh -L unit
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -7,3 +9,7 @@ cd "$ROOT"
 
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 "$@"
+
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=ON
+cmake --build build-asan -j"$(nproc)"
+ctest --test-dir build-asan --output-on-failure -j2 -LE memcheck "$@"
