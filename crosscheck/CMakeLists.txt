@@ -1,0 +1,37 @@
+# Cross-check of saltus against an independent Simbody model of the same four-body chain.
+# Optional: skipped (with a status message) when Simbody is not installed. Wired in from the
+# top-level CMakeLists.txt (add_subdirectory(crosscheck)).
+find_package(Simbody CONFIG QUIET)
+if(NOT Simbody_FOUND OR NOT TARGET SimTKsimbody)
+  message(STATUS "saltus: Simbody not found; the Simbody cross-check (crosscheck/) is skipped")
+  return()
+endif()
+message(STATUS "saltus: Simbody ${Simbody_VERSION} found; building the cross-check (crosscheck/)")
+
+# The Simbody side, C++17: Simbody 3.7's headers do not compile as C++20 (ambiguous reversed
+# operator== of SimTK_DEFINE_UNIQUE_INDEX_TYPE), so this library links no saltus target (whose
+# cxx_std_20 would propagate) and exposes only Eigen types (simbody_model.hpp).
+add_library(saltus_simbody STATIC simbody_model.cpp)
+set_target_properties(saltus_simbody PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                                CXX_EXTENSIONS OFF)
+target_include_directories(saltus_simbody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(saltus_simbody PUBLIC Eigen3::Eigen
+                                     PRIVATE SimTKsimbody SimTKmath SimTKcommon
+                                             $<BUILD_INTERFACE:saltus_warnings>)
+
+if(SALTUS_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(${PROJECT_SOURCE_DIR}/cmake/SaltusTesting.cmake)
+  saltus_add_test(NAME crosscheck_test SOURCES crosscheck_test.cpp LABELS crosscheck TIMEOUT 600)
+  target_link_libraries(crosscheck_test PRIVATE saltus::saltus saltus_simbody)  # order: see below
+endif()
+
+# Timing and accuracy of both engines on the paper jump segment: build/crosscheck/simbody_bench.
+# (bench/CMakeLists.txt builds a fixed list of Google Benchmark targets, so this lives here.)
+add_executable(simbody_bench simbody_bench.cpp)
+# saltus::saltus FIRST: libSimTKmath exports its own, older copy of SUNDIALS' N_Vector and dense
+# routines (N_VNew_Serial, ...), which interpose on the system SUNDIALS that saltus's CVODE uses
+# if the SimTK libraries come first in the executable's DT_NEEDED list (CVODE then fails with
+# "out of memory (dense linear solver)").
+target_link_libraries(simbody_bench PRIVATE saltus::saltus saltus_simbody
+                                            $<BUILD_INTERFACE:saltus_warnings>)

@@ -1,0 +1,315 @@
+// saltus against an independent Simbody model of the same chain (crosscheck/simbody_model.hpp).
+//
+// Tolerance: every compared quantity (CoG of each body and of the whole body, each body's
+// rotation matrix, the contact force Gamma_1) must agree to 1e-6 relative:
+//   |a_simbody - a_saltus| <= 1e-6 * max(|a_saltus|, 1)
+// i.e. relative to the norm of the value, and absolute 1e-6 for values near zero (norm < 1 in
+// SI units). Both engines integrate at tight tolerances (saltus: fixed-step RK4 at dt = 1e-5, or
+// CVODE via saltus::simulate at rtol 1e-12; Simbody: RungeKuttaMerson at accuracy 1e-12 and
+// constraint tolerance 1e-12), so the measured differences are far below the tolerance; they are
+// printed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "saltus/core.hpp"
+#include "saltus/jump/analysis.hpp"
+#include "saltus/jump/simulator.hpp"
+#include "saltus_bridge.hpp"
+#include "simbody_model.hpp"
+
+namespace {
+
+using namespace saltus;
+using namespace saltus::crosscheck;
+
+constexpr double kTol = 1e-6;  // relative (absolute below norm 1)
+
+double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / std::max(b.norm(), 1.0);
+}
+
+/// Largest differences seen per quantity.
+struct MaxDiff {
+  double cog = 0, com = 0, rot = 0, gamma = 0;
+  void print(const char* name) const {
+    std::printf(
+        "[%s] max differences: body CoG %.3e, whole CoG %.3e, rotation %.3e, Gamma_1 %.3e\n",
+        name, cog, com, rot, gamma);
+  }
+};
+
+/// Compares saltus's state (U, W), with its Gamma_1, against Simbody's current state.
+void compare(const Model& model, const SimbodyChain& chain, const Vec15& U, const Vec15& W,
+             const Eigen::Vector3d& gamma_saltus, MaxDiff& md, const std::string& where) {
+  Data d(model);
+  forward_kinematics(model, d, U, W);
+  for (int i = 0; i < 4; ++i) {
+    const double e_cog = rel_diff(chain.body_cog(i), d.X[i]);
+    const double e_rot = rel_diff(chain.body_rotation(i), d.A[i]);
+    md.cog = std::max(md.cog, e_cog);
+    md.rot = std::max(md.rot, e_rot);
+    EXPECT_LE(e_cog, kTol) << where << " body " << i + 1 << " CoG";
+    EXPECT_LE(e_rot, kTol) << where << " body " << i + 1 << " rotation";
+  }
+  const double e_com = rel_diff(chain.system_cog(), center_of_mass(model, d));
+  md.com = std::max(md.com, e_com);
+  EXPECT_LE(e_com, kTol) << where << " whole-body CoG";
+  const Eigen::Vector3d g = chain.gamma1();
+  const double e_g = rel_diff(g, gamma_saltus);
+  md.gamma = std::max(md.gamma, e_g);
+  EXPECT_LE(e_g, kTol) << where << " Gamma_1: simbody " << g.transpose() << " saltus "
+                       << gamma_saltus.transpose();
+}
+
+/// saltus dynamics (passive, or under saltus's controller) integrated with classical RK4 (the toe
+/// re-pinned at every stage in contact, as saltus's simulator does).
+class SaltusRk4 {
+ public:
+  SaltusRk4(const Model& m, Contact c, const ControllerCommand* cmd = nullptr)
+      : model_(m), data_(m), contact_(c), cmd_(cmd) {}
+  void step(Vec15& U, Vec15& W, double h) {
+    Vec15 k1u, k1w, k2u, k2w, k3u, k3w, k4u, k4w;
+    f(U, W, k1u, k1w);
+    f(U + 0.5 * h * k1u, W + 0.5 * h * k1w, k2u, k2w);
+    f(U + 0.5 * h * k2u, W + 0.5 * h * k2w, k3u, k3w);
+    f(U + h * k3u, W + h * k3w, k4u, k4w);
+    U += h / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    W += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    if (contact_ == Contact::pinned) pin_toe(model_, U, W);
+  }
+  Eigen::Vector3d gamma(const Vec15& U, const Vec15& W) {
+    eval(U, W);
+    return data_.Gamma1;
+  }
+
+ private:
+  void eval(const Vec15& U, const Vec15& W) {
+    if (cmd_)
+      closed_loop_dynamics(model_, data_, muscles_, U, W, *cmd_, contact_, out_);
+    else
+      forward_dynamics(model_, data_, U, W, LinkTorques<double, 4>::Zero(), contact_);
+  }
+  void f(Vec15 U, Vec15 W, Vec15& dU, Vec15& dW) {
+    if (contact_ == Contact::pinned) pin_toe(model_, U, W);
+    eval(U, W);
+    dU = configuration_rates<double, 4>(U, W);
+    dW = data_.Wdot;
+  }
+  const Model& model_;
+  Data data_;
+  Contact contact_;
+  const ControllerCommand* cmd_;
+  Muscles muscles_ = paper_muscles();
+  ControllerOutput out_;
+};
+
+/// A general 3-D state: every body rolled, pitched and yawed, spinning about all three axes.
+void general_state(const Model& model, Vec15& U, Vec15& W, bool pinned) {
+  U.setZero();
+  W.setZero();
+  const double roll[4] = {0.08, -0.05, 0.06, -0.04};
+  const double pitch[4] = {0.15, -0.10, 0.20, -0.12};
+  const double yaw[4] = {0.10, -0.07, 0.05, 0.12};
+  const double wr[4] = {0.30, -0.20, 0.25, -0.15};
+  const double wp[4] = {-0.40, 0.50, -0.30, 0.35};
+  const double wy[4] = {0.20, 0.35, -0.25, 0.10};
+  for (int i = 0; i < 4; ++i) {
+    U.segment<3>(3 + 3 * i) << roll[i], pitch[i], yaw[i];
+    W.segment<3>(3 + 3 * i) << wr[i], wp[i], wy[i];
+  }
+  if (pinned) {
+    pin_toe(model, U, W);
+  } else {
+    U.head<3>() << 0.05, -0.02, 0.30;
+    W.head<3>() << 0.40, -0.30, 2.50;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+TEST(Crosscheck, AttitudeConventionAndInverse) {
+  const double vals[] = {-1.4, -0.7, -0.1, 0.0, 0.3, 1.2};
+  const double pitches[] = {-3.0, -1.5707963267948966, -1.178, 0.0, 0.9, 2.5};
+  for (double r : vals)
+    for (double p : pitches)
+      for (double y : vals) {
+        const Eigen::Vector3d th(r, p, y);
+        // the cross-check's own attitude() is saltus's attitude_matrix()
+        EXPECT_LE((attitude(th) - attitude_matrix(th)).norm(), 1e-15);
+        const Eigen::Vector3d back = angles_from_rotation(attitude_matrix(th));
+        EXPECT_LE((back - th).norm(), 1e-13) << th.transpose() << " -> " << back.transpose();
+      }
+}
+
+TEST(Crosscheck, PaperInertiasRejectedBySimbody) {
+  // SPEC section 1: the paper's leg and trunk moments break the triangle inequality; saltus
+  // warns, Simbody refuses (hence hemami_wyman_2012_physical() everywhere below).
+  EXPECT_FALSE(validate(hemami_wyman_2012()).empty());
+  EXPECT_TRUE(validate(hemami_wyman_2012_physical()).empty());
+  EXPECT_ANY_THROW(SimbodyChain(chain_params(hemami_wyman_2012()), {}));
+  EXPECT_NO_THROW(SimbodyChain(chain_params(hemami_wyman_2012_physical()), {}));
+}
+
+TEST(Crosscheck, StateRoundTrip) {
+  const Model model = hemami_wyman_2012_physical();
+  SimbodyChain chain(chain_params(model), {});
+  for (bool pinned : {true, false}) {
+    Vec15 U, W;
+    general_state(model, U, W, pinned);
+    chain.reset(U, W, pinned);
+    Vec15 U2, W2;
+    chain.to_saltus(U2, W2);
+    const double eu = (U2 - U).cwiseAbs().maxCoeff(), ew = (W2 - W).cwiseAbs().maxCoeff();
+    std::printf("round trip (%s): max |dU| %.2e, max |dW| %.2e\n", pinned ? "pinned" : "free",
+                eu, ew);
+    EXPECT_LE(eu, 1e-12) << (U2 - U).transpose();
+    EXPECT_LE(ew, 1e-12) << (W2 - W).transpose();
+    // Simbody's joints put every body where saltus's chain kinematics does.
+    Data d(model);
+    forward_kinematics(model, d, U, W);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_LE((chain.body_cog(i) - d.X[i]).norm(), 1e-12);
+      EXPECT_LE((chain.body_cog_velocity(i) - d.V[i]).norm(), 1e-12);
+      EXPECT_LE((chain.body_rotation(i) - d.A[i]).norm(), 1e-12);
+    }
+    if (pinned) {
+      EXPECT_LE(chain.contact_position_error().norm(), 1e-14);
+    }
+  }
+}
+
+TEST(Crosscheck, StaticContactForceSign) {
+  // The squat held by the squat controller is an exact equilibrium: Gamma_1 = weight upward.
+  const Model model = hemami_wyman_2012_physical();
+  Scenario sc = paper_impulse_scenario();
+  sc.model = model;
+  const ControllerCommand cmd = phase_command(sc, Phase::squat);
+  SimbodyOptions opt;
+  opt.torques = controller_fn(model, sc.control.muscles, cmd);
+  SimbodyChain chain(chain_params(model), opt);
+  const Vec15 U = pinned_pitch_posture<4>(model, paper_squat_pitch());
+  const Vec15 W = Vec15::Zero();
+  chain.reset(U, W, true);
+  const Eigen::Vector3d weight_up(0, 0, model.weight());
+  const Eigen::Vector3d raw = chain.raw_reaction_on_foot_ground();
+  std::printf("static squat: getBallReactionForceOnBody2 (in Ground) = (%.9f, %.9f, %.9f) N\n",
+              raw(0), raw(1), raw(2));
+  // SPEC: Simbody's reaction on body 2 has the opposite sign to Gamma_1.
+  EXPECT_LE((raw + weight_up).norm(), 1e-9 * model.weight());
+  EXPECT_LE((chain.gamma1() - weight_up).norm(), 1e-9 * model.weight());
+  // ... the accelerations vanish in Simbody too ...
+  EXPECT_LE(chain.max_abs_udot(), 1e-9);
+  // ... and the torques the custom force applies are saltus's.
+  Data d(model);
+  ControllerOutput out;
+  closed_loop_dynamics(model, d, sc.control.muscles, U, W, cmd, Contact::pinned, out);
+  EXPECT_LE((chain.applied_link_torques() - out.N).norm(), 1e-12 * out.N.norm());
+  EXPECT_LE((d.Gamma1 - weight_up).norm(), 1e-9 * model.weight());
+}
+
+/// cmd = nullptr: passive; otherwise saltus's controller in both engines.
+void run_3d(bool pinned, const char* name, const ControllerCommand* cmd = nullptr) {
+  const Model model = hemami_wyman_2012_physical();
+  SimbodyOptions opt;
+  if (cmd) opt.torques = controller_fn(model, paper_muscles(), *cmd);
+  SimbodyChain chain(chain_params(model), opt);
+  Vec15 U, W;
+  general_state(model, U, W, pinned);
+  SaltusRk4 rk4(model, pinned ? Contact::pinned : Contact::flight, cmd);
+  chain.reset(U, W, pinned);
+  MaxDiff md;
+  compare(model, chain, U, W, rk4.gamma(U, W), md, std::string(name) + " t=0");
+  const double h = 1e-5;
+  long step = 0;
+  for (int k = 1; k <= 6; ++k) {
+    const double t = 0.05 * k;
+    const long n = std::lround(t / h);
+    for (; step < n; ++step) rk4.step(U, W, h);
+    chain.step_to(t);
+    ASSERT_NEAR(chain.time(), t, 1e-14);
+    compare(model, chain, U, W, rk4.gamma(U, W), md, std::string(name) + " t=" + std::to_string(t));
+  }
+  md.print(name);
+  std::printf("[%s] Simbody: %ld steps; toe error %.2e m\n", name, chain.steps_taken(),
+              chain.contact_position_error().norm());
+}
+
+TEST(Crosscheck, PassiveContact3D) { run_3d(true, "passive contact"); }
+TEST(Crosscheck, PassiveFlight3D) { run_3d(false, "passive flight"); }
+
+// Not in the brief's list, but the paper jump below is pure pitch: this drives saltus's controller
+// about all three axes (after-squat gains, upright desired, Nc pinned), in contact and in flight.
+TEST(Crosscheck, ControlledContact3D) {
+  const ControllerCommand cmd = phase_command(paper_impulse_scenario(), Phase::liftoff);
+  run_3d(true, "controlled contact", &cmd);
+}
+TEST(Crosscheck, ControlledFlight3D) {
+  const ControllerCommand cmd = phase_command(paper_impulse_scenario(), Phase::liftoff);
+  run_3d(false, "controlled flight", &cmd);
+}
+
+TEST(Crosscheck, PaperImpulseThroughLiftoff) {
+  const Model model = hemami_wyman_2012_physical();
+  Scenario sc = paper_impulse_scenario();
+  sc.model = model;
+  sc.integrator.rtol = 1e-12;
+  sc.integrator.atol = 1e-14;
+  const JumpResult first = simulate(sc);
+  ASSERT_TRUE(first.summary.liftoff_time.has_value()) << first.summary.message;
+  const double t_lo = *first.summary.liftoff_time;
+  sc.stop.time = t_lo;
+  const JumpResult r = simulate(sc);
+  ASSERT_NE(r.summary.status, Status::error) << r.summary.message;
+
+  // Post-impulse sample: phase liftoff at t = 0.14.
+  std::size_t k0 = 0;
+  while (k0 < r.trajectory.size() && r.trajectory[k0].phase != Phase::liftoff) ++k0;
+  ASSERT_LT(k0, r.trajectory.size());
+  const Sample& s0 = r.trajectory[k0];
+  ASSERT_NEAR(s0.t, sc.squat.duration, 1e-12);
+  std::printf("saltus lift-off at t = %.9f s (%.3f ms after the impulse)\n", t_lo,
+              1e3 * (t_lo - s0.t));
+
+  const ControllerCommand cmd = phase_command(sc, Phase::liftoff);
+  ASSERT_EQ(cmd.gain_scale, 0.5);
+  ASSERT_TRUE(cmd.nc_pinned);
+  ASSERT_TRUE(cmd.desired.isZero());
+  SimbodyOptions opt;
+  opt.torques = controller_fn(model, sc.control.muscles, cmd);
+  SimbodyChain chain(chain_params(model), opt);
+  chain.reset(s0.U, s0.W, true, s0.t);
+  MaxDiff md;
+  compare(model, chain, s0.U, s0.W, s0.gamma1, md, "t=0.14");
+  double peak = s0.gamma1.norm();
+  int compared = 0;
+  for (std::size_t k = k0 + 1; k < r.trajectory.size(); ++k) {
+    const Sample& smp = r.trajectory[k];
+    if (smp.phase != Phase::liftoff) break;
+    peak = std::max(peak, smp.gamma1.norm());
+    // every 10 ms, and the last sample (lift-off)
+    const bool last = k + 1 == r.trajectory.size() || r.trajectory[k + 1].phase != Phase::liftoff;
+    const long ms = std::lround(smp.t * 1e3);
+    if (!last && (ms % 10 != 0 || std::abs(smp.t - ms * 1e-3) > 1e-12)) continue;
+    chain.step_to(smp.t);
+    compare(model, chain, smp.U, smp.W, smp.gamma1, md, "t=" + std::to_string(smp.t));
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+  // The last compared sample is the second run's lift-off (its root may land a few ulps of
+  // time before stop.time = the first run's lift-off time).
+  ASSERT_NEAR(chain.time(), t_lo, 1e-9);
+  const Eigen::Vector3d g_lo = chain.gamma1();
+  std::printf(
+      "Simbody Gamma_1 at saltus's lift-off time: (%.3e, %.3e, %.3e) N (peak |Gamma_1| %.1f N)\n",
+      g_lo(0), g_lo(1), g_lo(2), peak);
+  EXPECT_LE(std::abs(g_lo.z()), kTol * peak);
+  md.print("paper impulse to lift-off");
+  std::printf("Simbody: %ld steps, toe error %.2e m; %d comparison times\n", chain.steps_taken(),
+              chain.contact_position_error().norm(), compared);
+}
+
+}  // namespace

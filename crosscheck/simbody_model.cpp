@@ -1,0 +1,250 @@
+// The Simbody side of the cross-check. Compiled as C++17: Simbody 3.7's headers do not compile
+// as C++20 (see simbody_model.hpp).
+#include "simbody_model.hpp"
+
+#include <Simbody.h>
+
+#include <cmath>
+
+namespace saltus::crosscheck {
+
+using namespace SimTK;
+
+namespace {
+Eigen::Matrix3d to_eigen(const Mat33& m) {
+  Eigen::Matrix3d e;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e(r, c) = m(r, c);
+  return e;
+}
+Eigen::Vector3d to_eigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+Mat33 mat_to_simtk(const Eigen::Matrix3d& e) {
+  Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = e(r, c);
+  return m;
+}
+Vec3 to_simtk(const Eigen::Vector3d& v) { return Vec3(v(0), v(1), v(2)); }
+}  // namespace
+
+Eigen::Matrix3d attitude(const Eigen::Vector3d& t) {
+  const double cr = std::cos(t(0)), sr = std::sin(t(0));
+  const double cp = std::cos(t(1)), sp = std::sin(t(1));
+  const double cy = std::cos(t(2)), sy = std::sin(t(2));
+  Eigen::Matrix3d rx, ry, rz;
+  rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+  ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+  rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
+  return ry * rx * rz;
+}
+
+Eigen::Vector3d angles_from_rotation(const Eigen::Matrix3d& A) {
+  const double roll = std::atan2(-A(1, 2), std::hypot(A(1, 0), A(1, 1)));
+  const double pitch = std::atan2(A(0, 2), A(2, 2));
+  const double yaw = std::atan2(A(1, 0), A(1, 1));
+  return {roll, pitch, yaw};
+}
+
+struct SimbodyChain::Impl {
+  ChainParams params;
+  SimbodyOptions options;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  std::array<MobilizedBody, 4> bodies;
+  Constraint::Ball contact;
+  std::unique_ptr<Integrator> integ;
+  std::unique_ptr<TimeStepper> stepper;
+  mutable double liftoff_time = -1;
+
+  void set_state(State& state, const Vec15& U, const Vec15& W) const {
+    std::array<Eigen::Matrix3d, 4> A;
+    for (int i = 0; i < 4; ++i) A[i] = attitude(U.segment<3>(3 + 3 * i));
+    bodies[0].setQToFitTransform(
+        state, Transform(Rotation(mat_to_simtk(A[0]), true), to_simtk(U.head<3>())));
+    for (int i = 1; i < 4; ++i) {
+      const Eigen::Matrix3d R_FM = A[i - 1].transpose() * A[i];
+      bodies[i].setQToFitRotation(state, Rotation(mat_to_simtk(R_FM), true));
+    }
+    system.realize(state, Stage::Position);
+    const Eigen::Vector3d w1 = A[0] * W.segment<3>(3);
+    bodies[0].setUToFitVelocity(state, SpatialVec(to_simtk(w1), to_simtk(W.head<3>())));
+    for (int i = 1; i < 4; ++i) {
+      // w_FM in F (= parent axes): A_p' (A_c Omega_c) - Omega_p.
+      const Eigen::Vector3d w_rel =
+          A[i - 1].transpose() * (A[i] * W.segment<3>(3 + 3 * i)) - W.segment<3>(3 * i);
+      bodies[i].setUToFitAngularVelocity(state, to_simtk(w_rel));
+    }
+    system.realize(state, Stage::Velocity);
+  }
+
+  Eigen::Matrix3d rotation(const State& s, int i) const {
+    return to_eigen(bodies[i].getBodyRotation(s).asMat33());
+  }
+
+  void to_saltus(const State& s, Vec15& U, Vec15& W) const {
+    U.head<3>() = to_eigen(bodies[0].getBodyOriginLocation(s));
+    W.head<3>() = to_eigen(bodies[0].getBodyOriginVelocity(s));
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Matrix3d A = rotation(s, i);
+      U.segment<3>(3 + 3 * i) = angles_from_rotation(A);
+      W.segment<3>(3 + 3 * i) = A.transpose() * to_eigen(bodies[i].getBodyAngularVelocity(s));
+    }
+  }
+
+  Torques torques(const State& s) const {
+    Torques N = Torques::Zero();
+    if (!options.torques) return N;
+    Vec15 U, W;
+    to_saltus(s, U, W);
+    options.torques(U, W, N);
+    return N;
+  }
+
+  /// realize = false inside Acceleration-stage event triggers, which run while the system is
+  /// being realized (the matter subsystem's accelerations are then already available).
+  Eigen::Vector3d raw_reaction_ground(const State& s, bool realize = true) const {
+    if (contact.isDisabled(s)) return Eigen::Vector3d::Zero();
+    if (realize) system.realize(s, Stage::Acceleration);
+    return rotation(s, 0) * to_eigen(contact.getBallReactionForceOnBody2(s));
+  }
+  // getBallReactionForceOnBody2 has the opposite sign to Gamma_1 (SPEC section 1; checked
+  // against the static squat in crosscheck_test).
+  Eigen::Vector3d gamma1(const State& s) const { return -raw_reaction_ground(s); }
+};
+
+namespace {
+
+/// Simbody state -> saltus (U, W) -> torque callback -> Ground-frame body torques A_i N_i.
+class ControllerForce : public Force::Custom::Implementation {
+ public:
+  explicit ControllerForce(const SimbodyChain::Impl* impl) : impl_(impl) {}
+  void calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
+                 Vector&) const override {
+    if (!impl_->options.torques) return;
+    const Torques N = impl_->torques(state);
+    for (int i = 0; i < 4; ++i) {
+      const MobilizedBody& b = impl_->bodies[i];
+      bodyForces[b.getMobilizedBodyIndex()][0] +=
+          b.getBodyRotation(state) * to_simtk(Eigen::Vector3d(N.col(i)));
+    }
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  const SimbodyChain::Impl* impl_;
+};
+
+/// Disables the contact when Gamma_z falls through zero (lift-off).
+class LiftoffHandler : public TriggeredEventHandler {
+ public:
+  explicit LiftoffHandler(const SimbodyChain::Impl* impl)
+      : TriggeredEventHandler(Stage::Acceleration), impl_(impl) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+  }
+  Real getValue(const State& state) const override {
+    if (impl_->contact.isDisabled(state)) return 1.0;
+    return -impl_->raw_reaction_ground(state, false).z();  // Gamma_z
+  }
+  void handleEvent(State& state, Real, bool& shouldTerminate) const override {
+    impl_->contact.disable(state);
+    impl_->liftoff_time = state.getTime();
+    shouldTerminate = false;
+  }
+
+ private:
+  const SimbodyChain::Impl* impl_;
+};
+
+}  // namespace
+
+SimbodyChain::SimbodyChain(const ChainParams& params, SimbodyOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.params = params;
+  m.options = std::move(options);
+  Force::UniformGravity(m.forces, m.matter, to_simtk(params.gravity));
+  auto body_of = [&](int i) {
+    const Eigen::Vector3d& I = params.inertia[i];
+    return Body::Rigid(MassProperties(params.mass[i], Vec3(0), Inertia(I(0), I(1), I(2))));
+  };
+  m.bodies[0] = MobilizedBody::Free(m.matter.Ground(), Transform(), body_of(0), Transform());
+  for (int i = 1; i < 4; ++i)
+    m.bodies[i] = MobilizedBody::Ball(m.bodies[i - 1], Transform(to_simtk(params.s[i - 1])),
+                                      body_of(i), Transform(to_simtk(params.r[i])));
+  m.contact = Constraint::Ball(m.matter.Ground(), Vec3(0), m.bodies[0], to_simtk(params.r[0]));
+  Force::Custom(m.forces, new ControllerForce(impl_.get()));
+  if (m.options.liftoff_event) m.system.addEventHandler(new LiftoffHandler(impl_.get()));
+  m.system.realizeTopology();
+}
+
+SimbodyChain::~SimbodyChain() = default;
+
+void SimbodyChain::reset(const Vec15& U, const Vec15& W, bool contact, double t) {
+  Impl& m = *impl_;
+  State state = m.system.getDefaultState();
+  if (contact)
+    m.contact.enable(state);
+  else
+    m.contact.disable(state);
+  m.system.realize(state, Stage::Instance);
+  state.setTime(t);
+  m.set_state(state, U, W);
+  m.liftoff_time = -1;
+  m.stepper.reset();
+  if (m.options.integrator == SimbodyIntegrator::cpodes)
+    m.integ = std::make_unique<CPodesIntegrator>(m.system, CPodes::BDF, CPodes::Newton);
+  else
+    m.integ = std::make_unique<RungeKuttaMersonIntegrator>(m.system);
+  m.integ->setAccuracy(m.options.accuracy);
+  m.integ->setConstraintTolerance(m.options.constraint_tolerance);
+  m.integ->setAllowInterpolation(m.options.allow_interpolation);
+  m.stepper = std::make_unique<TimeStepper>(m.system, *m.integ);
+  m.stepper->setReportAllSignificantStates(false);
+  m.stepper->initialize(state);
+}
+
+void SimbodyChain::step_to(double t) { impl_->stepper->stepTo(t); }
+
+double SimbodyChain::time() const { return impl_->integ->getTime(); }
+bool SimbodyChain::in_contact() const {
+  return !impl_->contact.isDisabled(impl_->integ->getState());
+}
+void SimbodyChain::to_saltus(Vec15& U, Vec15& W) const {
+  impl_->to_saltus(impl_->integ->getState(), U, W);
+}
+Eigen::Vector3d SimbodyChain::body_cog(int i) const {
+  return to_eigen(impl_->bodies[i].getBodyOriginLocation(impl_->integ->getState()));
+}
+Eigen::Vector3d SimbodyChain::body_cog_velocity(int i) const {
+  return to_eigen(impl_->bodies[i].getBodyOriginVelocity(impl_->integ->getState()));
+}
+Eigen::Vector3d SimbodyChain::system_cog() const {
+  return to_eigen(impl_->matter.calcSystemMassCenterLocationInGround(impl_->integ->getState()));
+}
+Eigen::Matrix3d SimbodyChain::body_rotation(int i) const {
+  return impl_->rotation(impl_->integ->getState(), i);
+}
+Eigen::Vector3d SimbodyChain::gamma1() const { return impl_->gamma1(impl_->integ->getState()); }
+Eigen::Vector3d SimbodyChain::raw_reaction_on_foot_ground() const {
+  return impl_->raw_reaction_ground(impl_->integ->getState());
+}
+Eigen::Vector3d SimbodyChain::contact_position_error() const {
+  const State& s = impl_->integ->getState();
+  if (impl_->contact.isDisabled(s)) return Eigen::Vector3d::Zero();
+  return to_eigen(impl_->contact.getPositionErrors(s));
+}
+double SimbodyChain::max_abs_udot() const {
+  const State& s = impl_->integ->getState();
+  impl_->system.realize(s, Stage::Acceleration);
+  return s.getUDot().normInf();
+}
+Torques SimbodyChain::applied_link_torques() const {
+  return impl_->torques(impl_->integ->getState());
+}
+long SimbodyChain::steps_taken() const { return impl_->integ->getNumStepsTaken(); }
+double SimbodyChain::liftoff_time() const { return impl_->liftoff_time; }
+
+}  // namespace saltus::crosscheck
