@@ -1,0 +1,79 @@
+// Forward-dynamics right-hand side (forward_kinematics + mass matrix + Cholesky, and the contact
+// Schur complement when pinned) for chains of N = 2, 3, 4, 6, 8 bodies, double, general 3-D
+// states (non-zero roll, pitch and yaw on every body and every velocity component non-zero).
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <string>
+
+#include "saltus/core.hpp"
+
+namespace {
+
+/// A chain of N bodies: the paper's four for N = 4, otherwise generic links of similar size.
+template <int N>
+saltus::ModelTpl<double, N> chain_model() {
+  if constexpr (N == 4) {
+    return saltus::hemami_wyman_2012();
+  } else {
+    saltus::ModelTpl<double, N> m;
+    for (int i = 0; i < N; ++i) {
+      auto& b = m.bodies[i];
+      b.name = "body" + std::to_string(i + 1);
+      b.mass = 2.0 + 4.0 * i;
+      b.inertia = saltus::Vector3<double>(0.20 + 0.02 * i, 0.18 + 0.01 * i, 0.10 + 0.01 * i);
+      b.r = saltus::Vector3<double>(0.01, 0.0, -0.20);
+      b.s = saltus::Vector3<double>(0.0, 0.01, 0.20);
+    }
+    return m;
+  }
+}
+
+template <int N>
+void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
+  const auto model = chain_model<N>();
+  saltus::DataTpl<double, N> data(model);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> ang(-1.0, 1.0), rate(-3.0, 3.0);
+  saltus::VectorU<double, N> U, W;
+  for (int k = 0; k < U.size(); ++k) {
+    U(k) = ang(rng);
+    W(k) = rate(rng);
+  }
+  for (int i = 0; i < N; ++i) U(3 + 3 * i + saltus::kRoll) *= 0.5;  // keep |roll| < pi/2
+  saltus::LinkTorques<double, N> Ni;
+  for (int k = 0; k < Ni.size(); ++k) Ni(k) = 10.0 * ang(rng);
+  if (contact == saltus::Contact::pinned) saltus::pin_toe(model, U, W);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(U.data());
+    const auto& wd = saltus::forward_dynamics(model, data, U, W, Ni, contact);
+    benchmark::DoNotOptimize(wd.data());
+    benchmark::DoNotOptimize(data.Gamma1.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["dof"] = 3 + 3 * N;
+}
+
+template <int N>
+void register_n() {
+  const std::string n = std::to_string(N);
+  benchmark::RegisterBenchmark(("ForwardDynamics/pinned/N:" + n).c_str(), BM_ForwardDynamics<N>,
+                               saltus::Contact::pinned);
+  benchmark::RegisterBenchmark(("ForwardDynamics/flight/N:" + n).c_str(), BM_ForwardDynamics<N>,
+                               saltus::Contact::flight);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_n<2>();
+  register_n<3>();
+  register_n<4>();
+  register_n<6>();
+  register_n<8>();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,350 @@
+// Parameter sweeps over a scenario file's YAML tree (see saltus/jump/sweep.hpp).
+#include "saltus/jump/sweep.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <system_error>
+#include <thread>
+
+#include "saltus/io/scenario_yaml.hpp"
+#include "saltus/jump/simulator.hpp"
+
+namespace saltus {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+bool parse_double(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (*b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(v);
+}
+
+bool parse_index(const std::string& s, std::size_t& v) {
+  if (s.empty() || s.size() > 9) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  v = std::stoul(s);
+  return true;
+}
+
+/// Shortest text that reads back as exactly v.
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  // A plain YAML scalar "1e+03" reads as a number; keep the text as to_chars gives it.
+  return s;
+}
+
+/// Sets the node at parts[i..] below `node` to `text` (a plain scalar). Missing map keys are
+/// created; a list index out of range or a path through a scalar is a SweepError.
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+              const std::string& text, const std::string& key) {
+  const std::string& k = parts[i];
+  const bool last = i + 1 == parts.size();
+  std::string where = parts[0];
+  for (std::size_t j = 1; j < i; ++j) where += "." + parts[j];
+  if (node.IsSequence()) {
+    std::size_t idx = 0;
+    if (!parse_index(k, idx))
+      throw SweepError("--vary " + key + ": '" + where + "' is a list, '" + k +
+                       "' is not an index");
+    if (idx >= node.size())
+      throw SweepError("--vary " + key + ": index " + k + " is past the end of '" + where +
+                       "' (" + std::to_string(node.size()) + " elements)");
+    if (last) {
+      node[idx] = text;
+    } else {
+      set_path(node[idx], parts, i + 1, text, key);
+    }
+    return;
+  }
+  if (node.IsMap() || node.IsNull()) {
+    if (last) {
+      node[k] = text;
+      return;
+    }
+    if (!node[k] || node[k].IsNull()) node[k] = YAML::Node(YAML::NodeType::Map);
+    set_path(node[k], parts, i + 1, text, key);
+    return;
+  }
+  throw SweepError("--vary " + key + ": '" + where + "' is a scalar, it has no element '" + k +
+                   "'");
+}
+
+std::vector<std::size_t> grid_index(const std::vector<SweepAxis>& axes, std::size_t index) {
+  std::vector<std::size_t> idx(axes.size());
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const auto n = static_cast<std::size_t>(axes[a].count);
+    idx[a] = index % n;
+    index /= n;
+  }
+  return idx;
+}
+
+std::vector<double> grid_values(const std::vector<SweepAxis>& axes, std::size_t index) {
+  const auto idx = grid_index(axes, index);
+  std::vector<double> v(axes.size());
+  for (std::size_t a = 0; a < axes.size(); ++a) v[a] = sweep_values(axes[a])[idx[a]];
+  return v;
+}
+
+std::string read_file(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SweepError("cannot open scenario file '" + file + "'");
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (!in.good() && !in.eof()) throw SweepError("cannot read scenario file '" + file + "'");
+  return os.str();
+}
+
+SweepRow run_point(const Scenario& sc) {
+  SweepRow row;
+  try {
+    const JumpResult r = simulate(sc);
+    const auto& s = r.summary;
+    row.status = to_string(s.status);
+    row.message = s.message;
+    row.liftoff_time = s.liftoff_time;
+    row.apex_time = s.apex_time;
+    row.foot_rise = s.foot_rise;
+    row.com_apex = s.com_apex;
+    row.peak_contact_force_x = s.peak_contact_force.x();
+    row.peak_contact_force_z = s.peak_contact_force.z();
+  } catch (const std::exception& e) {
+    row.status = to_string(Status::error);
+    row.message = e.what();
+  } catch (...) {
+    row.status = to_string(Status::error);
+    row.message = "unknown exception";
+  }
+  return row;
+}
+
+std::string csv_quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string csv_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+SweepAxis parse_sweep_axis(const std::string& spec) {
+  const auto eq = spec.rfind('=');
+  if (eq == std::string::npos)
+    throw SweepError("bad --vary '" + spec + "': expected KEY=START:STOP:COUNT");
+  SweepAxis a;
+  a.key = spec.substr(0, eq);
+  if (a.key.empty()) throw SweepError("bad --vary '" + spec + "': empty KEY");
+  for (const auto& part : split(a.key, '.'))
+    if (part.empty())
+      throw SweepError("bad --vary '" + spec + "': KEY '" + a.key + "' has an empty component");
+  const auto nums = split(spec.substr(eq + 1), ':');
+  if (nums.size() != 3)
+    throw SweepError("bad --vary '" + spec + "': expected KEY=START:STOP:COUNT");
+  if (!parse_double(nums[0], a.start))
+    throw SweepError("bad --vary '" + spec + "': START '" + nums[0] + "' is not a finite number");
+  if (!parse_double(nums[1], a.stop))
+    throw SweepError("bad --vary '" + spec + "': STOP '" + nums[1] + "' is not a finite number");
+  std::size_t n = 0;
+  if (!parse_index(nums[2], n) || n < 1 || n > 1000000)
+    throw SweepError("bad --vary '" + spec + "': COUNT '" + nums[2] +
+                     "' must be an integer in [1, 1000000]");
+  a.count = static_cast<int>(n);
+  return a;
+}
+
+std::vector<double> sweep_values(const SweepAxis& axis) {
+  if (axis.count <= 1) return {axis.start};
+  std::vector<double> v(static_cast<std::size_t>(axis.count));
+  const double n = axis.count - 1;
+  for (int i = 0; i < axis.count; ++i) v[i] = axis.start + (axis.stop - axis.start) * (i / n);
+  v.front() = axis.start;
+  v.back() = axis.stop;
+  return v;
+}
+
+std::size_t sweep_size(const std::vector<SweepAxis>& axes) {
+  std::size_t n = 1;
+  for (const auto& a : axes) n *= static_cast<std::size_t>(std::max(a.count, 1));
+  return n;
+}
+
+std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<SweepAxis>& axes,
+                             std::size_t index) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(scenario_text);
+  } catch (const YAML::Exception& e) {
+    throw SweepError(std::string("the scenario is not valid YAML: ") + e.what());
+  }
+  if (!root.IsMap()) throw SweepError("the scenario's top level is not a mapping");
+  const auto values = grid_values(axes, index);
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    set_path(root, split(axes[a].key, '.'), 0, shortest(values[a]), axes[a].key);
+  YAML::Emitter out;
+  out << root;
+  if (!out.good()) throw SweepError(std::string("cannot emit the YAML: ") + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepAxis>& axes,
+                      int threads, std::function<void(std::size_t, std::size_t)> progress) {
+  for (const auto& a : axes)
+    if (a.count < 1) throw SweepError("--vary " + a.key + ": COUNT must be >= 1");
+  const std::string text = read_file(scenario_file);
+  const std::size_t total = sweep_size(axes);
+
+  SweepResult result;
+  for (const auto& a : axes) result.keys.push_back(a.key);
+  result.rows.resize(total);
+
+  // Build and check every point's scenario first (serially: yaml-cpp work stays on this thread).
+  // A key path that cannot be set throws here, from point 0, before anything runs.
+  std::vector<std::optional<Scenario>> scenarios(total);
+  for (std::size_t k = 0; k < total; ++k) {
+    auto& row = result.rows[k];
+    row.values = grid_values(axes, k);
+    const std::string yaml = sweep_point_yaml(text, axes, k);
+    Scenario sc;
+    const auto diags =
+        check_scenario(yaml, scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
+    std::string errors;
+    for (const auto& d : diags)
+      if (d.severity == Diagnostic::Severity::error)
+        errors += (errors.empty() ? "" : "; ") + to_string(d);
+    if (!errors.empty()) {
+      row.status = "invalid";
+      row.message = errors;
+    } else {
+      scenarios[k] = std::move(sc);
+    }
+  }
+
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads),
+                                                   std::max<std::size_t>(total, 1)));
+  result.threads = threads;
+
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex mu;
+  std::condition_variable cv;
+  auto worker = [&] {
+    while (true) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= total) return;
+      if (scenarios[k]) {
+        SweepRow r = run_point(*scenarios[k]);
+        r.values = std::move(result.rows[k].values);
+        result.rows[k] = std::move(r);  // each worker writes only its own rows
+      }
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        ++done;
+      }
+      cv.notify_one();
+    }
+  };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads));
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    std::size_t reported = 0;
+    while (true) {
+      cv.wait(lock, [&] { return done != reported; });
+      reported = done;
+      const bool finished = reported == total;
+      if (progress) {
+        lock.unlock();
+        progress(reported, total);
+        lock.lock();
+      }
+      if (finished) break;
+    }
+  }
+  for (auto& t : pool) t.join();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result) {
+  std::ostringstream os;
+  for (const auto& k : result.keys)
+    os << (k.find_first_of(",\"\r\n") == std::string::npos ? k : csv_quote(k)) << ',';
+  os << "status,liftoff_time,apex_time,foot_rise,com_apex,peak_contact_force_x,"
+        "peak_contact_force_z,message\n";
+  auto opt = [](const std::optional<double>& v) { return v ? csv_number(*v) : std::string(); };
+  for (const auto& r : result.rows) {
+    for (double v : r.values) os << csv_number(v) << ',';
+    os << r.status << ',' << opt(r.liftoff_time) << ',' << opt(r.apex_time) << ','
+       << csv_number(r.foot_rise) << ',' << csv_number(r.com_apex) << ','
+       << csv_number(r.peak_contact_force_x) << ',' << csv_number(r.peak_contact_force_z) << ','
+       << csv_quote(r.message) << '\n';
+  }
+  std::filesystem::path tmp = path;
+  tmp += ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot create '" + tmp.string() + "'");
+    const std::string s = os.str();
+    out.write(s.data(), static_cast<std::streamsize>(s.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write '" + tmp.string() + "'");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ec2;
+    std::filesystem::remove(tmp, ec2);
+    throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() +
+                             "': " + ec.message());
+  }
+}
+
+}  // namespace saltus

@@ -1,0 +1,227 @@
+// Sweeps: --vary parsing, grid order and values, thread-count independence (and so
+// determinism), invalid grid points, and a small `saltus sweep` run.
+#include "saltus/jump/sweep.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "saltus/io/scenario_yaml.hpp"
+
+namespace fs = std::filesystem;
+using saltus::SweepAxis;
+using saltus::SweepError;
+
+namespace {
+
+const std::string kImpulse = std::string(SALTUS_SOURCE_DIR) + "/scenarios/paper-impulse.yaml";
+
+fs::path temp_dir(const std::string& tag) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("saltus-sweep-test-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// A fast scenario file: the paper's impulse jump at a loose tolerance, stopping at the apex.
+fs::path fast_scenario(const fs::path& dir) {
+  const fs::path p = dir / "fast.yaml";
+  std::ofstream(p) << "name: fast\n"
+                      "energise: {type: impulse, pitch_rates: [2.70, -2.70, 3.6, -2.70]}\n"
+                      "stop: {at: apex, time: 0.75}\n"
+                      "integrator: {method: bdf, rtol: 1.0e-6, atol: 1.0e-8, output_step: 0.005}\n";
+  return p;
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST(SweepSpec, ParsesGoodSpecs) {
+  SweepAxis a = saltus::parse_sweep_axis("energise.pitch_rates.0=2.0:3.0:20");
+  EXPECT_EQ(a.key, "energise.pitch_rates.0");
+  EXPECT_DOUBLE_EQ(a.start, 2.0);
+  EXPECT_DOUBLE_EQ(a.stop, 3.0);
+  EXPECT_EQ(a.count, 20);
+  a = saltus::parse_sweep_axis("squat.duration=-1e-2:+0.5:1");
+  EXPECT_DOUBLE_EQ(a.start, -0.01);
+  EXPECT_DOUBLE_EQ(a.stop, 0.5);
+  EXPECT_EQ(a.count, 1);
+  a = saltus::parse_sweep_axis("x=3:1:2");  // decreasing is fine
+  EXPECT_DOUBLE_EQ(a.start, 3);
+  EXPECT_DOUBLE_EQ(a.stop, 1);
+}
+
+TEST(SweepSpec, RejectsBadSpecs) {
+  for (const char* bad :
+       {"", "energise.pitch_rates.0", "=1:2:3", "a..b=1:2:3", ".a=1:2:3", "a.=1:2:3", "a=1:2",
+        "a=1:2:3:4", "a=x:2:3", "a=1:y:3", "a=1:2:0", "a=1:2:-1", "a=1:2:2.5", "a=1:2:", "a=:2:3",
+        "a=nan:2:3", "a=1:inf:3", "a=1:2:3x", "a=1 :2:3"}) {
+    EXPECT_THROW(saltus::parse_sweep_axis(bad), SweepError) << "spec '" << bad << "'";
+  }
+}
+
+TEST(SweepGrid, ValuesIncludeBothEnds) {
+  const auto v = saltus::sweep_values({"k", 2.0, 3.0, 11});
+  ASSERT_EQ(v.size(), 11u);
+  EXPECT_EQ(v.front(), 2.0);
+  EXPECT_EQ(v.back(), 3.0);
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(v[i], 2.0 + 0.1 * double(i), 1e-15);
+  EXPECT_EQ(saltus::sweep_values({"k", 5.0, 9.0, 1}), std::vector<double>{5.0});
+  EXPECT_EQ(saltus::sweep_values({"k", 1.0, 0.0, 2}), (std::vector<double>{1.0, 0.0}));
+}
+
+TEST(SweepGrid, FirstAxisSlowestAndYamlEdited) {
+  const std::vector<SweepAxis> axes{{"squat.duration", 0.1, 0.2, 2},
+                                    {"energise.pitch_rates.2", 3.0, 4.0, 3}};
+  EXPECT_EQ(saltus::sweep_size(axes), 6u);
+  std::ifstream in(kImpulse);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const double dur[] = {0.1, 0.1, 0.1, 0.2, 0.2, 0.2};
+  const double pr[] = {3.0, 3.5, 4.0, 3.0, 3.5, 4.0};
+  for (std::size_t k = 0; k < 6; ++k) {
+    saltus::Scenario sc;
+    const auto diags = saltus::check_scenario(saltus::sweep_point_yaml(ss.str(), axes, k),
+                                              "point", &sc);
+    for (const auto& d : diags)
+      EXPECT_NE(d.severity, saltus::Diagnostic::Severity::error) << saltus::to_string(d);
+    EXPECT_EQ(sc.squat.duration, dur[k]) << k;
+    EXPECT_EQ(sc.energise.values(2), pr[k]) << k;
+    EXPECT_EQ(sc.energise.values(0), 2.70);  // the rest of the list is untouched
+    EXPECT_EQ(sc.energise.values(3), -2.70);
+  }
+}
+
+TEST(SweepGrid, MissingMapKeyIsCreatedBadPathsAreErrors) {
+  const std::string text = "name: x\nenergise: {type: impulse, pitch_rates: [1, 2, 3, 4]}\n";
+  saltus::Scenario sc;
+  const auto y = saltus::sweep_point_yaml(text, {{"friction.mu", 0.7, 0.7, 1}}, 0);
+  for (const auto& d : saltus::check_scenario(y, "p", &sc))  // the paper model warns; no errors
+    ASSERT_NE(d.severity, saltus::Diagnostic::Severity::error) << saltus::to_string(d) << "\n" << y;
+  ASSERT_TRUE(sc.friction.mu.has_value());
+  EXPECT_EQ(*sc.friction.mu, 0.7);
+  EXPECT_THROW(saltus::sweep_point_yaml(text, {{"energise.pitch_rates.4", 1, 1, 1}}, 0),
+               SweepError);
+  EXPECT_THROW(saltus::sweep_point_yaml(text, {{"energise.pitch_rates.x", 1, 1, 1}}, 0),
+               SweepError);
+  EXPECT_THROW(saltus::sweep_point_yaml(text, {{"name.sub", 1, 1, 1}}, 0), SweepError);
+  EXPECT_THROW(saltus::run_sweep("/nonexistent/file.yaml", {{"squat.duration", 0, 0, 1}}, 1),
+               SweepError);
+}
+
+// Also covers determinism: the same grid run twice (on different thread counts) gives the same
+// rows, every field compared exactly.
+TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
+  const auto dir = temp_dir("threads");
+  const auto file = fast_scenario(dir).string();
+  const std::vector<SweepAxis> axes{{"energise.pitch_rates.0", 2.0, 3.0, 3},
+                                    {"energise.pitch_rates.2", 3.0, 4.0, 2}};
+  std::size_t calls = 0, last = 0;
+  const auto r1 = saltus::run_sweep(file, axes, 1, [&](std::size_t done, std::size_t total) {
+    ++calls;
+    EXPECT_EQ(total, 6u);
+    EXPECT_GE(done, last);
+    last = done;
+  });
+  EXPECT_GE(calls, 1u);
+  EXPECT_EQ(last, 6u);
+  const auto r2 = saltus::run_sweep(file, axes, 2);
+  EXPECT_EQ(r1.threads, 1);
+  EXPECT_EQ(r2.threads, 2);
+  ASSERT_EQ(r1.rows.size(), 6u);
+  ASSERT_EQ(r2.rows.size(), 6u);
+  EXPECT_EQ(r1.keys, r2.keys);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto &a = r1.rows[k], &b = r2.rows[k];
+    EXPECT_EQ(a.values, b.values) << k;
+    EXPECT_EQ(a.status, b.status) << k;
+    EXPECT_EQ(a.message, b.message) << k;
+    EXPECT_EQ(a.liftoff_time, b.liftoff_time) << k;
+    EXPECT_EQ(a.apex_time, b.apex_time) << k;
+    EXPECT_EQ(a.foot_rise, b.foot_rise) << k;
+    EXPECT_EQ(a.com_apex, b.com_apex) << k;
+    EXPECT_EQ(a.peak_contact_force_x, b.peak_contact_force_x) << k;
+    EXPECT_EQ(a.peak_contact_force_z, b.peak_contact_force_z) << k;
+    EXPECT_EQ(a, b) << k;
+    EXPECT_EQ(a.status, "apex") << a.message;
+  }
+  EXPECT_EQ(r1.rows[0].values, (std::vector<double>{2.0, 3.0}));
+  EXPECT_EQ(r1.rows[1].values, (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(r1.rows[5].values, (std::vector<double>{3.0, 4.0}));
+  // A larger first pitch rate makes a higher jump here.
+  EXPECT_GT(r1.rows[4].foot_rise, r1.rows[0].foot_rise);
+  fs::remove_all(dir);
+}
+
+TEST(SweepRun, InvalidGridPointIsARow) {
+  const auto dir = temp_dir("invalid");
+  const auto file = fast_scenario(dir).string();
+  const auto r = saltus::run_sweep(file, {{"integrator.rtol", 1e-6, 1e3, 2}}, 2);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].status, "apex") << r.rows[0].message;
+  EXPECT_EQ(r.rows[1].status, "invalid");
+  EXPECT_NE(r.rows[1].message.find("integrator.rtol"), std::string::npos) << r.rows[1].message;
+  EXPECT_NE(r.rows[1].message.find("[sweep point 1]"), std::string::npos) << r.rows[1].message;
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
+  const auto dir = temp_dir("cli");
+  const auto file = fast_scenario(dir);
+  const auto out = dir / "out";
+  const std::string cmd = std::string("'") + SALTUS_CLI + "' sweep '" + file.string() +
+                          "' --vary energise.pitch_rates.0=2.0:3.0:3 --vary squat.duration=0.1:"
+                          "0.14:2 --out '" + out.string() + "' --threads 2 > '" +
+                          (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  ASSERT_EQ(WEXITSTATUS(rc), 0) << lines_of(dir / "stderr").size();
+  const auto lines = lines_of(out / "sweep.csv");
+  ASSERT_EQ(lines.size(), 1u + 6u);
+  EXPECT_EQ(lines[0],
+            "energise.pitch_rates.0,squat.duration,status,liftoff_time,apex_time,foot_rise,"
+            "com_apex,peak_contact_force_x,peak_contact_force_z,message");
+  EXPECT_EQ(lines[1].rfind("2,0.1,apex,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[6].rfind("3,0.14,apex,", 0), 0u) << lines[6];
+  std::ifstream so(dir / "stdout");
+  std::stringstream ss;
+  ss << so.rdbuf();
+  EXPECT_NE(ss.str().find("runs/s"), std::string::npos) << ss.str();
+  // stderr is not a terminal here: no progress bar.
+  EXPECT_EQ(lines_of(dir / "stderr").size() <= 1u, true);
+
+  // Bad arguments: exit 2, nothing written.
+  const auto out2 = dir / "out2";
+  const std::string bad = std::string("'") + SALTUS_CLI + "' sweep '" + file.string() +
+                          "' --vary a=1:2 --out '" + out2.string() + "' 2>/dev/null";
+  const int rc2 = std::system(bad.c_str());
+  ASSERT_TRUE(WIFEXITED(rc2));
+  EXPECT_EQ(WEXITSTATUS(rc2), 2);
+  EXPECT_FALSE(fs::exists(out2));
+
+  // A scenario file with errors: exit 2, nothing written.
+  const auto broken = dir / "broken.yaml";
+  std::ofstream(broken) << "stop: {time: -1}\n";
+  const std::string bad2 = std::string("'") + SALTUS_CLI + "' sweep '" + broken.string() +
+                           "' --vary squat.duration=0.1:0.2:2 --out '" + out2.string() +
+                           "' 2>/dev/null";
+  const int rc3 = std::system(bad2.c_str());
+  ASSERT_TRUE(WIFEXITED(rc3));
+  EXPECT_EQ(WEXITSTATUS(rc3), 2);
+  EXPECT_FALSE(fs::exists(out2));
+  fs::remove_all(dir);
+}
