@@ -17,6 +17,7 @@ option(SALTUS_BUILD_EXAMPLES "Build the examples" ON)
 option(SALTUS_BUILD_BENCHMARKS "Build the benchmarks (needs bench/CMakeLists.txt)" OFF)
 option(SALTUS_WERROR "Treat compiler warnings as errors" OFF)
 option(SALTUS_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
+option(SALTUS_FUZZ "Build the libFuzzer target fuzz/scenario_fuzzer (clang only)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -90,6 +91,11 @@ if(SALTUS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(SALTUS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+add_subdirectory(crosscheck)  # optional Simbody cross-check; skips itself without Simbody
 
 if(SALTUS_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -6,6 +6,7 @@ set(SALTUS_SOURCES
   io/plot.cpp
   jump/result.cpp
   jump/simulator.cpp
+  jump/sweep.cpp
   jump/analysis.cpp
 )
 
@@ -26,7 +27,7 @@ target_link_libraries(saltus
     $<BUILD_INTERFACE:saltus_warnings>)
 
 # Command-line tool: build/saltus
-add_executable(saltus_cli cli/main.cpp cli/commands.cpp cli/plot_command.cpp)
+add_executable(saltus_cli cli/main.cpp cli/commands.cpp cli/plot_command.cpp cli/sweep_command.cpp)
 target_include_directories(saltus_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(saltus_cli PROPERTIES
   OUTPUT_NAME saltus

@@ -28,8 +28,19 @@ set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
 
 # --- core tests ---------------------------------------------------------------
 # One saltus_add_test() per test executable (sources in tests/core/, helpers in test_util.hpp).
+# Physics invariants carry the label `invariants` (ctest -L invariants).
 saltus_add_test(NAME attitude_test SOURCES core/attitude_test.cpp LABELS invariants)
 saltus_add_test(NAME kinematics_test SOURCES core/kinematics_test.cpp LABELS invariants)
+saltus_add_test(NAME mass_matrix_test SOURCES core/mass_matrix_test.cpp LABELS invariants)
+saltus_add_test(NAME contact_dynamics_test SOURCES core/contact_dynamics_test.cpp
+                LABELS invariants)
+saltus_add_test(NAME energy_contact_test SOURCES core/energy_contact_test.cpp LABELS invariants)
+saltus_add_test(NAME flight_test SOURCES core/flight_test.cpp LABELS invariants)
+saltus_add_test(NAME impulse_test SOURCES core/impulse_test.cpp LABELS invariants)
+saltus_add_test(NAME chain_test SOURCES core/chain_test.cpp LABELS invariants)
+saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants)
+saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp LABELS invariants)
+saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 
 # --- end core tests -----------------------------------------------------------
 
@@ -37,6 +48,7 @@ saltus_add_test(NAME kinematics_test SOURCES core/kinematics_test.cpp LABELS inv
 saltus_add_test(NAME jump_regression_test SOURCES jump/jump_regression_test.cpp LABELS regression)
 saltus_add_test(NAME jump_invariants_test SOURCES jump/jump_invariants_test.cpp LABELS invariants)
 saltus_add_test(NAME jump_events_test SOURCES jump/jump_events_test.cpp LABELS regression)
+saltus_add_test(NAME analysis_test SOURCES jump/analysis_test.cpp LABELS unit)
 saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli)
 target_compile_definitions(cli_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -55,3 +67,38 @@ saltus_add_test(NAME output_test SOURCES io/output_test.cpp LABELS unit)
 
 # --- plot tests ---------------------------------------------------------------
 saltus_add_test(NAME plot_test SOURCES io/plot_test.cpp LABELS unit)
+
+# --- robustness tests ---------------------------------------------------------
+saltus_add_test(NAME mutation_test SOURCES robust/mutation_test.cpp LABELS fuzz TIMEOUT 240)
+target_compile_definitions(mutation_test PRIVATE
+  SALTUS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
+add_dependencies(mutation_test saltus_cli)
+saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
+saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
+target_compile_definitions(drift_test PRIVATE SALTUS_SWAY_RATE=0.2)
+
+# valgrind and the sanitizers do not mix: no memcheck test in a SALTUS_SANITIZE build.
+find_program(SALTUS_VALGRIND valgrind)
+if(SALTUS_VALGRIND AND NOT SALTUS_SANITIZE)
+  add_test(NAME memcheck_cli_run
+    COMMAND ${SALTUS_VALGRIND} --error-exitcode=1 --leak-check=full
+            --errors-for-leak-kinds=definite
+            $<TARGET_FILE:saltus_cli> run ${PROJECT_SOURCE_DIR}/scenarios/paper-impulse.yaml
+            --out ${PROJECT_BINARY_DIR}/memcheck-out)
+  set_tests_properties(memcheck_cli_run PROPERTIES LABELS memcheck TIMEOUT 600)
+endif()
+# A scenario file starting with ',' once made yaml-cpp 0.7 hand back the same document forever
+# (jbeder/yaml-cpp#1040): `saltus check` must end, with an error.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/leading-comma.yaml ",model")
+add_test(NAME parser_leading_comma_terminates
+  COMMAND timeout 10 $<TARGET_FILE:saltus_cli> check ${CMAKE_CURRENT_BINARY_DIR}/leading-comma.yaml)
+set_tests_properties(parser_leading_comma_terminates PROPERTIES LABELS fuzz
+  PASS_REGULAR_EXPRESSION ": error: ")
+# --- end robustness tests -----------------------------------------------------
+
+# --- sweep tests ---
+saltus_add_test(NAME sweep_test SOURCES sweep/sweep_test.cpp LABELS unit)
+target_compile_definitions(sweep_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
+  SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_test saltus_cli)

@@ -17,5 +17,6 @@ int run_command(const std::vector<std::string>& args);
 int check_command(const std::vector<std::string>& args);
 int describe_command(const std::vector<std::string>& args);
 int plot_command(const std::vector<std::string>& args);
+int sweep_command(const std::vector<std::string>& args);
 
 }  // namespace saltus::cli

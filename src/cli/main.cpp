@@ -27,6 +27,10 @@ void print_usage(std::FILE* out) {
                "  describe SCENARIO.yaml\n"
                "                 print the model, the squat and the gains that would be simulated\n"
                "  plot DIR       render the figures of a run written by `saltus run`\n"
+               "  sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]\n"
+               "                 run a grid of scenarios (KEY a dotted YAML path, e.g.\n"
+               "                 energise.pitch_rates.0); write DIR/sweep.csv (and DIR/foot_rise.png\n"
+               "                 for two keys)\n"
                "  --version      print the saltus version\n"
                "  --help         print this message\n"
                "\n"
@@ -55,6 +59,7 @@ int main(int argc, char** argv) {
     if (cmd == "check") return saltus::cli::check_command(args);
     if (cmd == "describe") return saltus::cli::describe_command(args);
     if (cmd == "plot") return saltus::cli::plot_command(args);
+    if (cmd == "sweep") return saltus::cli::sweep_command(args);
   } catch (const saltus::cli::UsageError& e) {
     std::fprintf(stderr, "saltus %s: %s\n\n", argv[1], e.what());
     print_usage(stderr);
