@@ -52,6 +52,7 @@ template <typename Scalar, int N, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Scalar, N>& model,
                                                                DataTpl<Scalar, N>& data,
                                                                const Eigen::MatrixBase<DN>& Ni) {
+  detail::require_size(Ni, 3, N, "generalized_forces", "the link torques N_i");
   Vector3<Scalar> above = Vector3<Scalar>::Zero();  // sum of F_i over the bodies above j
   for (int j = N - 1; j >= 0; --j) {
     const auto& b = model.bodies[j];

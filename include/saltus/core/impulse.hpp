@@ -33,6 +33,7 @@ ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar, N>& model,
                                            DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
                                            const Eigen::MatrixBase<DW>& W_minus,
                                            const Eigen::MatrixBase<DN>& Nd) {
+  detail::require_size(Nd, 3, N, "impulse_from_torques", "Nd");
   detail::prepare_impulse(model, data, U, W_minus);
   const auto Hd = Hd_matrix(model, data);
   VectorU<Scalar, N> g = VectorU<Scalar, N>::Zero();
@@ -55,6 +56,7 @@ ImpulseTpl<Scalar, N> impulse_from_rates(const ModelTpl<Scalar, N>& model, DataT
                                          const Eigen::MatrixBase<DU>& U,
                                          const Eigen::MatrixBase<DW>& W_minus,
                                          const Eigen::MatrixBase<DO>& Omega_plus) {
+  detail::require_size(Omega_plus, 3 * N, 1, "impulse_from_rates", "Omega_plus");
   detail::prepare_impulse(model, data, U, W_minus);
   ImpulseTpl<Scalar, N> out;
   out.W_plus.template tail<3 * N>() = Omega_plus;

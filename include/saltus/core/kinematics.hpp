@@ -4,6 +4,7 @@
 /// operators Hd (eq. 16) and He (eq. 18).
 
 #include <stdexcept>
+#include <string>
 
 #include "saltus/core/attitude.hpp"
 #include "saltus/core/data.hpp"
@@ -11,6 +12,18 @@
 namespace saltus {
 
 namespace detail {
+/// Sizes are checked at compile time for fixed-size arguments and here, at run time, for
+/// dynamic ones (Eigen::VectorXd, maps): a wrong size is an exception, never an out-of-bounds
+/// read.
+template <typename D>
+void require_size(const Eigen::MatrixBase<D>& v, Eigen::Index rows, Eigen::Index cols,
+                  const char* function, const char* what) {
+  if (v.rows() != rows || v.cols() != cols)
+    throw std::invalid_argument(std::string(function) + ": " + what + " must be " +
+                                std::to_string(rows) + " x " + std::to_string(cols) + " (got " +
+                                std::to_string(v.rows()) + " x " + std::to_string(v.cols()) + ")");
+}
+
 /// l_j: vector from the reference point of body j's velocity to its upper joint (body frame).
 template <typename Scalar, int N>
 Vector3<Scalar> link_vector(const ModelTpl<Scalar, N>& model, int j) {
@@ -27,6 +40,8 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
                 "U has 3 + 3N entries");
   static_assert(DW::RowsAtCompileTime == Eigen::Dynamic || DW::RowsAtCompileTime == 3 + 3 * N,
                 "W has 3 + 3N entries");
+  detail::require_size(U, 3 + 3 * N, 1, "forward_kinematics", "U");
+  detail::require_size(W, 3 + 3 * N, 1, "forward_kinematics", "W");
   for (int i = 0; i < N; ++i) {
     data.A[i] = attitude_matrix(U.template segment<3>(3 + 3 * i));
     data.omega[i] = W.template segment<3>(3 + 3 * i);
@@ -64,6 +79,8 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
 template <typename Scalar, int N, typename DU, typename DW>
 VectorU<Scalar, N> configuration_rates(const Eigen::MatrixBase<DU>& U,
                                        const Eigen::MatrixBase<DW>& W) {
+  detail::require_size(U, 3 + 3 * N, 1, "configuration_rates", "U");
+  detail::require_size(W, 3 + 3 * N, 1, "configuration_rates", "W");
   VectorU<Scalar, N> dU;
   dU.template head<3>() = W.template head<3>();
   for (int i = 0; i < N; ++i)
@@ -88,6 +105,8 @@ Vector3<Scalar> toe_velocity(const ModelTpl<Scalar, N>& model, const DataTpl<Sca
 /// eq. 1, and its derivative).
 template <typename Scalar, int N, typename DU, typename DW>
 void pin_toe(const ModelTpl<Scalar, N>& model, Eigen::MatrixBase<DU>& U, Eigen::MatrixBase<DW>& W) {
+  detail::require_size(U, 3 + 3 * N, 1, "pin_toe", "U");
+  detail::require_size(W, 3 + 3 * N, 1, "pin_toe", "W");
   const Matrix3<Scalar> A1 = attitude_matrix(U.template segment<3>(3));
   const Vector3<Scalar>& r1 = model.bodies[0].r;
   const Vector3<Scalar> w1 = W.template segment<3>(3);
