@@ -181,10 +181,7 @@ int describe_command(const std::vector<std::string>& args) {
                 (b.s - b.r).norm());
   for (const auto& w : validate(m)) std::printf("  warning: %s\n", w.c_str());
 
-  Eigen::Matrix<double, 3, 4> theta;
-  theta.row(kRoll) = sc->squat.roll.transpose();
-  theta.row(kPitch) = sc->squat.pitch.transpose();
-  theta.row(kYaw) = sc->squat.yaw.transpose();
+  const Eigen::Matrix<double, 3, 4> theta = sc->squat.angles();
   const auto U = pinned_posture<4>(m, theta);
   Data data(m);
   forward_kinematics(m, data, U, VectorU<double, 4>::Zero());

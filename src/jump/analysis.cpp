@@ -19,9 +19,7 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
   cmd.internal_only = phase == Phase::airborne && c.flight == FlightControl::internal;
   if (phase == Phase::squat) {
     cmd.gain_scale = c.gain_scale_squat;
-    cmd.desired.row(kRoll) = sc.squat.roll.transpose();
-    cmd.desired.row(kPitch) = sc.squat.pitch.transpose();
-    cmd.desired.row(kYaw) = sc.squat.yaw.transpose();
+    cmd.desired = sc.squat.angles();
   } else {
     cmd.gain_scale = c.gain_scale_after_squat;
     cmd.desired = c.desired_after_squat;
@@ -36,11 +34,7 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
   Data data(model);
   ControllerOutput ctl;
   const ControllerCommand cmd = phase_command(sc, Phase::squat);
-  Eigen::Matrix<double, 3, kN> theta;
-  theta.row(kRoll) = sc.squat.roll.transpose();
-  theta.row(kPitch) = sc.squat.pitch.transpose();
-  theta.row(kYaw) = sc.squat.yaw.transpose();
-  const Vec15 U0 = pinned_posture<kN>(model, theta);
+  const Vec15 U0 = pinned_posture<kN>(model, sc.squat.angles());
 
   SquatAnalysis a;
   const Vec15 W0 = Vec15::Zero();

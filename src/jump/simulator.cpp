@@ -31,30 +31,30 @@ constexpr int kStates = kImpulse + 3;
 
 using Vec15 = VectorU<double, kN>;
 
+// Root functions, all crossing zero downwards: in every phase the fall bounds and the distance
+// of the attitudes from the angle convention's singularity (|cos roll| = 0); in contact the
+// vertical contact force and the friction cone (or |Gamma_h| = Gamma_z), in the air the CoG's
+// vertical velocity.
+enum Root : int {
+  kRootFallCoG = 0,
+  kRootFallTrunk = 1,
+  kRootSingular = 2,
+  kRootLiftoff = 3,
+  kRootFriction = 4,
+  kRootApex = 3,
+};
+constexpr int kRootsContact = 5, kRootsFlight = 4;
+/// |cos(roll)| below this ends the run: the angle rates blow up at roll = +-pi/2.
+constexpr double kMinRegularity = 1e-2;
+
 /// What ended an integration segment.
-enum class Event { reached, liftoff, apex, slip, fall, failed };
+enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
 
 class JumpRun {
  public:
   explicit JumpRun(const Scenario& sc) : sc_(sc), model_(sc.model), data_(model_) {
-    result_.warnings = validate(model_);
-    const auto& ms = sc_.control.muscles;
-    for (int c = 0; c < 3; ++c) {
-      if (ms.E[c].cols() != ms.gain[c].size())
-        throw ScenarioValueError("muscles: E and gains have different numbers of pairs");
-      if (ms.E[c].cols() < kN)
-        throw ScenarioValueError("muscles: at least 4 pairs (the single-joint ones) are needed");
-      Eigen::FullPivLU<Eigen::Matrix4d> lu(ms.single_joint_block(c));
-      if (!lu.isInvertible())
-        throw ScenarioValueError(
-            "muscles: the first four columns of E (single-joint pairs) must be invertible");
-      E4inv_[c] = lu.inverse();
-    }
-    const auto& in = sc_.integrator;
-    if (!(in.rtol > 0) || !(in.atol > 0) || !(in.output_step > 0) || in.max_steps <= 0)
-      throw ScenarioValueError("integrator: rtol, atol, output_step and max_steps must be > 0");
-    if (!(sc_.stop.time > 0)) throw ScenarioValueError("stop.time must be > 0 s");
-    if (!(sc_.squat.duration >= 0)) throw ScenarioValueError("squat.duration must be >= 0 s");
+    result_.warnings = validate(sc_);
+    for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
     weight_ = model_.weight();
   }
 
@@ -182,15 +182,18 @@ int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
   }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
-  g[0] = com.z() - run->sc_.fall.com_below;
-  g[1] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
+  g[kRootFallCoG] = com.z() - run->sc_.fall.com_below;
+  g[kRootFallTrunk] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
+  double regular = 1.0;
+  for (int i = 0; i < kN; ++i) regular = std::min(regular, std::abs(std::cos(yv[kU + 3 + 3 * i])));
+  g[kRootSingular] = regular - kMinRegularity;
   if (run->contact()) {
     const double gz = d.Gamma1.z(), gh = d.Gamma1.head<2>().norm();
-    g[2] = gz;  // lift-off
+    g[kRootLiftoff] = gz;
     const auto& mu = run->sc_.friction.mu;
-    g[3] = mu ? *mu * gz - gh : gz - gh;  // slip, or where |Gamma_h|/Gamma_z passes 1
+    g[kRootFriction] = mu ? *mu * gz - gh : gz - gh;  // slip, or where |Gamma_h|/Gamma_z passes 1
   } else {
-    g[2] = com_velocity(run->model_, d).z();  // apex
+    g[kRootApex] = com_velocity(run->model_, d).z();
   }
   return 0;
 }
@@ -228,14 +231,17 @@ void JumpRun::init_cvode() {
 void JumpRun::collect_stats() {
   PhaseStats s;
   long nfe = 0, nfels = 0;
-  CVodeGetNumSteps(mem_, &s.steps);
-  CVodeGetNumRhsEvals(mem_, &nfe);
-  CVodeGetNumLinRhsEvals(mem_, &nfels);
+  const int flags[] = {CVodeGetNumSteps(mem_, &s.steps),
+                       CVodeGetNumRhsEvals(mem_, &nfe),
+                       CVodeGetNumLinRhsEvals(mem_, &nfels),
+                       CVodeGetNumGEvals(mem_, &s.root_evals),
+                       CVodeGetNumJacEvals(mem_, &s.jac_evals),
+                       CVodeGetNumErrTestFails(mem_, &s.error_test_failures),
+                       CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures)};
+  for (int flag : flags)
+    if (flag != CV_SUCCESS)
+      throw std::runtime_error(std::string("CVODE statistics: ") + CVodeGetReturnFlagName(flag));
   s.rhs_evals = nfe + nfels;
-  CVodeGetNumGEvals(mem_, &s.root_evals);
-  CVodeGetNumJacEvals(mem_, &s.jac_evals);
-  CVodeGetNumErrTestFails(mem_, &s.error_test_failures);
-  CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures);
   result_.summary.phase_stats[static_cast<int>(phase_)] += s;
   result_.summary.stats += s;
 }
@@ -252,11 +258,11 @@ void JumpRun::enter_phase(Phase p, double t) {
   if (contact()) pin_toe(model_, U, W);
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
-    n_roots_ = contact() ? 4 : 3;
+    n_roots_ = contact() ? kRootsContact : kRootsFlight;
     flag = CVodeRootInit(mem_, n_roots_, root_cb);
   }
   if (flag == CV_SUCCESS) {
-    int dirs[4] = {-1, -1, -1, -1};
+    int dirs[kRootsContact] = {-1, -1, -1, -1, -1};
     flag = CVodeSetRootDirection(mem_, dirs);
   }
   if (flag != CV_SUCCESS) fail(flag, t);
@@ -390,18 +396,23 @@ Event JumpRun::advance(double t_target) {
       flag = CV_SUCCESS;
     }
     if (flag == CV_ROOT_RETURN) {
-      int found[4] = {0, 0, 0, 0};
-      CVodeGetRootInfo(mem_, found);
+      int found[kRootsContact] = {0, 0, 0, 0, 0};
+      flag = CVodeGetRootInfo(mem_, found);
+      if (flag != CV_SUCCESS) {
+        fail(flag, t);
+        return Event::failed;
+      }
       if (!record(t)) return Event::failed;
-      if (found[0] || found[1]) return Event::fall;
+      if (found[kRootSingular]) return Event::singular;
+      if (found[kRootFallCoG] || found[kRootFallTrunk]) return Event::fall;
       if (contact()) {
-        if (found[2]) return Event::liftoff;
-        if (found[3]) {
+        if (found[kRootLiftoff]) return Event::liftoff;
+        if (found[kRootFriction]) {
           if (sc_.friction.mu) return Event::slip;
           if (!s.friction_ratio_above_1_time && data_.Gamma1.z() > 0.05 * weight_)
             s.friction_ratio_above_1_time = t;
         }
-      } else if (found[2]) {
+      } else if (found[kRootApex]) {
         if (!s.apex_time) s.apex_time = t;
         if (sc_.stop.at == StopAt::apex) return Event::apex;
       }
@@ -421,12 +432,8 @@ JumpResult JumpRun::run() {
   // Initial state: the squat posture with the toe pinned.
   double* y = N_VGetArrayPointer(y_);
   {
-    Eigen::Matrix<double, 3, kN> theta;
-    theta.row(kRoll) = sc_.squat.roll.transpose();
-    theta.row(kPitch) = sc_.squat.pitch.transpose();
-    theta.row(kYaw) = sc_.squat.yaw.transpose();
     Eigen::Map<Vec15> U(y + kU), W(y + kW);
-    U = pinned_posture<kN>(model_, theta);
+    U = pinned_posture<kN>(model_, sc_.squat.angles());
     W.setZero();
     for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
     pin_toe(model_, U, W);
@@ -497,6 +504,13 @@ JumpResult JumpRun::run() {
         s.status = Status::fall;
         s.message = "the body fell below the bound " + where(s.final_time);
         break;
+      case Event::singular:
+        s.status = Status::error;
+        s.message =
+            "a body's roll came within |cos roll| < 0.01 of +-pi/2, the singularity of "
+            "the angle convention, " +
+            where(s.final_time);
+        break;
       default:
         if (phase_ == Phase::airborne) {
           s.status = Status::end;
@@ -510,7 +524,66 @@ JumpResult JumpRun::run() {
   return std::move(result_);
 }
 
+template <typename Derived>
+void require_finite(const Eigen::MatrixBase<Derived>& v, const char* key) {
+  if (!v.allFinite()) throw ScenarioValueError(std::string(key) + ": must be finite");
+}
+
+void require(bool ok, const char* key, const char* rule) {
+  if (!ok) throw ScenarioValueError(std::string(key) + ": " + rule);
+}
+
 }  // namespace
+
+std::vector<std::string> validate(const Scenario& sc) {
+  std::vector<std::string> warnings = validate(sc.model);
+  require_finite(sc.squat.pitch, "squat.pitch");
+  require_finite(sc.squat.roll, "squat.roll");
+  require_finite(sc.squat.yaw, "squat.yaw");
+  require_finite(sc.squat.omega, "squat.omega");
+  require((sc.squat.roll.array().cos().abs() > kMinRegularity).all(), "squat.roll",
+          "must keep |roll| away from pi/2 (the angle convention's singularity)");
+  require(sc.squat.duration >= 0 && std::isfinite(sc.squat.duration), "squat.duration",
+          "must be finite and >= 0 s");
+  require_finite(sc.energise.values, "energise.values");
+  const bool pulse =
+      sc.energise.type == EnergiseType::pulse_link || sc.energise.type == EnergiseType::pulse_joint;
+  require(!pulse || (sc.energise.width > 0 && std::isfinite(sc.energise.width)), "energise.width",
+          "must be finite and > 0 s for a pulse");
+  const auto& c = sc.control;
+  for (double v : {c.velocity_gain_ratio, c.gain_scale_squat, c.gain_scale_after_squat})
+    require(v >= 0 && std::isfinite(v), "control",
+            "gain scales and velocity_gain_ratio must be finite and >= 0");
+  require_finite(c.desired_after_squat, "control.desired_after_squat");
+  const auto& ms = c.muscles;
+  for (int a = 0; a < 3; ++a) {
+    require(ms.E[a].cols() == ms.gain[a].size(), "control.muscles",
+            "E and gains must have the same number of pairs");
+    require(ms.E[a].cols() >= 4, "control.muscles.E",
+            "needs at least 4 pairs (the single-joint ones first)");
+    require_finite(ms.E[a], "control.muscles.E");
+    require(ms.gain[a].allFinite() && (ms.gain[a].array() >= 0).all(), "control.muscles.gains",
+            "must be finite and >= 0 N m/rad");
+    require(Eigen::FullPivLU<Eigen::Matrix4d>(ms.single_joint_block(a)).isInvertible(),
+            "control.muscles.E", "its first four columns (single-joint pairs) must be invertible");
+  }
+  require(!sc.friction.mu || (*sc.friction.mu > 0 && std::isfinite(*sc.friction.mu)), "friction.mu",
+          "must be finite and > 0");
+  require(std::isfinite(sc.fall.com_below) && std::isfinite(sc.fall.trunk_below), "fall",
+          "bounds must be finite");
+  require(sc.stop.time > 0 && std::isfinite(sc.stop.time), "stop.time", "must be finite and > 0 s");
+  const auto& in = sc.integrator;
+  require(in.rtol > 0 && in.rtol <= 1e-2, "integrator.rtol", "must be in (0, 1e-2]");
+  require(in.atol > 0 && in.atol <= 1, "integrator.atol", "must be in (0, 1]");
+  require(in.output_step > 0 && in.output_step <= 1, "integrator.output_step",
+          "must be in (0, 1] s");
+  require(sc.stop.time / in.output_step <= 1e6, "integrator.output_step",
+          "must give at most 1e6 output samples (stop.time / output_step)");
+  require(in.max_steps > 0, "integrator.max_steps", "must be > 0");
+  require(in.max_step >= 0 && std::isfinite(in.max_step), "integrator.max_step",
+          "must be finite and >= 0 s");
+  return warnings;
+}
 
 JumpResult simulate(const Scenario& scenario) {
   JumpRun run(scenario);

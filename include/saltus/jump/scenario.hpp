@@ -7,6 +7,7 @@
 #include <string>
 
 #include "saltus/control/muscles.hpp"
+#include "saltus/core/attitude.hpp"
 #include "saltus/core/model.hpp"
 #include "saltus/core/squat.hpp"
 
@@ -44,6 +45,15 @@ struct SquatSpec {
   /// Initial body angular velocities (body frames, rad/s), columns per body [roll,pitch,yaw].
   Eigen::Matrix<double, 3, 4> omega = Eigen::Matrix<double, 3, 4>::Zero();
   double duration = 0.14;  ///< s, how long the squat is held before energising
+
+  /// Theta_i of the squat, columns per body [roll, pitch, yaw] (rad).
+  Eigen::Matrix<double, 3, 4> angles() const {
+    Eigen::Matrix<double, 3, 4> theta;
+    theta.row(kRoll) = roll.transpose();
+    theta.row(kPitch) = pitch.transpose();
+    theta.row(kYaw) = yaw.transpose();
+    return theta;
+  }
 };
 
 struct EnergiseSpec {
