@@ -76,6 +76,7 @@ target_compile_definitions(mutation_test PRIVATE
 add_dependencies(mutation_test saltus_cli)
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
+saltus_add_test(NAME preconditions_test SOURCES robust/preconditions_test.cpp LABELS unit)
 target_compile_definitions(drift_test PRIVATE SALTUS_SWAY_RATE=0.2)
 
 # valgrind and the sanitizers do not mix: no memcheck test in a SALTUS_SANITIZE build.

@@ -23,8 +23,8 @@ void expect_bits(const A& a, const B& b, const std::string& what) {
   ASSERT_EQ(a.cols(), b.cols()) << what;
   for (Eigen::Index i = 0; i < a.rows(); ++i)
     for (Eigen::Index j = 0; j < a.cols(); ++j)
-      ASSERT_TRUE(a(i, j) == b(i, j)) << what << "(" << i << "," << j << "): " << a(i, j)
-                                      << " != " << b(i, j);
+      ASSERT_TRUE(a(i, j) == b(i, j))
+          << what << "(" << i << "," << j << "): " << a(i, j) << " != " << b(i, j);
 }
 
 void expect_same(const PhaseStats& a, const PhaseStats& b, const std::string& what) {
@@ -121,9 +121,9 @@ TEST_P(Determinism, TwoRunsAreBitIdentical) {
 
 TEST_P(Determinism, OutputsAreByteIdentical) {
   const Scenario sc = scenario();
-  const fs::path root = fs::temp_directory_path() /
-                        ("saltus-determinism-" + std::string(GetParam()) + "-" +
-                         std::to_string(static_cast<long>(::getpid())));
+  const fs::path root =
+      fs::temp_directory_path() / ("saltus-determinism-" + std::string(GetParam()) + "-" +
+                                   std::to_string(static_cast<long>(::getpid())));
   fs::remove_all(root);
   // Two separate runs (not one result written twice), into two directories.
   write_run_outputs(root / "a", simulate(sc), sc);

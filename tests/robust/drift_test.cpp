@@ -79,16 +79,16 @@ TEST(Drift, TenSecondsOfPassiveSwaying) {
   const auto& last = r.trajectory.back();
   double max_dev = 0;
   for (const auto& s : r.trajectory)
-    max_dev = std::max(max_dev, (s.U.tail<12>() - r.trajectory.front().U.tail<12>()).cwiseAbs().maxCoeff());
-  std::printf("sway (trunk pitch rate %g rad/s): status %s (%s), %zu samples to t = %g s, "
-              "max angle deviation %.3g rad, min Gamma_z %.1f N\n",
-              SALTUS_SWAY_RATE, to_string(r.summary.status), r.summary.message.c_str(),
-              r.trajectory.size(), last.t,
-              max_dev,
-              std::min_element(r.trajectory.begin(), r.trajectory.end(),
-                               [](const Sample& a, const Sample& b) {
-                                 return a.gamma1.z() < b.gamma1.z();
-                               })->gamma1.z());
+    max_dev = std::max(max_dev,
+                       (s.U.tail<12>() - r.trajectory.front().U.tail<12>()).cwiseAbs().maxCoeff());
+  std::printf(
+      "sway (trunk pitch rate %g rad/s): status %s (%s), %zu samples to t = %g s, "
+      "max angle deviation %.3g rad, min Gamma_z %.1f N\n",
+      SALTUS_SWAY_RATE, to_string(r.summary.status), r.summary.message.c_str(), r.trajectory.size(),
+      last.t, max_dev,
+      std::min_element(r.trajectory.begin(), r.trajectory.end(),
+                       [](const Sample& a, const Sample& b) { return a.gamma1.z() < b.gamma1.z(); })
+          ->gamma1.z());
   EXPECT_EQ(r.summary.status, Status::no_liftoff) << r.summary.message;
   EXPECT_FALSE(r.summary.liftoff_time);
   EXPECT_DOUBLE_EQ(last.t, 10.0);

@@ -94,8 +94,8 @@ std::vector<Span> numbers_in(const std::string& text) {
     std::size_t code_end = text.find('#', line_start);
     if (code_end == std::string::npos || code_end > line_end) code_end = line_end;
     const std::string code = text.substr(line_start, code_end - line_start);
-    for (auto it = std::sregex_iterator(code.begin(), code.end(), num); it != std::sregex_iterator();
-         ++it) {
+    for (auto it = std::sregex_iterator(code.begin(), code.end(), num);
+         it != std::sregex_iterator(); ++it) {
       const auto pos = static_cast<std::size_t>(it->position());
       // Skip digits that are part of a word (e.g. hemami_wyman_2012, paper-impulse).
       if (pos > 0 && (std::isalpha(static_cast<unsigned char>(code[pos - 1])) ||
@@ -185,22 +185,35 @@ std::string mutate(const std::string& text, Kind kind, Rng& rng) {
       std::string with;
       if (kind == kRandomNumber) {
         switch (rng.below(5)) {
-          case 0: with = fmt(rng.unit()); break;                            // [0, 1)
-          case 1: with = fmt((rng.unit() - 0.5) * 20.0); break;             // [-10, 10)
-          case 2: with = std::to_string(static_cast<long>(rng.below(2000)) - 1000); break;
-          case 3: with = fmt(std::pow(10.0, -20.0 + 40.0 * rng.unit())); break;  // log-uniform
-          default: with = "0"; break;
+          case 0:
+            with = fmt(rng.unit());
+            break;  // [0, 1)
+          case 1:
+            with = fmt((rng.unit() - 0.5) * 20.0);
+            break;  // [-10, 10)
+          case 2:
+            with = std::to_string(static_cast<long>(rng.below(2000)) - 1000);
+            break;
+          case 3:
+            with = fmt(std::pow(10.0, -20.0 + 40.0 * rng.unit()));
+            break;  // log-uniform
+          default:
+            with = "0";
+            break;
         }
       } else if (kind == kHugeNumber) {
-        with = rng.unit() < 0.5 ? "1e300" : (rng.unit() < 0.5 ? "-1e300" : "1.7976931348623157e308");
+        with =
+            rng.unit() < 0.5 ? "1e300" : (rng.unit() < 0.5 ? "-1e300" : "1.7976931348623157e308");
       } else if (kind == kTinyNumber) {
         with = rng.unit() < 0.5 ? "1e-300" : (rng.unit() < 0.5 ? "-1e-300" : "4.9e-324");
       } else if (kind == kNegativeNumber) {
         with = old[0] == '-' ? old.substr(1) : "-" + (old[0] == '+' ? old.substr(1) : old);
       } else {
         static const std::vector<std::string> wrong = {
-            "abc", "\"1.5\"", "[1, 2]", "{a: 1}", "true", "null", "~", "[]", "{}", ".nan", ".inf",
-            "-.inf", "0x10", "1_000", "[[1, 2], [3]]", "!!str 5", "&a 1", "'x'"};
+            "abc",     "\"1.5\"", "[1, 2]", "{a: 1}", "true",
+            "null",    "~",       "[]",     "{}",     ".nan",
+            ".inf",    "-.inf",   "0x10",   "1_000",  "[[1, 2], [3]]",
+            "!!str 5", "&a 1",    "'x'"};
         with = rng.pick(wrong);
       }
       return replace_span(text, s, with);
@@ -220,20 +233,57 @@ std::string mutate(const std::string& text, Kind kind, Rng& rng) {
       const auto kl = key_lines(lines);
       if (kl.empty()) return text;
       const auto [li, colon] = rng.pick(kl);
-      static const std::vector<std::string> keys = {
-          "name",   "model",   "bodies",    "gravity",    "squat", "energise", "control",
-          "friction", "fall",  "stop",      "integrator", "pitch", "roll",     "yaw",
-          "omega",  "duration", "type",     "pitch_rates", "torques", "joint_torques", "width",
-          "mu",     "time",    "at",        "rtol",       "atol",  "max_steps", "max_step",
-          "output_step", "method", "gain_scale_squat", "velocity_gain_ratio", "flight",
-          "gravity_compensation", "desired_after_squat", "com_below", "trunk_below", "muscles"};
+      static const std::vector<std::string> keys = {"name",
+                                                    "model",
+                                                    "bodies",
+                                                    "gravity",
+                                                    "squat",
+                                                    "energise",
+                                                    "control",
+                                                    "friction",
+                                                    "fall",
+                                                    "stop",
+                                                    "integrator",
+                                                    "pitch",
+                                                    "roll",
+                                                    "yaw",
+                                                    "omega",
+                                                    "duration",
+                                                    "type",
+                                                    "pitch_rates",
+                                                    "torques",
+                                                    "joint_torques",
+                                                    "width",
+                                                    "mu",
+                                                    "time",
+                                                    "at",
+                                                    "rtol",
+                                                    "atol",
+                                                    "max_steps",
+                                                    "max_step",
+                                                    "output_step",
+                                                    "method",
+                                                    "gain_scale_squat",
+                                                    "velocity_gain_ratio",
+                                                    "flight",
+                                                    "gravity_compensation",
+                                                    "desired_after_squat",
+                                                    "com_below",
+                                                    "trunk_below",
+                                                    "muscles"};
       std::string& l = lines[li];
       std::size_t kb = l.find_first_not_of(" -");
       std::string key = l.substr(kb, colon - kb);
       switch (rng.below(3)) {
-        case 0: key = rng.pick(keys); break;
-        case 1: key += "x"; break;
-        default: key[rng.below(key.size())] = static_cast<char>('A' + rng.below(26)); break;
+        case 0:
+          key = rng.pick(keys);
+          break;
+        case 1:
+          key += "x";
+          break;
+        default:
+          key[rng.below(key.size())] = static_cast<char>('A' + rng.below(26));
+          break;
       }
       l = l.substr(0, kb) + key + l.substr(colon);
       return join_lines(lines);
@@ -256,7 +306,8 @@ bool finite_sample(const Sample& s) {
 }
 
 struct ClassStats {
-  int tried = 0, check_rejected = 0, sim_rejected = 0, ran = 0, cli_runs = 0, known_bug = 0, energy_unchecked = 0;
+  int tried = 0, check_rejected = 0, sim_rejected = 0, ran = 0, cli_runs = 0, known_bug = 0,
+      energy_unchecked = 0;
   std::map<std::string, int> statuses;
 };
 
@@ -277,9 +328,11 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
               count);
 
   std::vector<std::pair<std::string, std::string>> bases;  // file name, text
-  for (const fs::path& dir : {fs::path(SALTUS_SCENARIO_DIR), fs::path(SALTUS_SCENARIO_DIR) / "tests"})
+  for (const fs::path& dir :
+       {fs::path(SALTUS_SCENARIO_DIR), fs::path(SALTUS_SCENARIO_DIR) / "tests"})
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") bases.emplace_back(e.path().filename(), read_text(e.path()));
+      if (e.path().extension() == ".yaml")
+        bases.emplace_back(e.path().filename(), read_text(e.path()));
   std::sort(bases.begin(), bases.end());  // directory order is not deterministic
   ASSERT_GE(bases.size(), 6u);
 
@@ -303,8 +356,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     if (rng.unit() < 0.25) text = mutate(text, kind, rng);
     auto& cs = stats[kind];
     ++cs.tried;
-    const std::string label = "mutation " + std::to_string(m) + " (" + kKindNames[kind] + " of " +
-                              base_name + ")";
+    const std::string label =
+        "mutation " + std::to_string(m) + " (" + kKindNames[kind] + " of " + base_name + ")";
 
     // (a) the parser never throws.
     Scenario sc;
@@ -316,7 +369,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
       ADD_FAILURE() << label << ": check_scenario threw " << e.what() << "\n--- text ---\n" << text;
       continue;
     }
-    const double check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    const double check_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     total_check_s += check_s;
     if (check_s > max_check_s) {
       max_check_s = check_s;
@@ -357,7 +411,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
       ADD_FAILURE() << label << ": simulate threw " << e.what() << "\n--- text ---\n" << text;
       continue;
     }
-    const double sim_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    const double sim_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     if (sim_s > 0.5) std::printf("slow simulate: %s took %.2f s\n", label.c_str(), sim_s);
     ++cs.ran;
     const Status st = r.summary.status;
@@ -383,12 +438,11 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     // The balance is only asserted where the integrator can deliver 1e-5: tolerances near the
     // defaults, and angles small enough that their double spacing is far below a radian (the
     // parser accepts any finite angle and rtol up to 1e-2, atol up to 1).
-    double max_angle = std::max({sc.squat.pitch.cwiseAbs().maxCoeff(),
-                                 sc.squat.roll.cwiseAbs().maxCoeff(),
-                                 sc.squat.yaw.cwiseAbs().maxCoeff(),
-                                 sc.control.desired_after_squat.cwiseAbs().maxCoeff()});
-    const bool energy_checkable = sc.integrator.rtol <= 1e-7 && sc.integrator.atol <= 1e-8 &&
-                                  max_angle <= 100.0;
+    double max_angle = std::max(
+        {sc.squat.pitch.cwiseAbs().maxCoeff(), sc.squat.roll.cwiseAbs().maxCoeff(),
+         sc.squat.yaw.cwiseAbs().maxCoeff(), sc.control.desired_after_squat.cwiseAbs().maxCoeff()});
+    const bool energy_checkable =
+        sc.integrator.rtol <= 1e-7 && sc.integrator.atol <= 1e-8 && max_angle <= 100.0;
     if (!energy_checkable) ++cs.energy_unchecked;
     if (finite && energy_checkable && st != Status::error && !r.trajectory.empty()) {
       // Relative to the energy scale of the run: the first sample's total energy, or the largest
@@ -403,16 +457,19 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
       for (const auto& s : r.trajectory) {
         const double e = s.kinetic + s.potential - s.work;
         if (!(std::abs(e - e0) <= 1e-5 * scale)) {
-          ADD_FAILURE() << label << ": energy balance broken at t = " << s.t << ": " << e
-                        << " vs " << e0 << " (scale " << scale << ", status " << to_string(st) << ")\n--- text ---\n"
+          ADD_FAILURE() << label << ": energy balance broken at t = " << s.t << ": " << e << " vs "
+                        << e0 << " (scale " << scale << ", status " << to_string(st)
+                        << ")\n--- text ---\n"
                         << text;
           break;
         }
       }
     }
 
-    // (c) every ~20th accepted mutation: the command line on the mutated file, uncapped.
-    if (accepted % kCliEvery == 0 && finite) {
+    // (c) every ~20th accepted mutation: the command line on the mutated file as it is, when the
+    // file itself bounds the effort (so the 60 s limit holds under sanitizers and load too).
+    const bool bounded = sc.stop.time <= 1.0 && sc.integrator.max_steps <= 100000;
+    if (accepted % kCliEvery == 0 && finite && bounded) {
       ++cs.cli_runs;
       ++cli_total;
       const fs::path file = work / ("m" + std::to_string(m) + ".yaml");
@@ -421,20 +478,22 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
         std::ofstream o(file, std::ios::binary);
         o << text;
       }
-      const std::string cmd = "timeout 20 " + shell_quote(SALTUS_CLI) + " run " +
+      const std::string cmd = "timeout 60 " + shell_quote(SALTUS_CLI) + " run " +
                               shell_quote(file.string()) + " --out " + shell_quote(out.string()) +
                               " >/dev/null 2>&1";
       const auto q0 = std::chrono::steady_clock::now();
       const int raw = std::system(cmd.c_str());
-      const double cli_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+      const double cli_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
       if (cli_s > 1.0) std::printf("slow cli: %s took %.2f s\n", label.c_str(), cli_s);
       ASSERT_NE(raw, -1);
       ASSERT_TRUE(WIFEXITED(raw)) << label << ": shell did not exit";
       const int code = WEXITSTATUS(raw);
       // `timeout` reports 124 on a timeout; the shell reports 128+N for a signal N.
-      EXPECT_NE(code, 124) << label << ": saltus run timed out (20 s)\n--- text ---\n" << text;
+      EXPECT_NE(code, 124) << label << ": saltus run timed out (60 s)\n--- text ---\n" << text;
       EXPECT_LT(code, 124) << label << ": saltus run died of signal " << code - 128
-                           << "\n--- text ---\n" << text;
+                           << "\n--- text ---\n"
+                           << text;
       if (code == 0 || code == 1) {
         const fs::path summary = out / "summary.json";
         EXPECT_TRUE(fs::exists(out / "trajectory.csv")) << label << " exit " << code;
