@@ -34,13 +34,29 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
 
 // Argument: -log10(rtol).
 BENCHMARK_CAPTURE(BM_Jump, impulse_bdf, false, saltus::IntegratorMethod::bdf)
-    ->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond)->ArgName("rtol_1e-");
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->ArgName("rtol_1e-");
 BENCHMARK_CAPTURE(BM_Jump, impulse_adams, false, saltus::IntegratorMethod::adams)
-    ->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond)->ArgName("rtol_1e-");
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->ArgName("rtol_1e-");
 BENCHMARK_CAPTURE(BM_Jump, pulse_bdf, true, saltus::IntegratorMethod::bdf)
-    ->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond)->ArgName("rtol_1e-");
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->ArgName("rtol_1e-");
 BENCHMARK_CAPTURE(BM_Jump, pulse_adams, true, saltus::IntegratorMethod::adams)
-    ->Arg(6)->Arg(8)->Arg(10)->Unit(benchmark::kMillisecond)->ArgName("rtol_1e-");
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->ArgName("rtol_1e-");
 
 }  // namespace
 

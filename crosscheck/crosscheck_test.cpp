@@ -37,8 +37,8 @@ struct MaxDiff {
   double cog = 0, com = 0, rot = 0, gamma = 0;
   void print(const char* name) const {
     std::printf(
-        "[%s] max differences: body CoG %.3e, whole CoG %.3e, rotation %.3e, Gamma_1 %.3e\n",
-        name, cog, com, rot, gamma);
+        "[%s] max differences: body CoG %.3e, whole CoG %.3e, rotation %.3e, Gamma_1 %.3e\n", name,
+        cog, com, rot, gamma);
   }
 };
 
@@ -164,8 +164,8 @@ TEST(Crosscheck, StateRoundTrip) {
     Vec15 U2, W2;
     chain.to_saltus(U2, W2);
     const double eu = (U2 - U).cwiseAbs().maxCoeff(), ew = (W2 - W).cwiseAbs().maxCoeff();
-    std::printf("round trip (%s): max |dU| %.2e, max |dW| %.2e\n", pinned ? "pinned" : "free",
-                eu, ew);
+    std::printf("round trip (%s): max |dU| %.2e, max |dW| %.2e\n", pinned ? "pinned" : "free", eu,
+                ew);
     EXPECT_LE(eu, 1e-12) << (U2 - U).transpose();
     EXPECT_LE(ew, 1e-12) << (W2 - W).transpose();
     // Simbody's joints put every body where saltus's chain kinematics does.

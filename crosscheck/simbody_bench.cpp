@@ -14,10 +14,10 @@
 // (Simbody's RungeKuttaMerson does not step past a stepTo time even with interpolation allowed, so
 // a fine output grid caps its step; try output_step 0.01 or 0.061.)
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -40,7 +40,7 @@ double cpu_ms() {
 }
 
 constexpr double kEnd = 0.61;  // s after the impulse (0.75 s on the paper's time axis)
-double kOut = 1e-3;  // output step, s (second argument)
+double kOut = 1e-3;            // output step, s (second argument)
 
 /// CoG of every body and of the whole body, at one time.
 using Cogs = std::array<Eigen::Vector3d, 5>;
@@ -107,7 +107,8 @@ double time_at_error(std::vector<Row> all, double err) {
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
     const Row &lo = rows[i], &hi = rows[i + 1];
     if (err >= lo.error && err <= hi.error) {
-      const double f = (std::log(err) - std::log(lo.error)) / (std::log(hi.error) - std::log(lo.error));
+      const double f =
+          (std::log(err) - std::log(lo.error)) / (std::log(hi.error) - std::log(lo.error));
       return std::exp(std::log(lo.ms) + f * (std::log(hi.ms) - std::log(lo.ms)));
     }
   }
@@ -123,8 +124,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "output_step must divide %g s\n", kEnd);
     return 2;
   }
-  std::printf("segment: post-impulse state to lift-off and flight to %.2f s after the impulse; "
-              "output every %g s\n", kEnd, kOut);
+  std::printf(
+      "segment: post-impulse state to lift-off and flight to %.2f s after the impulse; "
+      "output every %g s\n",
+      kEnd, kOut);
   const Model model = hemami_wyman_2012_physical();
 
   // Reference.
@@ -180,7 +183,8 @@ int main(int argc, char** argv) {
   // CMakeLists.txt. Pass "cpodes" as the second argument to try it anyway.)
   const ControllerCommand cmd = phase_command(ref_sc, Phase::liftoff);
   std::vector<SimbodyIntegrator> sb_integrators{SimbodyIntegrator::runge_kutta_merson};
-  if (argc > 3 && std::string(argv[3]) == "cpodes") sb_integrators.push_back(SimbodyIntegrator::cpodes);
+  if (argc > 3 && std::string(argv[3]) == "cpodes")
+    sb_integrators.push_back(SimbodyIntegrator::cpodes);
   for (auto integ : sb_integrators)
     for (double acc : {1e-2, 1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
       SimbodyOptions opt;
@@ -215,11 +219,11 @@ int main(int argc, char** argv) {
     }
 
   std::printf("\nmedian of %d runs, process CPU time\n", runs);
-  std::printf("%-8s %-12s %8s %12s %10s %7s %14s\n", "engine", "integrator", "tol",
-              "max CoG err", "time ms", "steps", "lift-off s");
+  std::printf("%-8s %-12s %8s %12s %10s %7s %14s\n", "engine", "integrator", "tol", "max CoG err",
+              "time ms", "steps", "lift-off s");
   for (const Row& r : rows)
-    std::printf("%-8s %-12s %8.0e %12.3e %10.3f %7ld %14.9f\n", r.engine.c_str(),
-                r.setting.c_str(), r.tol, r.error, r.ms, r.steps, r.liftoff);
+    std::printf("%-8s %-12s %8.0e %12.3e %10.3f %7ld %14.9f\n", r.engine.c_str(), r.setting.c_str(),
+                r.tol, r.error, r.ms, r.steps, r.liftoff);
 
   auto pick = [&](const std::string& setting) {
     std::vector<Row> v;
@@ -236,8 +240,7 @@ int main(int argc, char** argv) {
     const double c = time_at_error(pick("RK Merson"), err);
     const double d = time_at_error(pick("CPodes BDF"), err);
     const double best_sa = std::fmin(a, b), best_sb = std::fmin(c, d);
-    std::printf("%10.0e %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, c, d,
-                best_sb / best_sa);
+    std::printf("%10.0e %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, c, d, best_sb / best_sa);
   }
   return 0;
 }

@@ -46,8 +46,8 @@ Eigen::Vector3d angles_from_rotation(const Eigen::Matrix3d& A);
 enum class SimbodyIntegrator { runge_kutta_merson, cpodes };
 
 struct SimbodyOptions {
-  TorqueFn torques;             ///< empty: passive
-  bool liftoff_event = false;   ///< disable the contact when Gamma_z falls through zero
+  TorqueFn torques;            ///< empty: passive
+  bool liftoff_event = false;  ///< disable the contact when Gamma_z falls through zero
   SimbodyIntegrator integrator = SimbodyIntegrator::runge_kutta_merson;
   double accuracy = 1e-12;
   double constraint_tolerance = 1e-12;

@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <string_view>
-
 #include <saltus/version.hpp>
+#include <string_view>
 
 #ifndef SALTUS_EXPECTED_VERSION
 #error "SALTUS_EXPECTED_VERSION must be defined by the build system"

@@ -14,27 +14,28 @@
 namespace {
 
 void print_usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: saltus <command> [arguments]\n"
-               "\n"
-               "commands:\n"
-               "  run SCENARIO.yaml --out DIR [--paper] [--plot]\n"
-               "                 simulate one jump; write DIR/trajectory.csv and DIR/summary.json\n"
-               "                 (--paper: print the paper's reported values beside the results;\n"
-               "                 --plot: also render the figures into DIR)\n"
-               "  check SCENARIO.yaml\n"
-               "                 validate a scenario without running it (every problem at once)\n"
-               "  describe SCENARIO.yaml\n"
-               "                 print the model, the squat and the gains that would be simulated\n"
-               "  plot DIR       render the figures of a run written by `saltus run`\n"
-               "  sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]\n"
-               "                 run a grid of scenarios (KEY a dotted YAML path, e.g.\n"
-               "                 energise.pitch_rates.0); write DIR/sweep.csv (and DIR/foot_rise.png\n"
-               "                 for two keys)\n"
-               "  --version      print the saltus version\n"
-               "  --help         print this message\n"
-               "\n"
-               "exit status: 0 success, 1 simulation or output failure, 2 bad input\n");
+  std::fprintf(
+      out,
+      "usage: saltus <command> [arguments]\n"
+      "\n"
+      "commands:\n"
+      "  run SCENARIO.yaml --out DIR [--paper] [--plot]\n"
+      "                 simulate one jump; write DIR/trajectory.csv and DIR/summary.json\n"
+      "                 (--paper: print the paper's reported values beside the results;\n"
+      "                 --plot: also render the figures into DIR)\n"
+      "  check SCENARIO.yaml\n"
+      "                 validate a scenario without running it (every problem at once)\n"
+      "  describe SCENARIO.yaml\n"
+      "                 print the model, the squat and the gains that would be simulated\n"
+      "  plot DIR       render the figures of a run written by `saltus run`\n"
+      "  sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]\n"
+      "                 run a grid of scenarios (KEY a dotted YAML path, e.g.\n"
+      "                 energise.pitch_rates.0); write DIR/sweep.csv (and DIR/foot_rise.png\n"
+      "                 for two keys)\n"
+      "  --version      print the saltus version\n"
+      "  --help         print this message\n"
+      "\n"
+      "exit status: 0 success, 1 simulation or output failure, 2 bad input\n");
 }
 
 }  // namespace

@@ -18,9 +18,7 @@
 namespace saltus::cli {
 namespace {
 
-bool gnuplot_available() {
-  return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
-}
+bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 std::string gp_quote(const std::string& s) {
   std::string out = "\"";
@@ -35,8 +33,9 @@ std::string gp_quote(const std::string& s) {
 bool write_heat_map(const std::filesystem::path& dir, const SweepResult& r,
                     const std::vector<SweepAxis>& axes) {
   if (!gnuplot_available()) {
-    std::fprintf(stderr, "saltus sweep: gnuplot not found, %s not drawn "
-                         "(install it with `apt-get install gnuplot-nox`)\n",
+    std::fprintf(stderr,
+                 "saltus sweep: gnuplot not found, %s not drawn "
+                 "(install it with `apt-get install gnuplot-nox`)\n",
                  (dir / "foot_rise.png").c_str());
     return false;
   }
@@ -81,7 +80,8 @@ bool write_heat_map(const std::filesystem::path& dir, const SweepResult& r,
   std::error_code ec;
   std::filesystem::remove(data, ec);
   std::filesystem::remove(script, ec);
-  if (rc != 0 || !std::filesystem::exists(png_tmp) || std::filesystem::file_size(png_tmp, ec) == 0) {
+  if (rc != 0 || !std::filesystem::exists(png_tmp) ||
+      std::filesystem::file_size(png_tmp, ec) == 0) {
     std::filesystem::remove(png_tmp, ec);
     std::fprintf(stderr, "saltus sweep: gnuplot failed, %s not drawn\n", png.c_str());
     return false;
@@ -189,10 +189,11 @@ int sweep_command(const std::vector<std::string>& args) {
               invalid, failed);
   if (axes.size() == 2 && write_heat_map(out, result, axes))
     std::printf("wrote %s\n", (std::filesystem::path(out) / "foot_rise.png").c_str());
-  std::printf("throughput: %.1f runs/s on %d thread%s (%.3f s of runs; %.3f s including the "
-              "scenario checks)\n",
-              result.runs_per_second(), result.threads, result.threads == 1 ? "" : "s",
-              result.seconds, total_s);
+  std::printf(
+      "throughput: %.1f runs/s on %d thread%s (%.3f s of runs; %.3f s including the "
+      "scenario checks)\n",
+      result.runs_per_second(), result.threads, result.threads == 1 ? "" : "s", result.seconds,
+      total_s);
   return 0;
 }
 

@@ -241,17 +241,28 @@ class SummaryReader {
         if (i_ >= s_.size()) fail("unterminated string");
         const char e = s_[i_++];
         switch (e) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
+          case 'n':
+            out += '\n';
+            break;
+          case 't':
+            out += '\t';
+            break;
+          case 'r':
+            out += '\r';
+            break;
+          case 'b':
+            out += '\b';
+            break;
+          case 'f':
+            out += '\f';
+            break;
           case 'u':  // keep it simple: non-ASCII escapes become '?'
             if (i_ + 4 > s_.size()) fail("bad \\u escape");
             i_ += 4;
             out += '?';
             break;
-          default: out += e;
+          default:
+            out += e;
         }
       } else {
         out += c;
@@ -323,8 +334,10 @@ class SummaryReader {
 std::string gq(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -450,8 +463,8 @@ void run_gnuplot(const fs::path& gnuplot, const fs::path& script, const fs::path
   const int rc = ::posix_spawn(&pid, arg0.c_str(), &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    throw PlotError("cannot run gnuplot '" + arg0 + "': " +
-                    std::error_code(rc, std::generic_category()).message());
+    throw PlotError("cannot run gnuplot '" + arg0 +
+                    "': " + std::error_code(rc, std::generic_category()).message());
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
@@ -622,8 +635,8 @@ class ScriptBuilder {
     for (int i = 0; i < 4; ++i) {
       s_ << "set title " << dq(std::string(bodies[i]) + " (body " + std::to_string(i + 1) + ")")
          << "\nset ylabel " << dq(ylabel) << "\nunset key\nplot " << series() << ' '
-         << using_t(prefix + std::to_string(i + 1)) << " with lines lw 1.5 lc rgb '"
-         << kColours[i] << "' notitle\n";
+         << using_t(prefix + std::to_string(i + 1)) << " with lines lw 1.5 lc rgb '" << kColours[i]
+         << "' notitle\n";
     }
     end();
   }
@@ -730,8 +743,10 @@ class ScriptBuilder {
     if (te) f.push_back({"energise", row_at(*te)});
     if (te && tl) f.push_back({"mid lift-off", row_at(0.5 * (*te + *tl))});
     if (tl) f.push_back({"lift-off", row_at(*tl)});
-    if (ta) f.push_back({"apex", row_at(*ta)});
-    else f.push_back({"end", t_.size() - 1});
+    if (ta)
+      f.push_back({"apex", row_at(*ta)});
+    else
+      f.push_back({"end", t_.size() - 1});
     return f;
   }
 
@@ -827,9 +842,10 @@ class ScriptBuilder {
     const std::string file = frontal ? "frontal_strip.png" : "stick_strip.png";
     begin(file, pw, ph);
     stick_styles();
-    s_ << "set title " << dq((frontal ? "Key frames, frontal plane (y-z) — "
-                                      : "Key frames, sagittal plane (x-z) — ") +
-                             title_ + "  (frames shifted apart horizontally)")
+    s_ << "set title "
+       << dq((frontal ? "Key frames, frontal plane (y-z) — "
+                      : "Key frames, sagittal plane (x-z) — ") +
+             title_ + "  (frames shifted apart horizontally)")
        << " font ',13'\n"
        << "set size ratio -1\n"
        << "set xrange [" << num(hmin - 0.1) << ":" << num(hmax + 0.1) << "]\n"
@@ -889,8 +905,8 @@ class ScriptBuilder {
     write_string_file(work_ / "anim_sticks.dat", sticks.str());
 
     const int ph = 640;
-    const int pw = std::clamp(
-        static_cast<int>(std::lround(ph * (xhi - xlo) / (ztop + 0.1))) + 160, 400, 1200);
+    const int pw =
+        std::clamp(static_cast<int>(std::lround(ph * (xhi - xlo) / (ztop + 0.1))) + 160, 400, 1200);
     files_.push_back("jump.gif");
     s_ << "\n# ---- jump.gif ----\nreset\n"
        << "set terminal gif animate delay 4 loop 0 optimize size " << pw << "," << ph
@@ -910,8 +926,9 @@ class ScriptBuilder {
     for (std::size_t f = 0; f < rows.size(); ++f) {
       const std::size_t r = rows[f];
       std::string phase = r < tr_.phase().size() ? tr_.phase()[r] : std::string();
-      s_ << "set title " << dq(title_ + "   t = " + fixed(t_[r], 3) + " s" +
-                               (phase.empty() ? "" : "  (" + phase + ")"))
+      s_ << "set title "
+         << dq(title_ + "   t = " + fixed(t_[r], 3) + " s" +
+               (phase.empty() ? "" : "  (" + phase + ")"))
          << "\nplot " << path << r << cols
          << " with lines lw 1.2 dt 3 lc rgb '#000000' title 'CoG path', \\\n     " << series()
          << " every ::" << r << "::" << r << cols

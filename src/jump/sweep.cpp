@@ -77,8 +77,8 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
       throw SweepError("--vary " + key + ": '" + where + "' is a list, '" + k +
                        "' is not an index");
     if (idx >= node.size())
-      throw SweepError("--vary " + key + ": index " + k + " is past the end of '" + where +
-                       "' (" + std::to_string(node.size()) + " elements)");
+      throw SweepError("--vary " + key + ": index " + k + " is past the end of '" + where + "' (" +
+                       std::to_string(node.size()) + " elements)");
     if (last) {
       node[idx] = text;
     } else {
@@ -258,8 +258,8 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   }
 
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads),
-                                                   std::max<std::size_t>(total, 1)));
+  threads = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(total, 1)));
   result.threads = threads;
 
   std::atomic<std::size_t> next{0};
@@ -303,8 +303,7 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
     }
   }
   for (auto& t : pool) t.join();
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 

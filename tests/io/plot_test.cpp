@@ -134,8 +134,10 @@ void scale_column(const fs::path& csv, const std::string& name, double factor) {
     std::size_t k = 0;
     while (std::getline(r, cell, ',')) {
       if (k) out << ',';
-      if (k == col) out << std::stod(cell) * factor;
-      else out << cell;
+      if (k == col)
+        out << std::stod(cell) * factor;
+      else
+        out << cell;
       ++k;
     }
     out << '\n';

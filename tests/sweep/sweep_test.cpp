@@ -24,8 +24,8 @@ namespace {
 const std::string kImpulse = std::string(SALTUS_SOURCE_DIR) + "/scenarios/paper-impulse.yaml";
 
 fs::path temp_dir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("saltus-sweep-test-" + tag + "-" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("saltus-sweep-test-" + tag + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -95,8 +95,8 @@ TEST(SweepGrid, FirstAxisSlowestAndYamlEdited) {
   const double pr[] = {3.0, 3.5, 4.0, 3.0, 3.5, 4.0};
   for (std::size_t k = 0; k < 6; ++k) {
     saltus::Scenario sc;
-    const auto diags = saltus::check_scenario(saltus::sweep_point_yaml(ss.str(), axes, k),
-                                              "point", &sc);
+    const auto diags =
+        saltus::check_scenario(saltus::sweep_point_yaml(ss.str(), axes, k), "point", &sc);
     for (const auto& d : diags)
       EXPECT_NE(d.severity, saltus::Diagnostic::Severity::error) << saltus::to_string(d);
     EXPECT_EQ(sc.squat.duration, dur[k]) << k;
@@ -185,8 +185,9 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   const auto out = dir / "out";
   const std::string cmd = std::string("'") + SALTUS_CLI + "' sweep '" + file.string() +
                           "' --vary energise.pitch_rates.0=2.0:3.0:3 --vary squat.duration=0.1:"
-                          "0.14:2 --out '" + out.string() + "' --threads 2 > '" +
-                          (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
+                          "0.14:2 --out '" +
+                          out.string() + "' --threads 2 > '" + (dir / "stdout").string() +
+                          "' 2> '" + (dir / "stderr").string() + "'";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   ASSERT_EQ(WEXITSTATUS(rc), 0) << lines_of(dir / "stderr").size();
