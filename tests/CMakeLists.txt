@@ -103,3 +103,18 @@ saltus_add_test(NAME sweep_test SOURCES sweep/sweep_test.cpp LABELS unit)
 target_compile_definitions(sweep_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_test saltus_cli)
+
+# --- formatting ---------------------------------------------------------------
+# The sources follow .clang-format: a file that clang-format would change fails this test.
+find_program(SALTUS_CLANG_FORMAT clang-format)
+if(SALTUS_CLANG_FORMAT)
+  file(GLOB_RECURSE SALTUS_FORMATTED_SOURCES CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp
+    ${PROJECT_SOURCE_DIR}/src/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
+    ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/examples/*.cpp
+    ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/crosscheck/*.cpp
+    ${PROJECT_SOURCE_DIR}/crosscheck/*.hpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
+  add_test(NAME clang_format_check
+    COMMAND ${SALTUS_CLANG_FORMAT} --dry-run --Werror ${SALTUS_FORMATTED_SOURCES})
+  set_tests_properties(clang_format_check PROPERTIES LABELS unit)
+endif()
