@@ -10,6 +10,8 @@ cd "$ROOT"
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 "$@"
 
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=ON
+# -O1 without debug information: enough for the sanitizers, and quicker to build than -O2 -g.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
+  -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=ON
 cmake --build build-asan -j"$(nproc)"
 ctest --test-dir build-asan --output-on-failure -j2 -LE memcheck "$@"
