@@ -20,6 +20,6 @@ stop:
   time: 0.75                                  # s
 integrator:
   method: bdf
-  rtol: 1.0e-9
-  atol: 1.0e-11
+  rtol: 3.0e-11
+  atol: 3.0e-13
   output_step: 0.001                          # s

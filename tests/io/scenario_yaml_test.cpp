@@ -77,8 +77,8 @@ void expect_paper_common(const Scenario& s) {
   EXPECT_EQ(s.stop.at, saltus::StopAt::end);
   EXPECT_DOUBLE_EQ(s.stop.time, 0.75);
   EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::bdf);
-  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-9);
-  EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-11);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 3e-11);
+  EXPECT_DOUBLE_EQ(s.integrator.atol, 3e-13);
   EXPECT_DOUBLE_EQ(s.integrator.output_step, 0.001);
   EXPECT_FALSE(s.friction.mu.has_value());
   EXPECT_DOUBLE_EQ(s.model.bodies[3].mass, 46.0);

@@ -140,14 +140,28 @@ TEST(JumpInvariants, PairTorquesComposeTheLinkTorques) {
   EXPECT_LT(mid.joint_torque_pitch(1), -1100.0 + 400.0);
 }
 
-TEST(JumpInvariants, TighterToleranceAgrees) {
-  auto loose = paper_impulse_scenario(), tight = loose;
-  tight.integrator.rtol = 1e-11;
-  tight.integrator.atol = 1e-13;
-  const auto a = simulate(loose).summary, b = simulate(tight).summary;
-  EXPECT_NEAR(*a.liftoff_time, *b.liftoff_time, 1e-7);
-  EXPECT_NEAR(*a.apex_time, *b.apex_time, 1e-7);
-  EXPECT_NEAR(a.foot_rise, b.foot_rise, 1e-7);
+TEST(JumpInvariants, DefaultTolerancesGive1e8RelativeAccuracy) {
+  for (const auto& base : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+    Scenario reference = base;
+    reference.integrator.rtol = 1e-13;
+    reference.integrator.atol = 1e-15;
+    const auto a = simulate(base), b = simulate(reference);
+    const auto &sa = a.summary, &sb = b.summary;
+    EXPECT_LT(std::abs(*sa.liftoff_time - *sb.liftoff_time), 1e-8 * *sb.liftoff_time);
+    EXPECT_LT(std::abs(*sa.apex_time - *sb.apex_time), 1e-8 * *sb.apex_time);
+    EXPECT_LT(std::abs(sa.foot_rise - sb.foot_rise), 1e-8 * sb.foot_rise);
+    EXPECT_LT(std::abs(sa.com_apex - sb.com_apex), 1e-8 * sb.com_apex);
+    // The states on the common output grid.
+    ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+    int compared = 0;
+    for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+      const auto &x = a.trajectory[k], &y = b.trajectory[k];
+      if (x.t != y.t || x.phase != y.phase) continue;
+      ++compared;
+      ASSERT_LT((x.U - y.U).norm(), 1e-8 * y.U.norm()) << base.name << " t = " << x.t;
+    }
+    EXPECT_GT(compared, 700);
+  }
 }
 
 }  // namespace

@@ -89,8 +89,8 @@ struct StopSpec {
 
 struct IntegratorSpec {
   IntegratorMethod method = IntegratorMethod::bdf;
-  double rtol = 1e-9;
-  double atol = 1e-11;
+  double rtol = 3e-11;  ///< gives 1e-8 relative accuracy on the paper runs (states and events)
+  double atol = 3e-13;
   double output_step = 1e-3;  ///< s
   long max_steps = 100000;    ///< per phase
   double max_step = 0.0;      ///< s, 0 = no limit
