@@ -114,5 +114,17 @@ TEST(NumericalTrouble, ASquatThatCannotBeHeldFalls) {
   EXPECT_LT(r.summary.final_time, 2.0);
 }
 
+TEST(NumericalTrouble, APulseThatPullsTheToeUpLeavesTheGroundAtOnce) {
+  Scenario sc = paper_pulse_scenario();
+  sc.energise.values *= -5.0;  // reversed and five times stronger: the toe would have to pull
+  const JumpResult r = simulate(sc);
+  ASSERT_TRUE(r.summary.liftoff_time);
+  EXPECT_EQ(*r.summary.liftoff_time, *r.summary.energise_time);
+  EXPECT_EQ(r.summary.phase_stats[static_cast<int>(Phase::liftoff)].steps, 0);
+  EXPECT_FALSE(r.summary.message.empty());
+  // In the air the CoG only falls: the run ends with a defined status.
+  EXPECT_EQ(r.summary.status, Status::fall) << r.summary.message;
+}
+
 }  // namespace
 }  // namespace saltus
