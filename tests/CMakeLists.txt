@@ -74,6 +74,11 @@ target_compile_definitions(mutation_test PRIVATE
   SALTUS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
 add_dependencies(mutation_test saltus_cli)
+if(SALTUS_SANITIZE)
+  # The instrumented build runs about ten times slower: a quarter of the mutations keeps the
+  # test under a minute there too.
+  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=1000)
+endif()
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
 saltus_add_test(NAME preconditions_test SOURCES robust/preconditions_test.cpp LABELS unit)

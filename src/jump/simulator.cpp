@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -46,6 +47,14 @@ enum Root : int {
 constexpr int kRootsContact = 5, kRootsFlight = 4;
 /// |cos(roll)| below this ends the run: the angle rates blow up at roll = +-pi/2.
 constexpr double kMinRegularity = 1e-2;
+
+/// The name of a CVODE return flag (CVodeGetReturnFlagName allocates it; the caller frees).
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown CVODE flag " + std::to_string(flag);
+  std::free(name);
+  return s;
+}
 
 /// What ended an integration segment.
 enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
@@ -212,7 +221,7 @@ void JumpRun::init_cvode() {
   N_VConst(0.0, y_);
   auto check = [&](int flag, const char* what) {
     if (flag != CV_SUCCESS)
-      throw std::runtime_error(std::string("CVODE ") + what + ": " + CVodeGetReturnFlagName(flag));
+      throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));
   };
   check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
   check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
@@ -240,7 +249,7 @@ void JumpRun::collect_stats() {
                        CVodeGetNumNonlinSolvConvFails(mem_, &s.nonlinear_failures)};
   for (int flag : flags)
     if (flag != CV_SUCCESS)
-      throw std::runtime_error(std::string("CVODE statistics: ") + CVodeGetReturnFlagName(flag));
+      throw std::runtime_error(std::string("CVODE statistics: ") + flag_name(flag));
   s.rhs_evals = nfe + nfels;
   result_.summary.phase_stats[static_cast<int>(phase_)] += s;
   result_.summary.stats += s;
@@ -272,7 +281,7 @@ void JumpRun::fail(int flag, double t) {
   auto& s = result_.summary;
   s.status = Status::error;
   std::ostringstream os;
-  os << "CVODE " << CVodeGetReturnFlagName(flag) << " " << where(t);
+  os << "CVODE " << flag_name(flag) << " " << where(t);
   if (!cvode_message_.empty()) os << " (" << cvode_message_ << ")";
   s.message = os.str();
   stop_requested_ = true;
