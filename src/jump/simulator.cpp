@@ -108,6 +108,7 @@ class JumpRun {
   Model model_;
   Data data_;
   ControllerOutput ctl_;
+  Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   std::array<Eigen::Matrix4d, 3> E4inv_;
   double weight_ = 0;
 
@@ -152,9 +153,10 @@ ControllerCommand JumpRun::command(double t) const {
 }
 
 bool JumpRun::evaluate(double t, const double* y) {
-  Vec15 U = Eigen::Map<const Vec15>(y + kU), W = Eigen::Map<const Vec15>(y + kW);
-  if (contact()) pin_toe(model_, U, W);
-  closed_loop_dynamics(model_, data_, sc_.control.muscles, U, W, command(t),
+  U_ = Eigen::Map<const Vec15>(y + kU);
+  W_ = Eigen::Map<const Vec15>(y + kW);
+  if (contact()) pin_toe(model_, U_, W_);
+  closed_loop_dynamics(model_, data_, sc_.control.muscles, U_, W_, command(t),
                        contact() ? Contact::pinned : Contact::flight, ctl_);
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
@@ -164,8 +166,7 @@ int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
   if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
-  Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
-  if (run->contact()) pin_toe(run->model_, U, W);
+  const Vec15 &U = run->U_, &W = run->W_;
   Eigen::Map<Vec15>(dv + kU) = configuration_rates<double, kN>(U, W);
   Eigen::Map<Vec15>(dv + kW) = run->data_.Wdot;
   double power = 0;
@@ -309,9 +310,8 @@ bool JumpRun::record(double t) {
   Sample smp;
   smp.t = t;
   smp.phase = phase_;
-  smp.U = Eigen::Map<const Vec15>(y + kU);
-  smp.W = Eigen::Map<const Vec15>(y + kW);
-  if (contact()) pin_toe(model_, smp.U, smp.W);
+  smp.U = U_;
+  smp.W = W_;
   smp.gamma1 = data_.Gamma1;
   smp.com = center_of_mass(model_, data_);
   smp.com_v = com_velocity(model_, data_);
