@@ -7,16 +7,9 @@
 namespace saltus {
 namespace {
 
-/// Energy balance: kinetic + potential - actuator work (impulses included) stays constant.
-void expect_energy_balance(const JumpResult& r, double rel) {
-  const double e0 = r.trajectory.front().kinetic + r.trajectory.front().potential;
-  for (const auto& s : r.trajectory)
-    ASSERT_NEAR(s.kinetic + s.potential - s.work, e0, rel * e0) << "t = " << s.t;
-}
-
 TEST(JumpInvariants, EnergyBalanceImpulse) {
   const auto r = simulate(paper_impulse_scenario());
-  expect_energy_balance(r, 1e-6);
+  test::expect_energy_balance(r, 1e-6);
   // Something happened: the impulse added about 390 J.
   ASSERT_TRUE(r.summary.impulse);
   EXPECT_GT(r.summary.impulse->energy, 300.0);
@@ -25,7 +18,7 @@ TEST(JumpInvariants, EnergyBalanceImpulse) {
 TEST(JumpInvariants, EnergyBalancePulseInternalFlight) {
   auto sc = paper_pulse_scenario();
   sc.control.flight = FlightControl::internal;
-  expect_energy_balance(simulate(sc), 1e-6);
+  test::expect_energy_balance(simulate(sc), 1e-6);
 }
 
 TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {

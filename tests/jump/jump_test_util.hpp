@@ -25,4 +25,12 @@ double max_abs(const JumpResult& r, double t0, double t1, F f) {
   return m;
 }
 
+/// Energy balance: kinetic + potential - actuator work (impulses included) stays within rel of
+/// its value at the first sample.
+inline void expect_energy_balance(const JumpResult& r, double rel) {
+  const double e0 = r.trajectory.front().kinetic + r.trajectory.front().potential;
+  for (const auto& s : r.trajectory)
+    ASSERT_NEAR(s.kinetic + s.potential - s.work, e0, rel * e0) << "t = " << s.t;
+}
+
 }  // namespace saltus::test

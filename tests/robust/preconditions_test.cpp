@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <limits>
 
+#include "../jump/jump_test_util.hpp"
 #include "saltus/core.hpp"
 #include "saltus/jump/simulator.hpp"
 
@@ -98,9 +99,7 @@ TEST(NumericalTrouble, VeryStiffGainsStillGiveADefinedOutcome) {
   const JumpResult r = simulate(sc);
   EXPECT_NE(r.summary.status, Status::error) << r.summary.message;
   EXPECT_FALSE(r.summary.message.empty());
-  const double e0 = r.trajectory.front().kinetic + r.trajectory.front().potential;
-  for (const auto& s : r.trajectory)
-    ASSERT_NEAR(s.kinetic + s.potential - s.work, e0, 1e-6 * e0) << "t = " << s.t;
+  test::expect_energy_balance(r, 1e-6);
 }
 
 TEST(NumericalTrouble, ASquatThatCannotBeHeldFalls) {
