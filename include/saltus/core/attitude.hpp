@@ -15,20 +15,61 @@ namespace saltus {
 /// Index of each angle inside Theta_i.
 enum AngleIndex : int { kRoll = 0, kPitch = 1, kYaw = 2 };
 
+/// Sines and cosines of the three angles of one Theta, each evaluated once.
+template <typename Scalar>
+struct AngleTrig {
+  Scalar cr, sr;  ///< roll
+  Scalar cp, sp;  ///< pitch
+  Scalar cy, sy;  ///< yaw
+};
+
+/// The sines and cosines of Theta = [roll, pitch, yaw].
+template <typename Derived>
+EIGEN_STRONG_INLINE AngleTrig<typename Derived::Scalar> angle_trig(
+    const Eigen::MatrixBase<Derived>& theta) {
+  AngleTrig<typename Derived::Scalar> t;
+  sin_cos(theta(kRoll), t.sr, t.cr);
+  sin_cos(theta(kPitch), t.sp, t.cp);
+  sin_cos(theta(kYaw), t.sy, t.cy);
+  return t;
+}
+
+/// Writes A = Ry(pitch) Rx(roll) Rz(yaw), from the angles' sines and cosines, into a.
+template <typename Scalar, typename Dst>
+EIGEN_STRONG_INLINE void set_attitude_matrix(const AngleTrig<Scalar>& t, Dst& a) {
+  const Scalar spsr = t.sp * t.sr, cpsr = t.cp * t.sr;
+  a(0, 0) = t.cp * t.cy + spsr * t.sy;
+  a(1, 0) = t.cr * t.sy;
+  a(2, 0) = cpsr * t.sy - t.sp * t.cy;
+  a(0, 1) = spsr * t.cy - t.cp * t.sy;
+  a(1, 1) = t.cr * t.cy;
+  a(2, 1) = t.sp * t.sy + cpsr * t.cy;
+  a(0, 2) = t.sp * t.cr;
+  a(1, 2) = -t.sr;
+  a(2, 2) = t.cp * t.cr;
+}
+
+/// A = Ry(pitch) Rx(roll) Rz(yaw) from the angles' sines and cosines.
+template <typename Scalar>
+EIGEN_STRONG_INLINE Matrix3<Scalar> attitude_matrix(const AngleTrig<Scalar>& t) {
+  Matrix3<Scalar> a;
+  set_attitude_matrix(t, a);
+  return a;
+}
+
 /// A(Theta): rotation from body to inertial coordinates.
 template <typename Derived>
 Matrix3<typename Derived::Scalar> attitude_matrix(const Eigen::MatrixBase<Derived>& theta) {
-  return rot_y(theta(kPitch)) * rot_x(theta(kRoll)) * rot_z(theta(kYaw));
+  return attitude_matrix(angle_trig(theta));
 }
 
 /// C(Theta): body angular velocity from angle rates, Omega = C dTheta/dt.
 template <typename Derived>
 Matrix3<typename Derived::Scalar> omega_from_rates(const Eigen::MatrixBase<Derived>& theta) {
   using S = typename Derived::Scalar;
-  using std::cos;
-  using std::sin;
-  const S cr = cos(theta(kRoll)), sr = sin(theta(kRoll));
-  const S cy = cos(theta(kYaw)), sy = sin(theta(kYaw));
+  S cr, sr, cy, sy;
+  sin_cos(theta(kRoll), sr, cr);
+  sin_cos(theta(kYaw), sy, cy);
   Matrix3<S> c;
   c << cy, sy * cr, S(0), -sy, cy * cr, S(0), S(0), -sr, S(1);
   return c;
@@ -39,10 +80,9 @@ Matrix3<typename Derived::Scalar> omega_from_rates(const Eigen::MatrixBase<Deriv
 template <typename Derived>
 Matrix3<typename Derived::Scalar> rates_from_omega(const Eigen::MatrixBase<Derived>& theta) {
   using S = typename Derived::Scalar;
-  using std::cos;
-  using std::sin;
-  const S cr = cos(theta(kRoll)), sr = sin(theta(kRoll));
-  const S cy = cos(theta(kYaw)), sy = sin(theta(kYaw));
+  S cr, sr, cy, sy;
+  sin_cos(theta(kRoll), sr, cr);
+  sin_cos(theta(kYaw), sy, cy);
   const S sec = S(1) / cr;
   Matrix3<S> b;
   b << cy, -sy, S(0), sy * sec, cy * sec, S(0), sr * sy * sec, sr * cy * sec, S(1);

@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
+#include <type_traits>
+#include <utility>
 
 #include "saltus/core/model.hpp"
 
@@ -21,6 +23,150 @@ using LinkTorques = Eigen::Matrix<Scalar, 3, N>;
 template <typename Scalar, int N>
 using BodyForces = Eigen::Matrix<Scalar, 3, N>;
 
+namespace detail {
+/// f(std::integral_constant<int, i>()) for i = B, ..., E - 1, expanded at compile time.
+template <int B, typename F, int... I>
+EIGEN_STRONG_INLINE void unroll_sequence(F& f, std::integer_sequence<int, I...>) {
+  (f(std::integral_constant<int, B + I>()), ...);
+}
+template <int B, int E, typename F>
+EIGEN_STRONG_INLINE void unroll(F&& f) {
+  if constexpr (E > B) unroll_sequence<B>(f, std::make_integer_sequence<int, E - B>());
+}
+
+/// Eigen::LLT (lower) of a small fixed-size SPD matrix that can also be filled by
+/// factorize_forward(), a Cholesky factorisation fused with the forward substitution of one
+/// right-hand side, and finished by backward(). The factor is an ordinary LLT factor, so
+/// solve(), matrixL(), info() and reconstructedMatrix() work as for Eigen::LLT.
+template <typename MatrixType>
+class ChainLLT : public Eigen::LLT<MatrixType, Eigen::Lower> {
+  using Base = Eigen::LLT<MatrixType, Eigen::Lower>;
+
+ public:
+  using Scalar = typename MatrixType::Scalar;
+  using RealScalar = typename Base::RealScalar;
+  static constexpr int kSize = MatrixType::RowsAtCompileTime;
+
+  ChainLLT() {
+    this->m_matrix.setZero();
+    inv_diag_.setZero();
+    this->m_l1_norm = RealScalar(0);
+  }
+
+  /// Factors S = L L' (S symmetric positive definite; only its lower triangle is read) and
+  /// overwrites b with L^-1 b. A pivot that is not positive sets info() to NumericalIssue (and
+  /// its square root makes the factor NaN from there on).
+  template <typename DB>
+  void factorize_forward(const MatrixType& S, Eigen::MatrixBase<DB>& b) {
+    if constexpr (std::is_floating_point_v<Scalar>)
+      factorize_forward_unrolled(S, b);
+    else
+      factorize_forward_loops(S, b);
+  }
+
+  /// Overwrites y with L'^-1 y (after factorize_forward: the solution of S x = b).
+  template <typename DY>
+  void backward(Eigen::MatrixBase<DY>& y) const {
+    const MatrixType& L = this->m_matrix;
+    if constexpr (std::is_floating_point_v<Scalar>) {
+      unroll<0, kSize>([&](auto R) {
+        constexpr int j = kSize - 1 - decltype(R)::value;
+        Scalar xj = y(j);
+        unroll<j + 1, kSize>([&](auto I) { xj -= L(I.value, j) * y(I.value); });
+        y(j) = xj * inv_diag_(j);
+      });
+    } else {
+      for (int j = kSize - 1; j >= 0; --j) {
+        Scalar xj = y(j);
+        for (int i = j + 1; i < kSize; ++i) xj -= L(i, j) * y(i);
+        y(j) = xj * inv_diag_(j);
+      }
+    }
+  }
+
+  /// Reciprocal condition number estimate (the 1-norm of the matrix is rebuilt from the factor).
+  RealScalar rcond() const {
+    const MatrixType a = this->reconstructedMatrix();
+    RealScalar l1(0);
+    for (int c = 0; c < kSize; ++c) {
+      const RealScalar sum = a.col(c).template lpNorm<1>();
+      if (sum > l1) l1 = sum;
+    }
+    return Eigen::internal::rcond_estimate_helper(l1, static_cast<const Base&>(*this));
+  }
+
+ private:
+  /// Fully unrolled, in the root-free form S = G D^-1 G' (G lower, diag(G) = D), so that a
+  /// pivot costs one division on the critical path and the square roots of the LLT factor
+  /// L = G D^-1/2 are off it. Sums run from the oldest column to the newest.
+  template <typename DB>
+  EIGEN_STRONG_INLINE void factorize_forward_unrolled(const MatrixType& S,
+                                                      Eigen::MatrixBase<DB>& b) {
+    using std::sqrt;
+    MatrixType& L = this->m_matrix;
+    MatrixType G;  // lower triangle: G; strictly upper: U(k, i) = G(i, k) / D_k
+    Eigen::Matrix<Scalar, kSize, 1> invD, z;
+    bool ok = true;
+    unroll<0, kSize>([&](auto J) {
+      constexpr int j = decltype(J)::value;
+      unroll<j, kSize>([&](auto I) {
+        constexpr int i = decltype(I)::value;
+        Scalar g = S(i, j);
+        unroll<0, j>([&](auto K) { g -= G(i, K.value) * G(K.value, j); });
+        G(i, j) = g;
+      });
+      Scalar zj = b(j);
+      unroll<0, j>([&](auto K) { zj -= G(K.value, j) * z(K.value); });
+      z(j) = zj;
+      ok = ok && G(j, j) > Scalar(0);
+      invD(j) = Scalar(1) / G(j, j);
+      unroll<j + 1, kSize>([&](auto I) { G(j, I.value) = G(I.value, j) * invD(j); });
+    });
+    unroll<0, kSize>([&](auto J) {
+      constexpr int j = decltype(J)::value;
+      const Scalar rs = sqrt(invD(j));  // 1 / L(j, j)
+      inv_diag_(j) = rs;
+      L(j, j) = G(j, j) * rs;
+      unroll<j + 1, kSize>([&](auto I) { L(I.value, j) = G(I.value, j) * rs; });
+      b(j) = z(j) * rs;
+    });
+    finish(ok);
+  }
+
+  template <typename DB>
+  void factorize_forward_loops(const MatrixType& S, Eigen::MatrixBase<DB>& b) {
+    using std::sqrt;
+    MatrixType& L = this->m_matrix;
+    bool ok = true;
+    for (int j = 0; j < kSize; ++j) {
+      for (int i = j; i < kSize; ++i) L(i, j) = S(i, j);
+      Scalar yj = b(j);
+      for (int k = 0; k < j; ++k) {
+        const Scalar ljk = L(j, k);
+        for (int i = j; i < kSize; ++i) L(i, j) -= L(i, k) * ljk;
+        yj -= ljk * b(k);
+      }
+      ok = ok && L(j, j) > Scalar(0);
+      const Scalar d = sqrt(L(j, j));
+      const Scalar inv = Scalar(1) / d;
+      inv_diag_(j) = inv;
+      L(j, j) = d;
+      for (int i = j + 1; i < kSize; ++i) L(i, j) *= inv;
+      b(j) = yj * inv;
+    }
+    finish(ok);
+  }
+
+  void finish(bool ok) {
+    this->m_l1_norm = RealScalar(0);  // see rcond()
+    this->m_isInitialized = true;
+    this->m_info = ok ? Eigen::Success : Eigen::NumericalIssue;
+  }
+
+  Eigen::Matrix<Scalar, kSize, 1> inv_diag_;
+};
+}  // namespace detail
+
 template <typename Scalar, int N>
 struct DataTpl {
   static constexpr int kDof = 3 + 3 * N;
@@ -29,6 +175,7 @@ struct DataTpl {
 
   explicit DataTpl(const ModelTpl<Scalar, N>& /*model*/ = {}) {
     M.setZero();
+    M_reduced.setZero();
     rhs.setZero();
     Wdot.setZero();
     Gamma1.setZero();
@@ -51,10 +198,10 @@ struct DataTpl {
   VectorW rhs;                       ///< Ha'(f + N + G) - Ha' J Hb (generalized_forces)
   std::array<Vector3<Scalar>, N> F;  ///< G_i - m_i Hb_i, N
   Eigen::LLT<MatrixW> llt;           ///< Cholesky factor of M (impulses)
-  /// The 3N x 3N system left for dOmega/dt once V_1 is eliminated (solve_dynamics), and its
-  /// Cholesky factor.
+  /// The 3N x 3N system left for dOmega/dt once V_1 is eliminated (solve_dynamics; the matrix
+  /// is symmetric and only its lower triangle is written), and its Cholesky factor.
   Eigen::Matrix<Scalar, 3 * N, 3 * N> M_reduced;
-  Eigen::LLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
+  detail::ChainLLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
   VectorW Wdot;            ///< dW/dt
   Vector3<Scalar> Gamma1;  ///< Gamma_1: force of the ground on the toe, inertial, N
   /// Gamma_i, i = 1..N: force body i-1 exerts on body i at r_i (Gamma[0] = Gamma_1), inertial, N.

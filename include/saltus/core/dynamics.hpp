@@ -12,37 +12,68 @@ namespace saltus {
 /// Whether the toe is held at the origin.
 enum class Contact { pinned, flight };
 
+namespace detail {
+/// |v|^2 I - v v' (= v~' v~).
+template <typename Scalar>
+EIGEN_STRONG_INLINE Matrix3<Scalar> skew_gram(const Vector3<Scalar>& v) {
+  Matrix3<Scalar> g = -v * v.transpose();
+  g.diagonal().array() += v.squaredNorm();
+  return g;
+}
+}  // namespace detail
+
 /// M = Ha' J Ha, from the blocks of Ha (needs forward_kinematics).
 /// Blocks: M_00 = m I, M_0j = mu_j P_j + m_j Q_j, M_jj = J_j + mu_j P_j'P_j + m_j Q_j'Q_j and
-/// M_jk = P_j' M_0k for j < k, where mu_j is the mass above body j.
+/// M_jk = P_j' M_0k for j < k, where mu_j is the mass above body j. Since A_j is a rotation,
+/// P_j'P_j = l~_j' l~_j and Q_j'Q_j = r~_j' r~_j do not depend on the state.
 template <typename Scalar, int N>
 const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<Scalar, N>& model,
                                                         DataTpl<Scalar, N>& data) {
+  // Coefficient by coefficient: the 3 x 3 blocks are too small for packet arithmetic to pay.
   auto& M = data.M;
   Scalar mu(0);  // mass above body j
-  for (int j = N - 1; j >= 0; --j) {
+  detail::unroll<0, N>([&](auto R) {
+    constexpr int j = N - 1 - decltype(R)::value;
+    constexpr int o = 3 + 3 * j;
     const auto& b = model.bodies[j];
+    const Vector3<Scalar> l = detail::link_vector(model, j);
     const Matrix3<Scalar>& P = data.P[j];
     const Matrix3<Scalar>& Q = data.Q[j];
-    Matrix3<Scalar> Mjj = b.inertia.asDiagonal();
-    Mjj.noalias() += mu * (P.transpose() * P);
-    Matrix3<Scalar> M0j = mu * P;
-    if (j > 0) {
-      Mjj.noalias() += b.mass * (Q.transpose() * Q);
-      M0j.noalias() += b.mass * Q;
-    }
-    M.template block<3, 3>(3 + 3 * j, 3 + 3 * j) = Mjj;
-    M.template block<3, 3>(0, 3 + 3 * j) = M0j;
-    M.template block<3, 3>(3 + 3 * j, 0) = M0j.transpose();
+    // M_jj = J_j + mu (|l|^2 I - l l') + m_j (|r|^2 I - r r'), symmetric
+    Scalar diag = mu * l.squaredNorm();
+    if constexpr (j > 0) diag += b.mass * b.r.squaredNorm();
+    for (int c = 0; c < 3; ++c)
+      for (int r = c; r < 3; ++r) {
+        Scalar v = -mu * l(r) * l(c);
+        if constexpr (j > 0) v -= b.mass * b.r(r) * b.r(c);
+        if (r == c) v += diag + b.inertia(r);
+        M(o + r, o + c) = v;
+        M(o + c, o + r) = v;
+      }
+    // M_0j = mu P_j + m_j Q_j and its transpose
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) {
+        Scalar v = mu * P(r, c);
+        if constexpr (j > 0) v += b.mass * Q(r, c);
+        M(r, o + c) = v;
+        M(o + c, r) = v;
+      }
+    // M_ij = P_i' M_0j above the diagonal, and its transpose below
+    detail::unroll<0, j>([&](auto I) {
+      constexpr int i = decltype(I)::value;
+      constexpr int oi = 3 + 3 * i;
+      const Matrix3<Scalar>& Pi = data.P[i];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) {
+          const Scalar v = Pi(0, r) * M(0, o + c) + Pi(1, r) * M(1, o + c) + Pi(2, r) * M(2, o + c);
+          M(oi + r, o + c) = v;
+          M(o + c, oi + r) = v;
+        }
+    });
     mu += b.mass;
-  }
-  M.template block<3, 3>(0, 0) = mu * Matrix3<Scalar>::Identity();
-  for (int j = 0; j < N; ++j)
-    for (int k = j + 1; k < N; ++k) {
-      const Matrix3<Scalar> Mjk = data.P[j].transpose() * M.template block<3, 3>(0, 3 + 3 * k);
-      M.template block<3, 3>(3 + 3 * j, 3 + 3 * k) = Mjk;
-      M.template block<3, 3>(3 + 3 * k, 3 + 3 * j) = Mjk.transpose();
-    }
+  });
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) M(r, c) = r == c ? mu : Scalar(0);
   return M;
 }
 
@@ -53,19 +84,28 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Sc
                                                                DataTpl<Scalar, N>& data,
                                                                const Eigen::MatrixBase<DN>& Ni) {
   detail::require_size(Ni, 3, N, "generalized_forces", "the link torques N_i");
-  Vector3<Scalar> above = Vector3<Scalar>::Zero();  // sum of F_i over the bodies above j
-  for (int j = N - 1; j >= 0; --j) {
+  // Coefficient by coefficient: the 3-vectors are too small for packet arithmetic to pay.
+  Scalar above[3] = {Scalar(0), Scalar(0), Scalar(0)};  // sum of F_i over the bodies above j
+  detail::unroll<0, N>([&](auto R) {
+    constexpr int j = N - 1 - decltype(R)::value;
     const auto& b = model.bodies[j];
-    data.F[j] = b.mass * (model.gravity - data.Hb[j]);
+    const Matrix3<Scalar>& P = data.P[j];
+    const Matrix3<Scalar>& Q = data.Q[j];
+    for (int k = 0; k < 3; ++k) data.F[j](k) = b.mass * (model.gravity(k) - data.Hb[j](k));
     const Vector3<Scalar>& w = data.omega[j];
-    const Vector3<Scalar> Jw = b.inertia.cwiseProduct(w);
-    Vector3<Scalar> rj = -w.cross(Jw) + Ni.col(j);
-    rj.noalias() += data.P[j].transpose() * above;
-    if (j > 0) rj.noalias() += data.Q[j].transpose() * data.F[j];
-    data.rhs.template segment<3>(3 + 3 * j) = rj;
-    above += data.F[j];
-  }
-  data.rhs.template head<3>() = above;
+    const Scalar Jw0 = b.inertia(0) * w(0), Jw1 = b.inertia(1) * w(1), Jw2 = b.inertia(2) * w(2);
+    const Scalar f[3] = {Jw1 * w(2) - Jw2 * w(1), Jw2 * w(0) - Jw0 * w(2),
+                         Jw0 * w(1) - Jw1 * w(0)};  // -Omega x J Omega
+    for (int k = 0; k < 3; ++k) {
+      Scalar v = f[k] + Ni(k, j);
+      v += P(0, k) * above[0] + P(1, k) * above[1] + P(2, k) * above[2];
+      if constexpr (j > 0)
+        v += Q(0, k) * data.F[j](0) + Q(1, k) * data.F[j](1) + Q(2, k) * data.F[j](2);
+      data.rhs(3 + 3 * j + k) = v;
+    }
+    for (int k = 0; k < 3; ++k) above[k] += data.F[j](k);
+  });
+  for (int k = 0; k < 3; ++k) data.rhs(k) = above[k];
   return data.rhs;
 }
 
@@ -80,6 +120,8 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Sc
 ///   dV_1/dt = B dOmega_1/dt + He. Since T' Hd = 0, Gamma_1 drops out of T'(M dW/dt - rhs) = 0,
 ///   leaving (T' M T) dOmega/dt = T'(rhs - M [He; 0]); then Gamma_1 = (M dW/dt - rhs)_0. This is
 ///   the 18 x 18 system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] of eqs. 15-18, solved exactly.
+/// T' M T differs from M_ww only in its first block column (and row), so only the lower triangle
+/// of the reduced matrix is built, and a fixed-size Cholesky factorisation solves it.
 template <typename Scalar, int N, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar, N>& model,
                                                            DataTpl<Scalar, N>& data,
@@ -89,44 +131,62 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar
   mass_matrix(model, data);
   generalized_forces(model, data, Ni);
   const Scalar m = model.total_mass();
-  const auto& M = data.M;
-  const auto M0w = M.template block<3, kW>(0, 3);  // = M_w0'
-  const auto Mww = M.template block<kW, kW>(3, 3);
-  const Vector3<Scalar> rhs0 = data.rhs.template head<3>();
+  const auto& M = data.M;  // M_0w = M(0:3, 3:), the coefficients C(k, r) = M(k, 3 + r)
+  const auto& rhs = data.rhs;
   auto& Mr = data.M_reduced;
-  Eigen::Matrix<Scalar, kW, 1> rr;
+  auto& Wd = data.Wdot;
+  auto rr = Wd.template tail<kW>();  // the reduced right-hand side, then dOmega/dt
+  // Coefficient by coefficient: the blocks are too small for packet arithmetic to pay.
+  const auto C = [&M](int k, int r) -> const Scalar& { return M(k, 3 + r); };
   if (contact == Contact::flight) {
-    Mr = Mww;
-    Mr.noalias() -= (M0w.transpose() * M0w) / m;
-    rr = data.rhs.template tail<kW>();
-    rr.noalias() -= M0w.transpose() * rhs0 / m;
-  } else {
-    const Matrix3<Scalar> B = data.A[0] * skew(model.bodies[0].r);
-    const Vector3<Scalar> He = He_vector(model, data);
-    const Eigen::Matrix<Scalar, 3, kW> BtM0w = B.transpose() * M0w;
-    Mr = Mww;
-    Mr.template topRows<3>() += BtM0w;
-    Mr.template leftCols<3>() += BtM0w.transpose();
-    Mr.template topLeftCorner<3, 3>().noalias() += m * (B.transpose() * B);
-    rr = data.rhs.template tail<kW>();
-    rr.noalias() -= M0w.transpose() * He;
-    rr.template head<3>().noalias() += B.transpose() * (rhs0 - m * He);
-    data.llt_reduced.compute(Mr);
-    data.Wdot.template tail<kW>() = data.llt_reduced.solve(rr);
-    Vector3<Scalar> v1dot = He;
-    v1dot.noalias() += B * data.Wdot.template segment<3>(3);
-    data.Wdot.template head<3>() = v1dot;
-    data.Gamma1 = m * v1dot - rhs0;
-    data.Gamma1.noalias() += M0w * data.Wdot.template tail<kW>();
-    return data.Wdot;
+    const Scalar inv_m = Scalar(1) / m;
+    // lower triangle of M_ww - M_w0 M_0w / m, and rhs_w - M_w0 rhs_0 / m
+    for (int c = 0; c < kW; ++c) {
+      const Scalar c0 = inv_m * C(0, c), c1 = inv_m * C(1, c), c2 = inv_m * C(2, c);
+      for (int r = c; r < kW; ++r)
+        Mr(r, c) = M(3 + r, 3 + c) - (c0 * C(0, r) + c1 * C(1, r) + c2 * C(2, r));
+      rr(c) = rhs(3 + c) - (c0 * rhs(0) + c1 * rhs(1) + c2 * rhs(2));
+    }
+    data.llt_reduced.factorize_forward(Mr, rr);
+    data.llt_reduced.backward(rr);
+    for (int k = 0; k < 3; ++k) {
+      Scalar v = rhs(k);
+      for (int r = 0; r < kW; ++r) v -= C(k, r) * rr(r);
+      Wd(k) = inv_m * v;
+    }
+    data.Gamma1.setZero();
+    return Wd;
   }
-  data.llt_reduced.compute(Mr);
-  data.Wdot.template tail<kW>() = data.llt_reduced.solve(rr);
-  Vector3<Scalar> v1dot = rhs0;
-  v1dot.noalias() -= M0w * data.Wdot.template tail<kW>();
-  data.Wdot.template head<3>() = v1dot / m;
-  data.Gamma1.setZero();
-  return data.Wdot;
+  Matrix3<Scalar> B;  // A_1 r~_1
+  const Vector3<Scalar>& r1 = model.bodies[0].r;
+  set_mul_skew(B, data.A[0], r1(0), r1(1), r1(2));
+  const Vector3<Scalar> He = He_vector(model, data);
+  // T' M T: M_ww, with M_w0 B added to its first block column and B' M_0w_1 + m B' B to the
+  // corner; T'(rhs - M [He; 0]) = rhs_w - M_w0 He, with B'(rhs_0 - m He) added to its head.
+  for (int c = 0; c < kW; ++c) {
+    for (int r = c; r < kW; ++r) Mr(r, c) = M(3 + r, 3 + c);
+    rr(c) = rhs(3 + c) - (C(0, c) * He(0) + C(1, c) * He(1) + C(2, c) * He(2));
+  }
+  for (int c = 0; c < 3; ++c) {
+    for (int r = c; r < kW; ++r)
+      Mr(r, c) += C(0, r) * B(0, c) + C(1, r) * B(1, c) + C(2, r) * B(2, c);
+    for (int r = c; r < 3; ++r)
+      Mr(r, c) += C(0, c) * B(0, r) + C(1, c) * B(1, r) + C(2, c) * B(2, r) +
+                  m * (B(0, r) * B(0, c) + B(1, r) * B(1, c) + B(2, r) * B(2, c));
+  }
+  for (int r = 0; r < 3; ++r)
+    rr(r) += B(0, r) * (rhs(0) - m * He(0)) + B(1, r) * (rhs(1) - m * He(1)) +
+             B(2, r) * (rhs(2) - m * He(2));
+  data.llt_reduced.factorize_forward(Mr, rr);
+  data.llt_reduced.backward(rr);
+  for (int k = 0; k < 3; ++k) {
+    const Scalar v1dot = He(k) + B(k, 0) * rr(0) + B(k, 1) * rr(1) + B(k, 2) * rr(2);
+    Wd(k) = v1dot;
+    Scalar g = m * v1dot - rhs(k);
+    for (int r = 0; r < kW; ++r) g += C(k, r) * rr(r);
+    data.Gamma1(k) = g;
+  }
+  return Wd;
 }
 
 /// dW/dt (and Gamma_1 when pinned) for the state (U, W) under link torques N_i (3 x N, body

@@ -42,37 +42,58 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
                 "W has 3 + 3N entries");
   detail::require_size(U, 3 + 3 * N, 1, "forward_kinematics", "U");
   detail::require_size(W, 3 + 3 * N, 1, "forward_kinematics", "W");
-  for (int i = 0; i < N; ++i) {
-    data.A[i] = attitude_matrix(U.template segment<3>(3 + 3 * i));
-    data.omega[i] = W.template segment<3>(3 + 3 * i);
-  }
-  data.X[0] = U.template head<3>();
-  data.V[0] = W.template head<3>();
-  data.Hb[0].setZero();
-  data.Q[0].setZero();
+  // Written coefficient by coefficient: the 3-vectors and 3 x 3 blocks are too small for
+  // packet arithmetic to pay.
   // Running sums along the chain: position, velocity and centripetal acceleration of the upper
   // joint of body i-1.
-  Vector3<Scalar> xj = data.X[0], vj = data.V[0], aj = Vector3<Scalar>::Zero();
-  for (int i = 0; i < N; ++i) {
-    const Vector3<Scalar> l = detail::link_vector(model, i);
-    const Matrix3<Scalar>& A = data.A[i];
-    const Vector3<Scalar>& w = data.omega[i];
-    if (i > 0) {
-      const Vector3<Scalar>& r = model.bodies[i].r;
-      data.Q[i] = A * skew(r);
-      const Vector3<Scalar> wr = w.cross(r);
-      data.X[i] = xj - A * r;
-      data.V[i] = vj - A * wr;
-      data.Hb[i] = aj - A * w.cross(wr);
-    }
-    data.P[i] = -A * skew(l);
-    // Upper joint of body i: X_i + A_i s_i (for body 1, l_1 = s_1).
-    const Vector3<Scalar>& s = model.bodies[i].s;
-    const Vector3<Scalar> ws = w.cross(s);
-    xj = data.X[i] + A * s;
-    vj = data.V[i] + A * ws;
-    aj = data.Hb[i] + A * w.cross(ws);
+  Scalar xj[3], vj[3], aj[3];
+  for (int k = 0; k < 3; ++k) {
+    xj[k] = U(k);
+    vj[k] = W(k);
+    aj[k] = Scalar(0);
+    data.X[0](k) = xj[k];
+    data.V[0](k) = vj[k];
+    data.Hb[0](k) = Scalar(0);
   }
+  data.Q[0].setZero();
+  detail::unroll<0, N>([&](auto I) {
+    constexpr int i = decltype(I)::value;
+    Matrix3<Scalar>& A = data.A[i];
+    set_attitude_matrix(angle_trig(U.template segment<3>(3 + 3 * i)), A);
+    const Scalar w0 = W(3 + 3 * i), w1 = W(4 + 3 * i), w2 = W(5 + 3 * i);
+    data.omega[i](0) = w0;
+    data.omega[i](1) = w1;
+    data.omega[i](2) = w2;
+    // A v and w x v, coefficient by coefficient
+    const auto Av = [&A](int k, const Scalar& v0, const Scalar& v1, const Scalar& v2) -> Scalar {
+      return A(k, 0) * v0 + A(k, 1) * v1 + A(k, 2) * v2;
+    };
+    const Vector3<Scalar>& s = model.bodies[i].s;
+    const Scalar s0 = s(0), s1 = s(1), s2 = s(2);
+    if constexpr (i > 0) {
+      const Vector3<Scalar>& r = model.bodies[i].r;
+      const Scalar r0 = r(0), r1 = r(1), r2 = r(2);
+      set_mul_skew(data.Q[i], A, r0, r1, r2);
+      set_mul_skew(data.P[i], A, Scalar(r0 - s0), Scalar(r1 - s1), Scalar(r2 - s2));  // -A l~
+      const Scalar wr0 = w1 * r2 - w2 * r1, wr1 = w2 * r0 - w0 * r2, wr2 = w0 * r1 - w1 * r0;
+      const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;
+      for (int k = 0; k < 3; ++k) {
+        data.X[i](k) = xj[k] - Av(k, r0, r1, r2);
+        data.V[i](k) = vj[k] - Av(k, wr0, wr1, wr2);
+        data.Hb[i](k) = aj[k] - Av(k, a0, a1, a2);
+      }
+    } else {
+      set_mul_skew(data.P[0], A, Scalar(-s0), Scalar(-s1), Scalar(-s2));  // -A l~ with l = s
+    }
+    // Upper joint of body i: X_i + A_i s_i.
+    const Scalar ws0 = w1 * s2 - w2 * s1, ws1 = w2 * s0 - w0 * s2, ws2 = w0 * s1 - w1 * s0;
+    const Scalar b0 = w1 * ws2 - w2 * ws1, b1 = w2 * ws0 - w0 * ws2, b2 = w0 * ws1 - w1 * ws0;
+    for (int k = 0; k < 3; ++k) {
+      xj[k] = data.X[i](k) + Av(k, s0, s1, s2);
+      vj[k] = data.V[i](k) + Av(k, ws0, ws1, ws2);
+      aj[k] = data.Hb[i](k) + Av(k, b0, b1, b2);
+    }
+  });
 }
 
 /// dU/dt = [V_1; B(Theta_i) Omega_i].
