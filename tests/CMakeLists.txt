@@ -44,6 +44,8 @@ saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 
 # --- end core tests -----------------------------------------------------------
 
+saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp LABELS invariants)
+
 # --- jump tests ---------------------------------------------------------------
 saltus_add_test(NAME jump_regression_test SOURCES jump/jump_regression_test.cpp LABELS regression)
 saltus_add_test(NAME jump_invariants_test SOURCES jump/jump_invariants_test.cpp LABELS invariants)

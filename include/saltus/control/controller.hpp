@@ -9,6 +9,11 @@
 /// (columns of E summing to zero) never push on the body as a whole, in 3-D too.
 /// Nc holds a posture against gravity; it and the external pairs (the toe pair) act from
 /// outside the body, which is reported as the external torque.
+///
+/// Everything is templated on the scalar (double, Eigen::AutoDiffScalar, ...); the command and
+/// the muscles (gains, E, Theta_desired, feed-forward) are constants in double. Which terms are
+/// evaluated depends only on E and the command's flags, never on the state, so the torques are
+/// a smooth function of (U, W).
 
 #include "saltus/control/muscles.hpp"
 #include "saltus/core/dynamics.hpp"
@@ -16,7 +21,9 @@
 namespace saltus {
 
 /// Pair torques per axis: rows [roll, pitch, yaw], one column per pair, N m.
-using PairTorques = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxPairs>;
+template <typename Scalar>
+using PairTorquesTpl = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, 0, 3, kMaxPairs>;
+using PairTorques = PairTorquesTpl<double>;
 
 struct ControllerCommand {
   double gain_scale = 1.0;            ///< multiplies every co-activation gain
@@ -29,23 +36,25 @@ struct ControllerCommand {
   PairTorques feedforward;
 };
 
-struct ControllerOutput {
-  LinkTorques<double, 4> N;         ///< link torques, body frames, N m
-  LinkTorques<double, 4> Nc;        ///< the gravity-compensation part of N, N m
-  PairTorques u;                    ///< pair torques (feedback + feed-forward), N m
-  Eigen::Vector3d external_torque;  ///< sum_i A_i N_i: torque from outside the body, N m
+template <typename Scalar>
+struct ControllerOutputTpl {
+  LinkTorques<Scalar, 4> N;         ///< link torques, body frames, N m
+  LinkTorques<Scalar, 4> Nc;        ///< the gravity-compensation part of N, N m
+  PairTorquesTpl<Scalar> u;         ///< pair torques (feedback + feed-forward), N m
+  Vector3<Scalar> external_torque;  ///< sum_i A_i N_i: torque from outside the body, N m
 };
+using ControllerOutput = ControllerOutputTpl<double>;
 
 /// Nc = -(Ha'G)_rot, and with pinned also -(Hd Gamma_s)_rot with Gamma_s = -m g (the toe carries
 /// the weight). Needs forward_kinematics.
-template <int N>
-LinkTorques<double, N> gravity_compensation_torques(const ModelTpl<double, N>& model,
-                                                    const DataTpl<double, N>& data, bool pinned) {
-  LinkTorques<double, N> Nc;
-  Vector3<double> above = Vector3<double>::Zero();
+template <typename Scalar, int N>
+LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<Scalar, N>& model,
+                                                    const DataTpl<Scalar, N>& data, bool pinned) {
+  LinkTorques<Scalar, N> Nc;
+  Vector3<Scalar> above = Vector3<Scalar>::Zero();
   for (int j = N - 1; j >= 0; --j) {
-    const Vector3<double> Gj = model.bodies[j].mass * model.gravity;
-    Vector3<double> n = data.P[j].transpose() * above;
+    const Vector3<Scalar> Gj = model.bodies[j].mass * model.gravity;
+    Vector3<Scalar> n = data.P[j].transpose() * above;
     if (j > 0) n += data.Q[j].transpose() * Gj;
     Nc.col(j) = -n;
     above += Gj;
@@ -55,38 +64,42 @@ LinkTorques<double, N> gravity_compensation_torques(const ModelTpl<double, N>& m
 }
 
 /// Evaluates the controller at (U, W), whose kinematics data holds.
-template <int N>
-void controller_torques(const ModelTpl<double, N>& model, const DataTpl<double, N>& data,
-                        const MusclesTpl<N>& muscles, const VectorU<double, N>& U,
-                        const VectorU<double, N>& W, const ControllerCommand& cmd,
-                        ControllerOutput& out) {
-  static_assert(N == 4, "ControllerOutput is laid out for the four-body chain");
+template <typename Scalar, int N>
+void controller_torques(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data,
+                        const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
+                        const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
+                        ControllerOutputTpl<Scalar>& out) {
+  static_assert(N == 4, "ControllerCommand and ControllerOutput are laid out for four bodies");
   const int P = muscles.pairs();
+  const bool feedforward = cmd.feedforward.cols() == P;
   out.u.resize(3, P);
   out.N.setZero();
   for (int c = 0; c < 3; ++c) {
-    Eigen::Matrix<double, N, 1> dtheta, omega;
+    Eigen::Matrix<Scalar, N, 1> dtheta, omega;
     for (int i = 0; i < N; ++i) {
       dtheta(i) = U(3 + 3 * i + c) - cmd.desired(c, i);
       omega(i) = W(3 + 3 * i + c);
     }
     const auto& E = muscles.E[c];
     for (int k = 0; k < P; ++k) {
-      const double stretch = E.col(k).dot(dtheta) + cmd.velocity_gain_ratio * E.col(k).dot(omega);
-      double u = -cmd.gain_scale * muscles.gain[c](k) * stretch;
-      if (cmd.feedforward.cols() == P) u += cmd.feedforward(c, k);
+      const Scalar stretch = E.col(k).dot(dtheta) + cmd.velocity_gain_ratio * E.col(k).dot(omega);
+      Scalar u = -cmd.gain_scale * muscles.gain[c](k) * stretch;
+      if (feedforward) u += cmd.feedforward(c, k);
       out.u(c, k) = u;
-      if (u == 0.0 || (cmd.internal_only && muscles.is_external(c, k))) continue;
-      int b = N - 1;
-      while (b >= 0 && E(b, k) == 0.0) --b;
-      if (b < 0) continue;
-      const Vector3<double> axis_W = data.A[b].col(c);  // pair axis, inertial
-      for (int a = 0; a <= b; ++a) {
-        if (E(a, k) == 0.0) continue;
-        if (a == b)
-          out.N(c, a) += E(a, k) * u;
-        else
-          out.N.col(a) += E(a, k) * u * (data.A[a].transpose() * axis_W);
+      if (cmd.internal_only && muscles.is_external(c, k)) continue;
+      // One pass from the distal end: the first body with a moment arm is b, whose axis c the
+      // pair acts about; the others get E(a,k) u A_a' A_b e_c.
+      int b = -1;
+      for (int a = N - 1; a >= 0; --a) {
+        const double e = E(a, k);
+        if (e == 0.0) continue;
+        const Scalar f = e * u;
+        if (b < 0) {
+          b = a;
+          out.N(c, a) += f;
+        } else {
+          out.N.col(a) += f * (data.A[a].transpose() * data.A[b].col(c));
+        }
       }
     }
   }
@@ -101,11 +114,11 @@ void controller_torques(const ModelTpl<double, N>& model, const DataTpl<double, 
 
 /// The closed loop at (U, W): kinematics, controller torques and dynamics in one call (the toe
 /// pinned or free). Returns data.Wdot; Gamma_1 is in data.Gamma1, the torques in out.
-template <int N>
-const typename DataTpl<double, N>::VectorW& closed_loop_dynamics(
-    const ModelTpl<double, N>& model, DataTpl<double, N>& data, const MusclesTpl<N>& muscles,
-    const VectorU<double, N>& U, const VectorU<double, N>& W, const ControllerCommand& cmd,
-    Contact contact, ControllerOutput& out) {
+template <typename Scalar, int N>
+const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
+    const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
+    const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
+    Contact contact, ControllerOutputTpl<Scalar>& out) {
   forward_kinematics(model, data, U, W);
   controller_torques(model, data, muscles, U, W, cmd, out);
   return solve_dynamics(model, data, out.N, contact);
