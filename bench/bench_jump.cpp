@@ -1,6 +1,7 @@
 // The whole paper jump (impulse and pulse, stop.time 0.75 s) through saltus::simulate, at three
-// tolerances (atol = rtol * 1e-2) with BDF and Adams. Counters: CVODE steps and rhs evaluations
-// of one run.
+// tolerances (atol = rtol * 1e-2) with BDF and Adams, summary only (as a sweep runs it) and with
+// the 1 ms trajectory, with the exact Jacobian and with difference quotients. Counters: CVODE steps
+// and rhs evaluations of one run.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -16,9 +17,13 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   sc.integrator.rtol = rtol;
   sc.integrator.atol = rtol * 1e-2;
   sc.integrator.method = method;
+  saltus::SimulateOptions opts;
+  opts.trajectory = state.range(1) != 0;
+  sc.integrator.jacobian =
+      state.range(2) != 0 ? saltus::JacobianKind::exact : saltus::JacobianKind::difference;
   saltus::PhaseStats stats;
   for (auto _ : state) {
-    saltus::JumpResult r = saltus::simulate(sc);
+    saltus::JumpResult r = saltus::simulate(sc, opts);
     if (r.summary.status == saltus::Status::error) {
       state.SkipWithError(r.summary.message.c_str());
       break;
@@ -32,31 +37,24 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   state.counters["jac_evals"] = static_cast<double>(stats.jac_evals);
 }
 
-// Argument: -log10(rtol).
+// Arguments: -log10(rtol); 1 to keep the trajectory; 1 for the exact (AD) Jacobian, 0 for
+// CVODE's difference quotients.
 BENCHMARK_CAPTURE(BM_Jump, impulse_bdf, false, saltus::IntegratorMethod::bdf)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(10)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
-    ->ArgName("rtol_1e-");
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 BENCHMARK_CAPTURE(BM_Jump, impulse_adams, false, saltus::IntegratorMethod::adams)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(10)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
-    ->ArgName("rtol_1e-");
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 BENCHMARK_CAPTURE(BM_Jump, pulse_bdf, true, saltus::IntegratorMethod::bdf)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(10)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
-    ->ArgName("rtol_1e-");
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 BENCHMARK_CAPTURE(BM_Jump, pulse_adams, true, saltus::IntegratorMethod::adams)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(10)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
-    ->ArgName("rtol_1e-");
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 
 }  // namespace
 

@@ -795,6 +795,9 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
 void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
   if (auto* x = get(fs, "method"))
     choice(*x, {{"bdf", IntegratorMethod::bdf}, {"adams", IntegratorMethod::adams}}, integ.method);
+  if (auto* x = get(fs, "jacobian"))
+    choice(*x, {{"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}},
+           integ.jacobian);
   if (auto* x = get(fs, "rtol")) number(*x, closed(1e-14, 1e-2), "", integ.rtol);
   if (auto* x = get(fs, "atol")) number(*x, closed(1e-16, 1), "", integ.atol);
   if (auto* x = get(fs, "output_step")) number(*x, open_closed(0, 1), "s", integ.output_step);
@@ -876,8 +879,8 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   const Field* integrator = get(fs, "integrator");
   Fields integ_fields;
   if (integrator) {
-    integ_fields =
-        fields(*integrator, {"method", "rtol", "atol", "output_step", "max_steps", "max_step"});
+    integ_fields = fields(*integrator, {"method", "jacobian", "rtol", "atol", "output_step",
+                                        "max_steps", "max_step"});
     read_integrator(integ_fields, s.integrator);
   }
 

@@ -4,17 +4,19 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <sstream>
 #include <string>
 
+#include "dense_lu.hpp"
 #include "saltus/control/controller.hpp"
+#include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
 
@@ -34,7 +36,8 @@ using Vec15 = VectorU<double, kN>;
 
 // Root functions, all crossing zero downwards: in every phase the fall bounds and the distance
 // of the attitudes from the angle convention's singularity (|cos roll| = 0); in contact the
-// vertical contact force and the friction cone (or |Gamma_h| = Gamma_z), in the air the CoG's
+// vertical contact force, the friction cone (or |Gamma_h| = Gamma_z) and the end of the window
+// Gamma_z >= 5% of the weight over which the friction ratio is reported; in the air the CoG's
 // vertical velocity.
 enum Root : int {
   kRootFallCoG = 0,
@@ -42,9 +45,13 @@ enum Root : int {
   kRootSingular = 2,
   kRootLiftoff = 3,
   kRootFriction = 4,
+  kRootLoad = 5,
   kRootApex = 3,
 };
-constexpr int kRootsContact = 5, kRootsFlight = 4;
+constexpr int kRootsContact = 6, kRootsFlight = 4;
+/// The friction ratio |Gamma_h|/Gamma_z is reported while Gamma_z is at least this share of the
+/// weight (it grows without bound as Gamma_z goes to zero at lift-off).
+constexpr double kFrictionWindow = 0.05;
 /// |cos(roll)| below this ends the run: the angle rates blow up at roll = +-pi/2.
 constexpr double kMinRegularity = 1e-2;
 
@@ -61,7 +68,8 @@ enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
 
 class JumpRun {
  public:
-  explicit JumpRun(const Scenario& sc) : sc_(sc), model_(sc.model), data_(model_) {
+  JumpRun(const Scenario& sc, const SimulateOptions& opts)
+      : sc_(sc), opts_(opts), model_(sc.model), data_(model_) {
     result_.warnings = validate(sc_);
     for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
     weight_ = model_.weight();
@@ -82,6 +90,8 @@ class JumpRun {
   // CVODE callbacks.
   static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
   static int root_cb(double t, N_Vector y, double* g, void* self);
+  static int jac_cb(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector, N_Vector,
+                    N_Vector);
   static void err_cb(int code, const char* module, const char* fn, char* msg, void* self);
 
  private:
@@ -104,12 +114,20 @@ class JumpRun {
   void fail(int flag, double t);
   std::string where(double t) const;
 
+  /// Updates the summary's extrema from the evaluated state (data_, U_): foot rise, CoG apex,
+  /// and in contact the peak contact force and friction ratio.
+  void track();
+
   const Scenario& sc_;
+  const SimulateOptions opts_;
   Model model_;
   Data data_;
   ControllerOutput ctl_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   std::array<Eigen::Matrix4d, 3> E4inv_;
+  /// The exact Jacobian's AD workspace and result (integrator.jacobian = exact).
+  std::unique_ptr<ClosedLoopJacobianWorkspace<kN>> jws_;
+  ClosedLoopJacobian<kN> jac_closed_loop_;
   double weight_ = 0;
 
   Phase phase_ = Phase::squat;
@@ -128,6 +146,10 @@ class JumpRun {
 
   JumpResult result_;
   double foot_z0_ = 0, pz0_ = 0;
+  bool recorded_ = false;  ///< whether record() ran yet; then the last record's time and phase:
+  double last_t_ = 0;
+  Phase last_phase_ = Phase::squat;
+  Eigen::Vector3d last_com_v_ = Eigen::Vector3d::Zero();
 };
 
 std::string JumpRun::where(double t) const {
@@ -187,9 +209,13 @@ int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
     if (!run->evaluate(t, yv)) return 1;  // the contact force needs the dynamics
   } else {
     // In the air every root function is kinematic.
-    const Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
-    forward_kinematics(run->model_, run->data_, U, W);
+    run->U_ = Eigen::Map<const Vec15>(yv + kU);
+    run->W_ = Eigen::Map<const Vec15>(yv + kW);
+    forward_kinematics(run->model_, run->data_, run->U_, run->W_);
   }
+  // Every root evaluation is on the accepted solution (each step's end, and the root search
+  // within a step), so without a trajectory the summary's extrema are taken here.
+  if (!run->opts_.trajectory && run->recorded_) run->track();
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
   g[kRootFallCoG] = com.z() - run->sc_.fall.com_below;
@@ -202,10 +228,46 @@ int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
     g[kRootLiftoff] = gz;
     const auto& mu = run->sc_.friction.mu;
     g[kRootFriction] = mu ? *mu * gz - gh : gz - gh;  // slip, or where |Gamma_h|/Gamma_z passes 1
+    g[kRootLoad] = gz - kFrictionWindow * run->weight_;
   } else {
     g[kRootApex] = com_velocity(run->model_, d).z();
   }
   return 0;
+}
+
+/// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
+/// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
+/// from the same pass (nothing depends on the integrals, so their columns are zero).
+int JumpRun::jac_cb(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* self, N_Vector,
+                    N_Vector, N_Vector) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  const Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
+  auto& ws = *run->jws_;
+  const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
+  closed_loop_jacobian(ws, run->sc_.control.muscles, U, W, run->command(t), contact,
+                       run->jac_closed_loop_);
+  Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
+  Jm.setZero();
+  Jm.topLeftCorner<2 * kDof, 2 * kDof>() = run->jac_closed_loop_;
+  // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
+  using Grad = ClosedLoopJacobianWorkspace<kN>::Gradient;
+  constexpr int V = 3 * kN;
+  auto put_row = [&](int row, const Grad& g) {
+    Jm.block<1, V>(row, kU + 3) = g.head<V>().transpose();
+    Jm.block<1, V>(row, kW + 3) = g.tail<V>().transpose();
+  };
+  Grad power = Grad::Zero();
+  for (int i = 0; i < kN; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const auto& w = ws.data.omega[i](a);
+      const auto& n = ws.out.N(a, i);
+      power += w.derivatives() * n.value() + n.derivatives() * w.value();
+    }
+  put_row(kWork, power);
+  if (contact == Contact::pinned)
+    for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
+  return ws.f.allFinite() && Jm.allFinite() ? 0 : 1;
 }
 
 void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
@@ -228,10 +290,14 @@ void JumpRun::init_cvode() {
   check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
   check(CVodeSetErrHandlerFn(mem_, err_cb, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(mem_, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
-  jac_ = SUNDenseMatrix(kStates, kStates, ctx_);
-  ls_ = SUNLinSol_Dense(y_, jac_, ctx_);
+  jac_ = detail::make_dense_matrix<kStates>(ctx_);
+  ls_ = detail::make_dense_lu<kStates>(ctx_);
   if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
   check(CVodeSetLinearSolver(mem_, ls_, jac_), "CVodeSetLinearSolver");
+  if (sc_.integrator.jacobian == JacobianKind::exact) {
+    jws_ = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
+    check(CVodeSetJacFn(mem_, jac_cb), "CVodeSetJacFn");
+  }
   check(CVodeSetMaxNumSteps(mem_, sc_.integrator.max_steps), "CVodeSetMaxNumSteps");
   if (sc_.integrator.max_step > 0)
     check(CVodeSetMaxStep(mem_, sc_.integrator.max_step), "CVodeSetMaxStep");
@@ -272,7 +338,7 @@ void JumpRun::enter_phase(Phase p, double t) {
     flag = CVodeRootInit(mem_, n_roots_, root_cb);
   }
   if (flag == CV_SUCCESS) {
-    int dirs[kRootsContact] = {-1, -1, -1, -1, -1};
+    int dirs[kRootsContact] = {-1, -1, -1, -1, -1, -1};
     flag = CVodeSetRootDirection(mem_, dirs);
   }
   if (flag != CV_SUCCESS) fail(flag, t);
@@ -289,8 +355,7 @@ void JumpRun::fail(int flag, double t) {
 }
 
 bool JumpRun::record_once(double t) {
-  const auto& tr = result_.trajectory;
-  if (tr.empty() || tr.back().t != t || tr.back().phase != phase_) return record(t);
+  if (!recorded_ || last_t_ != t || last_phase_ != phase_) return record(t);
   return evaluate(t, N_VGetArrayPointer(y_));
 }
 
@@ -301,12 +366,38 @@ void JumpRun::fail_nonfinite(double t) {
   stop_requested_ = true;
 }
 
+void JumpRun::track() {
+  auto& s = result_.summary;
+  s.foot_rise = std::max(s.foot_rise, U_(2) - foot_z0_);
+  s.com_apex = std::max(s.com_apex, center_of_mass(model_, data_).z());
+  if (contact()) {
+    const Eigen::Vector3d& g = data_.Gamma1;
+    s.peak_contact_force = s.peak_contact_force.cwiseMax(g.cwiseAbs());
+    // The window's end is a root, found where Gamma_z has just crossed: allow for that.
+    if (g.z() >= (1 - 1e-6) * kFrictionWindow * weight_)
+      s.max_friction_ratio = std::max(s.max_friction_ratio, g.head<2>().norm() / g.z());
+  }
+}
+
 bool JumpRun::record(double t) {
   const double* y = N_VGetArrayPointer(y_);
   if (!evaluate(t, y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
     return false;
   }
+  const Eigen::Vector3d com_v = com_velocity(model_, data_);
+  if (!recorded_) {
+    foot_z0_ = U_(2);
+    pz0_ = linear_momentum(model_, data_).z();
+  }
+  recorded_ = true;
+  last_t_ = t;
+  last_phase_ = phase_;
+  last_com_v_ = com_v;
+  track();
+  result_.summary.final_time = t;
+  if (!opts_.trajectory) return true;
+
   Sample smp;
   smp.t = t;
   smp.phase = phase_;
@@ -314,7 +405,7 @@ bool JumpRun::record(double t) {
   smp.W = W_;
   smp.gamma1 = data_.Gamma1;
   smp.com = center_of_mass(model_, data_);
-  smp.com_v = com_velocity(model_, data_);
+  smp.com_v = com_v;
   smp.kinetic = kinetic_energy(model_, data_);
   smp.potential = potential_energy(model_, data_);
   smp.work = y[kWork];
@@ -326,21 +417,6 @@ bool JumpRun::record(double t) {
   smp.joint_torque_pitch = E4inv_[kPitch] * ctl_.N.row(kPitch).transpose();
   smp.external_torque = ctl_.external_torque;
   for (int k = 0; k <= kN; ++k) smp.points[k] = chain_point(model_, data_, k);
-
-  auto& s = result_.summary;
-  if (result_.trajectory.empty()) {
-    foot_z0_ = smp.U(2);
-    pz0_ = linear_momentum(model_, data_).z();
-  }
-  s.foot_rise = std::max(s.foot_rise, smp.U(2) - foot_z0_);
-  s.com_apex = std::max(s.com_apex, smp.com.z());
-  if (contact()) {
-    s.peak_contact_force = s.peak_contact_force.cwiseMax(smp.gamma1.cwiseAbs());
-    if (smp.gamma1.z() > 0.05 * weight_)
-      s.max_friction_ratio =
-          std::max(s.max_friction_ratio, smp.gamma1.head<2>().norm() / smp.gamma1.z());
-  }
-  s.final_time = t;
   result_.trajectory.push_back(std::move(smp));
   return true;
 }
@@ -392,7 +468,8 @@ Event JumpRun::advance(double t_target) {
   }
   double t = s.final_time;
   while (true) {
-    const double t_grid = static_cast<double>(next_output_) * h;
+    // Without a trajectory CVODE runs straight to the target (or a root).
+    const double t_grid = opts_.trajectory ? static_cast<double>(next_output_) * h : t_target;
     const double tout = std::min(t_grid, t_target);
     if (tout > t) {
       cvode_message_.clear();
@@ -405,7 +482,7 @@ Event JumpRun::advance(double t_target) {
       flag = CV_SUCCESS;
     }
     if (flag == CV_ROOT_RETURN) {
-      int found[kRootsContact] = {0, 0, 0, 0, 0};
+      int found[kRootsContact] = {0, 0, 0, 0, 0, 0};
       flag = CVodeGetRootInfo(mem_, found);
       if (flag != CV_SUCCESS) {
         fail(flag, t);
@@ -418,7 +495,7 @@ Event JumpRun::advance(double t_target) {
         if (found[kRootLiftoff]) return Event::liftoff;
         if (found[kRootFriction]) {
           if (sc_.friction.mu) return Event::slip;
-          if (!s.friction_ratio_above_1_time && data_.Gamma1.z() > 0.05 * weight_)
+          if (!s.friction_ratio_above_1_time && data_.Gamma1.z() > kFrictionWindow * weight_)
             s.friction_ratio_above_1_time = t;
         }
       } else if (found[kRootApex]) {
@@ -428,7 +505,7 @@ Event JumpRun::advance(double t_target) {
       continue;
     }
     // Reached tout.
-    const bool on_grid = tout == t_grid;
+    const bool on_grid = opts_.trajectory && tout == t_grid;
     if (on_grid) ++next_output_;
     if ((on_grid || tout == t_target) && !record_once(t)) return Event::failed;
     if (tout == t_target) return Event::reached;
@@ -437,6 +514,10 @@ Event JumpRun::advance(double t_target) {
 
 JumpResult JumpRun::run() {
   init_cvode();
+  if (opts_.trajectory) {
+    const double samples = sc_.stop.time / sc_.integrator.output_step + 16;
+    result_.trajectory.reserve(static_cast<std::size_t>(std::min(samples, 65536.0)));
+  }
   auto& s = result_.summary;
   // Initial state: the squat posture with the toe pinned.
   double* y = N_VGetArrayPointer(y_);
@@ -486,9 +567,8 @@ JumpResult JumpRun::run() {
     s.liftoff_time = t;
     const double* yv = N_VGetArrayPointer(y_);
     s.contact_impulse_z = yv[kImpulse + 2];
-    const Sample& at_liftoff = result_.trajectory.back();
-    s.com_takeoff_velocity = at_liftoff.com_v;
-    s.momentum_gain_z = model_.total_mass() * at_liftoff.com_v.z() - pz0_;
+    s.com_takeoff_velocity = last_com_v_;
+    s.momentum_gain_z = model_.total_mass() * last_com_v_.z() - pz0_;
     enter_phase(Phase::airborne, t);
     ev = record(t) ? Event::reached : Event::failed;
     while (ev == Event::reached && t < t_end && !stop_requested_) {
@@ -594,8 +674,8 @@ std::vector<std::string> validate(const Scenario& sc) {
   return warnings;
 }
 
-JumpResult simulate(const Scenario& scenario) {
-  JumpRun run(scenario);
+JumpResult simulate(const Scenario& scenario, const SimulateOptions& options) {
+  JumpRun run(scenario, options);
   return run.run();
 }
 

@@ -128,7 +128,9 @@ std::string read_file(const std::string& file) {
 SweepRow run_point(const Scenario& sc) {
   SweepRow row;
   try {
-    const JumpResult r = simulate(sc);
+    SimulateOptions opts;
+    opts.trajectory = false;  // a row needs the summary only
+    const JumpResult r = simulate(sc, opts);
     const auto& s = r.summary;
     row.status = to_string(s.status);
     row.message = s.message;

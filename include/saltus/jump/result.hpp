@@ -60,8 +60,9 @@ struct Summary {
   Eigen::Vector3d com_takeoff_velocity = Eigen::Vector3d::Zero();  ///< at lift-off, m/s
   Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();    ///< max |Gamma_1| per axis, N
   std::optional<ImpulseReport> impulse;
-  /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z > 5% of the weight, and the first
-  /// time it passed 1 (a pinned toe needs that much friction).
+  /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z >= 5% of the weight (the end of
+  /// that window is located as an event), and the first time it passed 1 (a pinned toe needs
+  /// that much friction).
   double max_friction_ratio = 0;
   std::optional<double> friction_ratio_above_1_time;
   /// Vertical momentum balance over contact: integral (Gamma_z - weight) dt, and the vertical

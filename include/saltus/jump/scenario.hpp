@@ -38,6 +38,12 @@ enum class StopAt { apex, end };
 
 enum class IntegratorMethod { bdf, adams };
 
+/// The Jacobian CVODE's Newton iteration uses.
+enum class JacobianKind {
+  exact,       ///< the closed loop differentiated by forward-mode automatic differentiation
+  difference,  ///< CVODE's difference quotients (one right-hand side per state)
+};
+
 struct SquatSpec {
   Eigen::Vector4d pitch = paper_squat_pitch();     ///< rad, foot..trunk
   Eigen::Vector4d roll = Eigen::Vector4d::Zero();  ///< rad
@@ -89,6 +95,7 @@ struct StopSpec {
 
 struct IntegratorSpec {
   IntegratorMethod method = IntegratorMethod::bdf;
+  JacobianKind jacobian = JacobianKind::exact;
   double rtol = 3e-11;  ///< gives 1e-8 relative accuracy on the paper runs (states and events)
   double atol = 3e-13;
   double output_step = 1e-3;  ///< s

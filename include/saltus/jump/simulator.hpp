@@ -24,9 +24,17 @@ class ScenarioValueError : public std::invalid_argument {
 /// ModelError for the model; returns the model's warnings.
 std::vector<std::string> validate(const Scenario& scenario);
 
+struct SimulateOptions {
+  /// Keep the sampled trajectory (every output step and event). Without it the run returns the
+  /// summary only and CVODE is not stopped on the output grid: the events are the same, and the
+  /// summary's extrema (foot rise, CoG apex, peak contact force, friction ratio) are taken over
+  /// the integrator's steps and root searches instead of the output samples.
+  bool trajectory = true;
+};
+
 /// Runs one jump. Integration failures do not throw: they end the run with Status::error and a
 /// message naming the CVODE flag, the time and the phase; the trajectory up to the last good
 /// state is kept. Calls validate(scenario) first.
-JumpResult simulate(const Scenario& scenario);
+JumpResult simulate(const Scenario& scenario, const SimulateOptions& options = {});
 
 }  // namespace saltus

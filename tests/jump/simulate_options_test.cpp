@@ -1,0 +1,63 @@
+// simulate() options: a summary-only run (what a sweep uses) against the full run.
+#include <gtest/gtest.h>
+
+#include "jump_test_util.hpp"
+
+namespace saltus {
+namespace {
+
+void expect_rel(double got, double want, double rel, const char* what) {
+  EXPECT_LE(std::abs(got - want), rel * std::abs(want)) << what << ": " << got << " vs " << want;
+}
+
+TEST(SimulateOptions, SummaryOnlyRunHasTheFullRunsEventsAndExtrema) {
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  for (const auto& sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+    SCOPED_TRACE(sc.name);
+    const JumpResult full = simulate(sc), fast = simulate(sc, summary_only);
+    EXPECT_FALSE(full.trajectory.empty());
+    EXPECT_TRUE(fast.trajectory.empty());
+    const auto &a = fast.summary, &b = full.summary;
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_DOUBLE_EQ(a.final_time, b.final_time);
+    ASSERT_TRUE(a.liftoff_time && b.liftoff_time && a.apex_time && b.apex_time);
+    // The integrator takes the same steps between events; the root searches, split differently
+    // by the output times, locate the events to within CVODE's root tolerance, so the phases
+    // restart from states that differ by as much.
+    EXPECT_NEAR(static_cast<double>(a.stats.steps), static_cast<double>(b.stats.steps),
+                0.01 * static_cast<double>(b.stats.steps));
+    expect_rel(*a.liftoff_time, *b.liftoff_time, 1e-9, "lift-off time");
+    expect_rel(*a.apex_time, *b.apex_time, 1e-9, "apex time");
+    expect_rel(a.contact_impulse_z, b.contact_impulse_z, 1e-9, "contact impulse");
+    expect_rel(a.momentum_gain_z, b.momentum_gain_z, 1e-9, "momentum gain");
+    expect_rel(a.com_takeoff_velocity.z(), b.com_takeoff_velocity.z(), 1e-9, "take-off velocity");
+    // The CoG apex is a root in both runs; the other extrema are sampled, on the integrator's
+    // steps here and on the 1 ms output grid there.
+    expect_rel(a.com_apex, b.com_apex, 1e-9, "CoG apex");
+    expect_rel(a.foot_rise, b.foot_rise, 1e-4, "foot rise");
+    for (int k : {0, 2})
+      expect_rel(a.peak_contact_force(k), b.peak_contact_force(k), 5e-3, "peak contact force");
+    expect_rel(a.max_friction_ratio, b.max_friction_ratio, 5e-3, "friction ratio");
+    // Sampling on a grid can only miss a maximum: neither run is far below the other.
+    EXPECT_GE(a.peak_contact_force.z(), 0.995 * b.peak_contact_force.z());
+  }
+}
+
+TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  Scenario sc = paper_impulse_scenario();
+  sc.stop.at = StopAt::apex;
+  const auto a = simulate(sc, summary_only), b = simulate(sc);
+  EXPECT_EQ(a.summary.status, Status::apex);
+  EXPECT_NEAR(a.summary.final_time, b.summary.final_time, 1e-9);
+  sc.friction.mu = 0.5;
+  const auto c = simulate(sc, summary_only), d = simulate(sc);
+  EXPECT_EQ(c.summary.status, Status::slip);
+  EXPECT_EQ(d.summary.status, Status::slip);
+  EXPECT_NEAR(c.summary.final_time, d.summary.final_time, 1e-9);
+}
+
+}  // namespace
+}  // namespace saltus
