@@ -53,6 +53,7 @@ saltus_add_test(NAME jump_events_test SOURCES jump/jump_events_test.cpp LABELS r
 saltus_add_test(NAME analysis_test SOURCES jump/analysis_test.cpp LABELS unit)
 saltus_add_test(NAME simulate_options_test SOURCES jump/simulate_options_test.cpp
                 LABELS regression)
+saltus_add_test(NAME cvode_adapters_test SOURCES jump/cvode_adapters_test.cpp LABELS unit)
 saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli)
 target_compile_definitions(cli_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

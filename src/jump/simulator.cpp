@@ -19,6 +19,7 @@
 #include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
+#include "vector_ops.hpp"
 
 namespace saltus {
 namespace {
@@ -282,6 +283,7 @@ void JumpRun::init_cvode() {
   mem_ = CVodeCreate(lmm, ctx_);
   if (!y_ || !mem_) throw std::runtime_error("CVODE: out of memory");
   N_VConst(0.0, y_);
+  detail::use_eigen_vector_ops(y_);
   auto check = [&](int flag, const char* what) {
     if (flag != CV_SUCCESS)
       throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));

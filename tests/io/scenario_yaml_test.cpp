@@ -203,7 +203,7 @@ control:
 friction: {mu: 0.8}
 fall: {com_below: 0.3, trunk_below: 0.2}
 stop: {at: apex, time: 1.0}
-integrator: {method: adams, rtol: 1.0e-6, atol: 1e-8, output_step: 0.01, max_steps: 5000, max_step: 0.001}
+integrator: {method: adams, jacobian: difference, rtol: 1.0e-6, atol: 1e-8, output_step: 0.01, max_steps: 5000, max_step: 0.001}
 )";
   Scenario s;
   const auto d = check(yaml, &s);
@@ -243,6 +243,7 @@ integrator: {method: adams, rtol: 1.0e-6, atol: 1e-8, output_step: 0.01, max_ste
   EXPECT_EQ(s.stop.at, saltus::StopAt::apex);
   EXPECT_DOUBLE_EQ(s.stop.time, 1.0);
   EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::adams);
+  EXPECT_EQ(s.integrator.jacobian, saltus::JacobianKind::difference);
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
   EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-8);
   EXPECT_DOUBLE_EQ(s.integrator.output_step, 0.01);
@@ -432,6 +433,8 @@ TEST(ScenarioYaml, Choices) {
   expect_single_error("control: {gravity_compensation: [pinned]}\n", "control.gravity_compensation",
                       1, "pinned, literal, none");
   expect_single_error("integrator: {method: rk4}\n", "integrator.method", 1, "bdf, adams");
+  expect_single_error("integrator: {jacobian: ad}\n", "integrator.jacobian", 1,
+                      "must be one of exact, difference (got ad)");
 }
 
 TEST(ScenarioYaml, EnergiseRules) {

@@ -59,5 +59,31 @@ TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
   EXPECT_NEAR(c.summary.final_time, d.summary.final_time, 1e-9);
 }
 
+TEST(SimulateOptions, ExactJacobianAndDifferenceQuotientsGiveTheSameJump) {
+  for (Scenario sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+    SCOPED_TRACE(sc.name);
+    sc.integrator.rtol = 1e-10;
+    sc.integrator.atol = 1e-12;
+    EXPECT_EQ(sc.integrator.jacobian, JacobianKind::exact);  // the default
+    const JumpResult exact = simulate(sc);
+    sc.integrator.jacobian = JacobianKind::difference;
+    const JumpResult diff = simulate(sc);
+    const auto &a = exact.summary, &b = diff.summary;
+    ASSERT_EQ(a.status, b.status);
+    ASSERT_TRUE(a.liftoff_time && b.liftoff_time && a.apex_time && b.apex_time);
+    // The Jacobian only steers the Newton iteration: the solutions agree to the tolerance.
+    expect_rel(*a.liftoff_time, *b.liftoff_time, 1e-8, "lift-off time");
+    expect_rel(*a.apex_time, *b.apex_time, 1e-8, "apex time");
+    expect_rel(a.foot_rise, b.foot_rise, 1e-7, "foot rise");
+    ASSERT_EQ(exact.trajectory.size(), diff.trajectory.size());
+    const auto &x = exact.trajectory.back(), &y = diff.trajectory.back();
+    EXPECT_LT((x.U - y.U).norm(), 1e-7 * y.U.norm());
+    // The difference quotients cost one right-hand side per state and Jacobian (34); the exact
+    // Jacobian none.
+    EXPECT_GT(a.stats.jac_evals, 0);
+    EXPECT_LT(a.stats.rhs_evals + 20 * a.stats.jac_evals, b.stats.rhs_evals);
+  }
+}
+
 }  // namespace
 }  // namespace saltus
