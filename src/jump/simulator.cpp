@@ -190,7 +190,7 @@ int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
   double* dv = N_VGetArrayPointer(ydot);
   if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
-  Eigen::Map<Vec15>(dv + kU) = configuration_rates<double, kN>(U, W);
+  Eigen::Map<Vec15>(dv + kU) = configuration_rates(run->data_, W);
   Eigen::Map<Vec15>(dv + kW) = run->data_.Wdot;
   double power = 0;
   for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
@@ -222,7 +222,7 @@ int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
   g[kRootFallCoG] = com.z() - run->sc_.fall.com_below;
   g[kRootFallTrunk] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
   double regular = 1.0;
-  for (int i = 0; i < kN; ++i) regular = std::min(regular, std::abs(std::cos(yv[kU + 3 + 3 * i])));
+  for (int i = 0; i < kN; ++i) regular = std::min(regular, std::abs(d.trig[i].cr));
   g[kRootSingular] = regular - kMinRegularity;
   if (run->contact()) {
     const double gz = d.Gamma1.z(), gh = d.Gamma1.head<2>().norm();
@@ -293,7 +293,13 @@ void JumpRun::init_cvode() {
   check(CVodeSetErrHandlerFn(mem_, err_cb, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(mem_, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
   jac_ = detail::make_dense_matrix<kStates>(ctx_);
-  ls_ = detail::make_dense_lu<kStates>(ctx_);
+  // The Newton system's core: the angles and rates. X_1, V_1 and the integrals feed nothing back.
+  std::array<int, 6 * kN> core{};
+  for (int k = 0; k < 3 * kN; ++k) {
+    core[k] = kU + 3 + k;
+    core[3 * kN + k] = kW + 3 + k;
+  }
+  ls_ = detail::make_dense_lu<kStates, 6 * kN>(ctx_, core);
   if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
   check(CVodeSetLinearSolver(mem_, ls_, jac_), "CVodeSetLinearSolver");
   if (sc_.integrator.jacobian == JacobianKind::exact) {

@@ -224,3 +224,24 @@ TEST(Kinematics, PinToePutsTheToeAtTheOriginAtRest) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Kinematics, ConfigurationRatesFromTheStoredSinesAndCosines) {
+  saltus::Data data(kModel);
+  for (const Case& c : cases()) {
+    saltus::forward_kinematics(kModel, data, c.U, c.W);
+    const Vec from_angles = saltus::configuration_rates<double, N>(c.U, c.W);
+    const Vec from_data = saltus::configuration_rates(data, c.W);
+    EXPECT_LE((from_angles - from_data).cwiseAbs().maxCoeff(), 1e-14 * from_angles.norm())
+        << c.name;
+    // Omega = C dTheta/dt undoes it.
+    for (int i = 0; i < N; ++i) {
+      const Vector3d omega =
+          saltus::omega_from_rates(c.U.segment<3>(3 + 3 * i)) * from_data.segment<3>(3 + 3 * i);
+      EXPECT_EIGEN_NEAR(omega, c.W.segment<3>(3 + 3 * i), 1e-12) << c.name;
+    }
+  }
+}
+
+}  // namespace

@@ -125,3 +125,60 @@ TEST_F(CvodeAdapters, VectorOperationsMatchTheFormulas) {
 
 }  // namespace
 }  // namespace saltus::detail
+
+namespace saltus::detail {
+namespace {
+
+// With states that nothing depends on (zero columns of J, so M_cp = 0), the solver factors the
+// core and passive blocks apart; with M_cp != 0 it falls back to the whole matrix. Both solve.
+TEST(CvodeAdaptersSplit, SolvesWithAndWithoutTheSplit) {
+  SUNContext ctx = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  constexpr int kSize = 8, kCore = 5;
+  using Mat = Eigen::Matrix<double, kSize, kSize>;
+  using Vec = Eigen::Matrix<double, kSize, 1>;
+  const std::array<int, kCore> core = {1, 2, 4, 6, 7};
+  const std::array<int, kSize - kCore> passive = {0, 3, 5};
+  SUNMatrix A = make_dense_matrix<kSize>(ctx);
+  SUNLinearSolver S = make_dense_lu<kSize, kCore>(ctx, core);
+  ASSERT_TRUE(A && S);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> dist(-1.0, 1.0);
+  Mat m;
+  for (int j = 0; j < kSize; ++j)
+    for (int i = 0; i < kSize; ++i) m(i, j) = dist(rng) + (i == j ? 3.0 : 0.0);
+  for (bool split : {true, false}) {
+    Mat mm = m;
+    if (split)
+      for (int j : passive)
+        for (int i : core) mm(i, j) = 0.0;
+    Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = mm;
+    ASSERT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS);
+    EXPECT_EQ((dense_lu_content<kSize, kCore>(S).split), split);
+    Vec b;
+    for (int i = 0; i < kSize; ++i) b(i) = dist(rng);
+    N_Vector x = N_VNew_Serial(kSize, ctx), bv = N_VNew_Serial(kSize, ctx);
+    Eigen::Map<Vec>(NV_DATA_S(bv)) = b;
+    ASSERT_EQ(SUNLinSolSolve(S, A, x, bv, 0.0), SUNLS_SUCCESS);
+    const Vec got = Eigen::Map<Vec>(NV_DATA_S(x));
+    EXPECT_LT((mm * got - b).norm(), 1e-12 * b.norm()) << "split " << split;
+    // In place (x = b), as CVODE may call it.
+    ASSERT_EQ(SUNLinSolSolve(S, A, bv, bv, 0.0), SUNLS_SUCCESS);
+    EXPECT_LT((Eigen::Map<Vec>(NV_DATA_S(bv)) - got).norm(), 1e-14 * got.norm());
+    N_VDestroy(x);
+    N_VDestroy(bv);
+  }
+  // A singular core block is a recoverable failure.
+  Mat sing = m;
+  for (int j : passive)
+    for (int i : core) sing(i, j) = 0.0;
+  for (int i = 0; i < kSize; ++i) sing(i, core[2]) = 0.0;
+  Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = sing;
+  EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_LUFACT_FAIL);
+  SUNLinSolFree(S);
+  SUNMatDestroy(A);
+  SUNContext_Free(&ctx);
+}
+
+}  // namespace
+}  // namespace saltus::detail

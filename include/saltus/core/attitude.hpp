@@ -89,6 +89,16 @@ Matrix3<typename Derived::Scalar> rates_from_omega(const Eigen::MatrixBase<Deriv
   return b;
 }
 
+/// B from the angles' sines and cosines (see rates_from_omega(theta)).
+template <typename Scalar>
+EIGEN_STRONG_INLINE Matrix3<Scalar> rates_from_omega(const AngleTrig<Scalar>& t) {
+  const Scalar sec = Scalar(1) / t.cr;
+  Matrix3<Scalar> b;
+  b << t.cy, -t.sy, Scalar(0), t.sy * sec, t.cy * sec, Scalar(0), t.sr * t.sy * sec,
+      t.sr * t.cy * sec, Scalar(1);
+  return b;
+}
+
 /// |cos(roll)|: distance of an attitude from the convention's singularity (1 = far, 0 = on it).
 template <typename Derived>
 typename Derived::Scalar attitude_regularity(const Eigen::MatrixBase<Derived>& theta) {

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "saltus/core/attitude.hpp"
 #include "saltus/core/model.hpp"
 
 namespace saltus {
@@ -183,10 +184,11 @@ struct DataTpl {
   }
 
   // --- kinematics (forward_kinematics) ---
-  std::array<Matrix3<Scalar>, N> A;      ///< A_i: body i -> inertial
-  std::array<Vector3<Scalar>, N> X;      ///< CoG positions X_i, m
-  std::array<Vector3<Scalar>, N> V;      ///< CoG velocities V_i, m/s
-  std::array<Vector3<Scalar>, N> omega;  ///< Omega_i, body-i coordinates, rad/s
+  std::array<AngleTrig<Scalar>, N> trig;  ///< sines and cosines of each Theta_i
+  std::array<Matrix3<Scalar>, N> A;       ///< A_i: body i -> inertial
+  std::array<Vector3<Scalar>, N> X;       ///< CoG positions X_i, m
+  std::array<Vector3<Scalar>, N> V;       ///< CoG velocities V_i, m/s
+  std::array<Vector3<Scalar>, N> omega;   ///< Omega_i, body-i coordinates, rad/s
   /// Blocks of Ha: V_i = V_1 + sum_{j<i} P_j Omega_j + Q_i Omega_i, with
   /// P_j = -A_j l~_j (l_1 = s_1, l_j = s_j - r_j) and Q_i = A_i r~_i (Q_1 = 0).
   std::array<Matrix3<Scalar>, N> P;

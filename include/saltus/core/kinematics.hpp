@@ -59,7 +59,8 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
   detail::unroll<0, N>([&](auto I) {
     constexpr int i = decltype(I)::value;
     Matrix3<Scalar>& A = data.A[i];
-    set_attitude_matrix(angle_trig(U.template segment<3>(3 + 3 * i)), A);
+    data.trig[i] = angle_trig(U.template segment<3>(3 + 3 * i));
+    set_attitude_matrix(data.trig[i], A);
     const Scalar w0 = W(3 + 3 * i), w1 = W(4 + 3 * i), w2 = W(5 + 3 * i);
     data.omega[i](0) = w0;
     data.omega[i](1) = w1;
@@ -107,6 +108,20 @@ VectorU<Scalar, N> configuration_rates(const Eigen::MatrixBase<DU>& U,
   for (int i = 0; i < N; ++i)
     dU.template segment<3>(3 + 3 * i) =
         rates_from_omega(U.template segment<3>(3 + 3 * i)) * W.template segment<3>(3 + 3 * i);
+  return dU;
+}
+
+/// dU/dt = [V_1; B(Theta_i) Omega_i] for the state whose kinematics data holds
+/// (forward_kinematics), from the sines and cosines stored there.
+template <typename Scalar, int N, typename DW>
+VectorU<Scalar, N> configuration_rates(const DataTpl<Scalar, N>& data,
+                                       const Eigen::MatrixBase<DW>& W) {
+  detail::require_size(W, 3 + 3 * N, 1, "configuration_rates", "W");
+  VectorU<Scalar, N> dU;
+  dU.template head<3>() = W.template head<3>();
+  for (int i = 0; i < N; ++i)
+    dU.template segment<3>(3 + 3 * i) =
+        rates_from_omega(data.trig[i]) * W.template segment<3>(3 + 3 * i);
   return dU;
 }
 
