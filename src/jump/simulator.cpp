@@ -100,7 +100,8 @@ class JumpRun {
   bool contact() const { return phase_ != Phase::airborne; }
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
   /// result is not finite.
-  bool evaluate(double t, const double* y);
+  bool evaluate(const double* y);
+  /// The controller command of the segment starting at t (phase, and the pulse if it is on).
   ControllerCommand command(double t) const;
   void init_cvode();
   void enter_phase(Phase p, double t);
@@ -124,6 +125,9 @@ class JumpRun {
   Model model_;
   Data data_;
   ControllerOutput ctl_;
+  /// The command of the current segment: constant between phase changes and pulse edges, which
+  /// are CVODE stop times, so a step ending on an edge still sees the segment's own command.
+  ControllerCommand cmd_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   std::array<Eigen::Matrix4d, 3> E4inv_;
   /// The exact Jacobian's AD workspace and result (integrator.jacobian = exact).
@@ -175,20 +179,20 @@ ControllerCommand JumpRun::command(double t) const {
   return cmd;
 }
 
-bool JumpRun::evaluate(double t, const double* y) {
+bool JumpRun::evaluate(const double* y) {
   U_ = Eigen::Map<const Vec15>(y + kU);
   W_ = Eigen::Map<const Vec15>(y + kW);
   if (contact()) pin_toe(model_, U_, W_);
-  closed_loop_dynamics(model_, data_, sc_.control.muscles, U_, W_, command(t),
+  closed_loop_dynamics(model_, data_, sc_.control.muscles, U_, W_, cmd_,
                        contact() ? Contact::pinned : Contact::flight, ctl_);
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
 
-int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
+int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
-  if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
+  if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
   Eigen::Map<Vec15>(dv + kU) = configuration_rates(run->data_, W);
   Eigen::Map<Vec15>(dv + kW) = run->data_.Wdot;
@@ -203,11 +207,11 @@ int JumpRun::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
   return std::isfinite(power) && U.allFinite() ? 0 : 1;
 }
 
-int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
+int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   if (run->contact()) {
-    if (!run->evaluate(t, yv)) return 1;  // the contact force needs the dynamics
+    if (!run->evaluate(yv)) return 1;  // the contact force needs the dynamics
   } else {
     // In the air every root function is kinematic.
     run->U_ = Eigen::Map<const Vec15>(yv + kU);
@@ -239,14 +243,14 @@ int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
 /// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
 /// from the same pass (nothing depends on the integrals, so their columns are zero).
-int JumpRun::jac_cb(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* self, N_Vector,
+int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* self, N_Vector,
                     N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   const Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
   auto& ws = *run->jws_;
   const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
-  closed_loop_jacobian(ws, run->sc_.control.muscles, U, W, run->command(t), contact,
+  closed_loop_jacobian(ws, run->sc_.control.muscles, U, W, run->cmd_, contact,
                        run->jac_closed_loop_);
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
   Jm.setZero();
@@ -340,6 +344,7 @@ void JumpRun::enter_phase(Phase p, double t) {
   if (contact()) pin_toe(model_, U, W);
   phase_ = p;
   if (contact()) pin_toe(model_, U, W);
+  cmd_ = command(t);
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
     n_roots_ = contact() ? kRootsContact : kRootsFlight;
@@ -364,7 +369,7 @@ void JumpRun::fail(int flag, double t) {
 
 bool JumpRun::record_once(double t) {
   if (!recorded_ || last_t_ != t || last_phase_ != phase_) return record(t);
-  return evaluate(t, N_VGetArrayPointer(y_));
+  return evaluate(N_VGetArrayPointer(y_));
 }
 
 void JumpRun::fail_nonfinite(double t) {
@@ -389,7 +394,7 @@ void JumpRun::track() {
 
 bool JumpRun::record(double t) {
   const double* y = N_VGetArrayPointer(y_);
-  if (!evaluate(t, y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
+  if (!evaluate(y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
     return false;
   }
