@@ -116,9 +116,9 @@ class JumpRun {
   void fail(int flag, double t);
   std::string where(double t) const;
 
-  /// Updates the summary's extrema from the evaluated state (data_, U_): foot rise, CoG apex,
-  /// and in contact the peak contact force and friction ratio.
-  void track();
+  /// Updates the summary's extrema from the evaluated state (data_, U_, its CoG com): foot
+  /// rise, CoG apex, and in contact the peak contact force and friction ratio.
+  void track(const Eigen::Vector3d& com);
 
   const Scenario& sc_;
   const SimulateOptions opts_;
@@ -218,11 +218,11 @@ int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
     run->W_ = Eigen::Map<const Vec15>(yv + kW);
     forward_kinematics(run->model_, run->data_, run->U_, run->W_);
   }
-  // Every root evaluation is on the accepted solution (each step's end, and the root search
-  // within a step), so without a trajectory the summary's extrema are taken here.
-  if (!run->opts_.trajectory && run->recorded_) run->track();
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
+  // Every root evaluation is on the accepted solution (each step's end, and the root search
+  // within a step), so without a trajectory the summary's extrema are taken here.
+  if (!run->opts_.trajectory && run->recorded_) run->track(com);
   g[kRootFallCoG] = com.z() - run->sc_.fall.com_below;
   g[kRootFallTrunk] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
   double regular = 1.0;
@@ -262,14 +262,10 @@ int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void
     Jm.block<1, V>(row, kU + 3) = g.head<V>().transpose();
     Jm.block<1, V>(row, kW + 3) = g.tail<V>().transpose();
   };
-  Grad power = Grad::Zero();
-  for (int i = 0; i < kN; ++i)
-    for (int a = 0; a < 3; ++a) {
-      const auto& w = ws.data.omega[i](a);
-      const auto& n = ws.out.N(a, i);
-      power += w.derivatives() * n.value() + n.derivatives() * w.value();
-    }
-  put_row(kWork, power);
+  // The power as rhs_cb computes it, in the AD scalar.
+  ClosedLoopJacobianWorkspace<kN>::AD power(0.0, Grad::Zero());
+  for (int i = 0; i < kN; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+  put_row(kWork, power.derivatives());
   if (contact == Contact::pinned)
     for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
   return ws.f.allFinite() && Jm.allFinite() ? 0 : 1;
@@ -379,10 +375,10 @@ void JumpRun::fail_nonfinite(double t) {
   stop_requested_ = true;
 }
 
-void JumpRun::track() {
+void JumpRun::track(const Eigen::Vector3d& com) {
   auto& s = result_.summary;
   s.foot_rise = std::max(s.foot_rise, U_(2) - foot_z0_);
-  s.com_apex = std::max(s.com_apex, center_of_mass(model_, data_).z());
+  s.com_apex = std::max(s.com_apex, com.z());
   if (contact()) {
     const Eigen::Vector3d& g = data_.Gamma1;
     s.peak_contact_force = s.peak_contact_force.cwiseMax(g.cwiseAbs());
@@ -398,7 +394,7 @@ bool JumpRun::record(double t) {
     fail_nonfinite(t);
     return false;
   }
-  const Eigen::Vector3d com_v = com_velocity(model_, data_);
+  const Eigen::Vector3d com = center_of_mass(model_, data_), com_v = com_velocity(model_, data_);
   if (!recorded_) {
     foot_z0_ = U_(2);
     pz0_ = linear_momentum(model_, data_).z();
@@ -407,7 +403,7 @@ bool JumpRun::record(double t) {
   last_t_ = t;
   last_phase_ = phase_;
   last_com_v_ = com_v;
-  track();
+  track(com);
   result_.summary.final_time = t;
   if (!opts_.trajectory) return true;
 
@@ -417,7 +413,7 @@ bool JumpRun::record(double t) {
   smp.U = U_;
   smp.W = W_;
   smp.gamma1 = data_.Gamma1;
-  smp.com = center_of_mass(model_, data_);
+  smp.com = com;
   smp.com_v = com_v;
   smp.kinetic = kinetic_energy(model_, data_);
   smp.potential = potential_energy(model_, data_);
