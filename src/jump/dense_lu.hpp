@@ -1,8 +1,8 @@
 #pragma once
-/// CVODE's Newton matrix M = I - gamma J at a compile-time size, in SUNDIALS' dense storage but
-/// with Eigen doing the work: a direct linear solver by partial-pivoting LU, and the matrix
-/// operations CVODE calls at every setup (copy, M = c M + I, clone). Vectorised, and no
-/// allocation after construction. These take the place of SUNLinSol_Dense and the dense
+/// CVODE's Newton matrix M = I - gamma J at a compile-time size, in SUNDIALS' dense storage: a
+/// direct linear solver by partial-pivoting LU with fixed-size loops, and the matrix operations
+/// CVODE calls at every setup (copy, M = c M + I, clone) in Eigen. No allocation after
+/// construction. These take the place of SUNLinSol_Dense and the dense
 /// SUNMatrix's generic element loops, which cost more than the right-hand side on the jump's
 /// 34-state system.
 
@@ -10,84 +10,187 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <cmath>
 #include <new>
+#include <utility>
+
+#include "saltus/core/data.hpp"
 
 namespace saltus::detail {
 
-/// The solver's state. When the states split into a core c, on which everything depends, and
-/// passive states p that nothing depends on (here X_1 and V_1 in contact, which the pin
-/// replaces, and the two integrals), M's block M_cp is zero and
-///   M_cc x_c = b_c,   M_pp x_p = b_p - M_pc x_c
-/// needs the LU of M_cc and M_pp only. Setup checks that M_cp is exactly zero (the zero columns
-/// of J are structural) and otherwise factors the whole matrix.
-template <int Size, int Core = Size>
+/// LU factorisation with partial pivoting, P A = L U, of a fixed-size n x n column-major matrix,
+/// in place. The elimination steps are unrolled so that every block has a compile-time size:
+/// at the Newton systems' sizes Eigen's PartialPivLU goes through dynamic-size blocked kernels
+/// that cost several times the arithmetic.
+template <int n>
+struct FixedLu {
+  Eigen::Matrix<double, n, n> lu;  ///< L (unit, below the diagonal) and U
+  std::array<int, n> row{};        ///< row k of P A is row row[k] of A
+
+  /// Factors lu in place; false for a zero or non-finite pivot.
+  bool factor() {
+    for (int k = 0; k < n; ++k) row[k] = k;
+    bool ok = true;
+    unroll<0, n>([&](auto K) {
+      constexpr int k = decltype(K)::value;
+      constexpr int r = n - k - 1;  // size of the trailing block
+      if (!ok) return;
+      Eigen::Index p = 0;
+      const double best = lu.col(k).template tail<n - k>().cwiseAbs().maxCoeff(&p);
+      if (!(best > 0.0) || !std::isfinite(best)) {
+        ok = false;
+        return;
+      }
+      if (p != 0) {
+        lu.row(k).swap(lu.row(k + p));
+        std::swap(row[k], row[k + p]);
+      }
+      if constexpr (r > 0) {
+        lu.col(k).template tail<r>() *= 1.0 / lu(k, k);
+        lu.template bottomRightCorner<r, r>().noalias() -=
+            lu.col(k).template tail<r>() * lu.row(k).template tail<r>();
+      }
+    });
+    return ok;
+  }
+
+  /// x = A^-1 b (x may be b).
+  void solve(const double* b, double* x_out) const {
+    Eigen::Matrix<double, n, 1> x;
+    for (int k = 0; k < n; ++k) x(k) = b[row[k]];
+    unroll<0, n>([&](auto K) {  // L y = P b
+      constexpr int k = decltype(K)::value;
+      if constexpr (k + 1 < n)
+        x.template tail<n - k - 1>() -= lu.col(k).template tail<n - k - 1>() * x(k);
+    });
+    unroll<0, n>([&](auto K) {  // U x = y
+      constexpr int k = n - 1 - decltype(K)::value;
+      x(k) /= lu(k, k);
+      if constexpr (k > 0) x.template head<k>() -= lu.col(k).template head<k>() * x(k);
+    });
+    for (int k = 0; k < n; ++k) x_out[k] = x(k);
+  }
+};
+
+/// A plain dense solver: partial-pivoting LU of the whole matrix.
+template <int Size>
 struct DenseLuContent {
-  static constexpr int kPassive = Size - Core;
-  static constexpr int kP = kPassive > 0 ? kPassive : 1;  ///< storage size of the passive blocks
   using Full = Eigen::Matrix<double, Size, Size>;
   Eigen::PartialPivLU<Full> lu{Size};
-  std::array<int, Core> core{};
-  std::array<int, kPassive> passive{};
-  bool split = false;  ///< the last setup found M_cp = 0
-  Eigen::PartialPivLU<Eigen::Matrix<double, Core, Core>> lu_cc{Core};
-  Eigen::PartialPivLU<Eigen::Matrix<double, kP, kP>> lu_pp{kP};
-  Eigen::Matrix<double, kP, Core> M_pc;
   sunindextype last_flag = 0;
 
   /// Factors M; 0, or SUNLS_LUFACT_FAIL for a zero or non-finite pivot.
   sunindextype factor(const double* data) {
-    const Eigen::Map<const Full> M(data);
-    split = Core < Size;
-    for (int j : passive)
-      for (int i : core) split = split && M(i, j) == 0.0;
-    auto bad = [](const auto& lu) {
-      const auto d = lu.matrixLU().diagonal();
-      return (d.array() == 0.0).any() || !d.allFinite();
-    };
-    if constexpr (kPassive > 0) {
-      if (split) {
-        Eigen::Matrix<double, Core, Core> M_cc;
-        Eigen::Matrix<double, kPassive, kPassive> M_pp;
-        for (int b = 0; b < Core; ++b) {
-          for (int a = 0; a < Core; ++a) M_cc(a, b) = M(core[a], core[b]);
-          for (int a = 0; a < kPassive; ++a) M_pc(a, b) = M(passive[a], core[b]);
-        }
-        for (int b = 0; b < kPassive; ++b)
-          for (int a = 0; a < kPassive; ++a) M_pp(a, b) = M(passive[a], passive[b]);
-        lu_cc.compute(M_cc);
-        lu_pp.compute(M_pp);
-        return bad(lu_cc) || bad(lu_pp) ? SUNLS_LUFACT_FAIL : 0;
-      }
-    }
-    lu.compute(M);
-    return bad(lu) ? SUNLS_LUFACT_FAIL : 0;
+    lu.compute(Eigen::Map<const Full>(data));
+    const auto d = lu.matrixLU().diagonal();
+    return (d.array() == 0.0).any() || !d.allFinite() ? SUNLS_LUFACT_FAIL : 0;
   }
-
   void solve(const double* b, double* x) const {
-    if constexpr (kPassive > 0) {
-      if (split) {
-        Eigen::Matrix<double, Core, 1> bc;
-        Eigen::Matrix<double, kPassive, 1> bp;
-        for (int a = 0; a < Core; ++a) bc(a) = b[core[a]];
-        for (int a = 0; a < kPassive; ++a) bp(a) = b[passive[a]];
-        const Eigen::Matrix<double, Core, 1> xc = lu_cc.solve(bc);
-        bp.noalias() -= M_pc * xc;
-        const Eigen::Matrix<double, kPassive, 1> xp = lu_pp.solve(bp);
-        for (int a = 0; a < Core; ++a) x[core[a]] = xc(a);
-        for (int a = 0; a < kPassive; ++a) x[passive[a]] = xp(a);
-        return;
-      }
-    }
     Eigen::Map<Eigen::Matrix<double, Size, 1>> xv(x);
     xv = lu.solve(Eigen::Map<const Eigen::Matrix<double, Size, 1>>(b));
   }
 };
 
-template <int Size, int Core>
-DenseLuContent<Size, Core>& dense_lu_content(SUNLinearSolver S) {
-  return *static_cast<DenseLuContent<Size, Core>*>(S->content);
+/// The Newton system of a chain of B bodies whose states are laid out as
+///   [angles a (3B) | angle rates w (3B) | passive p (Size - 6B)],
+/// where the angles' rates depend on each body's own angles and rates only (da_i/dt =
+/// B(a_i) w_i), and nothing depends on the passive states (X_1 and V_1, which the pin replaces in
+/// contact and nothing reads in flight, and integrals). Then M_ap = M_wp = 0, and the blocks
+/// D = M_aa and C = M_aw are block diagonal with 3 x 3 blocks, so
+///   x_a = D^-1 (b_a - C x_w),   (M_ww - M_wa D^-1 C) x_w = b_w - M_wa D^-1 b_a,
+///   M_pp x_p = b_p - M_pa x_a - M_pw x_w
+/// needs four 3 x 3 inverses and the LUs of a 3B x 3B Schur complement and of M_pp. Setup checks
+/// the zeros (they are structural: the Jacobian's entries there are exactly zero) and otherwise
+/// factors the whole matrix.
+template <int Size, int B>
+struct ChainNewtonLuContent {
+  static constexpr int K = 3 * B;     ///< angles, and rates
+  static constexpr int C = 2 * K;     ///< angles and rates
+  static constexpr int P = Size - C;  ///< passive states
+  static constexpr int kP = P > 0 ? P : 1;
+  static_assert(P >= 0, "the state holds the angles and rates");
+  using Full = Eigen::Matrix<double, Size, Size>;
+
+  bool structured = false;              ///< the last setup found the structure
+  std::array<Eigen::Matrix3d, B> Dinv;  ///< (M_aa)_i^-1
+  std::array<Eigen::Matrix3d, B> G;     ///< (M_aa)_i^-1 (M_aw)_i
+  Eigen::Matrix<double, K, K> M_wa;
+  FixedLu<K> schur;
+  Eigen::Matrix<double, kP, C> M_pc;
+  FixedLu<kP> lu_pp;
+  DenseLuContent<Size> full;
+  sunindextype last_flag = 0;
+
+  static bool has_structure(const Eigen::Map<const Full>& M) {
+    if constexpr (P > 0)
+      if ((M.template topRightCorner<C, P>().array() != 0.0).any()) return false;
+    for (int i = 0; i < B; ++i)
+      for (int j = 0; j < B; ++j)
+        if (i != j && ((M.template block<3, 3>(3 * i, 3 * j).array() != 0.0).any() ||
+                       (M.template block<3, 3>(3 * i, K + 3 * j).array() != 0.0).any()))
+          return false;
+    return true;
+  }
+
+  /// Factors M; 0, or SUNLS_LUFACT_FAIL for a singular or non-finite pivot.
+  sunindextype factor(const double* data) {
+    const Eigen::Map<const Full> M(data);
+    structured = has_structure(M);
+    if (!structured) return full.factor(data);
+    for (int i = 0; i < B; ++i) {
+      const Eigen::Matrix3d D = M.template block<3, 3>(3 * i, 3 * i);
+      const double det = D.determinant();
+      if (!(det != 0.0) || !std::isfinite(det)) return SUNLS_LUFACT_FAIL;
+      Dinv[i] = D.inverse();
+      G[i].noalias() = Dinv[i] * M.template block<3, 3>(3 * i, K + 3 * i);
+    }
+    M_wa = M.template block<K, K>(K, 0);
+    schur.lu = M.template block<K, K>(K, K);
+    for (int i = 0; i < B; ++i)
+      schur.lu.template middleCols<3>(3 * i).noalias() -= M_wa.template middleCols<3>(3 * i) * G[i];
+    if (!schur.factor()) return SUNLS_LUFACT_FAIL;
+    if constexpr (P > 0) {
+      M_pc = M.template block<P, C>(C, 0);
+      lu_pp.lu = M.template block<P, P>(C, C);
+      if (!lu_pp.factor()) return SUNLS_LUFACT_FAIL;
+    }
+    return 0;
+  }
+
+  /// x = M^-1 b (x may be b).
+  void solve(const double* b, double* x) const {
+    if (!structured) {
+      full.solve(b, x);
+      return;
+    }
+    Eigen::Matrix<double, K, 1> t, r, xw;
+    for (int i = 0; i < B; ++i)
+      t.template segment<3>(3 * i).noalias() =
+          Dinv[i] * Eigen::Map<const Eigen::Vector3d>(b + 3 * i);
+    r = Eigen::Map<const Eigen::Matrix<double, K, 1>>(b + K);
+    r.noalias() -= M_wa * t;
+    schur.solve(r.data(), xw.data());
+    Eigen::Matrix<double, C, 1> xc;
+    xc.template tail<K>() = xw;
+    for (int i = 0; i < B; ++i)
+      xc.template segment<3>(3 * i) =
+          t.template segment<3>(3 * i) - G[i] * xw.template segment<3>(3 * i);
+    if constexpr (P > 0) {
+      Eigen::Matrix<double, P, 1> bp = Eigen::Map<const Eigen::Matrix<double, P, 1>>(b + C);
+      bp.noalias() -= M_pc * xc;
+      lu_pp.solve(bp.data(), x + C);
+    }
+    Eigen::Map<Eigen::Matrix<double, C, 1>> xcv(x);
+    xcv = xc;
+  }
+};
+
+template <typename Content>
+Content& lu_content(SUNLinearSolver S) {
+  return *static_cast<Content*>(S->content);
 }
 
 template <int Size>
@@ -118,12 +221,10 @@ SUNMatrix make_dense_matrix(SUNContext ctx) {
   return A;
 }
 
-/// A new solver for Size x Size systems whose states `core` (sorted, Core of them) may be the
-/// only ones anything depends on (see DenseLuContent); with Core = Size, a plain dense LU.
-/// nullptr when out of memory. Free with SUNLinSolFree.
-template <int Size, int Core = Size>
-SUNLinearSolver make_dense_lu(SUNContext ctx, const std::array<int, Core>& core = {}) {
-  using Content = DenseLuContent<Size, Core>;
+/// A SUNLinearSolver around a Content (DenseLuContent or ChainNewtonLuContent) for Size x Size
+/// dense matrices; nullptr when out of memory. Free with SUNLinSolFree.
+template <int Size, typename Content>
+SUNLinearSolver make_lu_solver(SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
   auto* content = new (std::nothrow) Content();
@@ -131,23 +232,15 @@ SUNLinearSolver make_dense_lu(SUNContext ctx, const std::array<int, Core>& core 
     SUNLinSolFreeEmpty(S);
     return nullptr;
   }
-  if constexpr (Core < Size) {
-    content->core = core;
-    std::array<bool, Size> is_core{};
-    for (int i : core) is_core[i] = true;
-    int k = 0;
-    for (int i = 0; i < Size; ++i)
-      if (!is_core[i] && k < Content::kPassive) content->passive[k++] = i;
-  }
   S->content = content;
   S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
   S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
   S->ops->initialize = [](SUNLinearSolver s) {
-    dense_lu_content<Size, Core>(s).last_flag = 0;
+    lu_content<Content>(s).last_flag = 0;
     return static_cast<int>(SUNLS_SUCCESS);
   };
   S->ops->setup = [](SUNLinearSolver s, SUNMatrix A) {
-    auto& c = dense_lu_content<Size, Core>(s);
+    auto& c = lu_content<Content>(s);
     if (SUNDenseMatrix_Rows(A) != Size || SUNDenseMatrix_Columns(A) != Size) {
       c.last_flag = SUNLS_ILL_INPUT;
       return static_cast<int>(SUNLS_ILL_INPUT);
@@ -157,12 +250,12 @@ SUNLinearSolver make_dense_lu(SUNContext ctx, const std::array<int, Core>& core 
     return static_cast<int>(c.last_flag);
   };
   S->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, realtype) {
-    auto& c = dense_lu_content<Size, Core>(s);
+    auto& c = lu_content<Content>(s);
     c.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
     c.last_flag = SUNLS_SUCCESS;
     return static_cast<int>(SUNLS_SUCCESS);
   };
-  S->ops->lastflag = [](SUNLinearSolver s) { return dense_lu_content<Size, Core>(s).last_flag; };
+  S->ops->lastflag = [](SUNLinearSolver s) { return lu_content<Content>(s).last_flag; };
   S->ops->free = [](SUNLinearSolver s) {
     if (!s) return static_cast<int>(SUNLS_SUCCESS);
     delete static_cast<Content*>(s->content);
@@ -171,6 +264,18 @@ SUNLinearSolver make_dense_lu(SUNContext ctx, const std::array<int, Core>& core 
     return static_cast<int>(SUNLS_SUCCESS);
   };
   return S;
+}
+
+/// A plain dense LU solver for Size x Size systems.
+template <int Size>
+SUNLinearSolver make_dense_lu(SUNContext ctx) {
+  return make_lu_solver<Size, DenseLuContent<Size>>(ctx);
+}
+
+/// The solver for the Newton systems of a chain of B bodies (see ChainNewtonLuContent).
+template <int Size, int B>
+SUNLinearSolver make_chain_newton_lu(SUNContext ctx) {
+  return make_lu_solver<Size, ChainNewtonLuContent<Size, B>>(ctx);
 }
 
 }  // namespace saltus::detail

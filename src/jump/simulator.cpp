@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "dense_lu.hpp"
@@ -26,14 +27,44 @@ namespace {
 
 constexpr int kN = 4;
 constexpr int kDof = 3 + 3 * kN;
-// CVODE state: U (15), W (15), actuator work (1), integral of (Gamma_1 + m g) over contact (3).
-constexpr int kU = 0;
-constexpr int kW = kDof;
-constexpr int kWork = 2 * kDof;
+// CVODE state: the angles of U (3N), the angle rates of W (3N), X_1 (3), V_1 (3), the actuator
+// work (1) and the integral of (Gamma_1 + m g) over contact (3). The order is the Newton
+// solver's (make_chain_newton_lu): the kinematic rows, the dynamic rows, then the states nothing
+// depends on.
+constexpr int kAngles = 0;
+constexpr int kRates = 3 * kN;
+constexpr int kX1 = 6 * kN;
+constexpr int kV1 = kX1 + 3;
+constexpr int kWork = kV1 + 3;
 constexpr int kImpulse = kWork + 1;
 constexpr int kStates = kImpulse + 3;
 
 using Vec15 = VectorU<double, kN>;
+using VecA = Eigen::Matrix<double, 3 * kN, 1>;
+
+/// U and W from the CVODE state y.
+void get_state(const double* y, Vec15& U, Vec15& W) {
+  U.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kX1);
+  U.tail<3 * kN>() = Eigen::Map<const VecA>(y + kAngles);
+  W.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kV1);
+  W.tail<3 * kN>() = Eigen::Map<const VecA>(y + kRates);
+}
+
+/// Writes U and W (or their rates) into the CVODE state y.
+void put_state(const Vec15& U, const Vec15& W, double* y) {
+  Eigen::Map<Eigen::Vector3d>(y + kX1) = U.head<3>();
+  Eigen::Map<VecA>(y + kAngles) = U.tail<3 * kN>();
+  Eigen::Map<Eigen::Vector3d>(y + kV1) = W.head<3>();
+  Eigen::Map<VecA>(y + kRates) = W.tail<3 * kN>();
+}
+
+/// The index in the CVODE state of entry k of [U; W].
+constexpr int state_index(int k) {
+  return k < 3          ? kX1 + k
+         : k < kDof     ? kAngles + k - 3
+         : k < kDof + 3 ? kV1 + k - kDof
+                        : kRates + k - kDof - 3;
+}
 
 // Root functions, all crossing zero downwards: in every phase the fall bounds and the distance
 // of the attitudes from the angle convention's singularity (|cos roll| = 0); in contact the
@@ -180,8 +211,7 @@ ControllerCommand JumpRun::command(double t) const {
 }
 
 bool JumpRun::evaluate(const double* y) {
-  U_ = Eigen::Map<const Vec15>(y + kU);
-  W_ = Eigen::Map<const Vec15>(y + kW);
+  get_state(y, U_, W_);
   if (contact()) pin_toe(model_, U_, W_);
   closed_loop_dynamics(model_, data_, sc_.control.muscles, U_, W_, cmd_,
                        contact() ? Contact::pinned : Contact::flight, ctl_);
@@ -194,8 +224,7 @@ int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   double* dv = N_VGetArrayPointer(ydot);
   if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
-  Eigen::Map<Vec15>(dv + kU) = configuration_rates(run->data_, W);
-  Eigen::Map<Vec15>(dv + kW) = run->data_.Wdot;
+  put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
   double power = 0;
   for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
   dv[kWork] = power;
@@ -214,8 +243,7 @@ int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
     if (!run->evaluate(yv)) return 1;  // the contact force needs the dynamics
   } else {
     // In the air every root function is kinematic.
-    run->U_ = Eigen::Map<const Vec15>(yv + kU);
-    run->W_ = Eigen::Map<const Vec15>(yv + kW);
+    get_state(yv, run->U_, run->W_);
     forward_kinematics(run->model_, run->data_, run->U_, run->W_);
   }
   const auto& d = run->data_;
@@ -247,20 +275,23 @@ int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void
                     N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
-  const Vec15 U = Eigen::Map<const Vec15>(yv + kU), W = Eigen::Map<const Vec15>(yv + kW);
+  Vec15 U, W;
+  get_state(yv, U, W);
   auto& ws = *run->jws_;
   const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
   closed_loop_jacobian(ws, run->sc_.control.muscles, U, W, run->cmd_, contact,
                        run->jac_closed_loop_);
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
   Jm.setZero();
-  Jm.topLeftCorner<2 * kDof, 2 * kDof>() = run->jac_closed_loop_;
+  for (int c = 0; c < 2 * kDof; ++c)
+    for (int r = 0; r < 2 * kDof; ++r)
+      Jm(state_index(r), state_index(c)) = run->jac_closed_loop_(r, c);
   // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
   using Grad = ClosedLoopJacobianWorkspace<kN>::Gradient;
   constexpr int V = 3 * kN;
   auto put_row = [&](int row, const Grad& g) {
-    Jm.block<1, V>(row, kU + 3) = g.head<V>().transpose();
-    Jm.block<1, V>(row, kW + 3) = g.tail<V>().transpose();
+    Jm.block<1, V>(row, kAngles) = g.head<V>().transpose();
+    Jm.block<1, V>(row, kRates) = g.tail<V>().transpose();
   };
   // The power as rhs_cb computes it, in the AD scalar.
   ClosedLoopJacobianWorkspace<kN>::AD power(0.0, Grad::Zero());
@@ -283,7 +314,8 @@ void JumpRun::init_cvode() {
   mem_ = CVodeCreate(lmm, ctx_);
   if (!y_ || !mem_) throw std::runtime_error("CVODE: out of memory");
   N_VConst(0.0, y_);
-  detail::use_eigen_vector_ops(y_);
+  if (!detail::use_eigen_vector_ops<kStates>(y_))
+    throw std::logic_error("CVODE state of the wrong length");
   auto check = [&](int flag, const char* what) {
     if (flag != CV_SUCCESS)
       throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));
@@ -293,13 +325,7 @@ void JumpRun::init_cvode() {
   check(CVodeSetErrHandlerFn(mem_, err_cb, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(mem_, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
   jac_ = detail::make_dense_matrix<kStates>(ctx_);
-  // The Newton system's core: the angles and rates. X_1, V_1 and the integrals feed nothing back.
-  std::array<int, 6 * kN> core{};
-  for (int k = 0; k < 3 * kN; ++k) {
-    core[k] = kU + 3 + k;
-    core[3 * kN + k] = kW + 3 + k;
-  }
-  ls_ = detail::make_dense_lu<kStates, 6 * kN>(ctx_, core);
+  ls_ = detail::make_chain_newton_lu<kStates, kN>(ctx_);
   if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
   check(CVodeSetLinearSolver(mem_, ls_, jac_), "CVodeSetLinearSolver");
   if (sc_.integrator.jacobian == JacobianKind::exact) {
@@ -336,10 +362,12 @@ void JumpRun::enter_phase(Phase p, double t) {
   if (phase_ != p || t > 0) collect_stats();
   // In contact X_1 and V_1 follow from the pin; make the stored state say so before and after.
   double* y = N_VGetArrayPointer(y_);
-  Eigen::Map<Vec15> U(y + kU), W(y + kW);
+  Vec15 U, W;
+  get_state(y, U, W);
   if (contact()) pin_toe(model_, U, W);
   phase_ = p;
   if (contact()) pin_toe(model_, U, W);
+  put_state(U, W, y);
   cmd_ = command(t);
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
@@ -435,7 +463,8 @@ void JumpRun::energise(double t) {
   auto& s = result_.summary;
   s.energise_time = t;
   double* y = N_VGetArrayPointer(y_);
-  Eigen::Map<Vec15> U(y + kU), W(y + kW);
+  Vec15 U, W;
+  get_state(y, U, W);
   const auto type = sc_.energise.type;
   if (type == EnergiseType::impulse_rates || type == EnergiseType::impulse_torques) {
     forward_kinematics(model_, data_, U, W);
@@ -451,6 +480,7 @@ void JumpRun::energise(double t) {
       imp = impulse_from_torques(model_, data_, U, Vec15(W), Nd);
     }
     W = imp.W_plus;
+    put_state(U, W, y);
     forward_kinematics(model_, data_, U, W);
     ImpulseReport rep;
     rep.gamma_d = imp.Gamma_d;
@@ -531,11 +561,10 @@ JumpResult JumpRun::run() {
   // Initial state: the squat posture with the toe pinned.
   double* y = N_VGetArrayPointer(y_);
   {
-    Eigen::Map<Vec15> U(y + kU), W(y + kW);
-    U = pinned_posture<kN>(model_, sc_.squat.angles());
-    W.setZero();
+    Vec15 U = pinned_posture<kN>(model_, sc_.squat.angles()), W = Vec15::Zero();
     for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
     pin_toe(model_, U, W);
+    put_state(U, W, y);
   }
   const double t_end = sc_.stop.time;
   t_energise_ = std::min(sc_.squat.duration, t_end);

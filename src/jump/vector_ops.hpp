@@ -1,8 +1,10 @@
 #pragma once
 /// Eigen versions of the serial N_Vector operations CVODE spends its bookkeeping in (weighted
-/// RMS norms, linear sums and combinations): the library's element loops are not vectorised.
+/// RMS norms, linear sums and combinations, the error weights): the library's element loops are
+/// not vectorised.
 /// CVODE clones all its work vectors from the initial state vector, and a clone copies the
-/// operation table, so setting the operations on that one vector is enough.
+/// operation table, so setting the operations on that one vector is enough. The length is a
+/// template argument, so every operation is a fixed-size loop.
 
 #include <nvector/nvector_serial.h>
 
@@ -11,38 +13,52 @@
 
 namespace saltus::detail {
 
-inline Eigen::Map<Eigen::VectorXd> vec(N_Vector v) {
-  return {NV_DATA_S(v), static_cast<Eigen::Index>(NV_LENGTH_S(v))};
+template <int Size>
+Eigen::Map<Eigen::Matrix<double, Size, 1>> vec(N_Vector v) {
+  return Eigen::Map<Eigen::Matrix<double, Size, 1>>(NV_DATA_S(v));
 }
 
-/// Replaces the operations of a serial vector (and of every later clone of it).
-inline void use_eigen_vector_ops(N_Vector v) {
+/// Replaces the operations of a serial vector of length Size (and of every later clone of it);
+/// false, changing nothing, if its length is not Size.
+template <int Size>
+bool use_eigen_vector_ops(N_Vector v) {
+  if (NV_LENGTH_S(v) != Size) return false;
   auto* ops = v->ops;
   ops->nvwrmsnorm = [](N_Vector x, N_Vector w) -> realtype {
-    const auto n = static_cast<double>(NV_LENGTH_S(x));
-    return std::sqrt(vec(x).cwiseProduct(vec(w)).squaredNorm() / n);
+    return std::sqrt(vec<Size>(x).cwiseProduct(vec<Size>(w)).squaredNorm() / Size);
   };
   ops->nvlinearsum = [](realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
-    vec(z) = a * vec(x) + b * vec(y);  // coefficient-wise: z may be x or y
+    vec<Size>(z) = a * vec<Size>(x) + b * vec<Size>(y);  // coefficient-wise: z may be x or y
   };
-  ops->nvscale = [](realtype c, N_Vector x, N_Vector z) { vec(z) = c * vec(x); };
+  ops->nvscale = [](realtype c, N_Vector x, N_Vector z) { vec<Size>(z) = c * vec<Size>(x); };
+  // The error weights at every step: 1 / (rtol |y| + atol).
+  ops->nvconst = [](realtype c, N_Vector z) { vec<Size>(z).setConstant(c); };
+  ops->nvabs = [](N_Vector x, N_Vector z) { vec<Size>(z) = vec<Size>(x).cwiseAbs(); };
+  ops->nvaddconst = [](N_Vector x, realtype b, N_Vector z) {
+    vec<Size>(z) = vec<Size>(x).array() + b;
+  };
+  ops->nvinv = [](N_Vector x, N_Vector z) { vec<Size>(z) = vec<Size>(x).cwiseInverse(); };
+  ops->nvprod = [](N_Vector x, N_Vector y, N_Vector z) {
+    vec<Size>(z) = vec<Size>(x).cwiseProduct(vec<Size>(y));
+  };
   // z = sum_i c_i X_i (z may be X_0).
   ops->nvlinearcombination = [](int nvec, realtype* c, N_Vector* X, N_Vector z) -> int {
     if (nvec < 1) return -1;
-    auto out = vec(z);
+    auto out = vec<Size>(z);
     if (X[0] == z) {
       out *= c[0];
     } else {
-      out = c[0] * vec(X[0]);
+      out = c[0] * vec<Size>(X[0]);
     }
-    for (int i = 1; i < nvec; ++i) out += c[i] * vec(X[i]);
+    for (int i = 1; i < nvec; ++i) out += c[i] * vec<Size>(X[i]);
     return 0;
   };
   // Z_i = a_i x + Y_i (Z_i may be Y_i).
   ops->nvscaleaddmulti = [](int nvec, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) -> int {
-    for (int i = 0; i < nvec; ++i) vec(Z[i]) = a[i] * vec(x) + vec(Y[i]);
+    for (int i = 0; i < nvec; ++i) vec<Size>(Z[i]) = a[i] * vec<Size>(x) + vec<Size>(Y[i]);
     return 0;
   };
+  return true;
 }
 
 }  // namespace saltus::detail

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <limits>
 #include <random>
 
 #include "../../src/jump/dense_lu.hpp"
@@ -26,7 +27,7 @@ class CvodeAdapters : public ::testing::Test {
   }
   N_Vector new_vec(const Vec& v) {
     N_Vector x = N_VNew_Serial(kSize, ctx_);
-    use_eigen_vector_ops(x);
+    EXPECT_TRUE(use_eigen_vector_ops<kSize>(x));
     Eigen::Map<Vec>(NV_DATA_S(x)) = v;
     return x;
   }
@@ -90,6 +91,10 @@ TEST_F(CvodeAdapters, MatrixOperations) {
 TEST_F(CvodeAdapters, VectorOperationsMatchTheFormulas) {
   const Vec a = random_vec(), b = random_vec(), c = random_vec(), w = random_vec().cwiseAbs();
   N_Vector x = new_vec(a), y = new_vec(b), z = new_vec(c), wv = new_vec(w);
+  N_Vector wrong = N_VNew_Serial(kSize + 1, ctx_);  // another length is refused
+  EXPECT_FALSE(use_eigen_vector_ops<kSize>(wrong));
+  EXPECT_NE(wrong->ops->nvlinearsum, x->ops->nvlinearsum);
+  N_VDestroy(wrong);
   N_Vector clone = N_VClone(x);  // CVODE's work vectors are clones
   EXPECT_EQ(clone->ops->nvwrmsnorm, x->ops->nvwrmsnorm);
 
@@ -104,6 +109,18 @@ TEST_F(CvodeAdapters, VectorOperationsMatchTheFormulas) {
 
   N_VScale(0.5, y, clone);
   EXPECT_LT((get(clone) - 0.5 * b).norm(), 1e-15);
+
+  // The error-weight operations.
+  N_VConst(0.75, clone);
+  EXPECT_EQ(get(clone), Vec::Constant(0.75));
+  N_VAbs(x, clone);
+  EXPECT_EQ(get(clone), a.cwiseAbs());
+  N_VAddConst(x, 2.5, clone);
+  EXPECT_LT((get(clone) - (a.array() + 2.5).matrix()).norm(), 1e-14);
+  N_VInv(wv, clone);
+  EXPECT_LT((get(clone) - w.cwiseInverse()).norm(), 1e-12 * w.cwiseInverse().norm());
+  N_VProd(x, y, clone);
+  EXPECT_LT((get(clone) - a.cwiseProduct(b)).norm(), 1e-14);
 
   double coef[3] = {1.5, -2.0, 0.25};
   N_Vector X[3] = {z, x, y};
@@ -129,52 +146,85 @@ TEST_F(CvodeAdapters, VectorOperationsMatchTheFormulas) {
 namespace saltus::detail {
 namespace {
 
-// With states that nothing depends on (zero columns of J, so M_cp = 0), the solver factors the
-// core and passive blocks apart; with M_cp != 0 it falls back to the whole matrix. Both solve.
-TEST(CvodeAdaptersSplit, SolvesWithAndWithoutTheSplit) {
+// The chain's Newton solver: with the structure (angle rows coupled to their own body's angles
+// and rates only, nothing depending on the passive states) it solves through the 3 x 3 blocks
+// and the Schur complement; with any of those zeros broken it falls back to the whole matrix.
+// Both solve, in place too, and a singular matrix is a recoverable failure either way.
+TEST(CvodeAdaptersChain, SolvesWithAndWithoutTheStructure) {
   SUNContext ctx = nullptr;
   ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
-  constexpr int kSize = 8, kCore = 5;
+  constexpr int kB = 3, kK = 3 * kB, kC = 2 * kK, kSize = kC + 4;
   using Mat = Eigen::Matrix<double, kSize, kSize>;
   using Vec = Eigen::Matrix<double, kSize, 1>;
-  const std::array<int, kCore> core = {1, 2, 4, 6, 7};
-  const std::array<int, kSize - kCore> passive = {0, 3, 5};
+  using Content = ChainNewtonLuContent<kSize, kB>;
   SUNMatrix A = make_dense_matrix<kSize>(ctx);
-  SUNLinearSolver S = make_dense_lu<kSize, kCore>(ctx, core);
+  SUNLinearSolver S = make_chain_newton_lu<kSize, kB>(ctx);
   ASSERT_TRUE(A && S);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> dist(-1.0, 1.0);
   Mat m;
   for (int j = 0; j < kSize; ++j)
-    for (int i = 0; i < kSize; ++i) m(i, j) = dist(rng) + (i == j ? 3.0 : 0.0);
-  for (bool split : {true, false}) {
-    Mat mm = m;
-    if (split)
-      for (int j : passive)
-        for (int i : core) mm(i, j) = 0.0;
-    Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = mm;
-    ASSERT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS);
-    EXPECT_EQ((dense_lu_content<kSize, kCore>(S).split), split);
+    for (int i = 0; i < kSize; ++i) m(i, j) = dist(rng) + (i == j ? 2.0 : 0.0);
+  // The structure: zero M_ap, M_wp, and the off-diagonal 3 x 3 blocks of M_aa and M_aw.
+  Mat structured = m;
+  structured.topRightCorner<kC, kSize - kC>().setZero();
+  for (int i = 0; i < kB; ++i)
+    for (int j = 0; j < kB; ++j)
+      if (i != j) {
+        structured.block<3, 3>(3 * i, 3 * j).setZero();
+        structured.block<3, 3>(3 * i, kK + 3 * j).setZero();
+      }
+  Mat broken_a = structured, broken_p = structured;
+  broken_a(1, kK + 5) = 0.3;        // an angle row reading another body's rate
+  broken_p(kK + 2, kC + 1) = -0.2;  // a rate row reading a passive state
+  struct Case {
+    const char* name;
+    Mat matrix;
+    bool structured;
+  };
+  for (const Case& c : {Case{"structured", structured, true}, Case{"angle row", broken_a, false},
+                        Case{"passive column", broken_p, false}, Case{"dense", m, false}}) {
+    Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = c.matrix;
+    ASSERT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS) << c.name;
+    EXPECT_EQ(lu_content<Content>(S).structured, c.structured) << c.name;
     Vec b;
     for (int i = 0; i < kSize; ++i) b(i) = dist(rng);
     N_Vector x = N_VNew_Serial(kSize, ctx), bv = N_VNew_Serial(kSize, ctx);
     Eigen::Map<Vec>(NV_DATA_S(bv)) = b;
     ASSERT_EQ(SUNLinSolSolve(S, A, x, bv, 0.0), SUNLS_SUCCESS);
     const Vec got = Eigen::Map<Vec>(NV_DATA_S(x));
-    EXPECT_LT((mm * got - b).norm(), 1e-12 * b.norm()) << "split " << split;
+    const Vec ref = c.matrix.fullPivLu().solve(b);
+    EXPECT_LT((got - ref).norm(), 1e-12 * ref.norm()) << c.name;
+    EXPECT_LT((c.matrix * got - b).norm(), 1e-12 * b.norm()) << c.name;
     // In place (x = b), as CVODE may call it.
     ASSERT_EQ(SUNLinSolSolve(S, A, bv, bv, 0.0), SUNLS_SUCCESS);
-    EXPECT_LT((Eigen::Map<Vec>(NV_DATA_S(bv)) - got).norm(), 1e-14 * got.norm());
+    EXPECT_LT((Eigen::Map<Vec>(NV_DATA_S(bv)) - got).norm(), 1e-14 * got.norm()) << c.name;
     N_VDestroy(x);
     N_VDestroy(bv);
   }
-  // A singular core block is a recoverable failure.
-  Mat sing = m;
-  for (int j : passive)
-    for (int i : core) sing(i, j) = 0.0;
-  for (int i = 0; i < kSize; ++i) sing(i, core[2]) = 0.0;
-  Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = sing;
-  EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_LUFACT_FAIL);
+  // Singular: a zero 3 x 3 angle block, a singular Schur complement (two equal rate rows), a
+  // singular passive block, and a non-finite entry.
+  Mat sing_d = structured, sing_s = structured, sing_p = structured, nan = structured;
+  sing_d.block<3, 3>(3, 3).setZero();
+  sing_s.row(kK + 4) = sing_s.row(kK + 1);
+  sing_p.row(kC + 2).setZero();
+  nan(kK + 3, kK + 3) = std::numeric_limits<double>::quiet_NaN();
+  for (const Mat* bad : {&sing_d, &sing_s, &sing_p, &nan}) {
+    Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = *bad;
+    EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_LUFACT_FAIL);
+  }
+  // FixedLu on its own: a permuted matrix needs the pivoting.
+  FixedLu<4> lu;
+  lu.lu << 0, 2, 1, 0,  //
+      1, 0, 0, 3,       //
+      0, 0, 4, 1,       //
+      5, 1, 0, 0;
+  const Eigen::Matrix4d a4 = lu.lu;
+  ASSERT_TRUE(lu.factor());
+  const Eigen::Vector4d b4(1, -2, 3, 0.5);
+  Eigen::Vector4d x4;
+  lu.solve(b4.data(), x4.data());
+  EXPECT_LT((a4 * x4 - b4).norm(), 1e-14);
   SUNLinSolFree(S);
   SUNMatDestroy(A);
   SUNContext_Free(&ctx);
