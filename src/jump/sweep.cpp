@@ -150,6 +150,31 @@ SweepRow run_point(const Scenario& sc) {
   return row;
 }
 
+/// The scenario of point k (the file's text with the point's values set), checked, then run. A
+/// point whose scenario is not valid is a row with status "invalid" and the errors.
+SweepRow build_and_run_point(const std::string& text, const std::string& scenario_file,
+                             const std::vector<SweepAxis>& axes, std::size_t k) {
+  SweepRow row;
+  std::string errors;
+  Scenario sc;
+  try {
+    const std::string yaml = sweep_point_yaml(text, axes, k);
+    const auto diags =
+        check_scenario(yaml, scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
+    for (const auto& d : diags)
+      if (d.severity == Diagnostic::Severity::error)
+        errors += (errors.empty() ? "" : "; ") + to_string(d);
+  } catch (const std::exception& e) {
+    errors = e.what();
+  }
+  if (!errors.empty()) {
+    row.status = "invalid";
+    row.message = errors;
+    return row;
+  }
+  return run_point(sc);
+}
+
 std::string csv_quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -237,27 +262,9 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   for (const auto& a : axes) result.keys.push_back(a.key);
   result.rows.resize(total);
 
-  // Build and check every point's scenario first (serially: yaml-cpp work stays on this thread).
-  // A key path that cannot be set throws here, from point 0, before anything runs.
-  std::vector<std::optional<Scenario>> scenarios(total);
-  for (std::size_t k = 0; k < total; ++k) {
-    auto& row = result.rows[k];
-    row.values = grid_values(axes, k);
-    const std::string yaml = sweep_point_yaml(text, axes, k);
-    Scenario sc;
-    const auto diags =
-        check_scenario(yaml, scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
-    std::string errors;
-    for (const auto& d : diags)
-      if (d.severity == Diagnostic::Severity::error)
-        errors += (errors.empty() ? "" : "; ") + to_string(d);
-    if (!errors.empty()) {
-      row.status = "invalid";
-      row.message = errors;
-    } else {
-      scenarios[k] = std::move(sc);
-    }
-  }
+  // A key path that cannot be set throws here, from point 0, before anything runs (the paths are
+  // the same at every point).
+  if (total > 0) (void)sweep_point_yaml(text, axes, 0);
 
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(
@@ -272,11 +279,11 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
     while (true) {
       const std::size_t k = next.fetch_add(1);
       if (k >= total) return;
-      if (scenarios[k]) {
-        SweepRow r = run_point(*scenarios[k]);
-        r.values = std::move(result.rows[k].values);
-        result.rows[k] = std::move(r);  // each worker writes only its own rows
-      }
+      // Each worker builds, checks and runs its own points, on its own YAML documents, and
+      // writes only its own rows.
+      SweepRow r = build_and_run_point(text, scenario_file, axes, k);
+      r.values = grid_values(axes, k);
+      result.rows[k] = std::move(r);
       {
         std::lock_guard<std::mutex> lock(mu);
         ++done;

@@ -56,7 +56,7 @@ struct SweepResult {
   std::vector<std::string> keys;  ///< the varied keys, in axis order
   std::vector<SweepRow> rows;     ///< grid order: cartesian product, first axis slowest
   int threads = 1;                ///< threads actually used
-  double seconds = 0;             ///< wall time of the runs (not the YAML checking)
+  double seconds = 0;  ///< wall time of the workers: building, checking and running the points
   /// Runs per second over the whole grid (rows / seconds; invalid points count as rows).
   double runs_per_second() const { return seconds > 0 ? double(rows.size()) / seconds : 0.0; }
 };
