@@ -18,6 +18,7 @@ option(SALTUS_BUILD_BENCHMARKS "Build the benchmarks (needs bench/CMakeLists.txt
 option(SALTUS_WERROR "Treat compiler warnings as errors" OFF)
 option(SALTUS_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
 option(SALTUS_FUZZ "Build the libFuzzer target fuzz/scenario_fuzzer (clang only)" OFF)
+option(SALTUS_NATIVE "Compile for this machine's CPU (-march=native), here and in every consumer" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -57,6 +58,12 @@ endif()
 add_library(saltus_warnings INTERFACE)
 target_compile_options(saltus_warnings INTERFACE -Wall -Wextra -Wpedantic
                                                  $<$<BOOL:${SALTUS_WERROR}>:-Werror>)
+# GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when they are
+# inlined into Eigen 3.4's packet reductions (_mm256_undefined_pd), which -march=native enables
+# on CPUs with AVX-512.
+if(SALTUS_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(saltus_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # ---------------------------------------------------------------------------
 # saltus_core: header-only dynamics (include/saltus/**)
@@ -70,6 +77,11 @@ target_include_directories(saltus_core INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(saltus_core INTERFACE Eigen3::Eigen)
 target_compile_features(saltus_core INTERFACE cxx_std_20)
+# Eigen's fixed-size types change alignment with the instruction set, so a library built for the
+# machine's CPU passes the flag on to whatever links it (the installed package included).
+if(SALTUS_NATIVE)
+  target_compile_options(saltus_core INTERFACE -march=native)
+endif()
 
 # Generated version header
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in

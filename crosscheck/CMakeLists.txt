@@ -18,6 +18,9 @@ target_include_directories(saltus_simbody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saltus_simbody PUBLIC Eigen3::Eigen
                                      PRIVATE SimTKsimbody SimTKmath SimTKcommon
                                              $<BUILD_INTERFACE:saltus_warnings>)
+if(SALTUS_NATIVE)  # the Eigen types it exposes must have saltus's layout
+  target_compile_options(saltus_simbody PUBLIC -march=native)
+endif()
 
 if(SALTUS_BUILD_TESTS)
   find_package(GTest REQUIRED)
