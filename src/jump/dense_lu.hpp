@@ -27,8 +27,9 @@ namespace saltus::detail {
 /// that cost several times the arithmetic.
 template <int n>
 struct FixedLu {
-  Eigen::Matrix<double, n, n> lu;  ///< L (unit, below the diagonal) and U
-  std::array<int, n> row{};        ///< row k of P A is row row[k] of A
+  Eigen::Matrix<double, n, n> lu;    ///< L (unit, below the diagonal) and U
+  std::array<int, n> row{};          ///< row k of P A is row row[k] of A
+  std::array<double, n> inv_diag{};  ///< 1 / U(k, k)
 
   /// Factors lu in place; false for a zero or non-finite pivot.
   bool factor() {
@@ -48,8 +49,9 @@ struct FixedLu {
         lu.row(k).swap(lu.row(k + p));
         std::swap(row[k], row[k + p]);
       }
+      inv_diag[k] = 1.0 / lu(k, k);
       if constexpr (r > 0) {
-        lu.col(k).template tail<r>() *= 1.0 / lu(k, k);
+        lu.col(k).template tail<r>() *= inv_diag[k];
         lu.template bottomRightCorner<r, r>().noalias() -=
             lu.col(k).template tail<r>() * lu.row(k).template tail<r>();
       }
@@ -57,21 +59,26 @@ struct FixedLu {
     return ok;
   }
 
-  /// x = A^-1 b (x may be b).
+  /// x = A^-1 b (x may be b). Scalar and unrolled, so that x stays in registers: the
+  /// substitutions are a chain of dependent multiply-adds, which vector stores and reloads
+  /// would lengthen.
   void solve(const double* b, double* x_out) const {
-    Eigen::Matrix<double, n, 1> x;
-    for (int k = 0; k < n; ++k) x(k) = b[row[k]];
-    unroll<0, n>([&](auto K) {  // L y = P b
-      constexpr int k = decltype(K)::value;
-      if constexpr (k + 1 < n)
-        x.template tail<n - k - 1>() -= lu.col(k).template tail<n - k - 1>() * x(k);
-    });
-    unroll<0, n>([&](auto K) {  // U x = y
-      constexpr int k = n - 1 - decltype(K)::value;
-      x(k) /= lu(k, k);
-      if constexpr (k > 0) x.template head<k>() -= lu.col(k).template head<k>() * x(k);
-    });
-    for (int k = 0; k < n; ++k) x_out[k] = x(k);
+    double x[n];
+    for (int k = 0; k < n; ++k) x[k] = b[row[k]];
+#pragma GCC unroll 32
+    for (int k = 0; k < n; ++k) {  // L y = P b
+      const double v = x[k];
+#pragma GCC unroll 32
+      for (int i = k + 1; i < n; ++i) x[i] -= lu(i, k) * v;
+    }
+#pragma GCC unroll 32
+    for (int k = n - 1; k >= 0; --k) {  // U x = y
+      x[k] *= inv_diag[k];
+      const double v = x[k];
+#pragma GCC unroll 32
+      for (int i = 0; i < k; ++i) x[i] -= lu(i, k) * v;
+    }
+    for (int k = 0; k < n; ++k) x_out[k] = x[k];
   }
 };
 
