@@ -1,7 +1,9 @@
 // Attitude convention A(Theta) = Ry(pitch) Rx(roll) Rz(yaw) and the rate maps B, C.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -102,6 +104,58 @@ TEST(Attitude, FlatFootIsRegular) {
   EXPECT_EIGEN_NEAR(B, Matrix3d::Identity(), 1e-15);
   // the singularity is where the convention says: roll = pi/2
   EXPECT_NEAR(saltus::attitude_regularity(Vector3d(std::numbers::pi / 2, 0.3, 0.2)), 0.0, 1e-15);
+}
+
+}  // namespace
+
+namespace {
+
+// sin_cos_batch (the kinematics' trigonometry for double where AVX2 vectorises it) against the
+// long-double library functions: within 2e-16 over [-1e5, 1e5], and std::sin/std::cos exactly
+// when any argument is out of range or not finite.
+TEST(Attitude, SinCosBatchIsAccurateAndFallsBack) {
+  saltus_test::StateGen gen(29);
+  double worst = 0;
+  for (double range : {0.8, 4.0, 100.0, 1e5}) {
+    for (int it = 0; it < 20000; ++it) {
+      double x[12], s[12], c[12];
+      for (double& v : x) v = gen.uniform(-range, range);
+      saltus::detail::sin_cos_batch<12>(x, s, c);
+      for (int k = 0; k < 12; ++k) {
+        const long double ls = std::sin(static_cast<long double>(x[k]));
+        const long double lc = std::cos(static_cast<long double>(x[k]));
+        worst = std::max({worst, std::abs(static_cast<double>(s[k] - ls)),
+                          std::abs(static_cast<double>(c[k] - lc))});
+      }
+    }
+  }
+  EXPECT_LT(worst, 2e-16);
+  // Quadrant boundaries and exact values.
+  const double pi = std::numbers::pi;
+  double x[8] = {0.0, -0.0, pi / 4, pi / 2, pi, -pi / 2, 3 * pi / 4, 1e-300};
+  double s[8], c[8];
+  saltus::detail::sin_cos_batch<8>(x, s, c);
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_NEAR(s[k], std::sin(x[k]), 2e-16) << x[k];
+    EXPECT_NEAR(c[k], std::cos(x[k]), 2e-16) << x[k];
+  }
+  EXPECT_EQ(s[0], 0.0);
+  EXPECT_EQ(c[0], 1.0);
+  EXPECT_EQ(s[7], 1e-300);
+  // One argument past the limit, or a NaN: the whole batch from the library.
+  for (double bad : {2e5, -1e300, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    double y[3] = {0.3, bad, -2.0}, ys[3], yc[3];
+    saltus::detail::sin_cos_batch<3>(y, ys, yc);
+    for (int k = 0; k < 3; ++k) {
+      if (std::isnan(std::sin(y[k]))) {
+        EXPECT_TRUE(std::isnan(ys[k]) && std::isnan(yc[k]));
+      } else {
+        EXPECT_EQ(ys[k], std::sin(y[k]));
+        EXPECT_EQ(yc[k], std::cos(y[k]));
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "saltus/core/math.hpp"
 
@@ -23,14 +24,22 @@ struct AngleTrig {
   Scalar cy, sy;  ///< yaw
 };
 
-/// The sines and cosines of Theta = [roll, pitch, yaw].
+/// The sines and cosines of Theta = [roll, pitch, yaw] (for double with AVX2, sin_cos_batch).
 template <typename Derived>
 EIGEN_STRONG_INLINE AngleTrig<typename Derived::Scalar> angle_trig(
     const Eigen::MatrixBase<Derived>& theta) {
-  AngleTrig<typename Derived::Scalar> t;
-  sin_cos(theta(kRoll), t.sr, t.cr);
-  sin_cos(theta(kPitch), t.sp, t.cp);
-  sin_cos(theta(kYaw), t.sy, t.cy);
+  using S = typename Derived::Scalar;
+  AngleTrig<S> t;
+  if constexpr (std::is_same_v<S, double> && detail::kBatchSinCos) {
+    const double th[3] = {theta(kRoll), theta(kPitch), theta(kYaw)};
+    double s[3], c[3];
+    detail::sin_cos_batch<3>(th, s, c);
+    t = {c[kRoll], s[kRoll], c[kPitch], s[kPitch], c[kYaw], s[kYaw]};
+  } else {
+    sin_cos(theta(kRoll), t.sr, t.cr);
+    sin_cos(theta(kPitch), t.sp, t.cp);
+    sin_cos(theta(kYaw), t.sy, t.cy);
+  }
   return t;
 }
 

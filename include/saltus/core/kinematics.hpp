@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "saltus/core/attitude.hpp"
 #include "saltus/core/data.hpp"
@@ -56,10 +57,26 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
     data.Hb[0](k) = Scalar(0);
   }
   data.Q[0].setZero();
+  // The sines and cosines of all 3N angles, in one vectorised batch for double with AVX2.
+  if constexpr (std::is_same_v<Scalar, double> && detail::kBatchSinCos) {
+    double theta[3 * N], sv[3 * N], cv[3 * N];
+    for (int k = 0; k < 3 * N; ++k) theta[k] = U(3 + k);
+    detail::sin_cos_batch<3 * N>(theta, sv, cv);
+    for (int i = 0; i < N; ++i) {
+      auto& t = data.trig[i];
+      t.cr = cv[3 * i + kRoll];
+      t.sr = sv[3 * i + kRoll];
+      t.cp = cv[3 * i + kPitch];
+      t.sp = sv[3 * i + kPitch];
+      t.cy = cv[3 * i + kYaw];
+      t.sy = sv[3 * i + kYaw];
+    }
+  } else {
+    for (int i = 0; i < N; ++i) data.trig[i] = angle_trig(U.template segment<3>(3 + 3 * i));
+  }
   detail::unroll<0, N>([&](auto I) {
     constexpr int i = decltype(I)::value;
     Matrix3<Scalar>& A = data.A[i];
-    data.trig[i] = angle_trig(U.template segment<3>(3 + 3 * i));
     set_attitude_matrix(data.trig[i], A);
     const Scalar w0 = W(3 + 3 * i), w1 = W(4 + 3 * i), w2 = W(5 + 3 * i);
     data.omega[i](0) = w0;
