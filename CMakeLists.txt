@@ -58,11 +58,11 @@ endif()
 add_library(saltus_warnings INTERFACE)
 target_compile_options(saltus_warnings INTERFACE -Wall -Wextra -Wpedantic
                                                  $<$<BOOL:${SALTUS_WERROR}>:-Werror>)
-# GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when they are
-# inlined into Eigen 3.4's packet reductions (_mm256_undefined_pd), which -march=native enables
-# on CPUs with AVX-512.
+# GCC 12 reports false -Wuninitialized and -Wmaybe-uninitialized inside its own AVX-512
+# intrinsics when they are inlined into Eigen 3.4's packet reductions (_mm256_undefined_pd),
+# which -march=native enables on CPUs with AVX-512. The portable build keeps both warnings.
 if(SALTUS_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(saltus_warnings INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(saltus_warnings INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 
 # ---------------------------------------------------------------------------
