@@ -24,6 +24,12 @@ struct AngleTrig {
   Scalar cy, sy;  ///< yaw
 };
 
+/// The AngleTrig of one Theta from its sines s[0..2] and cosines c[0..2], ordered roll, pitch,
+/// yaw (as sin_cos_batch gives them).
+inline AngleTrig<double> angle_trig_from(const double* s, const double* c) {
+  return {c[kRoll], s[kRoll], c[kPitch], s[kPitch], c[kYaw], s[kYaw]};
+}
+
 /// The sines and cosines of Theta = [roll, pitch, yaw] (for double with AVX2, sin_cos_batch).
 template <typename Derived>
 EIGEN_STRONG_INLINE AngleTrig<typename Derived::Scalar> angle_trig(
@@ -34,7 +40,7 @@ EIGEN_STRONG_INLINE AngleTrig<typename Derived::Scalar> angle_trig(
     const double th[3] = {theta(kRoll), theta(kPitch), theta(kYaw)};
     double s[3], c[3];
     detail::sin_cos_batch<3>(th, s, c);
-    t = {c[kRoll], s[kRoll], c[kPitch], s[kPitch], c[kYaw], s[kYaw]};
+    t = angle_trig_from(s, c);
   } else {
     sin_cos(theta(kRoll), t.sr, t.cr);
     sin_cos(theta(kPitch), t.sp, t.cp);

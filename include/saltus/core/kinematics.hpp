@@ -62,15 +62,7 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
     double theta[3 * N], sv[3 * N], cv[3 * N];
     for (int k = 0; k < 3 * N; ++k) theta[k] = U(3 + k);
     detail::sin_cos_batch<3 * N>(theta, sv, cv);
-    for (int i = 0; i < N; ++i) {
-      auto& t = data.trig[i];
-      t.cr = cv[3 * i + kRoll];
-      t.sr = sv[3 * i + kRoll];
-      t.cp = cv[3 * i + kPitch];
-      t.sp = sv[3 * i + kPitch];
-      t.cy = cv[3 * i + kYaw];
-      t.sy = sv[3 * i + kYaw];
-    }
+    for (int i = 0; i < N; ++i) data.trig[i] = angle_trig_from(sv + 3 * i, cv + 3 * i);
   } else {
     for (int i = 0; i < N; ++i) data.trig[i] = angle_trig(U.template segment<3>(3 + 3 * i));
   }

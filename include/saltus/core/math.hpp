@@ -31,8 +31,8 @@ namespace detail {
 /// exceeds the limit or is not finite, every value comes from std::sin and std::cos instead.
 inline constexpr double kSinCosBatchLimit = 1e5;
 /// Whether the kinematics use sin_cos_batch: where the compiler targets AVX2, which vectorises
-/// it; on plain x86-64 (SSE2) its
-/// selections do not vectorise and the C library's sincos is as fast.
+/// it. On plain x86-64 (SSE2) its selections do not vectorise and the C library's sincos is as
+/// fast.
 #ifdef __AVX2__
 inline constexpr bool kBatchSinCos = true;
 #else
