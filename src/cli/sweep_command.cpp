@@ -190,7 +190,7 @@ int sweep_command(const std::vector<std::string>& args) {
   if (axes.size() == 2 && write_heat_map(out, result, axes))
     std::printf("wrote %s\n", (std::filesystem::path(out) / "foot_rise.png").c_str());
   std::printf(
-      "throughput: %.1f runs/s on %d thread%s (%.3f s building, checking and running the "
+      "throughput: %.1f runs/s on %d thread%s (%.3f s setting, checking and running the "
       "points; %.3f s in all)\n",
       result.runs_per_second(), result.threads, result.threads == 1 ? "" : "s", result.seconds,
       total_s);

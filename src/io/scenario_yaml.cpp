@@ -19,6 +19,8 @@
 #include <string_view>
 #include <utility>
 
+#include "scenario_tree.hpp"
+
 namespace saltus {
 
 namespace {
@@ -942,21 +944,24 @@ std::vector<Diagnostic> warnings_of(const std::vector<Diagnostic>& diags) {
   return w;
 }
 
-std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario* out) {
+/// The checks up to the tree: size, encoding, syntax, nesting depth, one document, a mapping at
+/// the top level. Returns false (the errors in sink) if the text fails one; else the tree is in
+/// root.
+bool load_tree(const std::string& text, Sink& sink, YAML::Node& root) {
   if (text.size() > kMaxBytes) {
     sink.error({}, "",
                "file is larger than 1 MiB (" + std::to_string(text.size()) + " bytes); not parsed");
-    return sink.take();
+    return false;
   }
   if (const auto nul = text.find('\0'); nul != std::string::npos) {
     sink.error(pos_of_offset(text, nul), "",
                "binary file: NUL byte at offset " + std::to_string(nul) + "; not parsed");
-    return sink.take();
+    return false;
   }
   if (const auto bad = invalid_utf8(text); bad != std::string_view::npos) {
     sink.error(pos_of_offset(text, bad), "",
                "binary file: invalid UTF-8 at offset " + std::to_string(bad) + "; not parsed");
-    return sink.take();
+    return false;
   }
 
   // Pass 1: events only, for syntax errors, nesting depth and the number of documents.
@@ -971,42 +976,46 @@ std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario
     if (handled == 2 && depth.documents < 2) {
       sink.error(Pos{1, 1}, "",
                  "not a YAML mapping of scenario keys (the parser found no document)");
-      return sink.take();
+      return false;
     }
   } catch (const YAML::Exception& e) {
     if (!depth.too_deep) {
       Pos p = pos_of(e.mark);
       sink.error(p, "", "YAML syntax error: " + e.msg);
-      return sink.take();
+      return false;
     }
   }
   if (depth.too_deep) {
     sink.error(depth.deep_pos, depth.deep_path,
                "nesting deeper than " + std::to_string(kMaxDepth) + " levels; not read");
-    return sink.take();
+    return false;
   }
   if (depth.documents > 1) {
     sink.error(depth.second_document, "",
                "more than one YAML document; a scenario file holds exactly one");
-    return sink.take();
+    return false;
   }
 
   // Pass 2: the tree.
-  YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     sink.error(pos_of(e.mark), "", "YAML syntax error: " + e.msg);
-    return sink.take();
+    return false;
   }
   if (!root.IsMap()) {
     const Pos p = pos_of(root.Mark());
     sink.error(p.valid() ? p : Pos{1, 1}, "",
                "expected a mapping of scenario keys (got " +
                    (root.IsNull() ? std::string("an empty document") : describe(root)) + ")");
-    return sink.take();
+    return false;
   }
+  return true;
+}
 
+/// The keys and values of a scenario's tree, then validate(); the Scenario goes to *out if there
+/// is no error.
+void read_tree(const YAML::Node& root, Sink& sink, Scenario* out) {
   Scenario s;
   s.name.clear();
   try {
@@ -1018,10 +1027,36 @@ std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario
     sink.error({}, "", std::string("internal error reading the scenario: ") + e.what());
   }
   if (sink.errors() == 0 && out) *out = std::move(s);
+}
+
+std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario* out) {
+  YAML::Node root;
+  if (load_tree(text, sink, root)) read_tree(root, sink, out);
   return sink.take();
 }
 
 }  // namespace
+
+namespace detail {
+
+std::vector<Diagnostic> load_scenario_tree(const std::string& text, const std::string& filename,
+                                           YAML::Node& root) {
+  Sink sink(filename);
+  load_tree(text, sink, root);
+  return sink.take();
+}
+
+std::vector<Diagnostic> read_scenario_tree(const YAML::Node& root, const std::string& filename,
+                                           Scenario* out) {
+  Sink sink(filename);
+  if (!root.IsMap())
+    sink.error(pos_of(root.Mark()), "", "expected a mapping of scenario keys");
+  else
+    read_tree(root, sink, out);
+  return sink.take();
+}
+
+}  // namespace detail
 
 // -----------------------------------------------------------------------------------------------
 // Public API

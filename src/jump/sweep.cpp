@@ -11,11 +11,13 @@
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <system_error>
 #include <thread>
 
+#include "../io/scenario_tree.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/jump/simulator.hpp"
 
@@ -81,6 +83,7 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
                        std::to_string(node.size()) + " elements)");
     if (last) {
       node[idx] = text;
+      node[idx].SetTag("?");  // a plain scalar, as the parser tags one
     } else {
       set_path(node[idx], parts, i + 1, text, key);
     }
@@ -89,6 +92,7 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
   if (node.IsMap() || node.IsNull()) {
     if (last) {
       node[k] = text;
+      node[k].SetTag("?");
       return;
     }
     if (!node[k] || node[k].IsNull()) node[k] = YAML::Node(YAML::NodeType::Map);
@@ -125,6 +129,43 @@ std::string read_file(const std::string& file) {
   return os.str();
 }
 
+/// A scenario file's YAML tree, to which each grid point's values are set in place: every point
+/// sets the same nodes, so the tree after set(k) is that of point k whatever came before. Each
+/// sweep worker has its own tree.
+class PointTree {
+ public:
+  /// Throws SweepError if the text is not YAML or its top level is not a mapping.
+  PointTree(const std::string& text, const std::vector<SweepAxis>& axes)
+      : PointTree(load(text), axes) {}
+  /// The same for a tree already parsed (the caller gives it up).
+  PointTree(YAML::Node root, const std::vector<SweepAxis>& axes) : axes_(axes), root_(root) {
+    if (!root_.IsMap()) throw SweepError("the scenario's top level is not a mapping");
+    for (const auto& a : axes_) parts_.push_back(split(a.key, '.'));
+  }
+
+  /// Sets the values of grid point k. Throws SweepError if a key path cannot be set.
+  void set(std::size_t k) {
+    const auto values = grid_values(axes_, k);
+    for (std::size_t a = 0; a < axes_.size(); ++a)
+      set_path(root_, parts_[a], 0, shortest(values[a]), axes_[a].key);
+  }
+
+  const YAML::Node& root() const { return root_; }
+
+ private:
+  static YAML::Node load(const std::string& text) {
+    try {
+      return YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw SweepError(std::string("the scenario is not valid YAML: ") + e.what());
+    }
+  }
+
+  const std::vector<SweepAxis>& axes_;
+  std::vector<std::vector<std::string>> parts_;
+  YAML::Node root_;
+};
+
 SweepRow run_point(const Scenario& sc) {
   SweepRow row;
   try {
@@ -150,17 +191,16 @@ SweepRow run_point(const Scenario& sc) {
   return row;
 }
 
-/// The scenario of point k (the file's text with the point's values set), checked, then run. A
-/// point whose scenario is not valid is a row with status "invalid" and the errors.
-SweepRow build_and_run_point(const std::string& text, const std::string& scenario_file,
-                             const std::vector<SweepAxis>& axes, std::size_t k) {
+/// The scenario of point k (the tree with the point's values set), checked, then run. A point
+/// whose scenario is not valid is a row with status "invalid" and the errors.
+SweepRow build_and_run_point(PointTree& tree, const std::string& scenario_file, std::size_t k) {
   SweepRow row;
   std::string errors;
   Scenario sc;
   try {
-    const std::string yaml = sweep_point_yaml(text, axes, k);
-    const auto diags =
-        check_scenario(yaml, scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
+    tree.set(k);
+    const auto diags = detail::read_scenario_tree(
+        tree.root(), scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
     for (const auto& d : diags)
       if (d.severity == Diagnostic::Severity::error)
         errors += (errors.empty() ? "" : "; ") + to_string(d);
@@ -235,18 +275,10 @@ std::size_t sweep_size(const std::vector<SweepAxis>& axes) {
 
 std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<SweepAxis>& axes,
                              std::size_t index) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(scenario_text);
-  } catch (const YAML::Exception& e) {
-    throw SweepError(std::string("the scenario is not valid YAML: ") + e.what());
-  }
-  if (!root.IsMap()) throw SweepError("the scenario's top level is not a mapping");
-  const auto values = grid_values(axes, index);
-  for (std::size_t a = 0; a < axes.size(); ++a)
-    set_path(root, split(axes[a].key, '.'), 0, shortest(values[a]), axes[a].key);
+  PointTree tree(scenario_text, axes);
+  tree.set(index);
   YAML::Emitter out;
-  out << root;
+  out << tree.root();
   if (!out.good()) throw SweepError(std::string("cannot emit the YAML: ") + out.GetLastError());
   return std::string(out.c_str()) + "\n";
 }
@@ -262,26 +294,41 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   for (const auto& a : axes) result.keys.push_back(a.key);
   result.rows.resize(total);
 
-  // A key path that cannot be set throws here, from point 0, before anything runs (the paths are
-  // the same at every point).
-  if (total > 0) (void)sweep_point_yaml(text, axes, 0);
+  // The file is parsed and its text checked once; a file that is not YAML, or not one mapping,
+  // throws here.
+  YAML::Node root;
+  {
+    std::string errors;
+    for (const auto& d : detail::load_scenario_tree(text, scenario_file, root))
+      if (d.severity == Diagnostic::Severity::error) errors += "\n" + to_string(d);
+    if (!errors.empty()) throw SweepError("the scenario cannot be read:" + errors);
+  }
 
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(total, 1)));
   result.threads = threads;
 
+  // One tree per worker, the first the one just checked, the others parsed here: yaml-cpp trees
+  // are not shared between threads. A key path that cannot be set throws here, from point 0,
+  // before anything runs (the paths are the same at every point).
+  std::vector<PointTree> trees;
+  trees.reserve(static_cast<std::size_t>(threads));
+  trees.emplace_back(std::move(root), axes);
+  for (int i = 1; i < threads; ++i) trees.emplace_back(text, axes);
+  if (total > 0) trees[0].set(0);
+
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex mu;
   std::condition_variable cv;
-  auto worker = [&] {
+  auto worker = [&](PointTree& tree) {
     while (true) {
       const std::size_t k = next.fetch_add(1);
       if (k >= total) return;
-      // Each worker builds, checks and runs its own points, on its own YAML documents, and
-      // writes only its own rows.
-      SweepRow r = build_and_run_point(text, scenario_file, axes, k);
+      // Each worker sets, checks and runs its own points, on its own tree, and writes only its
+      // own rows.
+      SweepRow r = build_and_run_point(tree, scenario_file, k);
       r.values = grid_values(axes, k);
       result.rows[k] = std::move(r);
       {
@@ -295,7 +342,7 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(threads));
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker, std::ref(trees[i]));
   {
     std::unique_lock<std::mutex> lock(mu);
     std::size_t reported = 0;

@@ -179,6 +179,46 @@ TEST(SweepRun, InvalidGridPointIsARow) {
   fs::remove_all(dir);
 }
 
+// Each point's values are set in its worker's parsed tree: a point's diagnostics give the line of
+// the file's value, a created key works at every point on every thread, and a file that cannot
+// be parsed fails the sweep before it runs.
+TEST(SweepRun, PointsEditTheParsedFile) {
+  const auto dir = temp_dir("tree");
+  const auto file = fast_scenario(dir).string();
+  // integrator.rtol is on line 4 of the file.
+  const auto r = saltus::run_sweep(file, {{"integrator.rtol", 1e-6, 1e3, 2}}, 1);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[1].status, "invalid");
+  EXPECT_NE(r.rows[1].message.find("[sweep point 1]:4:"), std::string::npos) << r.rows[1].message;
+
+  // fall is not in the file: created on each tree, the same rows on one or two threads.
+  const std::vector<SweepAxis> mu{{"fall.com_below", 0.30, 0.35, 3}};
+  const auto m1 = saltus::run_sweep(file, mu, 1), m2 = saltus::run_sweep(file, mu, 2);
+  ASSERT_EQ(m1.rows.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(m1.rows[k].status, "apex") << m1.rows[k].message;
+    EXPECT_EQ(m1.rows[k], m2.rows[k]) << k;
+  }
+
+  // A quoted value (a string, an error in a file) becomes the point's plain number.
+  saltus::Scenario sc;
+  const auto y = saltus::sweep_point_yaml("squat: {duration: \"0.1\"}\n",
+                                          {{"squat.duration", 0.12, 0.12, 1}}, 0);
+  for (const auto& d : saltus::check_scenario(y, "p", &sc))
+    ASSERT_NE(d.severity, saltus::Diagnostic::Severity::error) << saltus::to_string(d) << "\n" << y;
+  EXPECT_EQ(sc.squat.duration, 0.12);
+
+  for (const std::string& text :
+       {std::string("stop: [1, 2\n"), std::string("- 1\n- 2\n"), std::string("name: a\0b\n", 10),
+        std::string("a: 1\n---\nb: 2\n")}) {
+    const auto bad = dir / "bad.yaml";
+    std::ofstream(bad, std::ios::binary) << text;
+    EXPECT_THROW(saltus::run_sweep(bad.string(), {{"squat.duration", 0.1, 0.1, 1}}, 1), SweepError)
+        << text;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   const auto dir = temp_dir("cli");
   const auto file = fast_scenario(dir);

@@ -56,7 +56,9 @@ struct SweepResult {
   std::vector<std::string> keys;  ///< the varied keys, in axis order
   std::vector<SweepRow> rows;     ///< grid order: cartesian product, first axis slowest
   int threads = 1;                ///< threads actually used
-  double seconds = 0;  ///< wall time of the workers: building, checking and running the points
+  /// Wall time of the workers: setting each point's values in the scenario's tree, checking it
+  /// and running it (the file is read, parsed and checked once before).
+  double seconds = 0;
   /// Runs per second over the whole grid (rows / seconds; invalid points count as rows).
   double runs_per_second() const { return seconds > 0 ? double(rows.size()) / seconds : 0.0; }
 };
@@ -73,8 +75,10 @@ std::string sweep_point_yaml(const std::string& scenario_text, const std::vector
 /// Runs the grid on `threads` std::threads (<= 0: std::thread::hardware_concurrency()), each
 /// point independent; rows come back in grid order whatever the thread count. `progress` (may be
 /// empty) is called from the calling thread after points finish, with (done, total). Throws
-/// SweepError for an unreadable file, a file that is not YAML, or a key path that cannot be set;
-/// a point with scenario errors is a row, never an exception.
+/// SweepError for an unreadable file, a file that check_scenario() cannot parse (not UTF-8 YAML,
+/// not one mapping, over 1 MiB), or a key path that cannot be set; a point with scenario errors
+/// is a row, never an exception. The file is parsed once per thread; each point sets its values
+/// in its thread's tree and checks that, so its diagnostics give the file's lines.
 SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepAxis>& axes,
                       int threads = 0,
                       std::function<void(std::size_t done, std::size_t total)> progress = {});
