@@ -47,25 +47,38 @@ using ControllerOutput = ControllerOutputTpl<double>;
 
 /// Nc = -(Ha'G)_rot, and with pinned also -(Hd Gamma_s)_rot with Gamma_s = -m g (the toe carries
 /// the weight). Needs forward_kinematics.
-template <typename Scalar, int N>
-LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<Scalar, N>& model,
+template <typename MScalar, typename Scalar, int N>
+LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<MScalar, N>& model,
                                                     const DataTpl<Scalar, N>& data, bool pinned) {
   LinkTorques<Scalar, N> Nc;
-  Vector3<Scalar> above = Vector3<Scalar>::Zero();
+  Vector3<MScalar> above = Vector3<MScalar>::Zero();  // the weight above body j: the model's
+  // B' v for a state-dependent B and a constant v, coefficient by coefficient.
+  const auto tmul = [](const Matrix3<Scalar>& B, const Vector3<MScalar>& v) {
+    Vector3<Scalar> out;
+    for (int k = 0; k < 3; ++k) out(k) = B(0, k) * v(0) + B(1, k) * v(1) + B(2, k) * v(2);
+    return out;
+  };
   for (int j = N - 1; j >= 0; --j) {
-    const Vector3<Scalar> Gj = model.bodies[j].mass * model.gravity;
-    Vector3<Scalar> n = data.P[j].transpose() * above;
-    if (j > 0) n += data.Q[j].transpose() * Gj;
+    const Vector3<MScalar> Gj = model.bodies[j].mass * model.gravity;
+    Vector3<Scalar> n = tmul(data.P[j], above);
+    if (j > 0) n += tmul(data.Q[j], Gj);
     Nc.col(j) = -n;
     above += Gj;
   }
-  if (pinned) Nc.col(0) += skew(model.bodies[0].r) * data.A[0].transpose() * above;
+  if (pinned) {
+    // + r~_1 A_1' (weight): r_1 x (A_1' above)
+    const Vector3<Scalar> a = tmul(data.A[0], above);
+    const Vector3<MScalar>& r = model.bodies[0].r;
+    Nc(0, 0) += r(1) * a(2) - r(2) * a(1);
+    Nc(1, 0) += r(2) * a(0) - r(0) * a(2);
+    Nc(2, 0) += r(0) * a(1) - r(1) * a(0);
+  }
   return Nc;
 }
 
 /// Evaluates the controller at (U, W), whose kinematics data holds.
-template <typename Scalar, int N>
-void controller_torques(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data,
+template <typename MScalar, typename Scalar, int N>
+void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
                         const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
                         const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
                         ControllerOutputTpl<Scalar>& out) {
@@ -114,9 +127,9 @@ void controller_torques(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, 
 
 /// The closed loop at (U, W): kinematics, controller torques and dynamics in one call (the toe
 /// pinned or free). Returns data.Wdot; Gamma_1 is in data.Gamma1, the torques in out.
-template <typename Scalar, int N>
+template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
-    const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
+    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
     Contact contact, ControllerOutputTpl<Scalar>& out) {
   forward_kinematics(model, data, U, W);

@@ -10,6 +10,8 @@
 /// invariant under translations and Galilean boosts), so those columns are [0 I; 0 0].
 /// The 6N columns of the angles Theta_i and rates Omega_i come from one forward-mode pass with
 /// Eigen::AutoDiffScalar carrying a fixed-size 6N gradient, so nothing is allocated per call.
+/// The model stays in double: products with masses, lengths and inertias scale a gradient
+/// instead of combining two.
 
 #include <Eigen/Core>
 #include <memory>
@@ -34,22 +36,12 @@ struct ClosedLoopJacobianWorkspace {
   using AD = Eigen::AutoDiffScalar<Gradient>;
   using StateVector = Eigen::Matrix<double, kStates, 1>;
 
-  explicit ClosedLoopJacobianWorkspace(const ModelTpl<double, N>& m) : data(model) { set_model(m); }
+  explicit ClosedLoopJacobianWorkspace(const ModelTpl<double, N>& m) : model(m) {}
 
-  /// Copies the model's parameters (not the names) into the AD model.
-  void set_model(const ModelTpl<double, N>& m) {
-    for (int i = 0; i < N; ++i) {
-      const auto& b = m.bodies[i];
-      auto& a = model.bodies[i];
-      a.mass = AD(b.mass);
-      a.inertia = b.inertia.template cast<AD>();
-      a.r = b.r.template cast<AD>();
-      a.s = b.s.template cast<AD>();
-    }
-    model.gravity = m.gravity.template cast<AD>();
-  }
+  /// Replaces the model (the parameters are constants of the pass, kept in double).
+  void set_model(const ModelTpl<double, N>& m) { model = m; }
 
-  ModelTpl<AD, N> model;
+  ModelTpl<double, N> model;
   /// After a call, data and out hold the AD evaluation at the (pinned) state, values and
   /// gradients along (Theta, Omega): e.g. data.Gamma1 for dGamma_1, out.N for the link torques'.
   DataTpl<AD, N> data;

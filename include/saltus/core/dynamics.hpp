@@ -26,29 +26,29 @@ EIGEN_STRONG_INLINE Matrix3<Scalar> skew_gram(const Vector3<Scalar>& v) {
 /// Blocks: M_00 = m I, M_0j = mu_j P_j + m_j Q_j, M_jj = J_j + mu_j P_j'P_j + m_j Q_j'Q_j and
 /// M_jk = P_j' M_0k for j < k, where mu_j is the mass above body j. Since A_j is a rotation,
 /// P_j'P_j = l~_j' l~_j and Q_j'Q_j = r~_j' r~_j do not depend on the state.
-template <typename Scalar, int N>
-const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<Scalar, N>& model,
+template <typename MScalar, typename Scalar, int N>
+const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar, N>& model,
                                                         DataTpl<Scalar, N>& data) {
   // Coefficient by coefficient: the 3 x 3 blocks are too small for packet arithmetic to pay.
   auto& M = data.M;
-  Scalar mu(0);  // mass above body j
+  MScalar mu(0);  // mass above body j
   detail::unroll<0, N>([&](auto R) {
     constexpr int j = N - 1 - decltype(R)::value;
     constexpr int o = 3 + 3 * j;
     const auto& b = model.bodies[j];
-    const Vector3<Scalar> l = detail::link_vector(model, j);
+    const Vector3<MScalar> l = detail::link_vector(model, j);
     const Matrix3<Scalar>& P = data.P[j];
     const Matrix3<Scalar>& Q = data.Q[j];
-    // M_jj = J_j + mu (|l|^2 I - l l') + m_j (|r|^2 I - r r'), symmetric
-    Scalar diag = mu * l.squaredNorm();
+    // M_jj = J_j + mu (|l|^2 I - l l') + m_j (|r|^2 I - r r'), symmetric: the model's alone
+    MScalar diag = mu * l.squaredNorm();
     if constexpr (j > 0) diag += b.mass * b.r.squaredNorm();
     for (int c = 0; c < 3; ++c)
       for (int r = c; r < 3; ++r) {
-        Scalar v = -mu * l(r) * l(c);
+        MScalar v = -mu * l(r) * l(c);
         if constexpr (j > 0) v -= b.mass * b.r(r) * b.r(c);
         if (r == c) v += diag + b.inertia(r);
-        M(o + r, o + c) = v;
-        M(o + c, o + r) = v;
+        M(o + r, o + c) = Scalar(v);
+        M(o + c, o + r) = Scalar(v);
       }
     // M_0j = mu P_j + m_j Q_j and its transpose
     for (int c = 0; c < 3; ++c)
@@ -73,14 +73,14 @@ const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<Scalar, N
     mu += b.mass;
   });
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) M(r, c) = r == c ? mu : Scalar(0);
+    for (int r = 0; r < 3; ++r) M(r, c) = r == c ? Scalar(mu) : Scalar(0);
   return M;
 }
 
 /// rhs = Ha'(f + N + G) - Ha' J Hb, with f_i = -Omega_i x J_i Omega_i, G_i = m_i g, and N_i the
 /// link torques (body-i coordinates). Needs forward_kinematics.
-template <typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Scalar, N>& model,
+template <typename MScalar, typename Scalar, int N, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MScalar, N>& model,
                                                                DataTpl<Scalar, N>& data,
                                                                const Eigen::MatrixBase<DN>& Ni) {
   detail::require_size(Ni, 3, N, "generalized_forces", "the link torques N_i");
@@ -122,15 +122,15 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<Sc
 ///   the 18 x 18 system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] of eqs. 15-18, solved exactly.
 /// T' M T differs from M_ww only in its first block column (and row), so only the lower triangle
 /// of the reduced matrix is built, and a fixed-size Cholesky factorisation solves it.
-template <typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar, N>& model,
+template <typename MScalar, typename Scalar, int N, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScalar, N>& model,
                                                            DataTpl<Scalar, N>& data,
                                                            const Eigen::MatrixBase<DN>& Ni,
                                                            Contact contact) {
   constexpr int kW = 3 * N;
   mass_matrix(model, data);
   generalized_forces(model, data, Ni);
-  const Scalar m = model.total_mass();
+  const MScalar m = model.total_mass();
   const auto& M = data.M;  // M_0w = M(0:3, 3:), the coefficients C(k, r) = M(k, 3 + r)
   const auto& rhs = data.rhs;
   auto& Mr = data.M_reduced;
@@ -139,7 +139,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar
   // Coefficient by coefficient: the blocks are too small for packet arithmetic to pay.
   const auto C = [&M](int k, int r) -> const Scalar& { return M(k, 3 + r); };
   if (contact == Contact::flight) {
-    const Scalar inv_m = Scalar(1) / m;
+    const MScalar inv_m = MScalar(1) / m;
     // lower triangle of M_ww - M_w0 M_0w / m, and rhs_w - M_w0 rhs_0 / m
     for (int c = 0; c < kW; ++c) {
       const Scalar c0 = inv_m * C(0, c), c1 = inv_m * C(1, c), c2 = inv_m * C(2, c);
@@ -158,7 +158,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar
     return Wd;
   }
   Matrix3<Scalar> B;  // A_1 r~_1
-  const Vector3<Scalar>& r1 = model.bodies[0].r;
+  const Vector3<MScalar>& r1 = model.bodies[0].r;
   set_mul_skew(B, data.A[0], r1(0), r1(1), r1(2));
   const Vector3<Scalar> He = He_vector(model, data);
   // T' M T: M_ww, with M_w0 B added to its first block column and B' M_0w_1 + m B' B to the
@@ -191,9 +191,9 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<Scalar
 
 /// dW/dt (and Gamma_1 when pinned) for the state (U, W) under link torques N_i (3 x N, body
 /// frames): forward_kinematics followed by solve_dynamics. Returns data.Wdot.
-template <typename Scalar, int N, typename DU, typename DW, typename DN>
+template <typename MScalar, typename Scalar, int N, typename DU, typename DW, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& forward_dynamics(
-    const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
+    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
     const Eigen::MatrixBase<DW>& W, const Eigen::MatrixBase<DN>& Ni, Contact contact) {
   forward_kinematics(model, data, U, W);
   return solve_dynamics(model, data, Ni, contact);

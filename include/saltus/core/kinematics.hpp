@@ -33,9 +33,11 @@ Vector3<Scalar> link_vector(const ModelTpl<Scalar, N>& model, int j) {
 }
 }  // namespace detail
 
-/// Fills A_i, X_i, V_i, Omega_i, the Ha blocks P, Q and Hb for the state (U, W).
-template <typename Scalar, int N, typename DU, typename DW>
-void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data,
+/// Fills A_i, X_i, V_i, Omega_i, the Ha blocks P, Q and Hb for the state (U, W). The model's
+/// scalar MScalar may differ from the state's Scalar: a double model with an AD state keeps the
+/// constants out of the derivative arithmetic.
+template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
+void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
                         const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
   static_assert(DU::RowsAtCompileTime == Eigen::Dynamic || DU::RowsAtCompileTime == 3 + 3 * N,
                 "U has 3 + 3N entries");
@@ -78,13 +80,13 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
     const auto Av = [&A](int k, const Scalar& v0, const Scalar& v1, const Scalar& v2) -> Scalar {
       return A(k, 0) * v0 + A(k, 1) * v1 + A(k, 2) * v2;
     };
-    const Vector3<Scalar>& s = model.bodies[i].s;
-    const Scalar s0 = s(0), s1 = s(1), s2 = s(2);
+    const Vector3<MScalar>& s = model.bodies[i].s;
+    const MScalar s0 = s(0), s1 = s(1), s2 = s(2);
     if constexpr (i > 0) {
-      const Vector3<Scalar>& r = model.bodies[i].r;
-      const Scalar r0 = r(0), r1 = r(1), r2 = r(2);
+      const Vector3<MScalar>& r = model.bodies[i].r;
+      const MScalar r0 = r(0), r1 = r(1), r2 = r(2);
       set_mul_skew(data.Q[i], A, r0, r1, r2);
-      set_mul_skew(data.P[i], A, Scalar(r0 - s0), Scalar(r1 - s1), Scalar(r2 - s2));  // -A l~
+      set_mul_skew(data.P[i], A, MScalar(r0 - s0), MScalar(r1 - s1), MScalar(r2 - s2));  // -A l~
       const Scalar wr0 = w1 * r2 - w2 * r1, wr1 = w2 * r0 - w0 * r2, wr2 = w0 * r1 - w1 * r0;
       const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;
       for (int k = 0; k < 3; ++k) {
@@ -93,7 +95,7 @@ void forward_kinematics(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& da
         data.Hb[i](k) = aj[k] - Av(k, a0, a1, a2);
       }
     } else {
-      set_mul_skew(data.P[0], A, Scalar(-s0), Scalar(-s1), Scalar(-s2));  // -A l~ with l = s
+      set_mul_skew(data.P[0], A, MScalar(-s0), MScalar(-s1), MScalar(-s2));  // -A l~ with l = s
     }
     // Upper joint of body i: X_i + A_i s_i.
     const Scalar ws0 = w1 * s2 - w2 * s1, ws1 = w2 * s0 - w0 * s2, ws2 = w0 * s1 - w1 * s0;
@@ -148,12 +150,14 @@ Vector3<Scalar> toe_velocity(const ModelTpl<Scalar, N>& model, const DataTpl<Sca
 
 /// Overwrites X_1 and V_1 so that the toe is at the origin and at rest (the contact constraint,
 /// eq. 1, and its derivative).
-template <typename Scalar, int N, typename DU, typename DW>
-void pin_toe(const ModelTpl<Scalar, N>& model, Eigen::MatrixBase<DU>& U, Eigen::MatrixBase<DW>& W) {
+template <typename MScalar, int N, typename DU, typename DW>
+void pin_toe(const ModelTpl<MScalar, N>& model, Eigen::MatrixBase<DU>& U,
+             Eigen::MatrixBase<DW>& W) {
+  using Scalar = typename DU::Scalar;
   detail::require_size(U, 3 + 3 * N, 1, "pin_toe", "U");
   detail::require_size(W, 3 + 3 * N, 1, "pin_toe", "W");
   const Matrix3<Scalar> A1 = attitude_matrix(U.template segment<3>(3));
-  const Vector3<Scalar>& r1 = model.bodies[0].r;
+  const Vector3<Scalar> r1 = model.bodies[0].r.template cast<Scalar>();
   const Vector3<Scalar> w1 = W.template segment<3>(3);
   U.template head<3>() = -A1 * r1;
   W.template head<3>() = -A1 * w1.cross(r1);
@@ -196,10 +200,11 @@ Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd_matrix(const ModelTpl<Scalar, N>& model,
 }
 
 /// He (eq. 18): Hd' dW/dt = He keeps the toe's acceleration zero, He = -A_1 Omega~_1^2 r_1.
-template <typename Scalar, int N>
-Vector3<Scalar> He_vector(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+template <typename MScalar, typename Scalar, int N>
+Vector3<Scalar> He_vector(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data) {
   const Vector3<Scalar>& w = data.omega[0];
-  return -data.A[0] * w.cross(w.cross(model.bodies[0].r));
+  const Vector3<Scalar> r1 = model.bodies[0].r.template cast<Scalar>();
+  return -data.A[0] * w.cross(w.cross(r1));
 }
 
 /// Position of a point on the chain: k = 0 the toe (r_1), k = 1..N-1 the joint between bodies k
