@@ -167,3 +167,68 @@ TEST(AutoDiff, ImpulseAndQuantitiesInstantiate) {
 }
 
 }  // namespace
+
+// detail::solve_spd on AD scalars solves through the values and S dx = db - dS x: the same values
+// and gradients as a Cholesky factorisation carried out in AD, for fixed- and dynamic-size
+// gradients, with constant entries (empty dynamic gradients) among them.
+TEST(AutoDiff, SpdSolveDifferentiatesTheSolution) {
+  static constexpr int K = 12, V = 5;
+  using Fixed = Eigen::AutoDiffScalar<Eigen::Matrix<double, V, 1>>;
+  const auto check = [](auto tag, bool constants) {
+    using S = decltype(tag);
+    using Mat = Eigen::Matrix<S, K, K>;
+    Mat A;
+    Eigen::Matrix<S, K, 1> b;
+    std::srand(7);
+    const Eigen::Matrix<double, K, K> R = Eigen::Matrix<double, K, K>::Random();
+    const Eigen::Matrix<double, K, K> Sv =
+        R * R.transpose() + double(K) * Eigen::Matrix<double, K, K>::Identity();
+    const Eigen::Matrix<double, K, V* K> dS = Eigen::Matrix<double, K, V * K>::Random();
+    const Eigen::Matrix<double, K, V> db = Eigen::Matrix<double, K, V>::Random();
+    for (int j = 0; j < K; ++j) {
+      for (int i = j; i < K; ++i) {
+        // symmetric gradients: the lower triangle's, mirrored
+        Eigen::Matrix<double, V, 1> g;
+        for (int v = 0; v < V; ++v) g(v) = dS(i, V * j + v) + dS(j, V * i + v);
+        A(i, j) = (constants && i == j + 1) ? S(Sv(i, j)) : S(Sv(i, j), g);
+        A(j, i) = A(i, j);
+      }
+      b(j) = (constants && j == 3) ? S(double(j) - 4.0) : S(double(j) - 4.0, db.row(j).transpose());
+    }
+    // the reference: the LLT carried out in AD (constants given zero gradients)
+    Mat Az = A;
+    Eigen::Matrix<S, K, 1> bz = b;
+    for (int j = 0; j < K; ++j) {
+      if (bz(j).derivatives().size() == 0) bz(j).derivatives() = Eigen::VectorXd::Zero(V);
+      for (int i = 0; i < K; ++i)
+        if (Az(i, j).derivatives().size() == 0) Az(i, j).derivatives() = Eigen::VectorXd::Zero(V);
+    }
+    const Eigen::Matrix<S, K, 1> ref = Eigen::LLT<Mat>(Az).solve(bz);
+    saltus::detail::ChainLLT<Mat> llt;
+    Eigen::Matrix<S, K, 1> x = b;
+    saltus::detail::solve_spd(llt, A, x);
+    for (int i = 0; i < K; ++i) {
+      EXPECT_NEAR(x(i).value(), ref(i).value(), 1e-13) << i;
+      ASSERT_EQ(x(i).derivatives().size(), V) << i;
+      EXPECT_LT((x(i).derivatives() - ref(i).derivatives()).cwiseAbs().maxCoeff(), 1e-13) << i;
+    }
+    // and the gradients are those of the solution: a finite difference along direction 0
+    const double h = 1e-6;
+    Eigen::Matrix<double, K, K> Sp, Sm;
+    Eigen::Matrix<double, K, 1> bp, bm;
+    for (int i = 0; i < K; ++i) {
+      for (int j = 0; j < K; ++j) {
+        const double d = Az(i, j).derivatives()(0);
+        Sp(i, j) = Sv(i, j) + h * d;
+        Sm(i, j) = Sv(i, j) - h * d;
+      }
+      bp(i) = b(i).value() + h * bz(i).derivatives()(0);
+      bm(i) = b(i).value() - h * bz(i).derivatives()(0);
+    }
+    const Eigen::Matrix<double, K, 1> fd = (Sp.llt().solve(bp) - Sm.llt().solve(bm)) / (2 * h);
+    for (int i = 0; i < K; ++i) EXPECT_NEAR(x(i).derivatives()(0), fd(i), 1e-8) << i;
+  };
+  check(Fixed(), false);
+  check(AD(), false);
+  check(AD(), true);
+}

@@ -4,12 +4,18 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <type_traits>
 #include <utility>
 
 #include "saltus/core/attitude.hpp"
 #include "saltus/core/model.hpp"
+
+namespace Eigen {
+template <typename DerivativeType>
+class AutoDiffScalar;
+}  // namespace Eigen
 
 namespace saltus {
 
@@ -166,6 +172,66 @@ class ChainLLT : public Eigen::LLT<MatrixType, Eigen::Lower> {
 
   Eigen::Matrix<Scalar, kSize, 1> inv_diag_;
 };
+
+template <typename T>
+struct IsAutoDiff : std::false_type {};
+template <typename D>
+struct IsAutoDiff<Eigen::AutoDiffScalar<D>> : std::true_type {};
+
+/// Solves S x = b in place through llt (S symmetric positive definite, its lower triangle read):
+/// factorize_forward(), then backward(). For an Eigen::AutoDiffScalar the factorisation and the
+/// substitutions run on the values alone, and the gradients follow from S x = b differentiated,
+/// S dx = db - dS x: two substitutions in double per gradient entry, instead of every operation
+/// of the factorisation on gradients. llt's own factor is then not formed. A gradient of size 0
+/// (a constant, with a dynamic-size gradient) counts as zero.
+template <typename MatrixType, typename DB>
+void solve_spd(ChainLLT<MatrixType>& llt, const MatrixType& S, Eigen::MatrixBase<DB>& b) {
+  using Scalar = typename MatrixType::Scalar;
+  if constexpr (IsAutoDiff<Scalar>::value) {
+    constexpr int K = MatrixType::RowsAtCompileTime;
+    using Der = typename Scalar::DerType;
+    using Real = typename Der::Scalar;
+    using Values = Eigen::Matrix<Real, K, K>;
+    Values Sv;
+    Eigen::Matrix<Real, K, 1> x;
+    Eigen::Index nd = 0;
+    for (int j = 0; j < K; ++j) {
+      x(j) = b(j).value();
+      nd = std::max(nd, b(j).derivatives().size());
+      for (int i = j; i < K; ++i) {
+        Sv(i, j) = S(i, j).value();
+        nd = std::max(nd, S(i, j).derivatives().size());
+      }
+    }
+    ChainLLT<Values> values;
+    values.factorize_forward(Sv, x);
+    values.backward(x);
+    // Column i of G: the gradient of row i, db_i - sum_j dS_ij x_j, then of x_i.
+    Eigen::Matrix<Real, Der::RowsAtCompileTime, K, 0, Der::MaxRowsAtCompileTime, K> G(nd, K);
+    G.setZero();
+    for (int i = 0; i < K; ++i) {
+      if (b(i).derivatives().size() == nd) G.col(i) = b(i).derivatives();
+      for (int j = 0; j < K; ++j) {
+        const auto& d = (j <= i ? S(i, j) : S(j, i)).derivatives();
+        if (d.size() == nd) G.col(i) -= x(j) * d;
+      }
+    }
+    // L L' dx = G, one column operation at a time.
+    const Values& L = values.matrixLLT();
+    for (int i = 0; i < K; ++i) {
+      for (int k = 0; k < i; ++k) G.col(i) -= L(i, k) * G.col(k);
+      G.col(i) /= L(i, i);
+    }
+    for (int i = K - 1; i >= 0; --i) {
+      for (int k = i + 1; k < K; ++k) G.col(i) -= L(k, i) * G.col(k);
+      G.col(i) /= L(i, i);
+    }
+    for (int i = 0; i < K; ++i) b(i) = Scalar(x(i), G.col(i));
+  } else {
+    llt.factorize_forward(S, b);
+    llt.backward(b);
+  }
+}
 }  // namespace detail
 
 template <typename Scalar, int N>
@@ -201,7 +267,8 @@ struct DataTpl {
   std::array<Vector3<Scalar>, N> F;  ///< G_i - m_i Hb_i, N
   Eigen::LLT<MatrixW> llt;           ///< Cholesky factor of M (impulses)
   /// The 3N x 3N system left for dOmega/dt once V_1 is eliminated (solve_dynamics; the matrix
-  /// is symmetric and only its lower triangle is written), and its Cholesky factor.
+  /// is symmetric and only its lower triangle is written), and its Cholesky factor (for a
+  /// floating-point scalar; with AD the values are factored apart, see detail::solve_spd).
   Eigen::Matrix<Scalar, 3 * N, 3 * N> M_reduced;
   detail::ChainLLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
   VectorW Wdot;            ///< dW/dt

@@ -147,8 +147,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScala
         Mr(r, c) = M(3 + r, 3 + c) - (c0 * C(0, r) + c1 * C(1, r) + c2 * C(2, r));
       rr(c) = rhs(3 + c) - (c0 * rhs(0) + c1 * rhs(1) + c2 * rhs(2));
     }
-    data.llt_reduced.factorize_forward(Mr, rr);
-    data.llt_reduced.backward(rr);
+    detail::solve_spd(data.llt_reduced, Mr, rr);
     for (int k = 0; k < 3; ++k) {
       Scalar v = rhs(k);
       for (int r = 0; r < kW; ++r) v -= C(k, r) * rr(r);
@@ -177,8 +176,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScala
   for (int r = 0; r < 3; ++r)
     rr(r) += B(0, r) * (rhs(0) - m * He(0)) + B(1, r) * (rhs(1) - m * He(1)) +
              B(2, r) * (rhs(2) - m * He(2));
-  data.llt_reduced.factorize_forward(Mr, rr);
-  data.llt_reduced.backward(rr);
+  detail::solve_spd(data.llt_reduced, Mr, rr);
   for (int k = 0; k < 3; ++k) {
     const Scalar v1dot = He(k) + B(k, 0) * rr(0) + B(k, 1) * rr(1) + B(k, 2) * rr(2);
     Wd(k) = v1dot;
