@@ -15,6 +15,8 @@
 /// evaluated depends only on E and the command's flags, never on the state, so the torques are
 /// a smooth function of (U, W).
 
+#include <array>
+
 #include "saltus/control/muscles.hpp"
 #include "saltus/core/dynamics.hpp"
 
@@ -87,6 +89,11 @@ void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar,
   const bool feedforward = cmd.feedforward.cols() == P;
   out.u.resize(3, P);
   out.N.setZero();
+  // reaction[a][b]: the torques, axis by axis, that pairs acting about the axes of body b put on
+  // body a (E(a,k) u summed over the pairs), applied as A_a' A_b reaction[a][b] once all axes
+  // are summed.
+  std::array<std::array<Vector3<Scalar>, N>, N> reaction;
+  std::array<std::array<bool, N>, N> spans{};
   for (int c = 0; c < 3; ++c) {
     Eigen::Matrix<Scalar, N, 1> dtheta, omega;
     for (int i = 0; i < N; ++i) {
@@ -111,11 +118,21 @@ void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar,
           b = a;
           out.N(c, a) += f;
         } else {
-          out.N.col(a) += f * (data.A[a].transpose() * data.A[b].col(c));
+          if (!spans[a][b]) {
+            spans[a][b] = true;
+            reaction[a][b].setZero();
+          }
+          reaction[a][b](c) += f;
         }
       }
     }
   }
+  for (int a = 0; a < N; ++a)
+    for (int b = 0; b < N; ++b) {
+      if (!spans[a][b]) continue;
+      const Vector3<Scalar> t = data.A[b] * reaction[a][b];  // inertial
+      out.N.col(a) += data.A[a].transpose() * t;
+    }
   if (cmd.gravity_compensation && !cmd.internal_only)
     out.Nc = gravity_compensation_torques(model, data, cmd.nc_pinned);
   else
