@@ -178,7 +178,7 @@ struct ChainNewtonLuContent {
       t.template segment<3>(3 * i).noalias() =
           Dinv[i] * Eigen::Map<const Eigen::Vector3d>(b + 3 * i);
     r = Eigen::Map<const Eigen::Matrix<double, K, 1>>(b + K);
-    r.noalias() -= M_wa * t;
+    r.noalias() -= M_wa.lazyProduct(t);  // small: coefficient-based, not the GEMV kernel
     schur.solve(r.data(), xw.data());
     Eigen::Matrix<double, C, 1> xc;
     xc.template tail<K>() = xw;
@@ -187,7 +187,7 @@ struct ChainNewtonLuContent {
           t.template segment<3>(3 * i) - G[i] * xw.template segment<3>(3 * i);
     if constexpr (P > 0) {
       Eigen::Matrix<double, P, 1> bp = Eigen::Map<const Eigen::Matrix<double, P, 1>>(b + C);
-      bp.noalias() -= M_pc * xc;
+      bp.noalias() -= M_pc.lazyProduct(xc);
       lu_pp.solve(bp.data(), x + C);
     }
     Eigen::Map<Eigen::Matrix<double, C, 1>> xcv(x);
