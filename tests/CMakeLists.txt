@@ -89,9 +89,10 @@ saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
 saltus_add_test(NAME preconditions_test SOURCES robust/preconditions_test.cpp LABELS unit)
 target_compile_definitions(drift_test PRIVATE SALTUS_SWAY_RATE=0.2)
 
-# valgrind and the sanitizers do not mix: no memcheck test in a SALTUS_SANITIZE build.
+# valgrind and the sanitizers do not mix: no memcheck test in a SALTUS_SANITIZE build. Nor in a
+# SALTUS_NATIVE one: -march=native may emit AVX-512, which valgrind does not decode (SIGILL).
 find_program(SALTUS_VALGRIND valgrind)
-if(SALTUS_VALGRIND AND NOT SALTUS_SANITIZE)
+if(SALTUS_VALGRIND AND NOT SALTUS_SANITIZE AND NOT SALTUS_NATIVE)
   add_test(NAME memcheck_cli_run
     COMMAND ${SALTUS_VALGRIND} --error-exitcode=1 --leak-check=full
             --errors-for-leak-kinds=definite
