@@ -21,7 +21,6 @@ target_link_libraries(saltus
     SUNDIALS::cvode
     SUNDIALS::nvecserial
     SUNDIALS::sunmatrixdense
-    SUNDIALS::sunlinsoldense
   PRIVATE
     ${SALTUS_YAML_TARGET}
     $<BUILD_INTERFACE:saltus_warnings>)
