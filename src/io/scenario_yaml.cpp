@@ -944,6 +944,16 @@ std::vector<Diagnostic> warnings_of(const std::vector<Diagnostic>& diags) {
   return w;
 }
 
+/// A scenario's top level is a mapping; false (the error in sink) if root is not.
+bool check_mapping(const YAML::Node& root, Sink& sink) {
+  if (root.IsMap()) return true;
+  const Pos p = pos_of(root.Mark());
+  sink.error(p.valid() ? p : Pos{1, 1}, "",
+             "expected a mapping of scenario keys (got " +
+                 (root.IsNull() ? std::string("an empty document") : describe(root)) + ")");
+  return false;
+}
+
 /// The checks up to the tree: size, encoding, syntax, nesting depth, one document, a mapping at
 /// the top level. Returns false (the errors in sink) if the text fails one; else the tree is in
 /// root.
@@ -1003,14 +1013,7 @@ bool load_tree(const std::string& text, Sink& sink, YAML::Node& root) {
     sink.error(pos_of(e.mark), "", "YAML syntax error: " + e.msg);
     return false;
   }
-  if (!root.IsMap()) {
-    const Pos p = pos_of(root.Mark());
-    sink.error(p.valid() ? p : Pos{1, 1}, "",
-               "expected a mapping of scenario keys (got " +
-                   (root.IsNull() ? std::string("an empty document") : describe(root)) + ")");
-    return false;
-  }
-  return true;
+  return check_mapping(root, sink);
 }
 
 /// The keys and values of a scenario's tree, then validate(); the Scenario goes to *out if there
@@ -1049,10 +1052,7 @@ std::vector<Diagnostic> load_scenario_tree(const std::string& text, const std::s
 std::vector<Diagnostic> read_scenario_tree(const YAML::Node& root, const std::string& filename,
                                            Scenario* out) {
   Sink sink(filename);
-  if (!root.IsMap())
-    sink.error(pos_of(root.Mark()), "", "expected a mapping of scenario keys");
-  else
-    read_tree(root, sink, out);
+  if (check_mapping(root, sink)) read_tree(root, sink, out);
   return sink.take();
 }
 
