@@ -110,7 +110,7 @@ TEST(Attitude, FlatFootIsRegular) {
 
 namespace {
 
-// sin_cos_batch (the kinematics' trigonometry for double where AVX2 vectorises it) against the
+// sin_cos_batch (the kinematics' trigonometry for double) against the
 // long-double library functions: within 2e-16 over [-1e5, 1e5], and std::sin/std::cos exactly
 // when any argument is out of range or not finite.
 TEST(Attitude, SinCosBatchIsAccurateAndFallsBack) {

@@ -30,13 +30,13 @@ inline AngleTrig<double> angle_trig_from(const double* s, const double* c) {
   return {c[kRoll], s[kRoll], c[kPitch], s[kPitch], c[kYaw], s[kYaw]};
 }
 
-/// The sines and cosines of Theta = [roll, pitch, yaw] (for double with AVX2, sin_cos_batch).
+/// The sines and cosines of Theta = [roll, pitch, yaw] (for double, sin_cos_batch).
 template <typename Derived>
 EIGEN_STRONG_INLINE AngleTrig<typename Derived::Scalar> angle_trig(
     const Eigen::MatrixBase<Derived>& theta) {
   using S = typename Derived::Scalar;
   AngleTrig<S> t;
-  if constexpr (std::is_same_v<S, double> && detail::kBatchSinCos) {
+  if constexpr (std::is_same_v<S, double>) {
     const double th[3] = {theta(kRoll), theta(kPitch), theta(kYaw)};
     double s[3], c[3];
     detail::sin_cos_batch<3>(th, s, c);

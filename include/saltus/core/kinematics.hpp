@@ -59,8 +59,8 @@ void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& d
     data.Hb[0](k) = Scalar(0);
   }
   data.Q[0].setZero();
-  // The sines and cosines of all 3N angles, in one vectorised batch for double with AVX2.
-  if constexpr (std::is_same_v<Scalar, double> && detail::kBatchSinCos) {
+  // The sines and cosines of all 3N angles, for double in one batch.
+  if constexpr (std::is_same_v<Scalar, double>) {
     double theta[3 * N], sv[3 * N], cv[3 * N];
     for (int k = 0; k < 3 * N; ++k) theta[k] = U(3 + k);
     detail::sin_cos_batch<3 * N>(theta, sv, cv);

@@ -29,15 +29,10 @@ namespace detail {
 /// |x| <= kSinCosBatchLimit) and sine and cosine on [-pi/4, pi/4] come from fdlibm's kernel
 /// polynomials, so both are within about one ulp of the correctly rounded values. If any |x|
 /// exceeds the limit or is not finite, every value comes from std::sin and std::cos instead.
+/// The kinematics take every double angle's sine and cosine from it: it is faster than the C
+/// library's sincos in the plain x86-64 (SSE2) build too, and vectorises where the compiler
+/// targets AVX2.
 inline constexpr double kSinCosBatchLimit = 1e5;
-/// Whether the kinematics use sin_cos_batch: where the compiler targets AVX2, which vectorises
-/// it. On plain x86-64 (SSE2) its selections do not vectorise and the C library's sincos is as
-/// fast.
-#ifdef __AVX2__
-inline constexpr bool kBatchSinCos = true;
-#else
-inline constexpr bool kBatchSinCos = false;
-#endif
 
 template <int n>
 EIGEN_STRONG_INLINE void sin_cos_batch(const double* x, double* s, double* c) {
