@@ -13,7 +13,9 @@ ctest --test-dir build --output-on-failure -j2 "$@"
 # -O1 without debug information: enough for the sanitizers, and quicker to build than -O2 -g.
 # Warnings are errors in the release build above only: with the sanitizers' instrumentation GCC
 # 12 reports -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function).
+# Without the runtime dispatch: the release build above runs the clones this CPU picks, this one
+# the code every x86-64 CPU runs.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
-  -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF
+  -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF -DSALTUS_RUNTIME_DISPATCH=OFF
 cmake --build build-asan -j"$(nproc)"
 ctest --test-dir build-asan --output-on-failure -j2 -LE memcheck "$@"

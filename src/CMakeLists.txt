@@ -24,6 +24,12 @@ target_link_libraries(saltus
   PRIVATE
     ${SALTUS_YAML_TARGET}
     $<BUILD_INTERFACE:saltus_warnings>)
+# The hot paths' runtime dispatch (src/jump/dispatch.hpp) is pointless when everything is
+# compiled for this machine's CPU. The tests that include the internal headers see the same
+# setting.
+if(SALTUS_NATIVE OR NOT SALTUS_RUNTIME_DISPATCH)
+  target_compile_definitions(saltus PUBLIC $<BUILD_INTERFACE:SALTUS_NO_RUNTIME_DISPATCH>)
+endif()
 
 # Command-line tool: build/saltus
 add_executable(saltus_cli cli/main.cpp cli/commands.cpp cli/plot_command.cpp cli/sweep_command.cpp)

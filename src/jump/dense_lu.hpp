@@ -17,6 +17,7 @@
 #include <new>
 #include <utility>
 
+#include "dispatch.hpp"
 #include "saltus/core/data.hpp"
 
 namespace saltus::detail {
@@ -143,7 +144,7 @@ struct ChainNewtonLuContent {
   }
 
   /// Factors M; 0, or SUNLS_LUFACT_FAIL for a singular or non-finite pivot.
-  sunindextype factor(const double* data) {
+  SALTUS_DISPATCH sunindextype factor(const double* data) {
     const Eigen::Map<const Full> M(data);
     structured = has_structure(M);
     if (!structured) return full.factor(data);
@@ -168,7 +169,7 @@ struct ChainNewtonLuContent {
   }
 
   /// x = M^-1 b (x may be b).
-  void solve(const double* b, double* x) const {
+  SALTUS_DISPATCH void solve(const double* b, double* x) const {
     if (!structured) {
       full.solve(b, x);
       return;

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "dense_lu.hpp"
+#include "dispatch.hpp"
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"
@@ -218,7 +219,7 @@ bool JumpRun::evaluate(const double* y) {
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
 
-int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
+SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
@@ -236,7 +237,7 @@ int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   return std::isfinite(power) && U.allFinite() ? 0 : 1;
 }
 
-int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
+SALTUS_DISPATCH int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   if (run->contact()) {
@@ -271,8 +272,8 @@ int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* self) {
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
 /// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
 /// from the same pass (nothing depends on the integrals, so their columns are zero).
-int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* self, N_Vector,
-                    N_Vector, N_Vector) {
+SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
+                                    void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   Vec15 U, W;

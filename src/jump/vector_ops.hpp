@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "dispatch.hpp"
+
 namespace saltus::detail {
 
 template <int Size>
@@ -18,31 +20,35 @@ Eigen::Map<Eigen::Matrix<double, Size, 1>> vec(N_Vector v) {
   return Eigen::Map<Eigen::Matrix<double, Size, 1>>(NV_DATA_S(v));
 }
 
-/// Replaces the operations of a serial vector of length Size (and of every later clone of it);
-/// false, changing nothing, if its length is not Size.
+/// The operations at a fixed length, each compiled for the CPU it runs on (SALTUS_DISPATCH).
 template <int Size>
-bool use_eigen_vector_ops(N_Vector v) {
-  if (NV_LENGTH_S(v) != Size) return false;
-  auto* ops = v->ops;
-  ops->nvwrmsnorm = [](N_Vector x, N_Vector w) -> realtype {
+struct EigenVectorOps {
+  SALTUS_DISPATCH static realtype wrmsnorm(N_Vector x, N_Vector w) {
     return std::sqrt(vec<Size>(x).cwiseProduct(vec<Size>(w)).squaredNorm() / Size);
-  };
-  ops->nvlinearsum = [](realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+  }
+  SALTUS_DISPATCH static void linearsum(realtype a, N_Vector x, realtype b, N_Vector y,
+                                        N_Vector z) {
     vec<Size>(z) = a * vec<Size>(x) + b * vec<Size>(y);  // coefficient-wise: z may be x or y
-  };
-  ops->nvscale = [](realtype c, N_Vector x, N_Vector z) { vec<Size>(z) = c * vec<Size>(x); };
+  }
+  SALTUS_DISPATCH static void scale(realtype c, N_Vector x, N_Vector z) {
+    vec<Size>(z) = c * vec<Size>(x);
+  }
   // The error weights at every step: 1 / (rtol |y| + atol).
-  ops->nvconst = [](realtype c, N_Vector z) { vec<Size>(z).setConstant(c); };
-  ops->nvabs = [](N_Vector x, N_Vector z) { vec<Size>(z) = vec<Size>(x).cwiseAbs(); };
-  ops->nvaddconst = [](N_Vector x, realtype b, N_Vector z) {
+  SALTUS_DISPATCH static void constant(realtype c, N_Vector z) { vec<Size>(z).setConstant(c); }
+  SALTUS_DISPATCH static void abs(N_Vector x, N_Vector z) {
+    vec<Size>(z) = vec<Size>(x).cwiseAbs();
+  }
+  SALTUS_DISPATCH static void addconst(N_Vector x, realtype b, N_Vector z) {
     vec<Size>(z) = vec<Size>(x).array() + b;
-  };
-  ops->nvinv = [](N_Vector x, N_Vector z) { vec<Size>(z) = vec<Size>(x).cwiseInverse(); };
-  ops->nvprod = [](N_Vector x, N_Vector y, N_Vector z) {
+  }
+  SALTUS_DISPATCH static void inv(N_Vector x, N_Vector z) {
+    vec<Size>(z) = vec<Size>(x).cwiseInverse();
+  }
+  SALTUS_DISPATCH static void prod(N_Vector x, N_Vector y, N_Vector z) {
     vec<Size>(z) = vec<Size>(x).cwiseProduct(vec<Size>(y));
-  };
-  // z = sum_i c_i X_i (z may be X_0).
-  ops->nvlinearcombination = [](int nvec, realtype* c, N_Vector* X, N_Vector z) -> int {
+  }
+  /// z = sum_i c_i X_i (z may be X_0).
+  SALTUS_DISPATCH static int linearcombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
     if (nvec < 1) return -1;
     auto out = vec<Size>(z);
     if (X[0] == z) {
@@ -52,12 +58,32 @@ bool use_eigen_vector_ops(N_Vector v) {
     }
     for (int i = 1; i < nvec; ++i) out += c[i] * vec<Size>(X[i]);
     return 0;
-  };
-  // Z_i = a_i x + Y_i (Z_i may be Y_i).
-  ops->nvscaleaddmulti = [](int nvec, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) -> int {
+  }
+  /// Z_i = a_i x + Y_i (Z_i may be Y_i).
+  SALTUS_DISPATCH static int scaleaddmulti(int nvec, realtype* a, N_Vector x, N_Vector* Y,
+                                           N_Vector* Z) {
     for (int i = 0; i < nvec; ++i) vec<Size>(Z[i]) = a[i] * vec<Size>(x) + vec<Size>(Y[i]);
     return 0;
-  };
+  }
+};
+
+/// Replaces the operations of a serial vector of length Size (and of every later clone of it);
+/// false, changing nothing, if its length is not Size.
+template <int Size>
+bool use_eigen_vector_ops(N_Vector v) {
+  if (NV_LENGTH_S(v) != Size) return false;
+  using Ops = EigenVectorOps<Size>;
+  auto* ops = v->ops;
+  ops->nvwrmsnorm = Ops::wrmsnorm;
+  ops->nvlinearsum = Ops::linearsum;
+  ops->nvscale = Ops::scale;
+  ops->nvconst = Ops::constant;
+  ops->nvabs = Ops::abs;
+  ops->nvaddconst = Ops::addconst;
+  ops->nvinv = Ops::inv;
+  ops->nvprod = Ops::prod;
+  ops->nvlinearcombination = Ops::linearcombination;
+  ops->nvscaleaddmulti = Ops::scaleaddmulti;
   return true;
 }
 
