@@ -26,9 +26,20 @@ struct EigenVectorOps {
   SALTUS_DISPATCH static realtype wrmsnorm(N_Vector x, N_Vector w) {
     return std::sqrt(vec<Size>(x).cwiseProduct(vec<Size>(w)).squaredNorm() / Size);
   }
+  /// z = a x + b y, coefficient-wise (z may be x or y). As in SUNDIALS' serial vector, b = -a
+  /// is a (x - y) and b = a is a (x + y): CVODE's difference quotients, (f(y + h e_j) - f(y)) / h,
+  /// must be exactly zero where f did not change. a x + b y is not when the compiler fuses it
+  /// into one multiply-add (x86-64-v3 or native flags): it leaves the rounding error of a x,
+  /// which for CVODE's small increments h is large.
   SALTUS_DISPATCH static void linearsum(realtype a, N_Vector x, realtype b, N_Vector y,
                                         N_Vector z) {
-    vec<Size>(z) = a * vec<Size>(x) + b * vec<Size>(y);  // coefficient-wise: z may be x or y
+    if (b == -a) {
+      vec<Size>(z) = a * (vec<Size>(x) - vec<Size>(y));
+    } else if (b == a) {
+      vec<Size>(z) = a * (vec<Size>(x) + vec<Size>(y));
+    } else {
+      vec<Size>(z) = a * vec<Size>(x) + b * vec<Size>(y);
+    }
   }
   SALTUS_DISPATCH static void scale(realtype c, N_Vector x, N_Vector z) {
     vec<Size>(z) = c * vec<Size>(x);
@@ -50,6 +61,10 @@ struct EigenVectorOps {
   /// z = sum_i c_i X_i (z may be X_0).
   SALTUS_DISPATCH static int linearcombination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
     if (nvec < 1) return -1;
+    if (nvec == 2) {  // as SUNDIALS does: the linear sum, with its exact cancellation
+      linearsum(c[0], X[0], c[1], X[1], z);
+      return 0;
+    }
     auto out = vec<Size>(z);
     if (X[0] == z) {
       out *= c[0];

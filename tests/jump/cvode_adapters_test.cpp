@@ -140,6 +140,26 @@ TEST_F(CvodeAdapters, VectorOperationsMatchTheFormulas) {
   for (N_Vector v : {x, y, z, wv, clone}) N_VDestroy(v);
 }
 
+// CVODE's difference-quotient Jacobian forms column j as (1/h) f(y + h e_j) - (1/h) f(y): where
+// f did not change the entry must be exactly zero, however small h and however the compiler
+// fuses the products (SUNDIALS' own serial vector computes a (x - y) there). The same for
+// b = a, and for a combination of two vectors, which CVODE also uses.
+TEST_F(CvodeAdapters, LinearSumCancelsExactly) {
+  const Vec a = 1e3 * random_vec();
+  N_Vector x = new_vec(a), y = new_vec(a), z = new_vec(random_vec());
+  for (double inv_h : {1.0 / 3.0, 1.0 / 1.5e-9, 1.3e26}) {
+    N_VLinearSum(inv_h, x, -inv_h, y, z);
+    EXPECT_EQ(get(z).cwiseAbs().maxCoeff(), 0.0) << inv_h;
+    N_VLinearSum(inv_h, x, inv_h, y, z);
+    EXPECT_EQ(get(z), Vec(inv_h * (a + a))) << inv_h;
+    double c[2] = {inv_h, -inv_h};
+    N_Vector X[2] = {x, y};
+    ASSERT_EQ(N_VLinearCombination(2, c, X, z), 0);
+    EXPECT_EQ(get(z).cwiseAbs().maxCoeff(), 0.0) << inv_h;
+  }
+  for (N_Vector v : {x, y, z}) N_VDestroy(v);
+}
+
 }  // namespace
 }  // namespace saltus::detail
 
