@@ -417,7 +417,7 @@ void JumpRun::track(const Eigen::Vector3d& com) {
   }
 }
 
-bool JumpRun::record(double t) {
+SALTUS_DISPATCH bool JumpRun::record(double t) {
   const double* y = N_VGetArrayPointer(y_);
   if (!evaluate(y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
