@@ -20,7 +20,7 @@ option(SALTUS_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
 option(SALTUS_FUZZ "Build the libFuzzer target fuzz/scenario_fuzzer (clang only)" OFF)
 option(SALTUS_NATIVE "Compile for this machine's CPU (-march=native), here and in every consumer" OFF)
 option(SALTUS_RUNTIME_DISPATCH
-       "Compile the integration's hot paths also for x86-64-v3 and v4, chosen at run time (GCC, x86-64 Linux)"
+       "Compile the integration's hot paths also for x86-64-v3, chosen at run time (GCC, x86-64 Linux)"
        ON)
 
 include(GNUInstallDirs)
