@@ -33,7 +33,9 @@ struct EigenVectorOps {
   /// which for CVODE's small increments h is large.
   SALTUS_DISPATCH static void linearsum(realtype a, N_Vector x, realtype b, N_Vector y,
                                         N_Vector z) {
-    if (b == -a) {
+    if (a == 1.0 && b == 1.0) {  // CVODE's prediction: q (q + 1) / 2 sums a step at order q
+      vec<Size>(z) = vec<Size>(x) + vec<Size>(y);
+    } else if (b == -a) {
       vec<Size>(z) = a * (vec<Size>(x) - vec<Size>(y));
     } else if (b == a) {
       vec<Size>(z) = a * (vec<Size>(x) + vec<Size>(y));
