@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "saltus/control/controller.hpp"
 #include "saltus/core.hpp"
 
 namespace {
@@ -54,6 +55,33 @@ void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
   state.counters["dof"] = 3 + 3 * N;
 }
 
+/// The paper's controller (six pairs per axis, gravity compensation with the toe pinned) on the
+/// same kind of state, its kinematics evaluated once outside the loop, the command's plan built
+/// once.
+void BM_Controller(benchmark::State& state) {
+  const auto model = saltus::hemami_wyman_2012();
+  saltus::Data data(model);
+  const saltus::Muscles muscles = saltus::paper_muscles();
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> ang(-1.0, 1.0), rate(-3.0, 3.0);
+  saltus::VectorU<double, 4> U, W;
+  for (int k = 0; k < U.size(); ++k) {
+    U(k) = ang(rng);
+    W(k) = rate(rng);
+  }
+  saltus::ControllerCommand cmd;
+  cmd.desired.row(saltus::kPitch) << 0.3, -0.6, 0.6, -0.3;
+  saltus::forward_kinematics(model, data, U, W);
+  saltus::ControllerOutput out;
+  const saltus::ControllerPlan plan(muscles, cmd);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(U.data());
+    saltus::controller_torques(model, data, plan, U, W, out);
+    benchmark::DoNotOptimize(out.N.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 template <int N>
 void register_n() {
   const std::string n = std::to_string(N);
@@ -71,6 +99,7 @@ int main(int argc, char** argv) {
   register_n<4>();
   register_n<6>();
   register_n<8>();
+  benchmark::RegisterBenchmark("Controller/paper", BM_Controller);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

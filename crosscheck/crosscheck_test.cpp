@@ -70,7 +70,9 @@ void compare(const Model& model, const SimbodyChain& chain, const Vec15& U, cons
 class SaltusRk4 {
  public:
   SaltusRk4(const Model& m, Contact c, const ControllerCommand* cmd = nullptr)
-      : model_(m), data_(m), contact_(c), cmd_(cmd) {}
+      : model_(m), data_(m), contact_(c) {
+    if (cmd) plan_.emplace(paper_muscles(), *cmd);
+  }
   void step(Vec15& U, Vec15& W, double h) {
     Vec15 k1u, k1w, k2u, k2w, k3u, k3w, k4u, k4w;
     f(U, W, k1u, k1w);
@@ -88,8 +90,8 @@ class SaltusRk4 {
 
  private:
   void eval(const Vec15& U, const Vec15& W) {
-    if (cmd_)
-      closed_loop_dynamics(model_, data_, muscles_, U, W, *cmd_, contact_, out_);
+    if (plan_)
+      closed_loop_dynamics(model_, data_, *plan_, U, W, contact_, out_);
     else
       forward_dynamics(model_, data_, U, W, LinkTorques<double, 4>::Zero(), contact_);
   }
@@ -102,8 +104,7 @@ class SaltusRk4 {
   const Model& model_;
   Data data_;
   Contact contact_;
-  const ControllerCommand* cmd_;
-  Muscles muscles_ = paper_muscles();
+  std::optional<ControllerPlan> plan_;  ///< none: passive
   ControllerOutput out_;
 };
 

@@ -22,14 +22,16 @@ inline ChainParams chain_params(const Model& m) {
   return p;
 }
 
-/// saltus::controller_torques on saltus's kinematics of the converted state.
+/// saltus::controller_torques on saltus's kinematics of the converted state, the command's plan
+/// built once.
 inline TorqueFn controller_fn(const Model& model, const Muscles& muscles,
                               const ControllerCommand& cmd) {
   auto data = std::make_shared<Data>(model);
   auto out = std::make_shared<ControllerOutput>();
-  return [model, muscles, cmd, data, out](const Vec15& U, const Vec15& W, Torques& N) {
+  auto plan = std::make_shared<const ControllerPlan>(muscles, cmd);
+  return [model, plan, data, out](const Vec15& U, const Vec15& W, Torques& N) {
     forward_kinematics(model, *data, U, W);
-    controller_torques(model, *data, muscles, U, W, cmd, *out);
+    controller_torques(model, *data, *plan, U, W, *out);
     N = out->N;
   };
 }

@@ -44,6 +44,7 @@ saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 
 # --- end core tests -----------------------------------------------------------
 
+saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
 saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp LABELS invariants)
 
 # --- jump tests ---------------------------------------------------------------

@@ -33,12 +33,12 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
   const Model& model = sc.model;
   Data data(model);
   ControllerOutput ctl;
-  const ControllerCommand cmd = phase_command(sc, Phase::squat);
+  const ControllerPlan plan(sc.control.muscles, phase_command(sc, Phase::squat));
   const Vec15 U0 = pinned_posture<kN>(model, sc.squat.angles());
 
   SquatAnalysis a;
   const Vec15 W0 = Vec15::Zero();
-  closed_loop_dynamics(model, data, sc.control.muscles, U0, W0, cmd, Contact::pinned, ctl);
+  closed_loop_dynamics(model, data, plan, U0, W0, Contact::pinned, ctl);
   a.contact_force = data.Gamma1;
   a.residual_acceleration = data.Wdot.cwiseAbs().maxCoeff();
   a.com = center_of_mass(model, data);
@@ -54,7 +54,7 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
     U.tail<3 * kN>() = x.head<3 * kN>();
     W.tail<3 * kN>() = x.tail<3 * kN>();
     pin_toe(model, U, W);
-    closed_loop_dynamics(model, data, sc.control.muscles, U, W, cmd, Contact::pinned, ctl);
+    closed_loop_dynamics(model, data, plan, U, W, Contact::pinned, ctl);
     Eigen::Matrix<double, kX, 1> dx;
     dx.head<3 * kN>() = configuration_rates<double, kN>(U, W).tail<3 * kN>();
     dx.tail<3 * kN>() = data.Wdot.tail<3 * kN>();

@@ -157,9 +157,10 @@ class JumpRun {
   Model model_;
   Data data_;
   ControllerOutput ctl_;
-  /// The command of the current segment: constant between phase changes and pulse edges, which
-  /// are CVODE stop times, so a step ending on an edge still sees the segment's own command.
-  ControllerCommand cmd_;
+  /// The controller of the current segment's command: constant between phase changes and pulse
+  /// edges, which are CVODE stop times, so a step ending on an edge still sees the segment's own
+  /// command.
+  ControllerPlan plan_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   std::array<Eigen::Matrix4d, 3> E4inv_;
   /// The exact Jacobian's AD workspace and result (integrator.jacobian = exact).
@@ -214,8 +215,8 @@ ControllerCommand JumpRun::command(double t) const {
 bool JumpRun::evaluate(const double* y) {
   get_state(y, U_, W_);
   if (contact()) pin_toe(model_, U_, W_);
-  closed_loop_dynamics(model_, data_, sc_.control.muscles, U_, W_, cmd_,
-                       contact() ? Contact::pinned : Contact::flight, ctl_);
+  closed_loop_dynamics(model_, data_, plan_, U_, W_, contact() ? Contact::pinned : Contact::flight,
+                       ctl_);
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
 
@@ -280,8 +281,7 @@ SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, S
   get_state(yv, U, W);
   auto& ws = *run->jws_;
   const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
-  closed_loop_jacobian(ws, run->sc_.control.muscles, U, W, run->cmd_, contact,
-                       run->jac_closed_loop_);
+  closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_);
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
   Jm.setZero();
   for (int c = 0; c < 2 * kDof; ++c)
@@ -369,7 +369,7 @@ void JumpRun::enter_phase(Phase p, double t) {
   phase_ = p;
   if (contact()) pin_toe(model_, U, W);
   put_state(U, W, y);
-  cmd_ = command(t);
+  plan_.build(sc_.control.muscles, command(t));
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
     n_roots_ = contact() ? kRootsContact : kRootsFlight;

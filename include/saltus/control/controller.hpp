@@ -16,6 +16,8 @@
 /// a smooth function of (U, W).
 
 #include <array>
+#include <stdexcept>
+#include <string>
 
 #include "saltus/control/muscles.hpp"
 #include "saltus/core/dynamics.hpp"
@@ -78,63 +80,133 @@ LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<MScalar, N>& 
   return Nc;
 }
 
-/// Evaluates the controller at (U, W), whose kinematics data holds.
-template <typename MScalar, typename Scalar, int N>
-void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
-                        const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
-                        const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
-                        ControllerOutputTpl<Scalar>& out) {
-  static_assert(N == 4, "ControllerCommand and ControllerOutput are laid out for four bodies");
-  const int P = muscles.pairs();
-  const bool feedforward = cmd.feedforward.cols() == P;
-  out.u.resize(3, P);
-  out.N.setZero();
-  // reaction[a][b]: the torques, axis by axis, that pairs acting about the axes of body b put on
-  // body a (E(a,k) u summed over the pairs), applied as A_a' A_b reaction[a][b] once all axes
-  // are summed.
-  std::array<std::array<Vector3<Scalar>, N>, N> reaction;
-  std::array<std::array<bool, N>, N> spans{};
-  for (int c = 0; c < 3; ++c) {
-    Eigen::Matrix<Scalar, N, 1> dtheta, omega;
-    for (int i = 0; i < N; ++i) {
-      dtheta(i) = U(3 + 3 * i + c) - cmd.desired(c, i);
-      omega(i) = W(3 + 3 * i + c);
-    }
-    const auto& E = muscles.E[c];
-    for (int k = 0; k < P; ++k) {
-      const Scalar stretch = E.col(k).dot(dtheta) + cmd.velocity_gain_ratio * E.col(k).dot(omega);
-      Scalar u = -cmd.gain_scale * muscles.gain[c](k) * stretch;
-      if (feedforward) u += cmd.feedforward(c, k);
-      out.u(c, k) = u;
-      if (cmd.internal_only && muscles.is_external(c, k)) continue;
-      // One pass from the distal end: the first body with a moment arm is b, whose axis c the
-      // pair acts about; the others get E(a,k) u A_a' A_b e_c.
-      int b = -1;
-      for (int a = N - 1; a >= 0; --a) {
-        const double e = E(a, k);
-        if (e == 0.0) continue;
-        const Scalar f = e * u;
-        if (b < 0) {
-          b = a;
-          out.N(c, a) += f;
-        } else {
-          if (!spans[a][b]) {
-            spans[a][b] = true;
-            reaction[a][b].setZero();
+/// The controller of one command in the form it is evaluated in. Per axis c the pair torques
+/// and what they put on the bodies are linear in x_c = Theta_c + ratio Omega_c:
+///   u_c = Gu_c x_c + u0_c,   [direct_c; reaction_c] = Y_c x_c + y0_c,
+/// where direct_c(a) is the torque about body a's own axis c from the pairs whose most distal
+/// body is a, and reaction_c(s) the torque that the pairs of span s = (a, b), a < b, put on body
+/// a while acting about the axes of b (applied as A_a' A_b reaction(s) once all axes are summed).
+/// Gu = -scale diag(gain) E', Y = R Gu with R routing each pair's torque E(a, k) u_k to its row,
+/// and the offsets hold the feed-forward and -Theta_desired. External pairs are routed nowhere
+/// under internal_only (their u is still reported). Build once per command; constant after.
+template <int N>
+struct ControllerPlanTpl {
+  static constexpr int kMaxSpans = N * (N - 1) / 2;
+  static constexpr int kRows = N + kMaxSpans;
+
+  ControllerPlanTpl() = default;
+  ControllerPlanTpl(const MusclesTpl<N>& muscles, const ControllerCommand& cmd) {
+    build(muscles, cmd);
+  }
+
+  void build(const MusclesTpl<N>& muscles, const ControllerCommand& command) {
+    pairs = muscles.pairs();
+    if (pairs > kMaxPairs || pairs < 0)
+      throw std::invalid_argument("ControllerPlan: more than kMaxPairs pairs");
+    const bool ff = command.feedforward.cols() == pairs;
+    if (command.feedforward.cols() != 0 && !ff)
+      throw std::invalid_argument("ControllerPlan: the feed-forward has " +
+                                  std::to_string(command.feedforward.cols()) + " columns for " +
+                                  std::to_string(pairs) + " pairs");
+    ratio = command.velocity_gain_ratio;
+    gravity_compensation = command.gravity_compensation && !command.internal_only;
+    nc_pinned = command.nc_pinned;
+    // The spans (a, b): b the most distal body with a moment arm, a every other one.
+    spans = 0;
+    std::array<std::array<int, N>, N> span_of;
+    for (auto& row : span_of) row.fill(-1);
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < pairs; ++k) {
+        if (command.internal_only && muscles.is_external(c, k)) continue;
+        int b = -1;
+        for (int a = N - 1; a >= 0; --a) {
+          if (muscles.E[c](a, k) == 0.0) continue;
+          if (b < 0) {
+            b = a;
+          } else if (span_of[a][b] < 0) {
+            span_of[a][b] = spans;
+            span[spans] = {a, b};
+            ++spans;
           }
-          reaction[a][b](c) += f;
         }
       }
+    for (int c = 0; c < 3; ++c) {
+      const auto& E = muscles.E[c];
+      Eigen::Matrix<double, kMaxPairs, N> G = Eigen::Matrix<double, kMaxPairs, N>::Zero();
+      Eigen::Matrix<double, kMaxPairs, 1> u0 = Eigen::Matrix<double, kMaxPairs, 1>::Zero();
+      Eigen::Matrix<double, kRows, kMaxPairs> R = Eigen::Matrix<double, kRows, kMaxPairs>::Zero();
+      const Eigen::Matrix<double, N, 1> desired = command.desired.row(c).transpose();
+      for (int k = 0; k < pairs; ++k) {
+        const double g = -command.gain_scale * muscles.gain[c](k);
+        G.row(k) = g * E.col(k).transpose();
+        u0(k) = -G.row(k).dot(desired) + (ff ? command.feedforward(c, k) : 0.0);
+        if (command.internal_only && muscles.is_external(c, k)) continue;
+        int b = -1;
+        for (int a = N - 1; a >= 0; --a) {
+          const double e = E(a, k);
+          if (e == 0.0) continue;
+          if (b < 0) {
+            b = a;
+            R(a, k) = e;
+          } else {
+            R(N + span_of[a][b], k) = e;
+          }
+        }
+      }
+      Gu[c] = G;
+      this->u0[c] = u0;
+      Y[c] = R * G;
+      y0[c] = R * u0;
     }
   }
-  for (int a = 0; a < N; ++a)
-    for (int b = 0; b < N; ++b) {
-      if (!spans[a][b]) continue;
-      const Vector3<Scalar> t = data.A[b] * reaction[a][b];  // inertial
-      out.N.col(a) += data.A[a].transpose() * t;
+
+  int pairs = 0;
+  double ratio = 0.25;
+  bool gravity_compensation = true, nc_pinned = true;
+  int spans = 0;
+  std::array<std::array<int, 2>, kMaxSpans> span{};       ///< (a, b) of each span
+  std::array<Eigen::Matrix<double, kMaxPairs, N>, 3> Gu;  ///< rows past pairs are zero
+  std::array<Eigen::Matrix<double, kMaxPairs, 1>, 3> u0;
+  std::array<Eigen::Matrix<double, kRows, N>, 3> Y;  ///< rows past N + spans are zero
+  std::array<Eigen::Matrix<double, kRows, 1>, 3> y0;
+};
+using ControllerPlan = ControllerPlanTpl<4>;
+
+/// Evaluates the controller of plan at (U, W), whose kinematics data holds.
+template <typename MScalar, typename Scalar, int N>
+void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
+                        const ControllerPlanTpl<N>& plan, const VectorU<Scalar, N>& U,
+                        const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar>& out) {
+  static_assert(N == 4, "ControllerCommand and ControllerOutput are laid out for four bodies");
+  using Plan = ControllerPlanTpl<N>;
+  const int P = plan.pairs, S = plan.spans;
+  out.u.resize(3, P);
+  std::array<Vector3<Scalar>, Plan::kMaxSpans> reaction;
+  for (int c = 0; c < 3; ++c) {
+    Scalar x[N];
+    for (int i = 0; i < N; ++i) x[i] = U(3 + 3 * i + c) + plan.ratio * W(3 + 3 * i + c);
+    const auto& G = plan.Gu[c];
+    for (int k = 0; k < P; ++k) {
+      Scalar u = plan.u0[c](k) + G(k, 0) * x[0];
+      for (int i = 1; i < N; ++i) u += G(k, i) * x[i];
+      out.u(c, k) = u;
     }
-  if (cmd.gravity_compensation && !cmd.internal_only)
-    out.Nc = gravity_compensation_torques(model, data, cmd.nc_pinned);
+    const auto& Y = plan.Y[c];
+    const auto row = [&](int r) {
+      Scalar v = plan.y0[c](r) + Y(r, 0) * x[0];
+      for (int i = 1; i < N; ++i) v += Y(r, i) * x[i];
+      return v;
+    };
+    for (int a = 0; a < N; ++a) out.N(c, a) = row(a);
+    for (int s = 0; s < S; ++s) reaction[s](c) = row(N + s);
+  }
+  for (int s = 0; s < S; ++s) {
+    const int a = plan.span[s][0], b = plan.span[s][1];
+    const Vector3<Scalar> t = data.A[b] * reaction[s];  // inertial
+    out.N.col(a) += data.A[a].transpose() * t;
+  }
+  if (plan.gravity_compensation)
+    out.Nc = gravity_compensation_torques(model, data, plan.nc_pinned);
   else
     out.Nc.setZero();
   out.N += out.Nc;
@@ -142,16 +214,35 @@ void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar,
   for (int i = 0; i < N; ++i) out.external_torque += data.A[i] * out.N.col(i);
 }
 
+/// Evaluates the controller at (U, W), whose kinematics data holds, building the command's
+/// plan for this call; callers that evaluate one command often keep a ControllerPlanTpl.
+template <typename MScalar, typename Scalar, int N>
+void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
+                        const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
+                        const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
+                        ControllerOutputTpl<Scalar>& out) {
+  controller_torques(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, out);
+}
+
 /// The closed loop at (U, W): kinematics, controller torques and dynamics in one call (the toe
 /// pinned or free). Returns data.Wdot; Gamma_1 is in data.Gamma1, the torques in out.
+template <typename MScalar, typename Scalar, int N>
+const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
+    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const ControllerPlanTpl<N>& plan,
+    const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, Contact contact,
+    ControllerOutputTpl<Scalar>& out) {
+  forward_kinematics(model, data, U, W);
+  controller_torques(model, data, plan, U, W, out);
+  return solve_dynamics(model, data, out.N, contact);
+}
+
+/// The same, building the command's plan for this call.
 template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
     const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
     Contact contact, ControllerOutputTpl<Scalar>& out) {
-  forward_kinematics(model, data, U, W);
-  controller_torques(model, data, muscles, U, W, cmd, out);
-  return solve_dynamics(model, data, out.N, contact);
+  return closed_loop_dynamics(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, out);
 }
 
 }  // namespace saltus

@@ -55,9 +55,9 @@ struct ClosedLoopJacobianWorkspace {
 /// held by ws. The command (gains, Theta_desired, feed-forward) is constant. Also stores f(y) in
 /// ws.f. No heap allocation.
 template <int N>
-void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N>& muscles,
-                          const VectorU<double, N>& U, const VectorU<double, N>& W,
-                          const ControllerCommand& cmd, Contact contact, ClosedLoopJacobian<N>& J) {
+void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPlanTpl<N>& plan,
+                          const VectorU<double, N>& U, const VectorU<double, N>& W, Contact contact,
+                          ClosedLoopJacobian<N>& J) {
   using Ws = ClosedLoopJacobianWorkspace<N>;
   using AD = typename Ws::AD;
   constexpr int D = Ws::kDof, V = 3 * N;
@@ -72,8 +72,7 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N
   }
   if (contact == Contact::pinned) pin_toe(ws.model, ws.U, ws.W);
   const VectorU<AD, N> dU = configuration_rates<AD, N>(ws.U, ws.W);
-  const auto& dW =
-      closed_loop_dynamics(ws.model, ws.data, muscles, ws.U, ws.W, cmd, contact, ws.out);
+  const auto& dW = closed_loop_dynamics(ws.model, ws.data, plan, ws.U, ws.W, contact, ws.out);
   J.setZero();
   for (int r = 0; r < D; ++r) {
     ws.f(r) = dU(r).value();
@@ -86,6 +85,14 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N
     J.template block<1, V>(D + r, D + 3) = gw.template tail<V>().transpose();
   }
   if (contact == Contact::flight) J.template block<3, 3>(0, D).setIdentity();  // dX_1/dt = V_1
+}
+
+/// The same for the command's plan, built for this call.
+template <int N>
+void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N>& muscles,
+                          const VectorU<double, N>& U, const VectorU<double, N>& W,
+                          const ControllerCommand& cmd, Contact contact, ClosedLoopJacobian<N>& J) {
+  closed_loop_jacobian(ws, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, J);
 }
 
 /// The same with a workspace made for this call (one heap allocation of about 230 kB for
