@@ -244,9 +244,9 @@ SALTUS_DISPATCH int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* 
   if (run->contact()) {
     if (!run->evaluate(yv)) return 1;  // the contact force needs the dynamics
   } else {
-    // In the air every root function is kinematic.
+    // In the air every root function needs positions and velocities only.
     get_state(yv, run->U_, run->W_);
-    forward_kinematics(run->model_, run->data_, run->U_, run->W_);
+    position_kinematics(run->model_, run->data_, run->U_, run->W_);
   }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);

@@ -81,6 +81,33 @@ TEST(Kinematics, ForwardKinematicsMatchesEq8) {
   EXPECT_THROW(saltus::chain_point(kModel, data, -1), std::out_of_range);
 }
 
+// position_kinematics fills what it says exactly as forward_kinematics does, and leaves the Ha
+// blocks and Hb alone.
+TEST(Kinematics, PositionKinematicsIsForwardKinematicsWithoutHa) {
+  saltus::Data full(kModel), part(kModel);
+  for (const Case& c : cases()) {
+    saltus::forward_kinematics(kModel, full, c.U, c.W);
+    for (int i = 0; i < N; ++i) {
+      part.P[i].setConstant(7.0);
+      part.Q[i].setConstant(7.0);
+      part.Hb[i].setConstant(7.0);
+    }
+    saltus::position_kinematics(kModel, part, c.U, c.W);
+    for (int i = 0; i < N; ++i) {
+      EXPECT_EQ(part.A[i], full.A[i]) << c.name << " body " << i + 1;
+      EXPECT_EQ(part.X[i], full.X[i]) << c.name << " body " << i + 1;
+      EXPECT_EQ(part.V[i], full.V[i]) << c.name << " body " << i + 1;
+      EXPECT_EQ(part.omega[i], full.omega[i]) << c.name << " body " << i + 1;
+      EXPECT_EQ(part.trig[i].cr, full.trig[i].cr) << c.name << " body " << i + 1;
+      EXPECT_EQ(part.P[i], Matrix3d::Constant(7.0));
+      EXPECT_EQ(part.Q[i], Matrix3d::Constant(7.0));
+      EXPECT_EQ(part.Hb[i], Vector3d::Constant(7.0));
+    }
+    EXPECT_EQ(saltus::center_of_mass(kModel, part), saltus::center_of_mass(kModel, full));
+    EXPECT_EQ(saltus::com_velocity(kModel, part), saltus::com_velocity(kModel, full));
+  }
+}
+
 // Ha W = d/dt (free-body coordinates) along dU = configuration_rates(U, W), for general W and
 // for every unit W (the whole Jacobian).
 TEST(Kinematics, HaIsTheDerivativeOfTheFreeBodyPositions) {

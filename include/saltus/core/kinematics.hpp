@@ -33,18 +33,17 @@ Vector3<Scalar> link_vector(const ModelTpl<Scalar, N>& model, int j) {
 }
 }  // namespace detail
 
-/// Fills A_i, X_i, V_i, Omega_i, the Ha blocks P, Q and Hb for the state (U, W). The model's
-/// scalar MScalar may differ from the state's Scalar: a double model with an AD state keeps the
-/// constants out of the derivative arithmetic.
-template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
-void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
-                        const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
+namespace detail {
+/// forward_kinematics, or with kHa = false only what positions and velocities need.
+template <bool kHa, typename MScalar, typename Scalar, int N, typename DU, typename DW>
+void chain_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
+                      const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
   static_assert(DU::RowsAtCompileTime == Eigen::Dynamic || DU::RowsAtCompileTime == 3 + 3 * N,
                 "U has 3 + 3N entries");
   static_assert(DW::RowsAtCompileTime == Eigen::Dynamic || DW::RowsAtCompileTime == 3 + 3 * N,
                 "W has 3 + 3N entries");
-  detail::require_size(U, 3 + 3 * N, 1, "forward_kinematics", "U");
-  detail::require_size(W, 3 + 3 * N, 1, "forward_kinematics", "W");
+  require_size(U, 3 + 3 * N, 1, kHa ? "forward_kinematics" : "position_kinematics", "U");
+  require_size(W, 3 + 3 * N, 1, kHa ? "forward_kinematics" : "position_kinematics", "W");
   // Written coefficient by coefficient: the 3-vectors and 3 x 3 blocks are too small for
   // packet arithmetic to pay.
   // Running sums along the chain: position, velocity and centripetal acceleration of the upper
@@ -56,14 +55,14 @@ void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& d
     aj[k] = Scalar(0);
     data.X[0](k) = xj[k];
     data.V[0](k) = vj[k];
-    data.Hb[0](k) = Scalar(0);
+    if constexpr (kHa) data.Hb[0](k) = Scalar(0);
   }
-  data.Q[0].setZero();
+  if constexpr (kHa) data.Q[0].setZero();
   // The sines and cosines of all 3N angles, for double in one batch.
   if constexpr (std::is_same_v<Scalar, double>) {
     double theta[3 * N], sv[3 * N], cv[3 * N];
     for (int k = 0; k < 3 * N; ++k) theta[k] = U(3 + k);
-    detail::sin_cos_batch<3 * N>(theta, sv, cv);
+    sin_cos_batch<3 * N>(theta, sv, cv);
     for (int i = 0; i < N; ++i) data.trig[i] = angle_trig_from(sv + 3 * i, cv + 3 * i);
   } else {
     for (int i = 0; i < N; ++i) data.trig[i] = angle_trig(U.template segment<3>(3 + 3 * i));
@@ -85,27 +84,51 @@ void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& d
     if constexpr (i > 0) {
       const Vector3<MScalar>& r = model.bodies[i].r;
       const MScalar r0 = r(0), r1 = r(1), r2 = r(2);
-      set_mul_skew(data.Q[i], A, r0, r1, r2);
-      set_mul_skew(data.P[i], A, MScalar(r0 - s0), MScalar(r1 - s1), MScalar(r2 - s2));  // -A l~
+      if constexpr (kHa) {
+        set_mul_skew(data.Q[i], A, r0, r1, r2);
+        set_mul_skew(data.P[i], A, MScalar(r0 - s0), MScalar(r1 - s1), MScalar(r2 - s2));  // -A l~
+      }
       const Scalar wr0 = w1 * r2 - w2 * r1, wr1 = w2 * r0 - w0 * r2, wr2 = w0 * r1 - w1 * r0;
-      const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;
       for (int k = 0; k < 3; ++k) {
         data.X[i](k) = xj[k] - Av(k, r0, r1, r2);
         data.V[i](k) = vj[k] - Av(k, wr0, wr1, wr2);
-        data.Hb[i](k) = aj[k] - Av(k, a0, a1, a2);
       }
-    } else {
+      if constexpr (kHa) {
+        const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;
+        for (int k = 0; k < 3; ++k) data.Hb[i](k) = aj[k] - Av(k, a0, a1, a2);
+      }
+    } else if constexpr (kHa) {
       set_mul_skew(data.P[0], A, MScalar(-s0), MScalar(-s1), MScalar(-s2));  // -A l~ with l = s
     }
     // Upper joint of body i: X_i + A_i s_i.
     const Scalar ws0 = w1 * s2 - w2 * s1, ws1 = w2 * s0 - w0 * s2, ws2 = w0 * s1 - w1 * s0;
-    const Scalar b0 = w1 * ws2 - w2 * ws1, b1 = w2 * ws0 - w0 * ws2, b2 = w0 * ws1 - w1 * ws0;
     for (int k = 0; k < 3; ++k) {
       xj[k] = data.X[i](k) + Av(k, s0, s1, s2);
       vj[k] = data.V[i](k) + Av(k, ws0, ws1, ws2);
-      aj[k] = data.Hb[i](k) + Av(k, b0, b1, b2);
+    }
+    if constexpr (kHa) {
+      const Scalar b0 = w1 * ws2 - w2 * ws1, b1 = w2 * ws0 - w0 * ws2, b2 = w0 * ws1 - w1 * ws0;
+      for (int k = 0; k < 3; ++k) aj[k] = data.Hb[i](k) + Av(k, b0, b1, b2);
     }
   });
+}
+}  // namespace detail
+
+/// Fills A_i, X_i, V_i, Omega_i, the Ha blocks P, Q and Hb for the state (U, W). The model's
+/// scalar MScalar may differ from the state's Scalar: a double model with an AD state keeps the
+/// constants out of the derivative arithmetic.
+template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
+void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
+                        const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
+  detail::chain_kinematics<true>(model, data, U, W);
+}
+
+/// Fills A_i, X_i, V_i, Omega_i (and the angles' sines and cosines) for the state (U, W), but
+/// not P, Q and Hb: what positions, velocities, momenta and energies need, not the dynamics.
+template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
+void position_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
+                         const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
+  detail::chain_kinematics<false>(model, data, U, W);
 }
 
 /// dU/dt = [V_1; B(Theta_i) Omega_i].
