@@ -31,7 +31,9 @@ constexpr int kDof = 3 + 3 * kN;
 // CVODE state: the angles of U (3N), the angle rates of W (3N), X_1 (3), V_1 (3), the actuator
 // work (1) and the integral of (Gamma_1 + m g) over contact (3). The order is the Newton
 // solver's (make_chain_newton_lu): the kinematic rows, the dynamic rows, then the states nothing
-// depends on.
+// depends on. In the air the X_1 and V_1 slots hold the whole-body CoG and its velocity instead:
+// their motion is a parabola, which the integrator follows exactly, so only the internal motion
+// limits the step; X_1 and V_1 follow from them and the angles and rates.
 constexpr int kAngles = 0;
 constexpr int kRates = 3 * kN;
 constexpr int kX1 = 6 * kN;
@@ -133,6 +135,13 @@ class JumpRun {
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
   /// result is not finite.
   bool evaluate(const double* y);
+  /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
+  /// moved there, from the CoG in y and data_ evaluated at X_1 = V_1 = 0.
+  void place_at_com(const double* y);
+  /// U and W from the CVODE state of the current phase, and back (in the air through the CoG;
+  /// both use data_).
+  void read_state(const double* y, Vec15& U, Vec15& W);
+  void write_state(const Vec15& U, const Vec15& W, double* y);
   /// The controller command of the segment starting at t (phase, and the pulse if it is on).
   ControllerCommand command(double t) const;
   void init_cvode();
@@ -214,10 +223,49 @@ ControllerCommand JumpRun::command(double t) const {
 
 bool JumpRun::evaluate(const double* y) {
   get_state(y, U_, W_);
-  if (contact()) pin_toe(model_, U_, W_);
-  closed_loop_dynamics(model_, data_, plan_, U_, W_, contact() ? Contact::pinned : Contact::flight,
-                       ctl_);
+  if (contact()) {
+    pin_toe(model_, U_, W_);
+    closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::pinned, ctl_);
+  } else {
+    // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
+    // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
+    U_.head<3>().setZero();
+    W_.head<3>().setZero();
+    closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
+    place_at_com(y);
+  }
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
+}
+
+void JumpRun::place_at_com(const double* y) {
+  const Eigen::Vector3d x1 =
+      Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
+  const Eigen::Vector3d v1 =
+      Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+  U_.head<3>() = x1;
+  W_.head<3>() = v1;
+  for (int i = 0; i < kN; ++i) {
+    data_.X[i] += x1;
+    data_.V[i] += v1;
+  }
+}
+
+void JumpRun::read_state(const double* y, Vec15& U, Vec15& W) {
+  get_state(y, U, W);
+  if (contact()) return;
+  U.head<3>().setZero();
+  W.head<3>().setZero();
+  position_kinematics(model_, data_, U, W);
+  U.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
+  W.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+}
+
+void JumpRun::write_state(const Vec15& U, const Vec15& W, double* y) {
+  put_state(U, W, y);
+  if (contact()) return;
+  position_kinematics(model_, data_, U, W);
+  Eigen::Map<Eigen::Vector3d>(y + kX1) = center_of_mass(model_, data_);
+  Eigen::Map<Eigen::Vector3d>(y + kV1) = com_velocity(model_, data_);
 }
 
 SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
@@ -227,6 +275,11 @@ SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, voi
   if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
   put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
+  if (!run->contact())  // the CoG: d/dt (c, v_c) = (v_c, g)
+    for (int k = 0; k < 3; ++k) {
+      dv[kX1 + k] = yv[kV1 + k];
+      dv[kV1 + k] = run->model_.gravity(k);
+    }
   double power = 0;
   for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
   dv[kWork] = power;
@@ -246,7 +299,10 @@ SALTUS_DISPATCH int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* 
   } else {
     // In the air every root function needs positions and velocities only.
     get_state(yv, run->U_, run->W_);
+    run->U_.head<3>().setZero();
+    run->W_.head<3>().setZero();
     position_kinematics(run->model_, run->data_, run->U_, run->W_);
+    run->place_at_com(yv);
   }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
@@ -287,6 +343,9 @@ SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, S
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
       Jm(state_index(r), state_index(c)) = run->jac_closed_loop_(r, c);
+  // In the air the X_1 and V_1 slots hold the CoG: d/dt (c, v_c) = (v_c, g), whose Jacobian rows
+  // are [0 I] (as for X_1) and zero; nothing depends on c or v_c (their columns are zero).
+  if (contact == Contact::flight) Jm.block<3, kStates>(kV1, 0).setZero();
   // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
   using Grad = ClosedLoopJacobianWorkspace<kN>::Gradient;
   constexpr int V = 3 * kN;
@@ -364,11 +423,11 @@ void JumpRun::enter_phase(Phase p, double t) {
   // In contact X_1 and V_1 follow from the pin; make the stored state say so before and after.
   double* y = N_VGetArrayPointer(y_);
   Vec15 U, W;
-  get_state(y, U, W);
+  read_state(y, U, W);
   if (contact()) pin_toe(model_, U, W);
   phase_ = p;
   if (contact()) pin_toe(model_, U, W);
-  put_state(U, W, y);
+  write_state(U, W, y);
   plan_.build(sc_.control.muscles, command(t));
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {

@@ -133,6 +133,41 @@ TEST(JumpInvariants, PairTorquesComposeTheLinkTorques) {
   EXPECT_LT(mid.joint_torque_pitch(1), -1100.0 + 400.0);
 }
 
+// In the air the integrator carries the whole-body CoG instead of the foot's X_1 and V_1: the
+// state is the same on both sides of lift-off, and the CoG follows the parabola exactly.
+TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
+  const auto r = simulate(paper_impulse_scenario());
+  ASSERT_TRUE(r.summary.liftoff_time);
+  std::size_t k0 = 0;
+  while (k0 < r.trajectory.size() && r.trajectory[k0].phase != Phase::airborne) ++k0;
+  ASSERT_GT(k0, 0u);
+  ASSERT_LT(k0 + 400, r.trajectory.size());
+  const Sample &before = r.trajectory[k0 - 1], &after = r.trajectory[k0];
+  ASSERT_EQ(before.t, after.t);
+  EXPECT_EQ(before.t, *r.summary.liftoff_time);
+  EXPECT_LE((before.U - after.U).cwiseAbs().maxCoeff(), 1e-14) << before.U - after.U;
+  EXPECT_LE((before.W - after.W).cwiseAbs().maxCoeff(), 1e-13) << before.W - after.W;
+  const Model model = paper_impulse_scenario().model;
+  Data data(model);
+  const Eigen::Vector3d g = model.gravity;
+  double worst_x = 0, worst_v = 0;
+  for (std::size_t k = k0; k < r.trajectory.size(); ++k) {
+    const Sample& s = r.trajectory[k];
+    const double dt = s.t - after.t;
+    const Eigen::Vector3d c = after.com + dt * after.com_v + 0.5 * dt * dt * g;
+    const Eigen::Vector3d v = after.com_v + dt * g;
+    worst_x = std::max(worst_x, (s.com - c).norm());
+    worst_v = std::max(worst_v, (s.com_v - v).norm());
+    // The reported X_1 and V_1 (U and W) give the reported CoG, toe and CoG velocity.
+    forward_kinematics(model, data, s.U, s.W);
+    EXPECT_LE((center_of_mass(model, data) - s.com).norm(), 1e-13) << "t = " << s.t;
+    EXPECT_LE((com_velocity(model, data) - s.com_v).norm(), 1e-13) << "t = " << s.t;
+    EXPECT_LE((toe_position(model, data) - s.points[0]).norm(), 1e-13) << "t = " << s.t;
+  }
+  EXPECT_LE(worst_x, 1e-12);
+  EXPECT_LE(worst_v, 1e-12);
+}
+
 TEST(JumpInvariants, DefaultTolerancesGive1e8RelativeAccuracy) {
   for (const auto& base : {paper_impulse_scenario(), paper_pulse_scenario()}) {
     Scenario reference = base;
