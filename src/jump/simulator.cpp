@@ -138,6 +138,9 @@ class JumpRun {
   /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
   /// moved there, from the CoG in y and data_ evaluated at X_1 = V_1 = 0.
   void place_at_com(const double* y);
+  /// In the air: U_, W_ and data_'s attitudes, positions and velocities at y, without the
+  /// dynamics.
+  void flight_positions(const double* y);
   /// U and W from the CVODE state of the current phase, and back (in the air through the CoG;
   /// both use data_).
   void read_state(const double* y, Vec15& U, Vec15& W);
@@ -250,14 +253,22 @@ void JumpRun::place_at_com(const double* y) {
   }
 }
 
+void JumpRun::flight_positions(const double* y) {
+  get_state(y, U_, W_);
+  U_.head<3>().setZero();
+  W_.head<3>().setZero();
+  position_kinematics(model_, data_, U_, W_);
+  place_at_com(y);
+}
+
 void JumpRun::read_state(const double* y, Vec15& U, Vec15& W) {
-  get_state(y, U, W);
-  if (contact()) return;
-  U.head<3>().setZero();
-  W.head<3>().setZero();
-  position_kinematics(model_, data_, U, W);
-  U.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
-  W.head<3>() = Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+  if (contact()) {
+    get_state(y, U, W);
+    return;
+  }
+  flight_positions(y);
+  U = U_;
+  W = W_;
 }
 
 void JumpRun::write_state(const Vec15& U, const Vec15& W, double* y) {
@@ -297,12 +308,7 @@ SALTUS_DISPATCH int JumpRun::root_cb(double /*t*/, N_Vector y, double* g, void* 
   if (run->contact()) {
     if (!run->evaluate(yv)) return 1;  // the contact force needs the dynamics
   } else {
-    // In the air every root function needs positions and velocities only.
-    get_state(yv, run->U_, run->W_);
-    run->U_.head<3>().setZero();
-    run->W_.head<3>().setZero();
-    position_kinematics(run->model_, run->data_, run->U_, run->W_);
-    run->place_at_com(yv);
+    run->flight_positions(yv);  // in the air every root function needs only these
   }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);

@@ -101,8 +101,6 @@ struct ControllerPlanTpl {
 
   void build(const MusclesTpl<N>& muscles, const ControllerCommand& command) {
     pairs = muscles.pairs();
-    if (pairs > kMaxPairs || pairs < 0)
-      throw std::invalid_argument("ControllerPlan: more than kMaxPairs pairs");
     const bool ff = command.feedforward.cols() == pairs;
     if (command.feedforward.cols() != 0 && !ff)
       throw std::invalid_argument("ControllerPlan: the feed-forward has " +
@@ -111,25 +109,10 @@ struct ControllerPlanTpl {
     ratio = command.velocity_gain_ratio;
     gravity_compensation = command.gravity_compensation && !command.internal_only;
     nc_pinned = command.nc_pinned;
-    // The spans (a, b): b the most distal body with a moment arm, a every other one.
+    // The spans (a, b), numbered as met: b the most distal body with a moment arm, a every other.
     spans = 0;
     std::array<std::array<int, N>, N> span_of;
     for (auto& row : span_of) row.fill(-1);
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < pairs; ++k) {
-        if (command.internal_only && muscles.is_external(c, k)) continue;
-        int b = -1;
-        for (int a = N - 1; a >= 0; --a) {
-          if (muscles.E[c](a, k) == 0.0) continue;
-          if (b < 0) {
-            b = a;
-          } else if (span_of[a][b] < 0) {
-            span_of[a][b] = spans;
-            span[spans] = {a, b};
-            ++spans;
-          }
-        }
-      }
     for (int c = 0; c < 3; ++c) {
       const auto& E = muscles.E[c];
       Eigen::Matrix<double, kMaxPairs, N> G = Eigen::Matrix<double, kMaxPairs, N>::Zero();
@@ -148,9 +131,14 @@ struct ControllerPlanTpl {
           if (b < 0) {
             b = a;
             R(a, k) = e;
-          } else {
-            R(N + span_of[a][b], k) = e;
+            continue;
           }
+          if (span_of[a][b] < 0) {
+            span_of[a][b] = spans;
+            span[spans] = {a, b};
+            ++spans;
+          }
+          R(N + span_of[a][b], k) = e;
         }
       }
       Gu[c] = G;
