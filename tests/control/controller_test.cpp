@@ -18,20 +18,27 @@ using saltus::Muscles;
 using Vec15 = saltus::VectorU<double, 4>;
 using Torques = saltus::LinkTorques<double, 4>;
 
-/// Link torques pair by pair: u = -scale gain (E'(Theta - Theta_d) + ratio E'Omega) + ff; the most
-/// distal body b with a moment arm takes E(b, k) u about its own axis c, every other body a it
-/// spans E(a, k) u A_a' A_b e_c; then Nc. External pairs are dropped under internal_only.
+/// Pair k's torque on axis c: u = -scale gain (E'(Theta - Theta_d) + ratio E'Omega) + ff.
+double reference_pair_torque(const Muscles& m, int c, int k, const Vec15& U, const Vec15& W,
+                             const ControllerCommand& cmd) {
+  double stretch = 0;
+  for (int i = 0; i < 4; ++i)
+    stretch += m.E[c](i, k) *
+               (U(3 + 3 * i + c) - cmd.desired(c, i) + cmd.velocity_gain_ratio * W(3 + 3 * i + c));
+  double u = -cmd.gain_scale * m.gain[c](k) * stretch;
+  if (cmd.feedforward.cols() == m.pairs()) u += cmd.feedforward(c, k);
+  return u;
+}
+
+/// Link torques pair by pair: the most distal body b with a moment arm takes E(b, k) u about its
+/// own axis c, every other body a it spans E(a, k) u A_a' A_b e_c; then Nc. External pairs are
+/// dropped under internal_only.
 Torques reference_torques(const saltus::Model& model, const saltus::Data& data, const Muscles& m,
                           const Vec15& U, const Vec15& W, const ControllerCommand& cmd) {
   Torques N = Torques::Zero();
   for (int c = 0; c < 3; ++c)
     for (int k = 0; k < m.pairs(); ++k) {
-      double stretch = 0;
-      for (int i = 0; i < 4; ++i)
-        stretch += m.E[c](i, k) * (U(3 + 3 * i + c) - cmd.desired(c, i) +
-                                   cmd.velocity_gain_ratio * W(3 + 3 * i + c));
-      double u = -cmd.gain_scale * m.gain[c](k) * stretch;
-      if (cmd.feedforward.cols() == m.pairs()) u += cmd.feedforward(c, k);
+      const double u = reference_pair_torque(m, c, k, U, W, cmd);
       if (cmd.internal_only && m.is_external(c, k)) continue;
       int b = 3;
       while (b >= 0 && m.E[c](b, k) == 0.0) --b;
@@ -127,12 +134,7 @@ TEST(ControllerPlan, MatchesThePairByPairFormula) {
         // The pair torques too, and the external torque is sum_i A_i N_i.
         for (int c = 0; c < 3; ++c)
           for (int k = 0; k < muscles.pairs(); ++k) {
-            double stretch = 0;
-            for (int i = 0; i < 4; ++i)
-              stretch += muscles.E[c](i, k) * (s.U(3 + 3 * i + c) - cmd.desired(c, i) +
-                                               cmd.velocity_gain_ratio * s.W(3 + 3 * i + c));
-            double u = -cmd.gain_scale * muscles.gain[c](k) * stretch;
-            if (cmd.feedforward.cols() == muscles.pairs()) u += cmd.feedforward(c, k);
+            const double u = reference_pair_torque(muscles, c, k, s.U, s.W, cmd);
             EXPECT_NEAR(out.u(c, k), u, 1e-12 * std::max(1.0, std::abs(u)));
           }
         Eigen::Vector3d ext = Eigen::Vector3d::Zero();
