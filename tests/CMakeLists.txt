@@ -116,6 +116,15 @@ target_compile_definitions(sweep_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_c
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_test saltus_cli)
 
+# --- README examples ------------------------------------------------------------
+# The README's C++ examples, compiled as they are printed and run against the output printed
+# after each (cmake/SaltusReadmeExamples.cmake).
+add_executable(compare_output readme/compare_output.cpp)
+target_link_libraries(compare_output PRIVATE $<BUILD_INTERFACE:saltus_warnings>)
+include(${PROJECT_SOURCE_DIR}/cmake/SaltusReadmeExamples.cmake)
+saltus_readme_examples(README ${PROJECT_SOURCE_DIR}/README.md COMPARE $<TARGET_FILE:compare_output>
+                       LABELS unit)
+
 # --- formatting ---------------------------------------------------------------
 # The sources follow .clang-format: a file that clang-format would change fails this test.
 find_program(SALTUS_CLANG_FORMAT clang-format)
