@@ -44,6 +44,22 @@ TEST(SimulateOptions, SummaryOnlyRunHasTheFullRunsEventsAndExtrema) {
   }
 }
 
+TEST(SimulateOptions, SummaryOnlyContactForceIsTheDynamicsOne) {
+  // Held in the squat (gravity compensation, before the energising at 0.14 s) the contact force is
+  // the weight throughout. A summary-only run takes its peak at the steps' ends, from CVODE's
+  // polynomial rather than from the dynamics: it must be the weight all the same.
+  Scenario sc = paper_impulse_scenario();
+  sc.stop.time = 0.12;
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  const auto r = simulate(sc, summary_only);
+  EXPECT_EQ(r.summary.status, Status::no_liftoff) << r.summary.message;
+  EXPECT_FALSE(r.summary.liftoff_time);
+  const double w = sc.model.weight();
+  EXPECT_NEAR(r.summary.peak_contact_force.z(), w, 1e-9 * w);
+  EXPECT_LT(r.summary.peak_contact_force.head<2>().norm(), 1e-9 * w);
+}
+
 TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
   SimulateOptions summary_only;
   summary_only.trajectory = false;
