@@ -142,14 +142,13 @@ class JumpRun {
   /// In the air: U_, W_ and data_'s attitudes, positions and velocities at y, without the
   /// dynamics.
   void flight_positions(const double* y);
-  /// In contact: the same, with X_1 and V_1 from the pin.
-  void contact_positions(const double* y);
-  /// At the end t_n of CVODE's last step (or its initial time), data_.Gamma1 from the step's
-  /// polynomial: its derivative of the contact impulse, whose rate is Gamma_1 + m g. There the
-  /// polynomial satisfies the ODE, so that derivative is f(t_n, y_n) to the corrector's
-  /// convergence, without the dynamics. False at any other t (a root search inside the step, an
-  /// output time), where the dynamics give Gamma_1.
-  bool contact_force_at_step_end(double t);
+  /// In contact, at the end t_n of CVODE's last step (or its initial time): U_, W_ (X_1 and V_1
+  /// from the pin) and data_'s attitudes, positions and velocities at y, and data_.Gamma1 from
+  /// the step's polynomial: its derivative of the contact impulse, whose rate is Gamma_1 + m g.
+  /// There the polynomial satisfies the ODE, so that derivative is f(t_n, y_n) to the
+  /// corrector's convergence, without the dynamics. False, before any work, at any other t (a
+  /// root search inside the step, an output time), where the dynamics give Gamma_1.
+  bool contact_step_end(double t, const double* y);
   /// U and W from the CVODE state of the current phase, and back (in the air through the CoG;
   /// both use data_).
   void read_state(const double* y, Vec15& U, Vec15& W);
@@ -199,7 +198,7 @@ class JumpRun {
   SUNContext ctx_ = nullptr;
   void* mem_ = nullptr;
   N_Vector y_ = nullptr;
-  N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_force_at_step_end)
+  N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_step_end)
   SUNMatrix jac_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
   long next_output_ = 0;
@@ -271,15 +270,12 @@ void JumpRun::flight_positions(const double* y) {
   place_at_com(y);
 }
 
-void JumpRun::contact_positions(const double* y) {
+bool JumpRun::contact_step_end(double t, const double* y) {
+  double tn = 0;
+  if (CVodeGetCurrentTime(mem_, &tn) != CV_SUCCESS || t != tn) return false;
   get_state(y, U_, W_);
   pin_toe(model_, U_, W_);
   position_kinematics(model_, data_, U_, W_);
-}
-
-bool JumpRun::contact_force_at_step_end(double t) {
-  double tn = 0;
-  if (CVodeGetCurrentTime(mem_, &tn) != CV_SUCCESS || t != tn) return false;
   if (CVodeGetDky(mem_, t, 1, dky_) != CV_SUCCESS) return false;
   data_.Gamma1 = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse) -
                  model_.total_mass() * model_.gravity;
@@ -333,8 +329,7 @@ SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self
   if (run->contact()) {
     // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
-    run->contact_positions(yv);
-    if (!run->contact_force_at_step_end(t) && !run->evaluate(yv)) return 1;
+    if (!run->contact_step_end(t, yv) && !run->evaluate(yv)) return 1;
   } else {
     run->flight_positions(yv);  // in the air every root function needs only these
   }
