@@ -1,7 +1,7 @@
 // The whole paper jump (impulse and pulse, stop.time 0.75 s) through saltus::simulate, at three
-// tolerances (atol = rtol * 1e-2) with BDF and Adams, summary only (as a sweep runs it) and with
-// the 1 ms trajectory, with the exact Jacobian and with difference quotients. Counters: CVODE steps
-// and rhs evaluations of one run.
+// tolerances (atol = rtol * 1e-2) with BDF, Adams, and Adams on the ground with BDF in the air
+// (adams_bdf), summary only (as a sweep runs it) and with the 1 ms trajectory, with the exact
+// Jacobian and with difference quotients. Counters: CVODE steps and rhs evaluations of one run.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -47,11 +47,20 @@ BENCHMARK_CAPTURE(BM_Jump, impulse_adams, false, saltus::IntegratorMethod::adams
     ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
+BENCHMARK_CAPTURE(BM_Jump, impulse_adams_bdf, false, saltus::IntegratorMethod::adams_bdf)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
+    ->Unit(benchmark::kMillisecond)
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 BENCHMARK_CAPTURE(BM_Jump, pulse_bdf, true, saltus::IntegratorMethod::bdf)
     ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
 BENCHMARK_CAPTURE(BM_Jump, pulse_adams, true, saltus::IntegratorMethod::adams)
+    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
+    ->Unit(benchmark::kMillisecond)
+    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
+
+BENCHMARK_CAPTURE(BM_Jump, pulse_adams_bdf, true, saltus::IntegratorMethod::adams_bdf)
     ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});

@@ -148,8 +148,8 @@ int main(int argc, char** argv) {
               *ref.summary.liftoff_time, to_string(ref.summary.status));
 
   std::vector<Row> rows;
-  // saltus: CVODE BDF and Adams.
-  for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams})
+  // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
+  for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams, IntegratorMethod::adams_bdf})
     for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
       const Scenario sc = [&] {
         Scenario s = segment_scenario(rtol);
@@ -169,7 +169,9 @@ int main(int argc, char** argv) {
       }
       Row row;
       row.engine = "saltus";
-      row.setting = method == IntegratorMethod::bdf ? "CVODE BDF" : "CVODE Adams";
+      row.setting = method == IntegratorMethod::bdf     ? "CVODE BDF"
+                    : method == IntegratorMethod::adams ? "CVODE Adams"
+                                                        : "CVODE A/BDF";
       row.tol = rtol;
       row.error = max_error(saltus_grid(model, r), ref_grid);
       row.ms = median(times);
@@ -232,15 +234,17 @@ int main(int argc, char** argv) {
     return v;
   };
   std::printf("\ntime at equal error (log-log interpolation on each Pareto front), ms:\n");
-  std::printf("%10s %12s %12s %12s %14s %18s\n", "error m", "saltus BDF", "saltus Adams",
-              "Simbody RKM", "Simbody CPodes", "Simbody/saltus");
+  std::printf("%10s %12s %12s %12s %12s %14s %18s\n", "error m", "saltus BDF", "saltus Adams",
+              "saltus A/BDF", "Simbody RKM", "Simbody CPodes", "Simbody/saltus");
   for (double err : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
     const double a = time_at_error(pick("CVODE BDF"), err);
     const double b = time_at_error(pick("CVODE Adams"), err);
+    const double h = time_at_error(pick("CVODE A/BDF"), err);
     const double c = time_at_error(pick("RK Merson"), err);
     const double d = time_at_error(pick("CPodes BDF"), err);
-    const double best_sa = std::fmin(a, b), best_sb = std::fmin(c, d);
-    std::printf("%10.0e %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, c, d, best_sb / best_sa);
+    const double best_sa = std::fmin(std::fmin(a, b), h), best_sb = std::fmin(c, d);
+    std::printf("%10.0e %12.3f %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, h, c, d,
+                best_sb / best_sa);
   }
   return 0;
 }

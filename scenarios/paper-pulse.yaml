@@ -19,7 +19,7 @@ stop:
   at: end
   time: 0.75                                  # s
 integrator:
-  method: bdf
+  method: adams_bdf
   rtol: 3.0e-11
   atol: 3.0e-13
   output_step: 0.001                          # s

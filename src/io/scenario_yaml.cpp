@@ -796,7 +796,11 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
 
 void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
   if (auto* x = get(fs, "method"))
-    choice(*x, {{"bdf", IntegratorMethod::bdf}, {"adams", IntegratorMethod::adams}}, integ.method);
+    choice(*x,
+           {{"bdf", IntegratorMethod::bdf},
+            {"adams", IntegratorMethod::adams},
+            {"adams_bdf", IntegratorMethod::adams_bdf}},
+           integ.method);
   if (auto* x = get(fs, "jacobian"))
     choice(*x, {{"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}},
            integ.jacobian);

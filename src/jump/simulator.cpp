@@ -115,7 +115,8 @@ class JumpRun {
     if (jac_) SUNMatDestroy(jac_);
     if (dky_) N_VDestroy(dky_);
     if (y_) N_VDestroy(y_);
-    if (mem_) CVodeFree(&mem_);
+    if (air_mem_ && air_mem_ != ground_mem_) CVodeFree(&air_mem_);
+    if (ground_mem_) CVodeFree(&ground_mem_);
     if (ctx_) SUNContext_Free(&ctx_);
   }
   JumpRun(const JumpRun&) = delete;
@@ -156,6 +157,7 @@ class JumpRun {
   /// The controller command of the segment starting at t (phase, and the pulse if it is on).
   ControllerCommand command(double t) const;
   void init_cvode();
+  void* create_cvode(int lmm);
   void enter_phase(Phase p, double t);
   void collect_stats();
   Event advance(double t_target);
@@ -196,7 +198,9 @@ class JumpRun {
   std::string cvode_message_;
 
   SUNContext ctx_ = nullptr;
-  void* mem_ = nullptr;
+  void* ground_mem_ = nullptr;  ///< CVODE in contact (the squat and the push-off)
+  void* air_mem_ = nullptr;     ///< CVODE in the air: ground_mem_ unless the method is adams_bdf
+  void* mem_ = nullptr;         ///< the phase's: ground_mem_ or air_mem_
   N_Vector y_ = nullptr;
   N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_step_end)
   SUNMatrix jac_ = nullptr;
@@ -399,34 +403,47 @@ void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char*
 void JumpRun::init_cvode() {
   if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
   y_ = N_VNew_Serial(kStates, ctx_);
-  const int lmm = sc_.integrator.method == IntegratorMethod::adams ? CV_ADAMS : CV_BDF;
-  mem_ = CVodeCreate(lmm, ctx_);
-  if (!y_ || !mem_) throw std::runtime_error("CVODE: out of memory");
+  if (!y_) throw std::runtime_error("CVODE: out of memory");
   N_VConst(0.0, y_);
   if (!detail::use_eigen_vector_ops<kStates>(y_))
     throw std::logic_error("CVODE state of the wrong length");
   dky_ = N_VClone(y_);
   if (!dky_) throw std::runtime_error("CVODE: out of memory");
-  auto check = [&](int flag, const char* what) {
-    if (flag != CV_SUCCESS)
-      throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));
-  };
-  check(CVodeInit(mem_, rhs_cb, 0.0, y_), "CVodeInit");
-  check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
-  check(CVodeSetErrHandlerFn(mem_, err_cb, this), "CVodeSetErrHandlerFn");
-  check(CVodeSStolerances(mem_, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
   jac_ = detail::make_dense_matrix<kStates>(ctx_);
   ls_ = detail::make_chain_newton_lu<kStates, kN>(ctx_);
   if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
-  check(CVodeSetLinearSolver(mem_, ls_, jac_), "CVodeSetLinearSolver");
-  if (sc_.integrator.jacobian == JacobianKind::exact) {
+  if (sc_.integrator.jacobian == JacobianKind::exact)
     jws_ = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
-    check(CVodeSetJacFn(mem_, jac_cb), "CVodeSetJacFn");
-  }
-  check(CVodeSetMaxNumSteps(mem_, sc_.integrator.max_steps), "CVodeSetMaxNumSteps");
+  const IntegratorMethod m = sc_.integrator.method;
+  ground_mem_ = create_cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
+  // The air's memory is made at the first lift-off, when the state is at hand.
+  air_mem_ = m == IntegratorMethod::adams_bdf ? nullptr : ground_mem_;
+  mem_ = ground_mem_;
+}
+
+/// A CVODE memory with the method lmm and the scenario's settings, on y_ at t = 0. Both memories
+/// of adams_bdf share the Newton matrix and linear solver: only one integrates at a time, and
+/// CVODE sets the solver up again after every (re)start.
+void* JumpRun::create_cvode(int lmm) {
+  void* mem = CVodeCreate(lmm, ctx_);
+  if (!mem) throw std::runtime_error("CVODE: out of memory");
+  auto check = [&](int flag, const char* what) {
+    if (flag != CV_SUCCESS) {
+      CVodeFree(&mem);
+      throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));
+    }
+  };
+  check(CVodeInit(mem, rhs_cb, 0.0, y_), "CVodeInit");
+  check(CVodeSetUserData(mem, this), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(mem, err_cb, this), "CVodeSetErrHandlerFn");
+  check(CVodeSStolerances(mem, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
+  check(CVodeSetLinearSolver(mem, ls_, jac_), "CVodeSetLinearSolver");
+  if (jws_) check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
+  check(CVodeSetMaxNumSteps(mem, sc_.integrator.max_steps), "CVodeSetMaxNumSteps");
   if (sc_.integrator.max_step > 0)
-    check(CVodeSetMaxStep(mem_, sc_.integrator.max_step), "CVodeSetMaxStep");
-  check(CVodeSetMaxHnilWarns(mem_, -1), "CVodeSetMaxHnilWarns");
+    check(CVodeSetMaxStep(mem, sc_.integrator.max_step), "CVodeSetMaxStep");
+  check(CVodeSetMaxHnilWarns(mem, -1), "CVodeSetMaxHnilWarns");
+  return mem;
 }
 
 void JumpRun::collect_stats() {
@@ -460,6 +477,8 @@ void JumpRun::enter_phase(Phase p, double t) {
   if (contact()) pin_toe(model_, U, W);
   write_state(U, W, y);
   plan_.build(sc_.control.muscles, command(t));
+  if (!contact() && !air_mem_) air_mem_ = create_cvode(CV_BDF);
+  mem_ = contact() ? ground_mem_ : air_mem_;
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
     n_roots_ = contact() ? kRootsContact : kRootsFlight;

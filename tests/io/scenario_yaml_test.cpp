@@ -76,7 +76,7 @@ void expect_paper_common(const Scenario& s) {
   EXPECT_EQ(s.control.muscles.pairs(), 6);
   EXPECT_EQ(s.stop.at, saltus::StopAt::end);
   EXPECT_DOUBLE_EQ(s.stop.time, 0.75);
-  EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::bdf);
+  EXPECT_EQ(s.integrator.method, saltus::IntegratorMethod::adams_bdf);
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 3e-11);
   EXPECT_DOUBLE_EQ(s.integrator.atol, 3e-13);
   EXPECT_DOUBLE_EQ(s.integrator.output_step, 0.001);
@@ -432,7 +432,8 @@ TEST(ScenarioYaml, Choices) {
   expect_single_error("control:\n  flight: air\n", "control.flight", 2, "paper, internal");
   expect_single_error("control: {gravity_compensation: [pinned]}\n", "control.gravity_compensation",
                       1, "pinned, literal, none");
-  expect_single_error("integrator: {method: rk4}\n", "integrator.method", 1, "bdf, adams");
+  expect_single_error("integrator: {method: rk4}\n", "integrator.method", 1,
+                      "bdf, adams, adams_bdf");
   expect_single_error("integrator: {jacobian: ad}\n", "integrator.jacobian", 1,
                       "must be one of exact, difference (got ad)");
 }

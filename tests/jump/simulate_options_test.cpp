@@ -101,5 +101,51 @@ TEST(SimulateOptions, ExactJacobianAndDifferenceQuotientsGiveTheSameJump) {
   }
 }
 
+// adams_bdf is Adams until lift-off and BDF in the air, from the state Adams reached there.
+TEST(SimulateOptions, AdamsBdfIsAdamsOnTheGroundAndBdfInTheAir) {
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  Scenario sc = paper_impulse_scenario();
+  EXPECT_EQ(sc.integrator.method, IntegratorMethod::adams_bdf);  // the default
+  sc.integrator.rtol = 1e-8;
+  sc.integrator.atol = 1e-10;
+  const JumpResult hybrid = simulate(sc, summary_only);
+  sc.integrator.method = IntegratorMethod::adams;
+  const JumpResult adams = simulate(sc, summary_only);
+  sc.integrator.method = IntegratorMethod::bdf;
+  const JumpResult bdf = simulate(sc, summary_only);
+  sc.integrator.rtol = 1e-13;
+  sc.integrator.atol = 1e-15;
+  const JumpResult ref = simulate(sc, summary_only);
+  for (const JumpResult* r : {&hybrid, &adams, &bdf, &ref}) {
+    ASSERT_EQ(r->summary.status, Status::end);
+    ASSERT_TRUE(r->summary.liftoff_time && r->summary.apex_time);
+  }
+  const auto &h = hybrid.summary, &a = adams.summary, &b = bdf.summary;
+  // On the ground the runs are one computation.
+  EXPECT_EQ(*h.liftoff_time, *a.liftoff_time);
+  for (Phase p : {Phase::squat, Phase::liftoff}) {
+    const auto i = static_cast<std::size_t>(p);
+    EXPECT_EQ(h.phase_stats[i].steps, a.phase_stats[i].steps) << to_string(p);
+    EXPECT_EQ(h.phase_stats[i].rhs_evals, a.phase_stats[i].rhs_evals) << to_string(p);
+  }
+  // In the air BDF takes its own steps, far fewer than Adams (the light foot's feedback is stiff),
+  // and about as many as the BDF run, which started the flight from a slightly different state.
+  const auto air = static_cast<std::size_t>(Phase::airborne);
+  EXPECT_LT(h.phase_stats[air].steps, a.phase_stats[air].steps * 3 / 4);
+  EXPECT_NEAR(static_cast<double>(h.phase_stats[air].steps),
+              static_cast<double>(b.phase_stats[air].steps),
+              0.05 * static_cast<double>(b.phase_stats[air].steps));
+  // Fewer steps than either method throughout, and no less accurate than BDF.
+  EXPECT_LT(h.stats.steps, b.stats.steps);
+  EXPECT_LT(h.stats.steps, a.stats.steps);
+  const auto err = [&](const Summary& s) {
+    return std::abs(*s.liftoff_time - *ref.summary.liftoff_time);
+  };
+  EXPECT_LT(err(h), err(b));
+  EXPECT_NEAR(*h.apex_time, *ref.summary.apex_time, 1e-7);
+  EXPECT_NEAR(h.com_apex, ref.summary.com_apex, 1e-8);
+}
+
 }  // namespace
 }  // namespace saltus

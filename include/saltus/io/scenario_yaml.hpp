@@ -34,7 +34,7 @@
 ///   friction: {mu: 0.8}                # (0, 100]; absent = unbounded friction
 ///   fall: {com_below: 0.35, trunk_below: 0.25}   # m, finite
 ///   stop: {at: end|apex, time: 0.75}   # s, (0, 1000]
-///   integrator: {method: bdf|adams, rtol: 3e-11, atol: 3e-13, output_step: 0.001,
+///   integrator: {method: bdf|adams|adams_bdf, rtol: 3e-11, atol: 3e-13, output_step: 0.001,
 ///                max_steps: 100000, max_step: 0}
 ///     # rtol [1e-14, 1e-2], atol [1e-16, 1], output_step s (0, 1], max_steps an integer in
 ///     # [10, 1e8], max_step s >= 0 (0 = no limit)

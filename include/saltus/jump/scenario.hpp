@@ -36,7 +36,12 @@ enum class EnergiseType {
 
 enum class StopAt { apex, end };
 
-enum class IntegratorMethod { bdf, adams };
+/// CVODE's linear multistep method.
+enum class IntegratorMethod {
+  bdf,        ///< backward differentiation formulas throughout
+  adams,      ///< Adams-Moulton throughout
+  adams_bdf,  ///< Adams-Moulton on the ground (squat and push-off), BDF in the air
+};
 
 /// The Jacobian CVODE's Newton iteration uses.
 enum class JacobianKind {
@@ -94,7 +99,7 @@ struct StopSpec {
 };
 
 struct IntegratorSpec {
-  IntegratorMethod method = IntegratorMethod::bdf;
+  IntegratorMethod method = IntegratorMethod::adams_bdf;
   JacobianKind jacobian = JacobianKind::exact;
   double rtol = 3e-11;  ///< gives 1e-8 relative accuracy on the paper runs (states and events)
   double atol = 3e-13;
