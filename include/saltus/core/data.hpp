@@ -33,11 +33,11 @@ using BodyForces = Eigen::Matrix<Scalar, 3, N>;
 namespace detail {
 /// f(std::integral_constant<int, i>()) for i = B, ..., E - 1, expanded at compile time.
 template <int B, typename F, int... I>
-SALTUS_ALWAYS_INLINE void unroll_sequence(F& f, std::integer_sequence<int, I...>) {
+EIGEN_STRONG_INLINE void unroll_sequence(F& f, std::integer_sequence<int, I...>) {
   (f(std::integral_constant<int, B + I>()), ...);
 }
 template <int B, int E, typename F>
-SALTUS_ALWAYS_INLINE void unroll(F&& f) {
+EIGEN_STRONG_INLINE void unroll(F&& f) {
   if constexpr (E > B) unroll_sequence<B>(f, std::make_integer_sequence<int, E - B>());
 }
 
@@ -73,7 +73,7 @@ class ChainLLT : public Eigen::LLT<MatrixType, Eigen::Lower> {
 
   /// Overwrites y with L'^-1 y (after factorize_forward: the solution of S x = b).
   template <typename DY>
-  SALTUS_FLATTEN void backward(Eigen::MatrixBase<DY>& y) const {
+  void backward(Eigen::MatrixBase<DY>& y) const {
     const MatrixType& L = this->m_matrix;
     if constexpr (std::is_floating_point_v<Scalar>) {
       unroll<0, kSize>([&](auto R) {
@@ -107,7 +107,8 @@ class ChainLLT : public Eigen::LLT<MatrixType, Eigen::Lower> {
   /// pivot costs one division on the critical path and the square roots of the LLT factor
   /// L = G D^-1/2 are off it. Sums run from the oldest column to the newest.
   template <typename DB>
-  SALTUS_FLATTEN void factorize_forward_unrolled(const MatrixType& S, Eigen::MatrixBase<DB>& b) {
+  EIGEN_STRONG_INLINE void factorize_forward_unrolled(const MatrixType& S,
+                                                      Eigen::MatrixBase<DB>& b) {
     using std::sqrt;
     MatrixType& L = this->m_matrix;
     MatrixType G;  // lower triangle: G; strictly upper: U(k, i) = G(i, k) / D_k

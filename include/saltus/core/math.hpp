@@ -7,16 +7,6 @@
 #include <cstdint>
 #include <cstring>
 
-/// Inlining the compiler must do: the small loops unrolled at compile time and the fixed-size
-/// factorisations, whose calls GCC would otherwise leave out of line by its size limits.
-#if defined(__GNUC__)
-#define SALTUS_ALWAYS_INLINE __attribute__((always_inline)) inline
-#define SALTUS_FLATTEN __attribute__((flatten))
-#else
-#define SALTUS_ALWAYS_INLINE inline
-#define SALTUS_FLATTEN
-#endif
-
 namespace saltus {
 
 template <typename Scalar>
