@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "saltus/jump/simulator.hpp"
 
@@ -38,32 +40,22 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
 }
 
 // Arguments: -log10(rtol); 1 to keep the trajectory; 1 for the exact (AD) Jacobian, 0 for
-// CVODE's difference quotients.
-BENCHMARK_CAPTURE(BM_Jump, impulse_bdf, false, saltus::IntegratorMethod::bdf)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
-BENCHMARK_CAPTURE(BM_Jump, impulse_adams, false, saltus::IntegratorMethod::adams)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
-BENCHMARK_CAPTURE(BM_Jump, impulse_adams_bdf, false, saltus::IntegratorMethod::adams_bdf)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
-BENCHMARK_CAPTURE(BM_Jump, pulse_bdf, true, saltus::IntegratorMethod::bdf)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
-BENCHMARK_CAPTURE(BM_Jump, pulse_adams, true, saltus::IntegratorMethod::adams)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
-
-BENCHMARK_CAPTURE(BM_Jump, pulse_adams_bdf, true, saltus::IntegratorMethod::adams_bdf)
-    ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
-    ->Unit(benchmark::kMillisecond)
-    ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
+// CVODE's difference quotients. Names: BM_Jump/<scenario>_<method>/<arguments>.
+const bool kRegistered = [] {
+  const std::pair<const char*, saltus::IntegratorMethod> methods[] = {
+      {"bdf", saltus::IntegratorMethod::bdf},
+      {"adams", saltus::IntegratorMethod::adams},
+      {"adams_bdf", saltus::IntegratorMethod::adams_bdf}};
+  for (const bool pulse : {false, true})
+    for (const auto& [name, method] : methods)
+      benchmark::RegisterBenchmark(
+          (std::string("BM_Jump/") + (pulse ? "pulse_" : "impulse_") + name).c_str(),
+          [pulse, method = method](benchmark::State& state) { BM_Jump(state, pulse, method); })
+          ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
+          ->Unit(benchmark::kMillisecond)
+          ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
+  return true;
+}();
 
 }  // namespace
 
