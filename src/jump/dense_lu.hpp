@@ -204,6 +204,27 @@ Content& lu_content(SUNLinearSolver S) {
 template <int Size>
 using DenseMap = Eigen::Map<Eigen::Matrix<double, Size, Size>>;
 
+/// The dense SUNMatrix operations CVODE calls at every Newton setup (copy, M = c M + I) and per
+/// Jacobian (zero), at a fixed size and compiled for the CPU they run on (SALTUS_DISPATCH).
+template <int Size>
+struct DenseMatrixOps {
+  SALTUS_DISPATCH static int zero(SUNMatrix a) {
+    DenseMap<Size>(SUNDenseMatrix_Data(a)).setZero();
+    return 0;
+  }
+  SALTUS_DISPATCH static int copy(SUNMatrix a, SUNMatrix b) {  // b = a
+    if (SUNDenseMatrix_Rows(b) != Size || SUNDenseMatrix_Columns(b) != Size) return 1;
+    DenseMap<Size>(SUNDenseMatrix_Data(b)) = DenseMap<Size>(SUNDenseMatrix_Data(a));
+    return 0;
+  }
+  SALTUS_DISPATCH static int scaleaddi(realtype c, SUNMatrix a) {  // a = c a + I
+    DenseMap<Size> m(SUNDenseMatrix_Data(a));
+    m *= c;
+    m.diagonal().array() += 1.0;
+    return 0;
+  }
+};
+
 /// A Size x Size dense SUNMatrix whose copy, scale-add-identity, zero and clone run in Eigen;
 /// nullptr when out of memory. Destroy with SUNMatDestroy.
 template <int Size>
@@ -211,21 +232,9 @@ SUNMatrix make_dense_matrix(SUNContext ctx) {
   SUNMatrix A = SUNDenseMatrix(Size, Size, ctx);
   if (!A) return nullptr;
   A->ops->clone = [](SUNMatrix a) { return make_dense_matrix<Size>(a->sunctx); };
-  A->ops->zero = [](SUNMatrix a) {
-    DenseMap<Size>(SUNDenseMatrix_Data(a)).setZero();
-    return 0;
-  };
-  A->ops->copy = [](SUNMatrix a, SUNMatrix b) {  // b = a
-    if (SUNDenseMatrix_Rows(b) != Size || SUNDenseMatrix_Columns(b) != Size) return 1;
-    DenseMap<Size>(SUNDenseMatrix_Data(b)) = DenseMap<Size>(SUNDenseMatrix_Data(a));
-    return 0;
-  };
-  A->ops->scaleaddi = [](realtype c, SUNMatrix a) {  // a = c a + I
-    DenseMap<Size> m(SUNDenseMatrix_Data(a));
-    m *= c;
-    m.diagonal().array() += 1.0;
-    return 0;
-  };
+  A->ops->zero = DenseMatrixOps<Size>::zero;
+  A->ops->copy = DenseMatrixOps<Size>::copy;
+  A->ops->scaleaddi = DenseMatrixOps<Size>::scaleaddi;
   return A;
 }
 
