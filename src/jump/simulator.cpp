@@ -90,6 +90,59 @@ constexpr double kFrictionWindow = 0.05;
 /// |cos(roll)| below this ends the run: the angle rates blow up at roll = +-pi/2.
 constexpr double kMinRegularity = 1e-2;
 
+}  // namespace
+
+/// What a run integrates with, owned by a Simulator and kept between its runs: the SUNDIALS
+/// context, the state and derivative vectors, the Newton matrix and its solver (shared by the
+/// two methods' memories: one integrates at a time, and CVODE sets the solver up again after
+/// every (re)start), a CVODE memory of each method, made at its first use, and the exact
+/// Jacobian's AD workspace. A run gives each memory its own settings and restarts it.
+struct Simulator::Workspace {
+  Workspace() {
+    try {
+      if (SUNContext_Create(nullptr, &ctx) != 0)
+        throw std::runtime_error("SUNContext_Create failed");
+      y = N_VNew_Serial(kStates, ctx);
+      if (!y) throw std::runtime_error("CVODE: out of memory");
+      N_VConst(0.0, y);
+      if (!detail::use_eigen_vector_ops<kStates>(y))
+        throw std::logic_error("CVODE state of the wrong length");
+      dky = N_VClone(y);
+      if (!dky) throw std::runtime_error("CVODE: out of memory");
+      jac = detail::make_dense_matrix<kStates>(ctx);
+      ls = detail::make_chain_newton_lu<kStates, kN>(ctx);
+      if (!jac || !ls) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
+    } catch (...) {
+      release();
+      throw;
+    }
+  }
+  ~Workspace() { release(); }
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
+
+  void release() {
+    if (bdf) CVodeFree(&bdf);
+    if (adams) CVodeFree(&adams);
+    if (ls) SUNLinSolFree(ls);
+    if (jac) SUNMatDestroy(jac);
+    if (dky) N_VDestroy(dky);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  N_Vector dky = nullptr;
+  SUNMatrix jac = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* adams = nullptr;
+  void* bdf = nullptr;
+  std::unique_ptr<ClosedLoopJacobianWorkspace<kN>> jws;
+};
+
+namespace {
+
 /// The name of a CVODE return flag (CVodeGetReturnFlagName allocates it; the caller frees).
 std::string flag_name(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -103,22 +156,13 @@ enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
 
 class JumpRun {
  public:
-  JumpRun(const Scenario& sc, const SimulateOptions& opts)
-      : sc_(sc), opts_(opts), model_(sc.model), data_(model_) {
+  JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws)
+      : sc_(sc), opts_(opts), model_(sc.model), data_(model_), ws_(ws) {
     result_.warnings = validate(sc_);
     for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
     weight_ = model_.weight();
   }
 
-  ~JumpRun() {
-    if (ls_) SUNLinSolFree(ls_);
-    if (jac_) SUNMatDestroy(jac_);
-    if (dky_) N_VDestroy(dky_);
-    if (y_) N_VDestroy(y_);
-    if (air_mem_ && air_mem_ != ground_mem_) CVodeFree(&air_mem_);
-    if (ground_mem_) CVodeFree(&ground_mem_);
-    if (ctx_) SUNContext_Free(&ctx_);
-  }
   JumpRun(const JumpRun&) = delete;
   JumpRun& operator=(const JumpRun&) = delete;
 
@@ -157,7 +201,9 @@ class JumpRun {
   /// The controller command of the segment starting at t (phase, and the pulse if it is on).
   ControllerCommand command(double t) const;
   void init_cvode();
-  void* create_cvode(int lmm);
+  /// The workspace's CVODE memory of method lmm (made at its first use) with this run's
+  /// settings; the phases (re)start it.
+  void* cvode(int lmm);
   void enter_phase(Phase p, double t);
   void collect_stats();
   Event advance(double t_target);
@@ -185,8 +231,10 @@ class JumpRun {
   ControllerPlan plan_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   std::array<Eigen::Matrix4d, 3> E4inv_;
-  /// The exact Jacobian's AD workspace and result (integrator.jacobian = exact).
-  std::unique_ptr<ClosedLoopJacobianWorkspace<kN>> jws_;
+  Simulator::Workspace& ws_;
+  /// The exact Jacobian's AD workspace (the workspace's; null unless integrator.jacobian =
+  /// exact) and result.
+  ClosedLoopJacobianWorkspace<kN>* jws_ = nullptr;
   ClosedLoopJacobian<kN> jac_closed_loop_;
   double weight_ = 0;
 
@@ -197,14 +245,12 @@ class JumpRun {
   bool stop_requested_ = false;
   std::string cvode_message_;
 
-  SUNContext ctx_ = nullptr;
+  // The workspace's (see Simulator::Workspace).
   void* ground_mem_ = nullptr;  ///< CVODE in contact (the squat and the push-off)
   void* air_mem_ = nullptr;     ///< CVODE in the air: ground_mem_ unless the method is adams_bdf
   void* mem_ = nullptr;         ///< the phase's: ground_mem_ or air_mem_
   N_Vector y_ = nullptr;
   N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_step_end)
-  SUNMatrix jac_ = nullptr;
-  SUNLinearSolver ls_ = nullptr;
   long next_output_ = 0;
 
   JumpResult result_;
@@ -401,48 +447,49 @@ void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char*
 }
 
 void JumpRun::init_cvode() {
-  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
-  y_ = N_VNew_Serial(kStates, ctx_);
-  if (!y_) throw std::runtime_error("CVODE: out of memory");
+  y_ = ws_.y;
+  dky_ = ws_.dky;
   N_VConst(0.0, y_);
-  if (!detail::use_eigen_vector_ops<kStates>(y_))
-    throw std::logic_error("CVODE state of the wrong length");
-  dky_ = N_VClone(y_);
-  if (!dky_) throw std::runtime_error("CVODE: out of memory");
-  jac_ = detail::make_dense_matrix<kStates>(ctx_);
-  ls_ = detail::make_chain_newton_lu<kStates, kN>(ctx_);
-  if (!jac_ || !ls_) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
-  if (sc_.integrator.jacobian == JacobianKind::exact)
-    jws_ = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
+  if (sc_.integrator.jacobian == JacobianKind::exact) {
+    if (ws_.jws)
+      ws_.jws->set_model(model_);
+    else
+      ws_.jws = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
+    jws_ = ws_.jws.get();
+  }
   const IntegratorMethod m = sc_.integrator.method;
-  ground_mem_ = create_cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
-  // The air's memory is made at the first lift-off, when the state is at hand.
+  ground_mem_ = cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
+  // The air's memory is set up at the first lift-off.
   air_mem_ = m == IntegratorMethod::adams_bdf ? nullptr : ground_mem_;
   mem_ = ground_mem_;
 }
 
-/// A CVODE memory with the method lmm and the scenario's settings, on y_ at t = 0. Both memories
-/// of adams_bdf share the Newton matrix and linear solver: only one integrates at a time, and
-/// CVODE sets the solver up again after every (re)start.
-void* JumpRun::create_cvode(int lmm) {
-  void* mem = CVodeCreate(lmm, ctx_);
-  if (!mem) throw std::runtime_error("CVODE: out of memory");
+void* JumpRun::cvode(int lmm) {
+  void*& mem = lmm == CV_BDF ? ws_.bdf : ws_.adams;
   auto check = [&](int flag, const char* what) {
-    if (flag != CV_SUCCESS) {
-      CVodeFree(&mem);
+    if (flag != CV_SUCCESS)
       throw std::runtime_error(std::string("CVODE ") + what + ": " + flag_name(flag));
-    }
   };
-  check(CVodeInit(mem, rhs_cb, 0.0, y_), "CVodeInit");
+  if (!mem) {
+    void* made = CVodeCreate(lmm, ws_.ctx);
+    if (!made) throw std::runtime_error("CVODE: out of memory");
+    int flag = CVodeInit(made, rhs_cb, 0.0, y_);
+    if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(made, ws_.ls, ws_.jac);
+    if (flag == CV_SUCCESS) flag = CVodeSetMaxHnilWarns(made, -1);
+    if (flag != CV_SUCCESS) {
+      CVodeFree(&made);
+      check(flag, "set-up");
+    }
+    mem = made;
+  }
   check(CVodeSetUserData(mem, this), "CVodeSetUserData");
   check(CVodeSetErrHandlerFn(mem, err_cb, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(mem, sc_.integrator.rtol, sc_.integrator.atol), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(mem, ls_, jac_), "CVodeSetLinearSolver");
-  if (jws_) check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
+  // Without a function CVODE's difference quotients.
+  check(CVodeSetJacFn(mem, jws_ ? jac_cb : nullptr), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(mem, sc_.integrator.max_steps), "CVodeSetMaxNumSteps");
-  if (sc_.integrator.max_step > 0)
-    check(CVodeSetMaxStep(mem, sc_.integrator.max_step), "CVodeSetMaxStep");
-  check(CVodeSetMaxHnilWarns(mem, -1), "CVodeSetMaxHnilWarns");
+  // 0: no bound.
+  check(CVodeSetMaxStep(mem, sc_.integrator.max_step), "CVodeSetMaxStep");
   return mem;
 }
 
@@ -477,7 +524,7 @@ void JumpRun::enter_phase(Phase p, double t) {
   if (contact()) pin_toe(model_, U, W);
   write_state(U, W, y);
   plan_.build(sc_.control.muscles, command(t));
-  if (!contact() && !air_mem_) air_mem_ = create_cvode(CV_BDF);
+  if (!contact() && !air_mem_) air_mem_ = cvode(CV_BDF);
   mem_ = contact() ? ground_mem_ : air_mem_;
   int flag = CVodeReInit(mem_, t, y_);
   if (flag == CV_SUCCESS) {
@@ -822,9 +869,20 @@ std::vector<std::string> validate(const Scenario& sc) {
   return warnings;
 }
 
-JumpResult simulate(const Scenario& scenario, const SimulateOptions& options) {
-  JumpRun run(scenario, options);
+Simulator::Simulator() : ws_(std::make_unique<Workspace>()) {}
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+JumpResult Simulator::simulate(const Scenario& scenario, const SimulateOptions& options) {
+  if (!ws_) throw std::logic_error("saltus::Simulator used after a move");
+  JumpRun run(scenario, options, *ws_);
   return run.run();
+}
+
+JumpResult simulate(const Scenario& scenario, const SimulateOptions& options) {
+  Simulator simulator;
+  return simulator.simulate(scenario, options);
 }
 
 }  // namespace saltus

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <system_error>
@@ -166,12 +167,15 @@ class PointTree {
   YAML::Node root_;
 };
 
-SweepRow run_point(const Scenario& sc) {
+/// Runs sc on the worker's simulator, made at its first point and made anew after a run that
+/// threw.
+SweepRow run_point(std::unique_ptr<Simulator>& simulator, const Scenario& sc) {
   SweepRow row;
   try {
     SimulateOptions opts;
     opts.trajectory = false;  // a row needs the summary only
-    const JumpResult r = simulate(sc, opts);
+    if (!simulator) simulator = std::make_unique<Simulator>();
+    const JumpResult r = simulator->simulate(sc, opts);
     const auto& s = r.summary;
     row.status = to_string(s.status);
     row.message = s.message;
@@ -182,9 +186,11 @@ SweepRow run_point(const Scenario& sc) {
     row.peak_contact_force_x = s.peak_contact_force.x();
     row.peak_contact_force_z = s.peak_contact_force.z();
   } catch (const std::exception& e) {
+    simulator.reset();
     row.status = to_string(Status::error);
     row.message = e.what();
   } catch (...) {
+    simulator.reset();
     row.status = to_string(Status::error);
     row.message = "unknown exception";
   }
@@ -193,7 +199,8 @@ SweepRow run_point(const Scenario& sc) {
 
 /// The scenario of point k (the tree with the point's values set), checked, then run. A point
 /// whose scenario is not valid is a row with status "invalid" and the errors.
-SweepRow build_and_run_point(PointTree& tree, const std::string& scenario_file, std::size_t k) {
+SweepRow build_and_run_point(PointTree& tree, std::unique_ptr<Simulator>& simulator,
+                             const std::string& scenario_file, std::size_t k) {
   SweepRow row;
   std::string errors;
   Scenario sc;
@@ -212,7 +219,7 @@ SweepRow build_and_run_point(PointTree& tree, const std::string& scenario_file, 
     row.message = errors;
     return row;
   }
-  return run_point(sc);
+  return run_point(simulator, sc);
 }
 
 std::string csv_quote(const std::string& s) {
@@ -323,12 +330,13 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   std::mutex mu;
   std::condition_variable cv;
   auto worker = [&](PointTree& tree) {
+    std::unique_ptr<Simulator> simulator;  // one workspace for all the worker's points
     while (true) {
       const std::size_t k = next.fetch_add(1);
       if (k >= total) return;
       // Each worker sets, checks and runs its own points, on its own tree, and writes only its
       // own rows.
-      SweepRow r = build_and_run_point(tree, scenario_file, k);
+      SweepRow r = build_and_run_point(tree, simulator, scenario_file, k);
       r.values = grid_values(axes, k);
       result.rows[k] = std::move(r);
       {

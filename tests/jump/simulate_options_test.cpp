@@ -147,5 +147,96 @@ TEST(SimulateOptions, AdamsBdfIsAdamsOnTheGroundAndBdfInTheAir) {
   EXPECT_NEAR(h.com_apex, ref.summary.com_apex, 1e-8);
 }
 
+void expect_same_phase_stats(const PhaseStats& a, const PhaseStats& b) {
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.rhs_evals, b.rhs_evals);
+  EXPECT_EQ(a.root_evals, b.root_evals);
+  EXPECT_EQ(a.jac_evals, b.jac_evals);
+  EXPECT_EQ(a.error_test_failures, b.error_test_failures);
+  EXPECT_EQ(a.nonlinear_failures, b.nonlinear_failures);
+}
+
+/// Two results are one computation: every summary value, statistic and sample equal.
+void expect_identical(const JumpResult& a, const JumpResult& b) {
+  const Summary &x = a.summary, &y = b.summary;
+  EXPECT_EQ(x.status, y.status);
+  EXPECT_EQ(x.message, y.message);
+  EXPECT_EQ(x.energise_time, y.energise_time);
+  EXPECT_EQ(x.liftoff_time, y.liftoff_time);
+  EXPECT_EQ(x.apex_time, y.apex_time);
+  EXPECT_EQ(x.final_time, y.final_time);
+  EXPECT_EQ(x.foot_rise, y.foot_rise);
+  EXPECT_EQ(x.com_apex, y.com_apex);
+  EXPECT_EQ(x.com_takeoff_velocity, y.com_takeoff_velocity);
+  EXPECT_EQ(x.peak_contact_force, y.peak_contact_force);
+  EXPECT_EQ(x.max_friction_ratio, y.max_friction_ratio);
+  EXPECT_EQ(x.contact_impulse_z, y.contact_impulse_z);
+  EXPECT_EQ(x.momentum_gain_z, y.momentum_gain_z);
+  for (std::size_t p = 0; p < x.phase_stats.size(); ++p)
+    expect_same_phase_stats(x.phase_stats[p], y.phase_stats[p]);
+  expect_same_phase_stats(x.stats, y.stats);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    const Sample &s = a.trajectory[k], &r = b.trajectory[k];
+    ASSERT_TRUE(s.t == r.t && s.phase == r.phase && s.U == r.U && s.W == r.W &&
+                s.gamma1 == r.gamma1 && s.work == r.work)
+        << "sample " << k << " at t = " << s.t;
+  }
+}
+
+// A Simulator keeps its CVODE memories, Newton matrix and AD workspace between runs and sets them
+// up again for each: whatever ran before, a run is the fresh simulate() of its scenario. The
+// sequence changes everything a run sets: method, Jacobian, tolerances, step bounds, model,
+// energising, trajectory or not, and a run that fails in CVODE.
+TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  auto loose = [](Scenario sc) {
+    sc.integrator.rtol = 1e-8;
+    sc.integrator.atol = 1e-10;
+    return sc;
+  };
+  std::vector<std::pair<Scenario, SimulateOptions>> runs;
+  runs.emplace_back(loose(paper_impulse_scenario()), summary_only);
+  {
+    Scenario sc = loose(paper_pulse_scenario());
+    sc.integrator.method = IntegratorMethod::bdf;
+    runs.emplace_back(sc, summary_only);
+  }
+  {
+    Scenario sc = loose(paper_impulse_scenario());
+    sc.integrator.method = IntegratorMethod::adams;
+    sc.integrator.jacobian = JacobianKind::difference;
+    sc.integrator.max_step = 2e-3;
+    runs.emplace_back(sc, summary_only);
+  }
+  {
+    Scenario sc = loose(paper_impulse_scenario());
+    sc.integrator.max_steps = 40;  // CVODE gives up in the push-off
+    runs.emplace_back(sc, summary_only);
+  }
+  {
+    Scenario sc = loose(paper_impulse_scenario());
+    sc.model.bodies[3].mass *= 1.1;
+    sc.energise.values(2) = 3.3;
+    runs.emplace_back(sc, SimulateOptions{});
+  }
+  runs.emplace_back(paper_impulse_scenario(), summary_only);
+
+  Simulator simulator;
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      SCOPED_TRACE("pass " + std::to_string(pass) + ", run " + std::to_string(k));
+      const auto& [sc, opts] = runs[k];
+      const JumpResult reused = simulator.simulate(sc, opts);
+      const JumpResult fresh = simulate(sc, opts);
+      expect_identical(reused, fresh);
+    }
+  // The sequence is what it says: the failing run fails, the others jump.
+  EXPECT_EQ(simulate(runs[3].first, summary_only).summary.status, Status::error);
+  for (std::size_t k : {0, 1, 2, 4, 5})
+    EXPECT_EQ(simulate(runs[k].first, summary_only).summary.status, Status::end) << k;
+}
+
 }  // namespace
 }  // namespace saltus

@@ -3,6 +3,7 @@
 /// until the vertical contact force reaches zero) -> airborne -> stop at apex or end time.
 /// Integrated with SUNDIALS CVODE, with root finding for every event.
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,6 +31,28 @@ struct SimulateOptions {
   /// summary's extrema (foot rise, CoG apex, peak contact force, friction ratio) are taken over
   /// the integrator's steps and root searches instead of the output samples.
   bool trajectory = true;
+};
+
+/// Runs jumps one after another on one integrator workspace: the SUNDIALS context, the CVODE
+/// memories, the Newton matrix and its solver are made once, at construction and at their first
+/// use, and each run sets them up again with its own scenario's settings. A run's result is
+/// simulate()'s for the same scenario and options, bit for bit, whatever ran before it. For
+/// parameter studies and optimisation loops, which run many jumps on a thread: the set-up is
+/// about 2 % of a jump at rtol 1e-8. Not thread-safe; one Simulator per thread.
+class Simulator {
+ public:
+  Simulator();
+  ~Simulator();
+  Simulator(Simulator&&) noexcept;
+  Simulator& operator=(Simulator&&) noexcept;
+
+  /// As saltus::simulate(scenario, options).
+  JumpResult simulate(const Scenario& scenario, const SimulateOptions& options = {});
+
+  struct Workspace;
+
+ private:
+  std::unique_ptr<Workspace> ws_;
 };
 
 /// Runs one jump. Integration failures do not throw: they end the run with Status::error and a
