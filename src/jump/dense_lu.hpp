@@ -13,7 +13,10 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <new>
 #include <utility>
 
@@ -132,21 +135,28 @@ struct ChainNewtonLuContent {
   DenseLuContent<Size> full;
   sunindextype last_flag = 0;
 
-  static bool has_structure(const Eigen::Map<const Full>& M) {
-    if constexpr (P > 0)
-      if ((M.template topRightCorner<C, P>().array() != 0.0).any()) return false;
-    for (int i = 0; i < B; ++i)
-      for (int j = 0; j < B; ++j)
-        if (i != j && ((M.template block<3, 3>(3 * i, 3 * j).array() != 0.0).any() ||
-                       (M.template block<3, 3>(3 * i, K + 3 * j).array() != 0.0).any()))
-          return false;
-    return true;
+  /// Whether the zeros are there: the bits of every entry that must be zero, sign aside, OR-ed
+  /// together (a NaN there is not a zero). Column by column over contiguous runs, which
+  /// vectorises; Eigen's any() over the blocks tests entry by entry.
+  static bool has_structure(const double* M) {
+    std::uint64_t bits = 0;
+    auto add = [&](int col, int row0, int rows) {
+      const double* x = M + static_cast<std::ptrdiff_t>(col) * Size + row0;
+      for (int r = 0; r < rows; ++r) bits |= std::bit_cast<std::uint64_t>(x[r]);
+    };
+    for (int c = C; c < Size; ++c) add(c, 0, C);  // nothing depends on the passive states
+    for (int c = 0; c < C; ++c) {  // the angles' rates: their own body's angles and rates only
+      const int j = (c % K) / 3;
+      add(c, 0, 3 * j);
+      add(c, 3 * j + 3, K - 3 * j - 3);
+    }
+    return (bits << 1) == 0;
   }
 
   /// Factors M; 0, or SUNLS_LUFACT_FAIL for a singular or non-finite pivot.
   SALTUS_DISPATCH sunindextype factor(const double* data) {
     const Eigen::Map<const Full> M(data);
-    structured = has_structure(M);
+    structured = has_structure(data);
     if (!structured) return full.factor(data);
     for (int i = 0; i < B; ++i) {
       const Eigen::Matrix3d D = M.template block<3, 3>(3 * i, 3 * i);

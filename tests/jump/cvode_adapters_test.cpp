@@ -194,16 +194,22 @@ TEST(CvodeAdaptersChain, SolvesWithAndWithoutTheStructure) {
         structured.block<3, 3>(3 * i, 3 * j).setZero();
         structured.block<3, 3>(3 * i, kK + 3 * j).setZero();
       }
-  Mat broken_a = structured, broken_p = structured;
+  Mat broken_a = structured, broken_p = structured, signed_zeros = structured;
+  Mat broken_b = structured;
   broken_a(1, kK + 5) = 0.3;        // an angle row reading another body's rate
+  broken_b(7, 1) = 0.4;             // ... and one reading an earlier body's angle
   broken_p(kK + 2, kC + 1) = -0.2;  // a rate row reading a passive state
+  signed_zeros(0, 4) = -0.0;        // -gamma times a zero: still a zero
+  signed_zeros(kK + 1, kC + 2) = -0.0;
   struct Case {
     const char* name;
     Mat matrix;
     bool structured;
   };
-  for (const Case& c : {Case{"structured", structured, true}, Case{"angle row", broken_a, false},
-                        Case{"passive column", broken_p, false}, Case{"dense", m, false}}) {
+  for (const Case& c :
+       {Case{"structured", structured, true}, Case{"-0", signed_zeros, true},
+        Case{"angle row", broken_a, false}, Case{"angle row, below", broken_b, false},
+        Case{"passive column", broken_p, false}, Case{"dense", m, false}}) {
     Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = c.matrix;
     ASSERT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS) << c.name;
     EXPECT_EQ(lu_content<Content>(S).structured, c.structured) << c.name;
@@ -233,6 +239,12 @@ TEST(CvodeAdaptersChain, SolvesWithAndWithoutTheStructure) {
     Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = *bad;
     EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_LUFACT_FAIL);
   }
+  // A NaN where a zero belongs is not a zero: the whole matrix is factored, and fails.
+  Mat nan_zero = structured;
+  nan_zero(2, kK + 7) = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Map<Mat>(SUNDenseMatrix_Data(A)) = nan_zero;
+  EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_LUFACT_FAIL);
+  EXPECT_FALSE(lu_content<Content>(S).structured);
   // FixedLu on its own: a permuted matrix needs the pivoting.
   FixedLu<4> lu;
   lu.lu << 0, 2, 1, 0,  //
