@@ -1,7 +1,9 @@
 // The whole paper jump (impulse and pulse, stop.time 0.75 s) through saltus::simulate, at three
 // tolerances (atol = rtol * 1e-2) with BDF, Adams, and Adams on the ground with BDF in the air
 // (adams_bdf), summary only (as a sweep runs it) and with the 1 ms trajectory, with the exact
-// Jacobian and with difference quotients. Counters: CVODE steps and rhs evaluations of one run.
+// Jacobian and with difference quotients; and BM_JumpSimulator, the default method's summary-only
+// runs on one kept saltus::Simulator (as a sweep's worker runs them). Counters: CVODE steps and
+// rhs evaluations of one run.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -12,7 +14,7 @@
 
 namespace {
 
-void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod method) {
+void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod method, bool kept) {
   saltus::Scenario sc = pulse ? saltus::paper_pulse_scenario() : saltus::paper_impulse_scenario();
   sc.stop.time = 0.75;
   const double rtol = state.range(0) == 6 ? 1e-6 : state.range(0) == 8 ? 1e-8 : 1e-10;
@@ -24,8 +26,9 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   sc.integrator.jacobian =
       state.range(2) != 0 ? saltus::JacobianKind::exact : saltus::JacobianKind::difference;
   saltus::PhaseStats stats;
+  saltus::Simulator simulator;
   for (auto _ : state) {
-    saltus::JumpResult r = saltus::simulate(sc, opts);
+    saltus::JumpResult r = kept ? simulator.simulate(sc, opts) : saltus::simulate(sc, opts);
     if (r.summary.status == saltus::Status::error) {
       state.SkipWithError(r.summary.message.c_str());
       break;
@@ -50,10 +53,21 @@ const bool kRegistered = [] {
     for (const auto& [name, method] : methods)
       benchmark::RegisterBenchmark(
           (std::string("BM_Jump/") + (pulse ? "pulse_" : "impulse_") + name).c_str(),
-          [pulse, method = method](benchmark::State& state) { BM_Jump(state, pulse, method); })
+          [pulse, method = method](benchmark::State& state) {
+            BM_Jump(state, pulse, method, false);
+          })
           ->ArgsProduct({{6, 8, 10}, {0, 1}, {1, 0}})
           ->Unit(benchmark::kMillisecond)
           ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
+  for (const bool pulse : {false, true})
+    benchmark::RegisterBenchmark(
+        (std::string("BM_JumpSimulator/") + (pulse ? "pulse" : "impulse") + "_adams_bdf").c_str(),
+        [pulse](benchmark::State& state) {
+          BM_Jump(state, pulse, saltus::IntegratorMethod::adams_bdf, true);
+        })
+        ->ArgsProduct({{6, 8, 10}, {0}, {1}})
+        ->Unit(benchmark::kMillisecond)
+        ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
   return true;
 }();
 
