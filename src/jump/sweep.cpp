@@ -25,6 +25,9 @@
 namespace saltus {
 namespace {
 
+/// How often the calling thread reports progress while the points run.
+constexpr std::chrono::milliseconds kProgressInterval{100};
+
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
@@ -325,8 +328,7 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   for (int i = 1; i < threads; ++i) trees.emplace_back(text, axes);
   if (total > 0) trees[0].set(0);
 
-  std::atomic<std::size_t> next{0};
-  std::size_t done = 0;
+  std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;
   std::condition_variable cv;
   auto worker = [&](PointTree& tree) {
@@ -339,11 +341,13 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
       SweepRow r = build_and_run_point(tree, simulator, scenario_file, k);
       r.values = grid_values(axes, k);
       result.rows[k] = std::move(r);
-      {
+      // Only the last point wakes the calling thread, which otherwise looks at the count on a
+      // timer: a wake-up per point would take a core from the workers thousands of times a
+      // second.
+      if (done.fetch_add(1) + 1 == total) {
         std::lock_guard<std::mutex> lock(mu);
-        ++done;
+        cv.notify_one();
       }
-      cv.notify_one();
     }
   };
 
@@ -355,14 +359,15 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
     std::unique_lock<std::mutex> lock(mu);
     std::size_t reported = 0;
     while (true) {
-      cv.wait(lock, [&] { return done != reported; });
-      reported = done;
-      const bool finished = reported == total;
-      if (progress) {
+      cv.wait_for(lock, kProgressInterval, [&] { return done.load() == total; });
+      const std::size_t now_done = done.load();
+      const bool finished = now_done == total;
+      if (progress && now_done != reported) {
         lock.unlock();
-        progress(reported, total);
+        progress(now_done, total);
         lock.lock();
       }
+      reported = now_done;
       if (finished) break;
     }
   }

@@ -134,7 +134,7 @@ TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
   const auto r1 = saltus::run_sweep(file, axes, 1, [&](std::size_t done, std::size_t total) {
     ++calls;
     EXPECT_EQ(total, 6u);
-    EXPECT_GE(done, last);
+    EXPECT_GT(done, last);  // each call reports more points done
     last = done;
   });
   EXPECT_GE(calls, 1u);

@@ -74,7 +74,8 @@ std::string sweep_point_yaml(const std::string& scenario_text, const std::vector
 
 /// Runs the grid on `threads` std::threads (<= 0: std::thread::hardware_concurrency()), each
 /// point independent; rows come back in grid order whatever the thread count. `progress` (may be
-/// empty) is called from the calling thread after points finish, with (done, total). Throws
+/// empty) is called from the calling thread with (done, total): about ten times a second while
+/// points finish, and with (total, total) at the end. Throws
 /// SweepError for an unreadable file, a file that check_scenario() cannot parse (not UTF-8 YAML,
 /// not one mapping, over 1 MiB), or a key path that cannot be set; a point with scenario errors
 /// is a row, never an exception. The file is parsed once per thread; each point sets its values
