@@ -4,11 +4,12 @@
 // of the CoG position difference (every body and the whole body) against a saltus reference at
 // rtol 1e-13. Time = median of 5 runs. Prints a table and the time ratio at equal error.
 //
-// saltus runs the segment as saltus::simulate on paper_impulse_scenario() with squat.duration = 0
-// (the impulse at t = 0; the squat is an exact equilibrium, so nothing else changes) and
-// stop.time = 0.61. Simbody starts from the reference run's post-impulse sample, drives the same
-// controller (phase_command(liftoff): gain scale 0.5, upright, Nc pinned; in flight the paper
-// mode, the same command) and disables the Constraint::Ball at a TriggeredEventHandler on Gamma_z.
+// saltus runs the segment on one saltus::Simulator (as Simbody runs on one chain, reset per run)
+// with paper_impulse_scenario(), squat.duration = 0 (the impulse at t = 0; the squat is an exact
+// equilibrium, so nothing else changes) and stop.time = 0.61. Simbody starts from the reference
+// run's post-impulse sample, drives the same controller (phase_command(liftoff): gain scale 0.5,
+// upright, Nc pinned; in flight the paper mode, the same command) and disables the Constraint::Ball
+// at a TriggeredEventHandler on Gamma_z.
 //
 // Usage: simbody_bench [runs=5] [output_step=0.001] [cpodes]
 // (Simbody's RungeKuttaMerson does not step past a stepTo time even with interpolation allowed, so
@@ -156,11 +157,13 @@ int main(int argc, char** argv) {
         s.integrator.method = method;
         return s;
       }();
+      // Like the Simbody chain below, made once and reset per run: one saltus::Simulator.
+      Simulator simulator;
       std::vector<double> times;
       JumpResult r;
       for (int k = 0; k < runs; ++k) {
         const double t0 = cpu_ms();
-        r = simulate(sc);
+        r = simulator.simulate(sc);
         times.push_back(cpu_ms() - t0);
       }
       if (r.summary.status == Status::error) {
