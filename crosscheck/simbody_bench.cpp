@@ -2,7 +2,9 @@
 // state through lift-off (toe pinned until Gamma_z falls to zero) and the flight to 0.75 s (0.61 s
 // after the impulse), at several accuracies each. Error of a run = max over the 1 ms output times
 // of the CoG position difference (every body and the whole body) against a saltus reference at
-// rtol 1e-13. Time = median of 5 runs. Prints a table and the time ratio at equal error.
+// rtol 1e-13. Time = median of 5 runs, the runs of all settings of both engines interleaved:
+// round k runs each setting twice, in alternating order, and times the second run (the first
+// brings its code and data into the caches). Prints a table and the time ratio at equal error.
 //
 // saltus runs the segment on one saltus::Simulator (as Simbody runs on one chain, reset per run)
 // with paper_impulse_scenario(), squat.duration = 0 (the impulse at t = 0; the squat is an exact
@@ -19,6 +21,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -148,39 +152,37 @@ int main(int argc, char** argv) {
   std::printf("reference: saltus rtol 1e-13, lift-off %.9f s after the impulse, status %s\n",
               *ref.summary.liftoff_time, to_string(ref.summary.status));
 
-  std::vector<Row> rows;
+  // One job a setting of either engine, each made once: a saltus::Simulator, or a Simbody chain
+  // reset per run. The rounds run every job once, in alternating order, so that the machine's
+  // drift falls on both engines alike.
+  struct Job {
+    Row row;
+    std::function<void()> run;         ///< one timed run
+    std::function<void(Row&)> finish;  ///< error, steps and lift-off of the last run
+    std::vector<double> times;
+  };
+  std::vector<Job> jobs;
   // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
   for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams, IntegratorMethod::adams_bdf})
     for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
-      const Scenario sc = [&] {
-        Scenario s = segment_scenario(rtol);
-        s.integrator.method = method;
-        return s;
-      }();
-      // Like the Simbody chain below, made once and reset per run: one saltus::Simulator.
-      Simulator simulator;
-      std::vector<double> times;
-      JumpResult r;
-      for (int k = 0; k < runs; ++k) {
-        const double t0 = cpu_ms();
-        r = simulator.simulate(sc);
-        times.push_back(cpu_ms() - t0);
-      }
-      if (r.summary.status == Status::error) {
-        std::printf("saltus %g failed: %s\n", rtol, r.summary.message.c_str());
-        continue;
-      }
-      Row row;
-      row.engine = "saltus";
-      row.setting = method == IntegratorMethod::bdf     ? "CVODE BDF"
-                    : method == IntegratorMethod::adams ? "CVODE Adams"
-                                                        : "CVODE A/BDF";
-      row.tol = rtol;
-      row.error = max_error(saltus_grid(model, r), ref_grid);
-      row.ms = median(times);
-      row.steps = r.summary.stats.steps;
-      row.liftoff = r.summary.liftoff_time.value_or(NAN);
-      rows.push_back(row);
+      Scenario sc = segment_scenario(rtol);
+      sc.integrator.method = method;
+      auto simulator = std::make_shared<Simulator>();
+      auto result = std::make_shared<JumpResult>();
+      Job job;
+      job.row.engine = "saltus";
+      job.row.setting = method == IntegratorMethod::bdf     ? "CVODE BDF"
+                        : method == IntegratorMethod::adams ? "CVODE Adams"
+                                                            : "CVODE A/BDF";
+      job.row.tol = rtol;
+      job.run = [=] { *result = simulator->simulate(sc); };
+      job.finish = [&model, &ref_grid, result](Row& row) {
+        const bool failed = result->summary.status == Status::error;
+        row.error = failed ? NAN : max_error(saltus_grid(model, *result), ref_grid);
+        row.steps = result->summary.stats.steps;
+        row.liftoff = result->summary.liftoff_time.value_or(NAN);
+      };
+      jobs.push_back(std::move(job));
     }
 
   // Simbody: Runge-Kutta-Merson. (CPodesIntegrator cannot run in this process: libSimTKmath's
@@ -199,29 +201,48 @@ int main(int argc, char** argv) {
       opt.accuracy = acc;
       opt.constraint_tolerance = acc;
       opt.allow_interpolation = true;
-      SimbodyChain chain(chain_params(model), opt);
-      std::vector<double> times;
-      std::vector<Cogs> grid(ref_grid.size());
-      for (int k = 0; k < runs; ++k) {
-        const double t0 = cpu_ms();
-        chain.reset(post->U, post->W, true, 0.0);
-        for (std::size_t j = 0; j < grid.size(); ++j) {
-          if (j > 0) chain.step_to(static_cast<double>(j) * kOut);
-          for (int i = 0; i < 4; ++i) grid[j][i] = chain.body_cog(i);
-          grid[j][4] = chain.system_cog();
+      auto chain = std::make_shared<SimbodyChain>(chain_params(model), opt);
+      auto grid = std::make_shared<std::vector<Cogs>>(ref_grid.size());
+      Job job;
+      job.row.engine = "Simbody";
+      job.row.setting = integ == SimbodyIntegrator::cpodes ? "CPodes BDF" : "RK Merson";
+      job.row.tol = acc;
+      job.run = [chain, grid, post] {
+        chain->reset(post->U, post->W, true, 0.0);
+        for (std::size_t j = 0; j < grid->size(); ++j) {
+          if (j > 0) chain->step_to(static_cast<double>(j) * kOut);
+          for (int i = 0; i < 4; ++i) (*grid)[j][i] = chain->body_cog(i);
+          (*grid)[j][4] = chain->system_cog();
         }
-        times.push_back(cpu_ms() - t0);
-      }
-      Row row;
-      row.engine = "Simbody";
-      row.setting = integ == SimbodyIntegrator::cpodes ? "CPodes BDF" : "RK Merson";
-      row.tol = acc;
-      row.error = max_error(grid, ref_grid);
-      row.ms = median(times);
-      row.steps = chain.steps_taken();
-      row.liftoff = chain.liftoff_time();
-      rows.push_back(row);
+      };
+      job.finish = [&ref_grid, chain, grid](Row& row) {
+        row.error = max_error(*grid, ref_grid);
+        row.steps = chain->steps_taken();
+        row.liftoff = chain->liftoff_time();
+      };
+      jobs.push_back(std::move(job));
     }
+
+  for (int k = 0; k < runs; ++k)
+    for (std::size_t n = 0; n < jobs.size(); ++n) {
+      Job& job = jobs[k % 2 == 0 ? n : jobs.size() - 1 - n];
+      job.run();  // untimed: the timed run finds the job's code and data in the caches, as in
+                  // a series of runs of one engine, not the other engine's
+      const double t0 = cpu_ms();
+      job.run();
+      job.times.push_back(cpu_ms() - t0);
+    }
+  std::vector<Row> rows;
+  for (Job& job : jobs) {
+    job.finish(job.row);
+    job.row.ms = median(job.times);
+    if (std::isnan(job.row.error)) {
+      std::printf("%s %s %g failed\n", job.row.engine.c_str(), job.row.setting.c_str(),
+                  job.row.tol);
+      continue;
+    }
+    rows.push_back(job.row);
+  }
 
   std::printf("\nmedian of %d runs, process CPU time\n", runs);
   std::printf("%-8s %-12s %8s %12s %10s %7s %14s\n", "engine", "integrator", "tol", "max CoG err",
