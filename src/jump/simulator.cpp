@@ -104,7 +104,6 @@ struct Simulator::Workspace {
         throw std::runtime_error("SUNContext_Create failed");
       y = N_VNew_Serial(kStates, ctx);
       if (!y) throw std::runtime_error("CVODE: out of memory");
-      N_VConst(0.0, y);
       if (!detail::use_eigen_vector_ops<kStates>(y))
         throw std::logic_error("CVODE state of the wrong length");
       dky = N_VClone(y);
@@ -449,7 +448,7 @@ void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char*
 void JumpRun::init_cvode() {
   y_ = ws_.y;
   dky_ = ws_.dky;
-  N_VConst(0.0, y_);
+  N_VConst(0.0, y_);  // every run starts its integrals (work, contact impulse) at zero
   if (sc_.integrator.jacobian == JacobianKind::exact) {
     if (ws_.jws)
       ws_.jws->set_model(model_);
