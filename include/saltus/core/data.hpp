@@ -79,7 +79,11 @@ class ChainLLT : public Eigen::LLT<MatrixType, Eigen::Lower> {
       unroll<0, kSize>([&](auto R) {
         constexpr int j = kSize - 1 - decltype(R)::value;
         Scalar xj = y(j);
-        unroll<j + 1, kSize>([&](auto I) { xj -= L(I.value, j) * y(I.value); });
+        // Newest unknown last: y(j + 1), just computed, enters the sum at its end.
+        unroll<0, kSize - 1 - j>([&](auto I) {
+          constexpr int i = kSize - 1 - decltype(I)::value;
+          xj -= L(i, j) * y(i);
+        });
         y(j) = xj * inv_diag_(j);
       });
     } else {
