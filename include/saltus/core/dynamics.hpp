@@ -5,6 +5,8 @@
 /// or free (flight: Gamma_1 = 0). The sums over Ha's blocks use the chain structure, so no
 /// 24 x 15 product is formed.
 
+#include <type_traits>
+
 #include "saltus/core/kinematics.hpp"
 
 namespace saltus {
@@ -162,10 +164,14 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScala
   const Vector3<Scalar> He = He_vector(model, data);
   // T' M T: M_ww, with M_w0 B added to its first block column and B' M_0w_1 + m B' B to the
   // corner; T'(rhs - M [He; 0]) = rhs_w - M_w0 He, with B'(rhs_0 - m He) added to its head.
-  for (int c = 0; c < kW; ++c) {
-    for (int r = c; r < kW; ++r) Mr(r, c) = M(3 + r, 3 + c);
-    rr(c) = rhs(3 + c) - (C(0, c) * He(0) + C(1, c) * He(1) + C(2, c) * He(2));
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    Mr = M.template bottomRightCorner<kW, kW>();  // whole columns: packet copies
+  } else {
+    for (int c = 0; c < kW; ++c)
+      for (int r = c; r < kW; ++r) Mr(r, c) = M(3 + r, 3 + c);
   }
+  for (int c = 0; c < kW; ++c)
+    rr(c) = rhs(3 + c) - (C(0, c) * He(0) + C(1, c) * He(1) + C(2, c) * He(2));
   for (int c = 0; c < 3; ++c) {
     for (int r = c; r < kW; ++r)
       Mr(r, c) += C(0, r) * B(0, c) + C(1, r) * B(1, c) + C(2, r) * B(2, c);
