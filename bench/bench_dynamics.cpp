@@ -5,9 +5,11 @@
 
 #include <random>
 #include <string>
+#include <utility>
 
 #include "saltus/control/controller.hpp"
 #include "saltus/core.hpp"
+#include "saltus/core/compiled.hpp"
 
 namespace {
 
@@ -30,7 +32,10 @@ saltus::ModelTpl<double, N> chain_model() {
   }
 }
 
-template <int N>
+/// forward_dynamics compiled here (the templates, for this build's target) or the library's
+/// compiled copy (saltus/core/compiled.hpp: with runtime dispatch, the x86-64-v3 code on a CPU
+/// that has it).
+template <int N, bool kLibrary>
 void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
   const auto model = chain_model<N>();
   saltus::DataTpl<double, N> data(model);
@@ -47,8 +52,11 @@ void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
   if (contact == saltus::Contact::pinned) saltus::pin_toe(model, U, W);
   for (auto _ : state) {
     benchmark::DoNotOptimize(U.data());
-    const auto& wd = saltus::forward_dynamics(model, data, U, W, Ni, contact);
-    benchmark::DoNotOptimize(wd.data());
+    if constexpr (kLibrary)
+      benchmark::DoNotOptimize(
+          saltus::forward_dynamics_compiled(model, data, U, W, Ni, contact).data());
+    else
+      benchmark::DoNotOptimize(saltus::forward_dynamics(model, data, U, W, Ni, contact).data());
     benchmark::DoNotOptimize(data.Gamma1.data());
     benchmark::ClobberMemory();
   }
@@ -85,10 +93,14 @@ void BM_Controller(benchmark::State& state) {
 template <int N>
 void register_n() {
   const std::string n = std::to_string(N);
-  benchmark::RegisterBenchmark(("ForwardDynamics/pinned/N:" + n).c_str(), BM_ForwardDynamics<N>,
-                               saltus::Contact::pinned);
-  benchmark::RegisterBenchmark(("ForwardDynamics/flight/N:" + n).c_str(), BM_ForwardDynamics<N>,
-                               saltus::Contact::flight);
+  for (const auto& [name, contact] : {std::pair{"pinned", saltus::Contact::pinned},
+                                      std::pair{"flight", saltus::Contact::flight}}) {
+    benchmark::RegisterBenchmark(("ForwardDynamics/" + std::string(name) + "/N:" + n).c_str(),
+                                 BM_ForwardDynamics<N, false>, contact);
+    benchmark::RegisterBenchmark(
+        ("ForwardDynamicsCompiled/" + std::string(name) + "/N:" + n).c_str(),
+        BM_ForwardDynamics<N, true>, contact);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 # Compiled part of saltus. Add new translation units to SALTUS_SOURCES.
 set(SALTUS_SOURCES
   version.cpp
+  core/compiled.cpp
   io/scenario_yaml.cpp
   io/output.cpp
   io/plot.cpp
@@ -24,7 +25,7 @@ target_link_libraries(saltus
   PRIVATE
     ${SALTUS_YAML_TARGET}
     $<BUILD_INTERFACE:saltus_warnings>)
-# The hot paths' runtime dispatch (src/jump/dispatch.hpp) is pointless when everything is
+# The hot paths' runtime dispatch (src/dispatch.hpp) is pointless when everything is
 # compiled for this machine's CPU. The tests that include the internal headers see the same
 # setting.
 if(SALTUS_NATIVE OR NOT SALTUS_RUNTIME_DISPATCH)

@@ -41,6 +41,7 @@ saltus_add_test(NAME chain_test SOURCES core/chain_test.cpp LABELS invariants)
 saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants)
 saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp LABELS invariants)
 saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
+saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 
 # --- end core tests -----------------------------------------------------------
 

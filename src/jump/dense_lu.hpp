@@ -20,7 +20,7 @@
 #include <new>
 #include <utility>
 
-#include "dispatch.hpp"
+#include "../dispatch.hpp"
 #include "saltus/core/data.hpp"
 
 namespace saltus::detail {

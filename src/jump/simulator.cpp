@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "../dispatch.hpp"
 #include "dense_lu.hpp"
-#include "dispatch.hpp"
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"

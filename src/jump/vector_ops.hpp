@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "dispatch.hpp"
+#include "../dispatch.hpp"
 
 namespace saltus::detail {
 
