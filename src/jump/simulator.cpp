@@ -178,8 +178,9 @@ class JumpRun {
   // --- evaluation ---
   bool contact() const { return phase_ != Phase::airborne; }
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
-  /// result is not finite.
-  bool evaluate(const double* y);
+  /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
+  /// sample records no acceleration, and Gamma_1 is zero there): data_.Wdot is then stale.
+  bool evaluate(const double* y, bool accelerations = true);
   /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
   /// moved there, from the CoG in y and data_ evaluated at X_1 = V_1 = 0.
   void place_at_com(const double* y);
@@ -282,7 +283,7 @@ ControllerCommand JumpRun::command(double t) const {
   return cmd;
 }
 
-bool JumpRun::evaluate(const double* y) {
+bool JumpRun::evaluate(const double* y, bool accelerations) {
   get_state(y, U_, W_);
   if (contact()) {
     pin_toe(model_, U_, W_);
@@ -292,8 +293,15 @@ bool JumpRun::evaluate(const double* y) {
     // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
     U_.head<3>().setZero();
     W_.head<3>().setZero();
-    closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
+    if (accelerations) {
+      closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
+    } else {
+      forward_kinematics(model_, data_, U_, W_);
+      controller_torques(model_, data_, plan_, U_, W_, ctl_);
+      data_.Gamma1.setZero();
+    }
     place_at_com(y);
+    if (!accelerations) return ctl_.N.allFinite();
   }
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
@@ -574,7 +582,8 @@ void JumpRun::track(const Eigen::Vector3d& com) {
 
 SALTUS_DISPATCH bool JumpRun::record(double t) {
   const double* y = N_VGetArrayPointer(y_);
-  if (!evaluate(y) || !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
+  if (!evaluate(y, /*accelerations=*/false) ||
+      !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
     return false;
   }
