@@ -1,6 +1,7 @@
 // Downstream consumer of an installed saltus. Extend with more public headers as they appear.
 #include <cstdio>
 #include <saltus/core.hpp>
+#include <saltus/core/compiled.hpp>
 #include <saltus/version.hpp>
 
 int main() {
@@ -18,5 +19,16 @@ int main() {
   const auto impulse =
       saltus::impulse_from_rates(model, data, U, saltus::VectorU<double, 4>::Zero(), omega);
   std::printf("saltus consumer: Case 2 Gamma_d z = %.4f N s\n", impulse.Gamma_d.z());
+  // The library's compiled forward dynamics against the template, passive squat, toe pinned.
+  const saltus::LinkTorques<double, 4> N = saltus::LinkTorques<double, 4>::Zero();
+  const saltus::VectorU<double, 4> W = impulse.W_plus;
+  const Eigen::Matrix<double, 15, 1> expected =
+      saltus::forward_dynamics(model, data, U, W, N, saltus::Contact::pinned);
+  saltus::Data data2(model);
+  const auto& got =
+      saltus::forward_dynamics_compiled(model, data2, U, W, N, saltus::Contact::pinned);
+  const double err = (got - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();
+  std::printf("saltus consumer: compiled forward dynamics within %.1e of the template\n", err);
+  if (!(err < 1e-12)) return 1;
   return 0;
 }
