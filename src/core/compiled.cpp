@@ -6,8 +6,8 @@
 namespace saltus {
 namespace {
 
-/// A class template, so that its member can be cloned per target (GCC does not clone function
-/// templates).
+/// The member is cloned per target (SALTUS_DISPATCH), as the vector and matrix operations of
+/// src/jump/ are.
 template <int N>
 struct CompiledDynamics {
   SALTUS_DISPATCH static const typename DataTpl<double, N>::VectorW& run(
