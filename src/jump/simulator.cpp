@@ -93,8 +93,8 @@ constexpr double kMinRegularity = 1e-2;
 }  // namespace
 
 /// What a run integrates with, owned by a Simulator and kept between its runs: the SUNDIALS
-/// context, the state and derivative vectors, the Newton matrix and its solver (shared by the
-/// two methods' memories: one integrates at a time, and CVODE sets the solver up again after
+/// context, the state, derivative and sample vectors, the Newton matrix and its solver (shared by
+/// the two methods' memories: one integrates at a time, and CVODE sets the solver up again after
 /// every (re)start), a CVODE memory of each method, made at its first use, and the exact
 /// Jacobian's AD workspace. A run gives each memory its own settings and restarts it.
 struct Simulator::Workspace {
@@ -107,7 +107,8 @@ struct Simulator::Workspace {
       if (!detail::use_eigen_vector_ops<kStates>(y))
         throw std::logic_error("CVODE state of the wrong length");
       dky = N_VClone(y);
-      if (!dky) throw std::runtime_error("CVODE: out of memory");
+      sample = N_VClone(y);
+      if (!dky || !sample) throw std::runtime_error("CVODE: out of memory");
       jac = detail::make_dense_matrix<kStates>(ctx);
       ls = detail::make_chain_newton_lu<kStates, kN>(ctx);
       if (!jac || !ls) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
@@ -125,6 +126,7 @@ struct Simulator::Workspace {
     if (adams) CVodeFree(&adams);
     if (ls) SUNLinSolFree(ls);
     if (jac) SUNMatDestroy(jac);
+    if (sample) N_VDestroy(sample);
     if (dky) N_VDestroy(dky);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
@@ -133,6 +135,7 @@ struct Simulator::Workspace {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector dky = nullptr;
+  N_Vector sample = nullptr;
   SUNMatrix jac = nullptr;
   SUNLinearSolver ls = nullptr;
   void* adams = nullptr;
@@ -207,8 +210,13 @@ class JumpRun {
   void enter_phase(Phase p, double t);
   void collect_stats();
   Event advance(double t_target);
-  /// Appends the sample at t; false (and status error) if the state is not finite.
-  bool record(double t);
+  /// Appends the sample at t of state y (by default the integrator's, y_); false (and status
+  /// error) if the state is not finite.
+  bool record(double t, const double* y = nullptr);
+  /// With a trajectory: records the output grid's samples up to t (up to but not at t unless
+  /// `through`), from the last step's polynomial, which covers them (CVODE steps one at a time
+  /// and returns at each step's end or root). False if a sample fails.
+  bool record_grid(double t, bool through);
   /// record(t) unless the last sample already is (t, phase); evaluates the state either way.
   bool record_once(double t);
   void fail_nonfinite(double t);
@@ -580,8 +588,8 @@ void JumpRun::track(const Eigen::Vector3d& com) {
   }
 }
 
-SALTUS_DISPATCH bool JumpRun::record(double t) {
-  const double* y = N_VGetArrayPointer(y_);
+SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
+  if (!y) y = N_VGetArrayPointer(y_);
   if (!evaluate(y, /*accelerations=*/false) ||
       !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
@@ -661,29 +669,28 @@ void JumpRun::energise(double t) {
   }
 }
 
-/// Integrates the current phase up to t_target (a CVODE stop time), sampling on the output grid.
+/// Integrates the current phase up to t_target (a CVODE stop time). With a trajectory CVODE
+/// takes one step a call and the output grid's samples come from each step's polynomial, so
+/// that the grid's times are neither CVODE returns nor root checks.
 Event JumpRun::advance(double t_target) {
-  const double h = sc_.integrator.output_step;
   auto& s = result_.summary;
   int flag = CVodeSetStopTime(mem_, t_target);
   if (flag != CV_SUCCESS) {
     fail(flag, t_target);
     return Event::failed;
   }
-  double t = s.final_time;
+  const int task = opts_.trajectory ? CV_ONE_STEP : CV_NORMAL;
+  double t = s.final_time;  // the integrator's: every return ends in a sample at its time
   while (true) {
-    // Without a trajectory CVODE runs straight to the target (or a root).
-    const double t_grid = opts_.trajectory ? static_cast<double>(next_output_) * h : t_target;
-    const double tout = std::min(t_grid, t_target);
-    if (tout > t) {
+    if (t < t_target) {
       cvode_message_.clear();
-      flag = CVode(mem_, tout, y_, &t, CV_NORMAL);
+      flag = CVode(mem_, t_target, y_, &t, task);
       if (flag < 0) {
         fail(flag, t);
         return Event::failed;
       }
     } else {
-      flag = CV_SUCCESS;
+      flag = CV_TSTOP_RETURN;
     }
     if (flag == CV_ROOT_RETURN) {
       int found[kRootsContact] = {0, 0, 0, 0, 0, 0};
@@ -692,7 +699,7 @@ Event JumpRun::advance(double t_target) {
         fail(flag, t);
         return Event::failed;
       }
-      if (!record(t)) return Event::failed;
+      if (!record_grid(t, /*through=*/false) || !record(t)) return Event::failed;
       if (found[kRootSingular]) return Event::singular;
       if (found[kRootFallCoG] || found[kRootFallTrunk]) return Event::fall;
       if (contact()) {
@@ -708,11 +715,37 @@ Event JumpRun::advance(double t_target) {
       }
       continue;
     }
-    // Reached tout.
-    const bool on_grid = opts_.trajectory && tout == t_grid;
-    if (on_grid) ++next_output_;
-    if ((on_grid || tout == t_target) && !record_once(t)) return Event::failed;
-    if (tout == t_target) return Event::reached;
+    const bool reached = flag == CV_TSTOP_RETURN || t >= t_target;
+    if (!record_grid(t, /*through=*/!reached)) return Event::failed;
+    if (reached) return record_once(t) ? Event::reached : Event::failed;
+    // One step a call: CVODE's step limit (per call) is the run's, per phase.
+    long steps = 0;
+    if (task == CV_ONE_STEP && CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS &&
+        steps >= sc_.integrator.max_steps) {
+      cvode_message_ = std::to_string(steps) + " steps taken in the phase (integrator.max_steps)";
+      fail(CV_TOO_MUCH_WORK, t);
+      return Event::failed;
+    }
+  }
+}
+
+bool JumpRun::record_grid(double t, bool through) {
+  if (!opts_.trajectory) return true;
+  const double h = sc_.integrator.output_step;
+  while (true) {
+    const double tg = static_cast<double>(next_output_) * h;
+    if (tg > t || (tg == t && !through)) {
+      if (tg == t) ++next_output_;  // the caller records t
+      return true;
+    }
+    ++next_output_;
+    if (recorded_ && tg == last_t_ && phase_ == last_phase_) continue;
+    const int flag = CVodeGetDky(mem_, tg, 0, ws_.sample);
+    if (flag != CV_SUCCESS) {
+      fail(flag, tg);
+      return false;
+    }
+    if (!record(tg, N_VGetArrayPointer(ws_.sample))) return false;
   }
 }
 

@@ -93,6 +93,16 @@ TEST(JumpEvents, IntegratorFailureIsReportedWithFlagTimeAndPhase) {
   EXPECT_NE(r.summary.message.find("in phase liftoff"), std::string::npos) << r.summary.message;
   EXPECT_NE(r.summary.message.find("t = "), std::string::npos) << r.summary.message;
   EXPECT_FALSE(r.trajectory.empty());  // the last good state is kept
+  // The step limit is per phase with or without a trajectory.
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  const auto q = simulate(sc, summary_only);
+  EXPECT_EQ(q.summary.status, Status::error);
+  EXPECT_NE(q.summary.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << q.summary.message;
+  EXPECT_NE(q.summary.message.find("in phase liftoff"), std::string::npos) << q.summary.message;
+  // The same flag, time and phase: "CVODE <flag> at t = ... s in phase ... (<CVODE's words>)".
+  const auto head = [](const std::string& m) { return m.substr(0, m.find(" (")); };
+  EXPECT_EQ(head(q.summary.message), head(r.summary.message));
 }
 
 TEST(JumpEvents, ImpulseGivenAsTorquesMatchesImpulseGivenAsRates) {

@@ -22,16 +22,15 @@ TEST(SimulateOptions, SummaryOnlyRunHasTheFullRunsEventsAndExtrema) {
     EXPECT_EQ(a.status, b.status);
     EXPECT_DOUBLE_EQ(a.final_time, b.final_time);
     ASSERT_TRUE(a.liftoff_time && b.liftoff_time && a.apex_time && b.apex_time);
-    // The integrator takes the same steps between events; the root searches, split differently
-    // by the output times, locate the events to within CVODE's root tolerance, so the phases
-    // restart from states that differ by as much.
-    EXPECT_NEAR(static_cast<double>(a.stats.steps), static_cast<double>(b.stats.steps),
-                0.01 * static_cast<double>(b.stats.steps));
-    expect_rel(*a.liftoff_time, *b.liftoff_time, 1e-9, "lift-off time");
-    expect_rel(*a.apex_time, *b.apex_time, 1e-9, "apex time");
-    expect_rel(a.contact_impulse_z, b.contact_impulse_z, 1e-9, "contact impulse");
-    expect_rel(a.momentum_gain_z, b.momentum_gain_z, 1e-9, "momentum gain");
-    expect_rel(a.com_takeoff_velocity.z(), b.com_takeoff_velocity.z(), 1e-9, "take-off velocity");
+    // The integrator takes the same steps and finds the same events: the output grid's samples
+    // come from the steps' polynomials, so they change neither the steps nor the root searches.
+    EXPECT_EQ(a.stats.steps, b.stats.steps);
+    EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals);
+    EXPECT_EQ(*a.liftoff_time, *b.liftoff_time);
+    EXPECT_EQ(*a.apex_time, *b.apex_time);
+    EXPECT_EQ(a.contact_impulse_z, b.contact_impulse_z);
+    EXPECT_EQ(a.momentum_gain_z, b.momentum_gain_z);
+    EXPECT_EQ(a.com_takeoff_velocity, b.com_takeoff_velocity);
     // The CoG apex is a root in both runs; the other extrema are sampled, on the integrator's
     // steps here and on the 1 ms output grid there.
     expect_rel(a.com_apex, b.com_apex, 1e-9, "CoG apex");
