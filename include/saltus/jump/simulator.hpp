@@ -26,10 +26,11 @@ class ScenarioValueError : public std::invalid_argument {
 std::vector<std::string> validate(const Scenario& scenario);
 
 struct SimulateOptions {
-  /// Keep the sampled trajectory (every output step and event). Without it the run returns the
-  /// summary only and CVODE is not stopped on the output grid: the events are the same, and the
-  /// summary's extrema (foot rise, CoG apex, peak contact force, friction ratio) are taken over
-  /// the integrator's steps and root searches instead of the output samples.
+  /// Keep the sampled trajectory (every output step and event), interpolated from the
+  /// integrator's steps. Without it the run returns the summary only: the steps and events are
+  /// the same, bit for bit, and the summary's extrema (foot rise, CoG apex, peak contact force,
+  /// friction ratio) are taken over the integrator's steps and root searches instead of the
+  /// output samples.
   bool trajectory = true;
 };
 
