@@ -219,6 +219,8 @@ class JumpRun {
   bool record_grid(double t, bool through);
   /// record(t) unless the last sample already is (t, phase); evaluates the state either way.
   bool record_once(double t);
+  /// Whether the last sample is at t in the current phase.
+  bool recorded_at(double t) const { return recorded_ && last_t_ == t && last_phase_ == phase_; }
   void fail_nonfinite(double t);
   void energise(double t);
   void fail(int flag, double t);
@@ -564,7 +566,7 @@ void JumpRun::fail(int flag, double t) {
 }
 
 bool JumpRun::record_once(double t) {
-  if (!recorded_ || last_t_ != t || last_phase_ != phase_) return record(t);
+  if (!recorded_at(t)) return record(t);
   return evaluate(N_VGetArrayPointer(y_));
 }
 
@@ -739,7 +741,7 @@ bool JumpRun::record_grid(double t, bool through) {
       return true;
     }
     ++next_output_;
-    if (recorded_ && tg == last_t_ && phase_ == last_phase_) continue;
+    if (recorded_at(tg)) continue;
     const int flag = CVodeGetDky(mem_, tg, 0, ws_.sample);
     if (flag != CV_SUCCESS) {
       fail(flag, tg);
