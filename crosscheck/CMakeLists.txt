@@ -31,10 +31,25 @@ endif()
 
 # Timing and accuracy of both engines on the paper jump segment: build/crosscheck/simbody_bench.
 # (bench/CMakeLists.txt builds a fixed list of Google Benchmark targets, so this lives here.)
-add_executable(simbody_bench simbody_bench.cpp)
-# saltus::saltus FIRST: libSimTKmath exports its own, older copy of SUNDIALS' N_Vector and dense
+# saltus::saltus first: libSimTKmath exports its own, older copy of SUNDIALS' N_Vector and dense
 # routines (N_VNew_Serial, ...), which interpose on the system SUNDIALS that saltus's CVODE uses
-# if the SimTK libraries come first in the executable's DT_NEEDED list (CVODE then fails with
-# "out of memory (dense linear solver)").
-target_link_libraries(simbody_bench PRIVATE saltus::saltus saltus_simbody
-                                            $<BUILD_INTERFACE:saltus_warnings>)
+# if the SimTK libraries come first in an executable's DT_NEEDED list (CVODE then fails with
+# "out of memory (dense linear solver)"); with saltus first, Simbody's CPodesIntegrator gets the
+# system's routines and asserts. So simbody_bench runs saltus and links no Simbody, and the
+# Simbody runs are in simbody_worker, which links the SimTK libraries first and never runs CVODE.
+add_executable(simbody_worker simbody_worker.cpp)
+target_link_libraries(simbody_worker PRIVATE saltus_simbody SimTKsimbody SimTKmath SimTKcommon
+                                             saltus::saltus $<BUILD_INTERFACE:saltus_warnings>)
+add_executable(simbody_bench simbody_bench.cpp)
+target_link_libraries(simbody_bench PRIVATE saltus::saltus $<BUILD_INTERFACE:saltus_warnings>)
+add_dependencies(simbody_bench simbody_worker)  # it runs the worker beside it
+
+if(SALTUS_BUILD_TESTS)
+  # The tool runs both engines (one round, the 61 ms grid), every setting succeeds, and the
+  # worker reports both Simbody integrators. (The times are not tested: see docs/performance.md.)
+  add_test(NAME simbody_bench_runs COMMAND simbody_bench 1 0.061)
+  set_tests_properties(simbody_bench_runs PROPERTIES
+    LABELS crosscheck TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "CVODE A/BDF +1e-08.*RK Merson +1e-08.*CPodes BDF +1e-08.*Simbody/saltus"
+    FAIL_REGULAR_EXPRESSION " failed|simbody_bench:|simbody_worker:")
+endif()

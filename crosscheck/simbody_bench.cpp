@@ -1,65 +1,52 @@
 // saltus vs Simbody on the paper impulse jump segment (physical model): from the post-impulse
 // state through lift-off (toe pinned until Gamma_z falls to zero) and the flight to 0.75 s (0.61 s
-// after the impulse), at several accuracies each. Error of a run = max over the 1 ms output times
-// of the CoG position difference (every body and the whole body) against a saltus reference at
+// after the impulse), at several accuracies each. Error of a run = max over the output times of
+// the CoG position difference (every body and the whole body) against a saltus reference at
 // rtol 1e-13. Time = median of 5 runs, the runs of all settings of both engines interleaved:
 // round k runs each setting twice, in alternating order, and times the second run (the first
 // brings its code and data into the caches). Prints a table and the time ratio at equal error.
 //
 // saltus runs the segment on one saltus::Simulator (as Simbody runs on one chain, reset per run)
-// with paper_impulse_scenario(), squat.duration = 0 (the impulse at t = 0; the squat is an exact
-// equilibrium, so nothing else changes) and stop.time = 0.61. Simbody starts from the reference
-// run's post-impulse sample, drives the same controller (phase_command(liftoff): gain scale 0.5,
-// upright, Nc pinned; in flight the paper mode, the same command) and disables the Constraint::Ball
-// at a TriggeredEventHandler on Gamma_z.
+// with segment_scenario() (segment.hpp). Simbody starts from the reference run's post-impulse
+// sample, drives the same controller (phase_command(liftoff): gain scale 0.5, upright, Nc pinned;
+// in flight the paper mode, the same command) and disables the Constraint::Ball at a
+// TriggeredEventHandler on Gamma_z. Simbody runs in simbody_worker, a process of its own beside
+// this one's executable, so that both its Runge-Kutta-Merson and its CPodes (BDF) integrators
+// can run (see simbody_worker.cpp); each reports its own process CPU time.
 //
-// Usage: simbody_bench [runs=5] [output_step=0.001] [cpodes]
+// Usage: simbody_bench [runs=5] [output_step=0.001]
 // (Simbody's RungeKuttaMerson does not step past a stepTo time even with interpolation allowed, so
 // a fine output grid caps its step; try output_step 0.01 or 0.061.)
+#include <sched.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
+#include <filesystem>
 #include <functional>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
-#include "saltus_bridge.hpp"
-#include "simbody_model.hpp"
+#include "segment.hpp"
 
 namespace {
 
 using namespace saltus;
 using namespace saltus::crosscheck;
 
-/// Process CPU time, ms (the machine may be shared: CPU time is steadier than wall time).
-double cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-constexpr double kEnd = 0.61;  // s after the impulse (0.75 s on the paper's time axis)
-double kOut = 1e-3;            // output step, s (second argument)
-
-/// CoG of every body and of the whole body, at one time.
-using Cogs = std::array<Eigen::Vector3d, 5>;
-
-Scenario segment_scenario(double rtol) {
-  Scenario sc = paper_impulse_scenario();
-  sc.model = hemami_wyman_2012_physical();
-  sc.squat.duration = 0.0;
-  sc.stop.time = kEnd;
-  sc.integrator.rtol = rtol;
-  sc.integrator.atol = rtol * 1e-2;
-  sc.integrator.output_step = kOut;
-  return sc;
-}
+using Vec15 = VectorU<double, 4>;
+constexpr double kEnd = kSegmentEnd;
+double kOut = 1e-3;  // output step, s (second argument)
 
 /// CoGs of a saltus run on the output grid (k = 0..n), from the grid samples.
 std::vector<Cogs> saltus_grid(const Model& model, const JumpResult& r) {
@@ -81,13 +68,6 @@ std::vector<Cogs> saltus_grid(const Model& model, const JumpResult& r) {
       std::exit(1);
     }
   return out;
-}
-
-double max_error(const std::vector<Cogs>& a, const std::vector<Cogs>& ref) {
-  double e = 0;
-  for (std::size_t k = 0; k < ref.size(); ++k)
-    for (int i = 0; i < 5; ++i) e = std::max(e, (a[k][i] - ref[k][i]).norm());
-  return e;
 }
 
 double median(std::vector<double> v) {
@@ -120,9 +100,101 @@ double time_at_error(std::vector<Row> all, double err) {
   return NAN;
 }
 
+/// The worker ended (crashed, or could not be started): nothing more can be asked of it.
+struct WorkerEnded : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// simbody_worker (beside this executable), started once, one request and reply a line (see
+/// simbody_worker.cpp). A failed request throws std::runtime_error, a worker that ended
+/// WorkerEnded.
+class SimbodyWorker {
+ public:
+  SimbodyWorker() {
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+    const std::string path = (exe.parent_path() / "simbody_worker").string();
+    // This process and the worker (which inherits it) on one CPU, as when both engines ran in
+    // one process: the machine's state then falls on both alike, and neither waits on an idle
+    // CPU while the other runs. (If the CPU cannot be chosen, they run where they are put.)
+    cpu_set_t cpu;
+    CPU_ZERO(&cpu);
+    const int here = sched_getcpu();
+    if (here >= 0) {
+      CPU_SET(here, &cpu);
+      sched_setaffinity(0, sizeof cpu, &cpu);
+    }
+    std::signal(SIGPIPE, SIG_IGN);  // a worker that ended shows as the end of its replies
+    int to_child[2], from_child[2];
+    if (pipe(to_child) != 0 || pipe(from_child) != 0)
+      throw std::runtime_error("simbody_worker: pipe failed");
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("simbody_worker: fork failed");
+    if (pid_ == 0) {
+      dup2(to_child[0], STDIN_FILENO);
+      dup2(from_child[1], STDOUT_FILENO);
+      for (int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) close(fd);
+      execl(path.c_str(), path.c_str(), static_cast<char*>(nullptr));
+      std::fprintf(stderr, "simbody_bench: cannot run %s\n", path.c_str());
+      _exit(127);
+    }
+    close(to_child[0]);
+    close(from_child[1]);
+    to_ = fdopen(to_child[1], "w");
+    from_ = fdopen(from_child[0], "r");
+    if (!to_ || !from_) throw std::runtime_error("simbody_worker: fdopen failed");
+  }
+  ~SimbodyWorker() {
+    if (to_) std::fclose(to_);  // end of input: the worker exits
+    if (from_) std::fclose(from_);
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+  }
+  SimbodyWorker(const SimbodyWorker&) = delete;
+  SimbodyWorker& operator=(const SimbodyWorker&) = delete;
+
+  /// Sends the segment: output step, post-impulse state and reference grid.
+  void send_segment(double output_step, const Vec15& U, const Vec15& W,
+                    const std::vector<Cogs>& ref) {
+    std::fprintf(to_, "segment %.17g %zu\n", output_step, ref.size());
+    for (const Vec15* v : {&U, &W})
+      for (int k = 0; k < 15; ++k) std::fprintf(to_, "%.17g ", (*v)(k));
+    std::fputc('\n', to_);
+    for (const Cogs& row : ref) {
+      for (const Eigen::Vector3d& c : row)
+        std::fprintf(to_, "%.17g %.17g %.17g ", c.x(), c.y(), c.z());
+      std::fputc('\n', to_);
+    }
+  }
+
+  /// The reply to `request` after its "ok", as a stream.
+  std::istringstream ask(const std::string& request) {
+    std::fprintf(to_, "%s\n", request.c_str());
+    std::fflush(to_);
+    std::string line;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, from_)) {
+      line += buf;
+      if (!line.empty() && line.back() == '\n') break;
+    }
+    if (line.empty()) throw WorkerEnded("simbody_worker ended (request: " + request + ")");
+    if (line.back() == '\n') line.pop_back();
+    if (line.rfind("ok", 0) != 0)
+      throw std::runtime_error("simbody_worker: " + line + " (request: " + request + ")");
+    return std::istringstream(line.substr(2));
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* to_ = nullptr;
+  FILE* from_ = nullptr;
+};
+
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
+  if (argc > 3) {
+    std::fprintf(stderr, "usage: simbody_bench [runs=5] [output_step=0.001]\n");
+    return 2;
+  }
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   if (argc > 2) kOut = std::atof(argv[2]);
   if (!(kOut > 0) || std::abs(kEnd / kOut - std::round(kEnd / kOut)) > 1e-9) {
@@ -136,7 +208,7 @@ int main(int argc, char** argv) {
   const Model model = hemami_wyman_2012_physical();
 
   // Reference.
-  const Scenario ref_sc = segment_scenario(1e-13);
+  const Scenario ref_sc = segment_scenario(1e-13, kOut);
   const JumpResult ref = simulate(ref_sc);
   if (ref.summary.status == Status::error || !ref.summary.liftoff_time) {
     std::fprintf(stderr, "reference run failed: %s\n", ref.summary.message.c_str());
@@ -152,20 +224,21 @@ int main(int argc, char** argv) {
   std::printf("reference: saltus rtol 1e-13, lift-off %.9f s after the impulse, status %s\n",
               *ref.summary.liftoff_time, to_string(ref.summary.status));
 
-  // One job a setting of either engine, each made once: a saltus::Simulator, or a Simbody chain
-  // reset per run. The rounds run every job once, in alternating order, so that the machine's
-  // drift falls on both engines alike.
+  // One job a setting of either engine, each made once: a saltus::Simulator here, or a Simbody
+  // chain in the worker, reset per run. The rounds run every job once, in alternating order, so
+  // that the machine's drift falls on both engines alike.
   struct Job {
     Row row;
-    std::function<void()> run;         ///< one timed run
+    std::function<double()> run;       ///< one run; its process CPU time, ms
     std::function<void(Row&)> finish;  ///< error, steps and lift-off of the last run
     std::vector<double> times;
+    std::string failure;  ///< why a run failed (the job is not run again)
   };
   std::vector<Job> jobs;
   // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
   for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams, IntegratorMethod::adams_bdf})
     for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
-      Scenario sc = segment_scenario(rtol);
+      Scenario sc = segment_scenario(rtol, kOut);
       sc.integrator.method = method;
       auto simulator = std::make_shared<Simulator>();
       auto result = std::make_shared<JumpResult>();
@@ -175,50 +248,45 @@ int main(int argc, char** argv) {
                         : method == IntegratorMethod::adams ? "CVODE Adams"
                                                             : "CVODE A/BDF";
       job.row.tol = rtol;
-      job.run = [=] { *result = simulator->simulate(sc); };
+      job.run = [=] {
+        const double t0 = cpu_ms();
+        *result = simulator->simulate(sc);
+        const double ms = cpu_ms() - t0;
+        if (result->summary.status == Status::error)
+          throw std::runtime_error(result->summary.message);
+        return ms;
+      };
       job.finish = [&model, &ref_grid, result](Row& row) {
-        const bool failed = result->summary.status == Status::error;
-        row.error = failed ? NAN : max_error(saltus_grid(model, *result), ref_grid);
+        row.error = max_error(saltus_grid(model, *result), ref_grid);
         row.steps = result->summary.stats.steps;
         row.liftoff = result->summary.liftoff_time.value_or(NAN);
       };
       jobs.push_back(std::move(job));
     }
 
-  // Simbody: Runge-Kutta-Merson. (CPodesIntegrator cannot run in this process: libSimTKmath's
-  // bundled SUNDIALS symbols clash with the system SUNDIALS that saltus links; see
-  // CMakeLists.txt. Pass "cpodes" as the second argument to try it anyway.)
-  const ControllerCommand cmd = phase_command(ref_sc, Phase::liftoff);
-  std::vector<SimbodyIntegrator> sb_integrators{SimbodyIntegrator::runge_kutta_merson};
-  if (argc > 3 && std::string(argv[3]) == "cpodes")
-    sb_integrators.push_back(SimbodyIntegrator::cpodes);
-  for (auto integ : sb_integrators)
+  // Simbody: Runge-Kutta-Merson and CPodes (BDF, Newton), in the worker.
+  SimbodyWorker worker;
+  worker.send_segment(kOut, post->U, post->W, ref_grid);
+  for (const char* integ : {"rkm", "cpodes"})
     for (double acc : {1e-2, 1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
-      SimbodyOptions opt;
-      opt.torques = controller_fn(model, ref_sc.control.muscles, cmd);
-      opt.liftoff_event = true;
-      opt.integrator = integ;
-      opt.accuracy = acc;
-      opt.constraint_tolerance = acc;
-      opt.allow_interpolation = true;
-      auto chain = std::make_shared<SimbodyChain>(chain_params(model), opt);
-      auto grid = std::make_shared<std::vector<Cogs>>(ref_grid.size());
+      std::ostringstream make;
+      make.precision(17);
+      make << "make " << integ << " " << acc;
+      std::size_t id = 0;
+      worker.ask(make.str()) >> id;
       Job job;
       job.row.engine = "Simbody";
-      job.row.setting = integ == SimbodyIntegrator::cpodes ? "CPodes BDF" : "RK Merson";
+      job.row.setting = std::string(integ) == "cpodes" ? "CPodes BDF" : "RK Merson";
       job.row.tol = acc;
-      job.run = [chain, grid, post] {
-        chain->reset(post->U, post->W, true, 0.0);
-        for (std::size_t j = 0; j < grid->size(); ++j) {
-          if (j > 0) chain->step_to(static_cast<double>(j) * kOut);
-          for (int i = 0; i < 4; ++i) (*grid)[j][i] = chain->body_cog(i);
-          (*grid)[j][4] = chain->system_cog();
-        }
+      const std::string run = "run " + std::to_string(id), result = "result " + std::to_string(id);
+      job.run = [&worker, run] {
+        double ms = NAN;
+        worker.ask(run) >> ms;
+        return ms;
       };
-      job.finish = [&ref_grid, chain, grid](Row& row) {
-        row.error = max_error(*grid, ref_grid);
-        row.steps = chain->steps_taken();
-        row.liftoff = chain->liftoff_time();
+      job.finish = [&worker, result](Row& row) {
+        std::istringstream in = worker.ask(result);
+        in >> row.error >> row.steps >> row.liftoff;
       };
       jobs.push_back(std::move(job));
     }
@@ -226,19 +294,26 @@ int main(int argc, char** argv) {
   for (int k = 0; k < runs; ++k)
     for (std::size_t n = 0; n < jobs.size(); ++n) {
       Job& job = jobs[k % 2 == 0 ? n : jobs.size() - 1 - n];
-      job.run();  // untimed: the timed run finds the job's code and data in the caches, as in
-                  // a series of runs of one engine, not the other engine's
-      const double t0 = cpu_ms();
-      job.run();
-      job.times.push_back(cpu_ms() - t0);
+      if (!job.failure.empty()) continue;
+      try {
+        job.run();  // untimed: the timed run finds the job's code and data in the caches, as in
+                    // a series of runs of one engine, not the other engine's
+        job.times.push_back(job.run());
+      } catch (const WorkerEnded&) {
+        throw;
+      } catch (const std::exception& e) {
+        job.failure = e.what();
+      }
     }
   std::vector<Row> rows;
   for (Job& job : jobs) {
-    job.finish(job.row);
-    job.row.ms = median(job.times);
-    if (std::isnan(job.row.error)) {
-      std::printf("%s %s %g failed\n", job.row.engine.c_str(), job.row.setting.c_str(),
-                  job.row.tol);
+    if (job.failure.empty()) {
+      job.finish(job.row);
+      job.row.ms = median(job.times);
+    }
+    if (!job.failure.empty() || !std::isfinite(job.row.error)) {
+      std::printf("%s %s %g failed%s%s\n", job.row.engine.c_str(), job.row.setting.c_str(),
+                  job.row.tol, job.failure.empty() ? "" : ": ", job.failure.c_str());
       continue;
     }
     rows.push_back(job.row);
@@ -271,4 +346,7 @@ int main(int argc, char** argv) {
                 best_sb / best_sa);
   }
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "simbody_bench: %s\n", e.what());
+  return 1;
 }
