@@ -1,9 +1,10 @@
 // The whole paper jump (impulse and pulse, stop.time 0.75 s) through saltus::simulate, at three
 // tolerances (atol = rtol * 1e-2) with BDF, Adams, and Adams on the ground with BDF in the air
 // (adams_bdf), summary only (as a sweep runs it) and with the 1 ms trajectory, with the exact
-// Jacobian and with difference quotients; and BM_JumpSimulator, the default method's summary-only
-// runs on one kept saltus::Simulator (as a sweep's worker runs them). Counters: CVODE steps and
-// rhs evaluations of one run.
+// Jacobian and with difference quotients; and BM_JumpSimulator, the default method's runs on one
+// kept saltus::Simulator into one kept saltus::JumpResult (summary only, as a sweep's worker runs
+// them, and with the trajectory, whose storage is then reused). Counters: CVODE steps and rhs
+// evaluations of one run.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -27,8 +28,12 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
       state.range(2) != 0 ? saltus::JacobianKind::exact : saltus::JacobianKind::difference;
   saltus::PhaseStats stats;
   saltus::Simulator simulator;
+  saltus::JumpResult r;
   for (auto _ : state) {
-    saltus::JumpResult r = kept ? simulator.simulate(sc, opts) : saltus::simulate(sc, opts);
+    if (kept)
+      simulator.simulate(sc, opts, r);
+    else
+      r = saltus::simulate(sc, opts);
     if (r.summary.status == saltus::Status::error) {
       state.SkipWithError(r.summary.message.c_str());
       break;
@@ -65,7 +70,7 @@ const bool kRegistered = [] {
         [pulse](benchmark::State& state) {
           BM_Jump(state, pulse, saltus::IntegratorMethod::adams_bdf, true);
         })
-        ->ArgsProduct({{6, 8, 10}, {0}, {1}})
+        ->ArgsProduct({{6, 8, 10}, {0, 1}, {1}})
         ->Unit(benchmark::kMillisecond)
         ->ArgNames({"rtol_1e-", "trajectory", "exact_jacobian"});
   return true;

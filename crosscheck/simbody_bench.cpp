@@ -6,13 +6,13 @@
 // round k runs each setting twice, in alternating order, and times the second run (the first
 // brings its code and data into the caches). Prints a table and the time ratio at equal error.
 //
-// saltus runs the segment on one saltus::Simulator (as Simbody runs on one chain, reset per run)
-// with segment_scenario() (segment.hpp). Simbody starts from the reference run's post-impulse
-// sample, drives the same controller (phase_command(liftoff): gain scale 0.5, upright, Nc pinned;
-// in flight the paper mode, the same command) and disables the Constraint::Ball at a
-// TriggeredEventHandler on Gamma_z. Simbody runs in simbody_worker, a process of its own beside
-// this one's executable, so that both its Runge-Kutta-Merson and its CPodes (BDF) integrators
-// can run (see simbody_worker.cpp); each reports its own process CPU time.
+// saltus runs the segment on one saltus::Simulator into one saltus::JumpResult (as Simbody runs
+// on one chain, reset per run, into one grid) with segment_scenario() (segment.hpp). Simbody starts
+// from the reference run's post-impulse sample, drives the same controller (phase_command(liftoff):
+// gain scale 0.5, upright, Nc pinned; in flight the paper mode, the same command) and disables the
+// Constraint::Ball at a TriggeredEventHandler on Gamma_z. Simbody runs in simbody_worker, a process
+// of its own beside this one's executable, so that both its Runge-Kutta-Merson and its CPodes (BDF)
+// integrators can run (see simbody_worker.cpp); each reports its own process CPU time.
 //
 // Usage: simbody_bench [runs=5] [output_step=0.001]
 // (Simbody's RungeKuttaMerson does not step past a stepTo time even with interpolation allowed, so
@@ -250,7 +250,7 @@ int main(int argc, char** argv) try {
       job.row.tol = rtol;
       job.run = [=] {
         const double t0 = cpu_ms();
-        *result = simulator->simulate(sc);
+        simulator->simulate(sc, {}, *result);
         const double ms = cpu_ms() - t0;
         if (result->summary.status == Status::error)
           throw std::runtime_error(result->summary.message);

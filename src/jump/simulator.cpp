@@ -158,9 +158,14 @@ enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
 
 class JumpRun {
  public:
-  JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws)
-      : sc_(sc), opts_(opts), model_(sc.model), data_(model_), ws_(ws) {
-    result_.warnings = validate(sc_);
+  /// Validates the scenario (which may throw), then clears `result` for the run to fill,
+  /// keeping its trajectory's storage.
+  JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+          JumpResult& result)
+      : sc_(sc), opts_(opts), model_(sc.model), data_(model_), ws_(ws), result_(result) {
+    std::vector<std::string> warnings = validate(sc_);
+    clear_keeping_storage(result_);
+    result_.warnings = std::move(warnings);
     for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
     weight_ = model_.weight();
   }
@@ -168,7 +173,16 @@ class JumpRun {
   JumpRun(const JumpRun&) = delete;
   JumpRun& operator=(const JumpRun&) = delete;
 
-  JumpResult run();
+  /// Runs the jump into the result.
+  void run();
+
+  /// Empties r as a default JumpResult, but keeps its trajectory's capacity.
+  static void clear_keeping_storage(JumpResult& r) {
+    std::vector<Sample> trajectory = std::move(r.trajectory);
+    trajectory.clear();
+    r = JumpResult{};
+    r.trajectory = std::move(trajectory);
+  }
 
   // CVODE callbacks.
   static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
@@ -263,7 +277,7 @@ class JumpRun {
   N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_step_end)
   long next_output_ = 0;
 
-  JumpResult result_;
+  JumpResult& result_;
   double foot_z0_ = 0, pz0_ = 0;
   bool recorded_ = false;  ///< whether record() ran yet; then the last record's time and phase:
   double last_t_ = 0;
@@ -751,7 +765,7 @@ bool JumpRun::record_grid(double t, bool through) {
   }
 }
 
-JumpResult JumpRun::run() {
+void JumpRun::run() {
   init_cvode();
   if (opts_.trajectory) {
     const double samples = sc_.stop.time / sc_.integrator.output_step + 16;
@@ -848,7 +862,6 @@ JumpResult JumpRun::run() {
         }
     }
   }
-  return std::move(result_);
 }
 
 template <typename Derived>
@@ -918,9 +931,21 @@ Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 
 JumpResult Simulator::simulate(const Scenario& scenario, const SimulateOptions& options) {
+  JumpResult result;
+  simulate(scenario, options, result);
+  return result;
+}
+
+void Simulator::simulate(const Scenario& scenario, const SimulateOptions& options,
+                         JumpResult& result) {
   if (!ws_) throw std::logic_error("saltus::Simulator used after a move");
-  JumpRun run(scenario, options, *ws_);
-  return run.run();
+  JumpRun run(scenario, options, *ws_, result);
+  try {
+    run.run();
+  } catch (...) {
+    JumpRun::clear_keeping_storage(result);  // no partial result
+    throw;
+  }
 }
 
 JumpResult simulate(const Scenario& scenario, const SimulateOptions& options) {

@@ -171,6 +171,14 @@ void expect_identical(const JumpResult& a, const JumpResult& b) {
   EXPECT_EQ(x.max_friction_ratio, y.max_friction_ratio);
   EXPECT_EQ(x.contact_impulse_z, y.contact_impulse_z);
   EXPECT_EQ(x.momentum_gain_z, y.momentum_gain_z);
+  EXPECT_EQ(x.friction_ratio_above_1_time, y.friction_ratio_above_1_time);
+  ASSERT_EQ(x.impulse.has_value(), y.impulse.has_value());
+  if (x.impulse) {
+    EXPECT_EQ(x.impulse->gamma_d, y.impulse->gamma_d);
+    EXPECT_EQ(x.impulse->pitch_rates, y.impulse->pitch_rates);
+    EXPECT_EQ(x.impulse->energy, y.impulse->energy);
+  }
+  EXPECT_EQ(a.warnings, b.warnings);
   for (std::size_t p = 0; p < x.phase_stats.size(); ++p)
     expect_same_phase_stats(x.phase_stats[p], y.phase_stats[p]);
   expect_same_phase_stats(x.stats, y.stats);
@@ -184,8 +192,9 @@ void expect_identical(const JumpResult& a, const JumpResult& b) {
 }
 
 // A Simulator keeps its CVODE memories, Newton matrix and AD workspace between runs and sets them
-// up again for each: whatever ran before, a run is the fresh simulate() of its scenario. The
-// sequence changes everything a run sets: method, Jacobian, tolerances, step bounds, model,
+// up again for each: whatever ran before, a run is the fresh simulate() of its scenario, and so is
+// a run into a kept JumpResult, whatever it held. The sequence changes everything a run sets:
+// method, Jacobian, tolerances, step bounds, model (with the paper's warning and without),
 // energising, trajectory or not, and a run that fails in CVODE.
 TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
   SimulateOptions summary_only;
@@ -221,8 +230,14 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
     runs.emplace_back(sc, SimulateOptions{});
   }
   runs.emplace_back(paper_impulse_scenario(), summary_only);
+  {
+    Scenario sc = loose(paper_pulse_scenario());
+    sc.model = hemami_wyman_2012_physical();  // no model warning, where the paper's has one
+    runs.emplace_back(sc, SimulateOptions{});
+  }
 
   Simulator simulator;
+  JumpResult into;
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t k = 0; k < runs.size(); ++k) {
       SCOPED_TRACE("pass " + std::to_string(pass) + ", run " + std::to_string(k));
@@ -230,11 +245,44 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
       const JumpResult reused = simulator.simulate(sc, opts);
       const JumpResult fresh = simulate(sc, opts);
       expect_identical(reused, fresh);
+      simulator.simulate(sc, opts, into);
+      expect_identical(into, fresh);
     }
   // The sequence is what it says: the failing run fails, the others jump.
   EXPECT_EQ(simulate(runs[3].first, summary_only).summary.status, Status::error);
-  for (std::size_t k : {0, 1, 2, 4, 5})
+  for (std::size_t k : {0, 1, 2, 4, 5, 6})
     EXPECT_EQ(simulate(runs[k].first, summary_only).summary.status, Status::end) << k;
+  EXPECT_FALSE(simulate(runs[5].first).warnings.empty());
+  EXPECT_TRUE(simulate(runs[6].first).warnings.empty());
+}
+
+// A run into a kept result writes its trajectory into the storage the result has; an invalid
+// scenario throws before touching the result.
+TEST(Simulator, RunIntoAKeptResultReusesItsTrajectoryStorage) {
+  Simulator simulator;
+  JumpResult result;
+  result.trajectory.reserve(4096);  // more than a run reserves (stop.time / output_step + 16)
+  const Sample* storage = result.trajectory.data();
+  const std::size_t capacity = result.trajectory.capacity();
+  const Scenario sc = paper_impulse_scenario();
+  simulator.simulate(sc, {}, result);
+  ASSERT_GT(result.trajectory.size(), 100u);
+  EXPECT_EQ(result.trajectory.data(), storage);
+  SimulateOptions summary_only;
+  summary_only.trajectory = false;
+  simulator.simulate(sc, summary_only, result);
+  EXPECT_TRUE(result.trajectory.empty());
+  EXPECT_EQ(result.trajectory.capacity(), capacity);
+  simulator.simulate(sc, {}, result);
+  EXPECT_EQ(result.trajectory.data(), storage);
+  EXPECT_EQ(result.trajectory.capacity(), capacity);
+  expect_identical(result, simulate(sc));
+
+  Scenario bad = sc;
+  bad.integrator.rtol = -1;
+  const JumpResult before = result;
+  EXPECT_THROW(simulator.simulate(bad, {}, result), ScenarioValueError);
+  expect_identical(result, before);
 }
 
 }  // namespace
