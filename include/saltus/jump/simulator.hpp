@@ -51,8 +51,8 @@ class Simulator {
   JumpResult simulate(const Scenario& scenario, const SimulateOptions& options = {});
   /// The same run into `result`, which it overwrites entirely, except that the trajectory's
   /// storage is reused: its samples are replaced and its capacity kept. A series of runs into
-  /// one result then writes each trajectory into memory it already has. (A 0.6 s jump sampled
-  /// every millisecond is about 1 MB, which the allocator may give back to the system after a
+  /// one result then writes each trajectory into memory it already has. (A 0.75 s jump sampled
+  /// every millisecond is about 0.6 MB, which the allocator may give back to the system after a
   /// run and the next run take back a page at a time; in a virtual machine that can cost more
   /// than the jump.) If the scenario is invalid it throws before touching `result`; if the run
   /// throws, `result` is left empty.
