@@ -30,10 +30,12 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   saltus::Simulator simulator;
   saltus::JumpResult r;
   for (auto _ : state) {
-    if (kept)
+    if (kept) {
       simulator.simulate(sc, opts, r);
-    else
+    } else {
+      r = saltus::JumpResult{};  // the last run's result is freed first, as a local's would be
       r = saltus::simulate(sc, opts);
+    }
     if (r.summary.status == saltus::Status::error) {
       state.SkipWithError(r.summary.message.c_str());
       break;
