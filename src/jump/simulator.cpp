@@ -537,6 +537,10 @@ void JumpRun::collect_stats() {
   for (int flag : flags)
     if (flag != CV_SUCCESS)
       throw std::runtime_error(std::string("CVODE statistics: ") + flag_name(flag));
+  // CVodeReInit zeroes the integrator's counters, but the linear solver's (Jacobians, difference
+  // quotients) are zeroed only at the first step after it: a phase that took none (a squat of
+  // duration 0) would report its memory's previous phase's.
+  if (nfe == 0) s.jac_evals = nfels = 0;
   s.rhs_evals = nfe + nfels;
   result_.summary.phase_stats[static_cast<int>(phase_)] += s;
   result_.summary.stats += s;

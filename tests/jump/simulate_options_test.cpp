@@ -195,7 +195,7 @@ void expect_identical(const JumpResult& a, const JumpResult& b) {
 // up again for each: whatever ran before, a run is the fresh simulate() of its scenario, and so is
 // a run into a kept JumpResult, whatever it held. The sequence changes everything a run sets:
 // method, Jacobian, tolerances, step bounds, model (with the paper's warning and without),
-// energising, trajectory or not, and a run that fails in CVODE.
+// energising, trajectory or not, a run without a squat, and a run that fails in CVODE.
 TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
   SimulateOptions summary_only;
   summary_only.trajectory = false;
@@ -235,6 +235,13 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
     sc.model = hemami_wyman_2012_physical();  // no model warning, where the paper's has one
     runs.emplace_back(sc, SimulateOptions{});
   }
+  {
+    // No squat: the impulse at t = 0, so the squat phase takes no step on the memory the
+    // previous run's push-off used
+    Scenario sc = loose(paper_impulse_scenario());
+    sc.squat.duration = 0.0;
+    runs.emplace_back(sc, summary_only);
+  }
 
   Simulator simulator;
   JumpResult into;
@@ -250,7 +257,7 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
     }
   // The sequence is what it says: the failing run fails, the others jump.
   EXPECT_EQ(simulate(runs[3].first, summary_only).summary.status, Status::error);
-  for (std::size_t k : {0, 1, 2, 4, 5, 6})
+  for (std::size_t k : {0, 1, 2, 4, 5, 6, 7})
     EXPECT_EQ(simulate(runs[k].first, summary_only).summary.status, Status::end) << k;
   EXPECT_FALSE(simulate(runs[5].first).warnings.empty());
   EXPECT_TRUE(simulate(runs[6].first).warnings.empty());
