@@ -45,9 +45,10 @@ target_link_libraries(simbody_bench PRIVATE saltus::saltus $<BUILD_INTERFACE:sal
 add_dependencies(simbody_bench simbody_worker)  # it runs the worker beside it
 
 if(SALTUS_BUILD_TESTS)
-  # The tool runs both engines (one round, the 61 ms grid), every setting succeeds, and the
-  # worker reports both Simbody integrators. (The times are not tested: see docs/performance.md.)
-  add_test(NAME simbody_bench_runs COMMAND simbody_bench 1 0.061)
+  # The tool runs both engines (one round, the 61 ms grid, a tolerance a decade), every setting
+  # succeeds, and the worker reports both Simbody integrators. (The times are not tested: see
+  # docs/performance.md.)
+  add_test(NAME simbody_bench_runs COMMAND simbody_bench 1 0.061 1)
   set_tests_properties(simbody_bench_runs PROPERTIES
     LABELS crosscheck TIMEOUT 600
     PASS_REGULAR_EXPRESSION "CVODE A/BDF +1e-08.*RK Merson +1e-08.*CPodes BDF +1e-08.*Simbody/saltus"

@@ -14,9 +14,14 @@
 // of its own beside this one's executable, so that both its Runge-Kutta-Merson and its CPodes (BDF)
 // integrators can run (see simbody_worker.cpp); each reports its own process CPU time.
 //
-// Usage: simbody_bench [runs=5] [output_step=0.001]
+// Usage: simbody_bench [runs=5] [output_step=0.001] [per_decade=4]
 // (Simbody's RungeKuttaMerson does not step past a stepTo time even with interpolation allowed, so
-// a fine output grid caps its step; try output_step 0.01 or 0.061.)
+// a fine output grid caps its step; try output_step 0.01 or 0.061.) per_decade tolerances a decade
+// for each integrator: saltus's rtol from 1e-4 and Simbody's accuracy from 1e-2, down to 1e-12.
+// An integrator's error scatters by several times between neighbouring tolerances, so the time at
+// equal error is given twice: on the Pareto front of the runs (the best tolerance, known after the
+// fact) and on a least-squares line through them (a tolerance chosen without that knowledge); a
+// few tolerances a decade make both steady.
 #include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -47,6 +52,16 @@ using namespace saltus::crosscheck;
 using Vec15 = VectorU<double, 4>;
 constexpr double kEnd = kSegmentEnd;
 double kOut = 1e-3;  // output step, s (second argument)
+int kPerDecade = 4;  // tolerances a decade (third argument)
+
+/// From `loose` down to `tight`, kPerDecade a decade, both ends included.
+std::vector<double> tolerances(double loose, double tight) {
+  const int n = static_cast<int>(std::lround(std::log10(loose / tight) * kPerDecade));
+  std::vector<double> v;
+  for (int k = 0; k <= n; ++k)
+    v.push_back(loose * std::pow(10.0, -static_cast<double>(k) / kPerDecade));
+  return v;
+}
 
 /// CoGs of a saltus run on the output grid (k = 0..n), from the grid samples.
 std::vector<Cogs> saltus_grid(const Model& model, const JumpResult& r) {
@@ -84,7 +99,8 @@ struct Row {
 
 /// Time at a given error: log-log interpolation over the Pareto front of one engine's runs
 /// (a run is dropped when a more accurate run was also faster). NaN outside the measured range.
-double time_at_error(std::vector<Row> all, double err) {
+double time_at_error(const std::vector<Row>& runs, double err) {
+  std::vector<Row> all = runs;
   std::sort(all.begin(), all.end(), [](const Row& a, const Row& b) { return a.error < b.error; });
   std::vector<Row> rows;
   for (const Row& r : all)
@@ -98,6 +114,27 @@ double time_at_error(std::vector<Row> all, double err) {
     }
   }
   return NAN;
+}
+
+/// Time at a given error from all of one engine's runs, not only the Pareto front's: the
+/// least-squares line of log time against log error through the runs whose error is within a
+/// decade of it. An engine's error at a given tolerance scatters by several times from one
+/// tolerance to the next, so the front picks the tolerances that happened to land well; the line
+/// is what a tolerance chosen without that knowledge gives. NaN with fewer than 3 such runs.
+double fitted_time_at_error(const std::vector<Row>& all, double err) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const Row& r : all) {
+    const double x = std::log10(r.error) - std::log10(err), y = std::log10(r.ms);
+    if (std::abs(x) > 1) continue;
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double det = n * sxx - sx * sx;
+  if (n < 3 || !(det > 0)) return NAN;
+  return std::pow(10.0, (sxx * sy - sx * sxy) / det);  // the line's value at x = 0
 }
 
 /// The worker ended (crashed, or could not be started): nothing more can be asked of it.
@@ -191,12 +228,17 @@ class SimbodyWorker {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  if (argc > 3) {
-    std::fprintf(stderr, "usage: simbody_bench [runs=5] [output_step=0.001]\n");
+  if (argc > 4) {
+    std::fprintf(stderr, "usage: simbody_bench [runs=5] [output_step=0.001] [per_decade=4]\n");
     return 2;
   }
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   if (argc > 2) kOut = std::atof(argv[2]);
+  if (argc > 3) kPerDecade = std::atoi(argv[3]);
+  if (kPerDecade < 1 || kPerDecade > 16) {
+    std::fprintf(stderr, "per_decade must be 1 to 16\n");
+    return 2;
+  }
   if (!(kOut > 0) || std::abs(kEnd / kOut - std::round(kEnd / kOut)) > 1e-9) {
     std::fprintf(stderr, "output_step must divide %g s\n", kEnd);
     return 2;
@@ -237,7 +279,7 @@ int main(int argc, char** argv) try {
   std::vector<Job> jobs;
   // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
   for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams, IntegratorMethod::adams_bdf})
-    for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+    for (double rtol : tolerances(1e-4, 1e-12)) {
       Scenario sc = segment_scenario(rtol, kOut);
       sc.integrator.method = method;
       auto simulator = std::make_shared<Simulator>();
@@ -268,7 +310,7 @@ int main(int argc, char** argv) try {
   SimbodyWorker worker;
   worker.send_segment(kOut, post->U, post->W, ref_grid);
   for (const char* integ : {"rkm", "cpodes"})
-    for (double acc : {1e-2, 1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+    for (double acc : tolerances(1e-2, 1e-12)) {
       std::ostringstream make;
       make.precision(17);
       make << "make " << integ << " " << acc;
@@ -320,10 +362,10 @@ int main(int argc, char** argv) try {
   }
 
   std::printf("\nmedian of %d runs, process CPU time\n", runs);
-  std::printf("%-8s %-12s %8s %12s %10s %7s %14s\n", "engine", "integrator", "tol", "max CoG err",
+  std::printf("%-8s %-12s %9s %12s %10s %7s %14s\n", "engine", "integrator", "tol", "max CoG err",
               "time ms", "steps", "lift-off s");
   for (const Row& r : rows)
-    std::printf("%-8s %-12s %8.0e %12.3e %10.3f %7ld %14.9f\n", r.engine.c_str(), r.setting.c_str(),
+    std::printf("%-8s %-12s %9.3g %12.3e %10.3f %7ld %14.9f\n", r.engine.c_str(), r.setting.c_str(),
                 r.tol, r.error, r.ms, r.steps, r.liftoff);
 
   auto pick = [&](const std::string& setting) {
@@ -332,19 +374,25 @@ int main(int argc, char** argv) try {
       if (r.setting == setting) v.push_back(r);
     return v;
   };
-  std::printf("\ntime at equal error (log-log interpolation on each Pareto front), ms:\n");
-  std::printf("%10s %12s %12s %12s %12s %14s %18s\n", "error m", "saltus BDF", "saltus Adams",
-              "saltus A/BDF", "Simbody RKM", "Simbody CPodes", "Simbody/saltus");
-  for (double err : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
-    const double a = time_at_error(pick("CVODE BDF"), err);
-    const double b = time_at_error(pick("CVODE Adams"), err);
-    const double h = time_at_error(pick("CVODE A/BDF"), err);
-    const double c = time_at_error(pick("RK Merson"), err);
-    const double d = time_at_error(pick("CPodes BDF"), err);
-    const double best_sa = std::fmin(std::fmin(a, b), h), best_sb = std::fmin(c, d);
-    std::printf("%10.0e %12.3f %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, h, c, d,
-                best_sb / best_sa);
-  }
+  // The time at equal error of each integrator and the ratio of the fastest of each engine.
+  auto table = [&](const char* title, double (*at)(const std::vector<Row>&, double)) {
+    std::printf("\ntime at equal error (%s), ms:\n", title);
+    std::printf("%10s %12s %12s %12s %12s %14s %18s\n", "error m", "saltus BDF", "saltus Adams",
+                "saltus A/BDF", "Simbody RKM", "Simbody CPodes", "Simbody/saltus");
+    for (double err : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
+      const double a = at(pick("CVODE BDF"), err), b = at(pick("CVODE Adams"), err),
+                   h = at(pick("CVODE A/BDF"), err), c = at(pick("RK Merson"), err),
+                   d = at(pick("CPodes BDF"), err);
+      const double best_sa = std::fmin(std::fmin(a, b), h), best_sb = std::fmin(c, d);
+      std::printf("%10.0e %12.3f %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, h, c, d,
+                  best_sb / best_sa);
+    }
+  };
+  table("log-log interpolation on each Pareto front", time_at_error);
+  table(
+      "least-squares line of log time on log error through each integrator's runs within a "
+      "decade of it",
+      fitted_time_at_error);
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "simbody_bench: %s\n", e.what());

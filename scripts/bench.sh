@@ -43,12 +43,13 @@ json.dump(a, open(f"{b}/bench.json", "w"), indent=1)
 PY
 echo "== wrote $B/bench.json"
 # The Simbody comparison (crosscheck/simbody_bench, built when Simbody is installed), on the
-# 61 ms and 1 ms output grids, 5 runs each: $B/simbody_bench_0.061.txt and _0.001.txt.
+# 61 ms and 1 ms output grids, 5 runs each at four tolerances a decade (about 45 s and 75 s):
+# $B/simbody_bench_0.061.txt and _0.001.txt.
 # (grep reads the whole list: with -q it would stop at the match, and make, writing the rest into
 # a closed pipe, would fail the pipeline under pipefail.)
 if cmake --build "$B" --target help | grep simbody_bench >/dev/null; then
   cmake --build "$B" -j"$(nproc)" --target simbody_bench
   for grid in 0.061 0.001; do
-    "$B"/crosscheck/simbody_bench 5 "$grid" | tee "$B/simbody_bench_$grid.txt"
+    "$B"/crosscheck/simbody_bench 5 "$grid" 4 | tee "$B/simbody_bench_$grid.txt"
   done
 fi
