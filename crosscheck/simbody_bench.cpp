@@ -368,24 +368,26 @@ int main(int argc, char** argv) try {
     std::printf("%-8s %-12s %9.3g %12.3e %10.3f %7ld %14.9f\n", r.engine.c_str(), r.setting.c_str(),
                 r.tol, r.error, r.ms, r.steps, r.liftoff);
 
-  auto pick = [&](const std::string& setting) {
-    std::vector<Row> v;
+  // Each integrator's runs, in the tables' column order.
+  std::vector<std::vector<Row>> by_setting;
+  for (const char* setting :
+       {"CVODE BDF", "CVODE Adams", "CVODE A/BDF", "RK Merson", "CPodes BDF"}) {
+    std::vector<Row>& v = by_setting.emplace_back();
     for (const Row& r : rows)
       if (r.setting == setting) v.push_back(r);
-    return v;
-  };
+  }
   // The time at equal error of each integrator and the ratio of the fastest of each engine.
   auto table = [&](const char* title, double (*at)(const std::vector<Row>&, double)) {
     std::printf("\ntime at equal error (%s), ms:\n", title);
     std::printf("%10s %12s %12s %12s %12s %14s %18s\n", "error m", "saltus BDF", "saltus Adams",
                 "saltus A/BDF", "Simbody RKM", "Simbody CPodes", "Simbody/saltus");
     for (double err : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
-      const double a = at(pick("CVODE BDF"), err), b = at(pick("CVODE Adams"), err),
-                   h = at(pick("CVODE A/BDF"), err), c = at(pick("RK Merson"), err),
-                   d = at(pick("CPodes BDF"), err);
-      const double best_sa = std::fmin(std::fmin(a, b), h), best_sb = std::fmin(c, d);
-      std::printf("%10.0e %12.3f %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, a, b, h, c, d,
-                  best_sb / best_sa);
+      double t[5];
+      for (int k = 0; k < 5; ++k) t[k] = at(by_setting[k], err);
+      const double best_sa = std::fmin(std::fmin(t[0], t[1]), t[2]),
+                   best_sb = std::fmin(t[3], t[4]);
+      std::printf("%10.0e %12.3f %12.3f %12.3f %12.3f %14.3f %18.2f\n", err, t[0], t[1], t[2], t[3],
+                  t[4], best_sb / best_sa);
     }
   };
   table("log-log interpolation on each Pareto front", time_at_error);
