@@ -277,18 +277,22 @@ int main(int argc, char** argv) try {
     std::string failure;  ///< why a run failed (the job is not run again)
   };
   std::vector<Job> jobs;
+  // Each integrator's name in the rows, in the tables' column order.
+  constexpr const char* kSettings[] = {"CVODE BDF", "CVODE Adams", "CVODE A/BDF", "RK Merson",
+                                       "CPodes BDF"};
   // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
-  for (auto method : {IntegratorMethod::bdf, IntegratorMethod::adams, IntegratorMethod::adams_bdf})
+  constexpr IntegratorMethod kMethods[] = {IntegratorMethod::bdf, IntegratorMethod::adams,
+                                           IntegratorMethod::adams_bdf};
+  for (int m = 0; m < 3; ++m)
     for (double rtol : tolerances(1e-4, 1e-12)) {
+      const IntegratorMethod method = kMethods[m];
       Scenario sc = segment_scenario(rtol, kOut);
       sc.integrator.method = method;
       auto simulator = std::make_shared<Simulator>();
       auto result = std::make_shared<JumpResult>();
       Job job;
       job.row.engine = "saltus";
-      job.row.setting = method == IntegratorMethod::bdf     ? "CVODE BDF"
-                        : method == IntegratorMethod::adams ? "CVODE Adams"
-                                                            : "CVODE A/BDF";
+      job.row.setting = kSettings[m];
       job.row.tol = rtol;
       job.run = [=] {
         const double t0 = cpu_ms();
@@ -309,8 +313,10 @@ int main(int argc, char** argv) try {
   // Simbody: Runge-Kutta-Merson and CPodes (BDF, Newton), in the worker.
   SimbodyWorker worker;
   worker.send_segment(kOut, post->U, post->W, ref_grid);
-  for (const char* integ : {"rkm", "cpodes"})
+  constexpr const char* kIntegrators[] = {"rkm", "cpodes"};  // the worker's names
+  for (int i = 0; i < 2; ++i)
     for (double acc : tolerances(1e-2, 1e-12)) {
+      const char* integ = kIntegrators[i];
       std::ostringstream make;
       make.precision(17);
       make << "make " << integ << " " << acc;
@@ -318,7 +324,7 @@ int main(int argc, char** argv) try {
       worker.ask(make.str()) >> id;
       Job job;
       job.row.engine = "Simbody";
-      job.row.setting = std::string(integ) == "cpodes" ? "CPodes BDF" : "RK Merson";
+      job.row.setting = kSettings[3 + i];
       job.row.tol = acc;
       const std::string run = "run " + std::to_string(id), result = "result " + std::to_string(id);
       job.run = [&worker, run] {
@@ -370,8 +376,7 @@ int main(int argc, char** argv) try {
 
   // Each integrator's runs, in the tables' column order.
   std::vector<std::vector<Row>> by_setting;
-  for (const char* setting :
-       {"CVODE BDF", "CVODE Adams", "CVODE A/BDF", "RK Merson", "CPodes BDF"}) {
+  for (const char* setting : kSettings) {
     std::vector<Row>& v = by_setting.emplace_back();
     for (const Row& r : rows)
       if (r.setting == setting) v.push_back(r);
