@@ -33,6 +33,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -283,7 +284,7 @@ int main(int argc, char** argv) try {
   // saltus: CVODE BDF, Adams, and Adams on the ground with BDF in the air.
   constexpr IntegratorMethod kMethods[] = {IntegratorMethod::bdf, IntegratorMethod::adams,
                                            IntegratorMethod::adams_bdf};
-  for (int m = 0; m < 3; ++m)
+  for (std::size_t m = 0; m < std::size(kMethods); ++m)
     for (double rtol : tolerances(1e-4, 1e-12)) {
       const IntegratorMethod method = kMethods[m];
       Scenario sc = segment_scenario(rtol, kOut);
@@ -314,7 +315,8 @@ int main(int argc, char** argv) try {
   SimbodyWorker worker;
   worker.send_segment(kOut, post->U, post->W, ref_grid);
   constexpr const char* kIntegrators[] = {"rkm", "cpodes"};  // the worker's names
-  for (int i = 0; i < 2; ++i)
+  static_assert(std::size(kSettings) == std::size(kMethods) + std::size(kIntegrators));
+  for (std::size_t i = 0; i < std::size(kIntegrators); ++i)
     for (double acc : tolerances(1e-2, 1e-12)) {
       const char* integ = kIntegrators[i];
       std::ostringstream make;
@@ -324,7 +326,7 @@ int main(int argc, char** argv) try {
       worker.ask(make.str()) >> id;
       Job job;
       job.row.engine = "Simbody";
-      job.row.setting = kSettings[3 + i];
+      job.row.setting = kSettings[std::size(kMethods) + i];
       job.row.tol = acc;
       const std::string run = "run " + std::to_string(id), result = "result " + std::to_string(id);
       job.run = [&worker, run] {
