@@ -72,7 +72,8 @@ void print_summary(const Scenario& sc, const JumpResult& r, bool paper) {
   row("apex at (s)", opt(s.apex_time), p("~0.6", "~0.6"));
   row("foot rise (m)", num(s.foot_rise), p("~0.30", "-"));
   row("CoG apex height (m)", num(s.com_apex), p("-", "-"));
-  row("CoG take-off velocity (m/s)", vec(s.com_takeoff_velocity), p("-", "-"));
+  row("CoG take-off velocity (m/s)",
+      s.com_takeoff_velocity ? vec(*s.com_takeoff_velocity) : std::string("-"), p("-", "-"));
   row("peak contact force |x|, |z| (N)",
       num(s.peak_contact_force.x(), "%.1f") + ", " + num(s.peak_contact_force.z(), "%.1f"),
       p("100-140, 1100-1200", "-, ~4 x weight (2750)"));

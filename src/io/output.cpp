@@ -390,10 +390,18 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   w.member("energise_time", s.energise_time);
   w.member("liftoff_time", s.liftoff_time);
   w.member("apex_time", s.apex_time);
+  w.member("pulse_end_time", s.pulse_end_time);
   w.member("final_time", s.final_time);
   w.member("foot_rise", s.foot_rise);
   w.member("com_apex", s.com_apex);
-  w.array_member("com_takeoff_velocity", s.com_takeoff_velocity);
+  w.member("jump_height", s.jump_height);
+  w.member("takeoff_rise", s.takeoff_rise);
+  w.member("flight_time", s.flight_time);
+  w.key("com_takeoff_velocity");
+  if (s.com_takeoff_velocity)
+    w.array(*s.com_takeoff_velocity);
+  else
+    w.null();
   w.array_member("peak_contact_force", s.peak_contact_force);
   if (s.impulse) {
     const ImpulseReport& im = *s.impulse;
@@ -405,6 +413,20 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
     w.array_member("pitch_rates", im.pitch_rates);
     w.member("energy", im.energy);
     w.end_object();
+  }
+  w.key("touchdown");
+  if (s.touchdown) {
+    const TouchdownReport& td = *s.touchdown;
+    w.begin_object();
+    w.member("time", td.time);
+    w.member("point", td.point);
+    w.array_member("position", td.position);
+    w.array_member("velocity", td.velocity);
+    w.array_member("U", td.U);
+    w.array_member("W", td.W);
+    w.end_object();
+  } else {
+    w.null();
   }
   w.key("friction");
   w.begin_object();

@@ -26,6 +26,10 @@ const char* to_string(Status s) {
       return "fall";
     case Status::no_liftoff:
       return "no_liftoff";
+    case Status::touchdown:
+      return "touchdown";
+    case Status::contact_inconsistent:
+      return "contact_inconsistent";
     case Status::error:
       return "error";
   }

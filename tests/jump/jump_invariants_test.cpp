@@ -29,7 +29,7 @@ TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {
     // integral (Gamma_z - weight) dt (+ Gamma_d) = vertical momentum at lift-off.
     EXPECT_NEAR(s.contact_impulse_z, s.momentum_gain_z, 1e-6 * std::abs(s.momentum_gain_z));
     // ... which is the total mass times the take-off velocity.
-    EXPECT_NEAR(s.momentum_gain_z, 70.0 * s.com_takeoff_velocity.z(), 1e-9);
+    EXPECT_NEAR(s.momentum_gain_z, 70.0 * s.com_takeoff_velocity->z(), 1e-9);
   }
 }
 

@@ -80,7 +80,9 @@ void expect_identical(const JumpResult& a, const JumpResult& b) {
   EXPECT_TRUE(s.max_friction_ratio == t.max_friction_ratio);
   EXPECT_TRUE(s.contact_impulse_z == t.contact_impulse_z);
   EXPECT_TRUE(s.momentum_gain_z == t.momentum_gain_z);
-  expect_bits(s.com_takeoff_velocity, t.com_takeoff_velocity, "com_takeoff_velocity");
+  ASSERT_EQ(s.com_takeoff_velocity.has_value(), t.com_takeoff_velocity.has_value());
+  if (s.com_takeoff_velocity)
+    expect_bits(*s.com_takeoff_velocity, *t.com_takeoff_velocity, "com_takeoff_velocity");
   expect_bits(s.peak_contact_force, t.peak_contact_force, "peak_contact_force");
   ASSERT_EQ(s.impulse.has_value(), t.impulse.has_value());
   if (s.impulse) {

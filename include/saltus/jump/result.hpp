@@ -16,7 +16,18 @@ enum class Phase { squat, liftoff, airborne };
 const char* to_string(Phase p);
 
 /// How a run ended.
-enum class Status { apex, end, slip, fall, no_liftoff, error };
+enum class Status {
+  apex,        ///< the CoG's vertical velocity reached zero in the air (stop.at: apex)
+  end,         ///< the end time was reached in the air
+  slip,        ///< the contact force left the friction cone (friction.mu)
+  fall,        ///< the CoG or the trunk dropped below its bound
+  no_liftoff,  ///< the end time was reached with the toe on the ground
+  touchdown,   ///< a point of the body reached the ground from above
+  /// the vertical contact force reached zero, but the freed toe would accelerate into the
+  /// ground: the pinned toe has no consistent contact state there (it must slide)
+  contact_inconsistent,
+  error,
+};
 const char* to_string(Status s);
 
 /// One output sample (every output step and every event).
@@ -50,14 +61,29 @@ struct ImpulseReport {
   double energy = 0;            ///< kinetic energy the impulse added, J
 };
 
+/// Where and how the body first reached the ground from above (Status::touchdown).
+struct TouchdownReport {
+  double time = 0;
+  std::string point;           ///< the point's name (toe, ankle, knee, hip, head, ...)
+  Eigen::Vector3d position;    ///< the point, m (z = 0)
+  Eigen::Vector3d velocity;    ///< the point's velocity, m/s
+  VectorU<double, 4> U, W;     ///< the body's state there
+};
+
 struct Summary {
   Status status = Status::end;
   std::string message;  ///< why the run ended (an error's flag, time and phase)
   std::optional<double> energise_time, liftoff_time, apex_time;
+  std::optional<double> pulse_end_time;  ///< end of the energising pulse (pulse runs only), s
   double final_time = 0;
   double foot_rise = 0;  ///< max foot CoG z minus its initial value, m
-  double com_apex = 0;   ///< max CoG z, m
-  Eigen::Vector3d com_takeoff_velocity = Eigen::Vector3d::Zero();  ///< at lift-off, m/s
+  double com_apex = 0;   ///< max CoG z over the run, from its first sample, m
+  std::optional<Eigen::Vector3d> com_takeoff_velocity;  ///< CoG velocity at lift-off, m/s
+  std::optional<double> flight_time;    ///< lift-off to touchdown, or to the end of the run, s
+  std::optional<double> takeoff_rise;   ///< CoG apex minus the CoG height at lift-off, m
+  /// CoG apex minus the CoG height of the same body standing (standing_com_height()), m
+  double jump_height = 0;
+  std::optional<TouchdownReport> touchdown;
   Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();    ///< max |Gamma_1| per axis, N
   std::optional<ImpulseReport> impulse;
   /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z >= 5% of the weight (the end of
