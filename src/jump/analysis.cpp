@@ -27,6 +27,34 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
   return cmd;
 }
 
+std::string squat_below_ground(const Scenario& sc) {
+  constexpr int kN = 4;
+  // A point exactly on the ground (the toe) is not below it; allow for rounding.
+  constexpr double kTolerance = 1e-12;
+  const Model& model = sc.model;
+  Data data(model);
+  const VectorU<double, kN> U = pinned_posture<kN>(model, sc.squat.angles());
+  position_kinematics(model, data, U, VectorU<double, kN>::Zero());
+  std::string below;
+  auto add = [&](const std::string& what, double z) {
+    if (z >= -kTolerance) return;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s at z = %.4f m", what.c_str(), z);
+    below += (below.empty() ? "" : ", ") + std::string(buf);
+  };
+  for (int k = 0; k <= kN; ++k) add(kPointNames[k], chain_point(model, data, k).z());
+  add("the whole-body CoG", center_of_mass(model, data).z());
+  if (below.empty()) return below;
+  return "the squat puts the body below the ground (z < 0): " + below;
+}
+
+double standing_com_height(const Model& model) {
+  constexpr int kN = 4;
+  Data data(model);
+  position_kinematics(model, data, standing_posture<kN>(model), VectorU<double, kN>::Zero());
+  return center_of_mass(model, data).z();
+}
+
 SquatAnalysis analyse_squat(const Scenario& sc) {
   constexpr int kN = 4;
   using Vec15 = VectorU<double, kN>;

@@ -8,12 +8,16 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "../dispatch.hpp"
 #include "dense_lu.hpp"
@@ -71,9 +75,10 @@ constexpr int state_index(int k) {
 
 // Root functions, all crossing zero downwards: in every phase the fall bounds and the distance
 // of the attitudes from the angle convention's singularity (|cos roll| = 0); in contact the
-// vertical contact force, the friction cone (or |Gamma_h| = Gamma_z) and the end of the window
-// Gamma_z >= 5% of the weight over which the friction ratio is reported; in the air the CoG's
-// vertical velocity.
+// vertical contact force, the friction cone (or |Gamma_h| = Gamma_z), the end of the window
+// Gamma_z >= 5% of the weight over which the friction ratio is reported, and the heights of the
+// points above the toe (ankle, knee, hip, head); in the air the CoG's vertical velocity and the
+// heights of every point, the toe included.
 enum Root : int {
   kRootFallCoG = 0,
   kRootFallTrunk = 1,
@@ -81,14 +86,21 @@ enum Root : int {
   kRootLiftoff = 3,
   kRootFriction = 4,
   kRootLoad = 5,
+  kRootContactPoints = 6,  ///< chain points 1..N
   kRootApex = 3,
+  kRootFlightPoints = 4,  ///< chain points 0..N
 };
-constexpr int kRootsContact = 6, kRootsFlight = 4;
+constexpr int kRootsContact = kRootContactPoints + kN, kRootsFlight = kRootFlightPoints + kN + 1;
+constexpr int kMaxRoots = std::max(kRootsContact, kRootsFlight);
 /// The friction ratio |Gamma_h|/Gamma_z is reported while Gamma_z is at least this share of the
 /// weight (it grows without bound as Gamma_z goes to zero at lift-off).
 constexpr double kFrictionWindow = 0.05;
 /// |cos(roll)| below this ends the run: the angle rates blow up at roll = +-pi/2.
 constexpr double kMinRegularity = 1e-2;
+/// m: a point this close to the ground at a phase's start (the toe at lift-off) is on it. Until
+/// it has risen above this height its touchdown is where it reaches -kOnGround: rounding in its
+/// height (about 1e-16 m) must not read as a touchdown the instant it leaves.
+constexpr double kOnGround = 1e-9;
 
 }  // namespace
 
@@ -154,7 +166,53 @@ std::string flag_name(int flag) {
 }
 
 /// What ended an integration segment.
-enum class Event { reached, liftoff, apex, slip, fall, singular, failed };
+enum class Event {
+  reached,
+  liftoff,
+  apex,
+  slip,
+  fall,
+  touchdown,
+  inconsistent,  ///< Gamma_z = 0, but the freed toe would accelerate into the ground
+  singular,
+  failed
+};
+
+/// What the summary's extrema are taken of, at one point of the computed solution: the CoG and
+/// foot heights with their rates, and in contact Gamma_1 with its rate along the step's
+/// polynomial (when the polynomial's order gives one).
+struct Probe {
+  double t = 0;
+  double com_z = 0, com_vz = 0, foot_z = 0, foot_vz = 0;
+  std::array<double, kN + 1> point_z{};  ///< heights of the chain points, toe to head
+  bool contact = false, has_rate = false;
+  Eigen::Vector3d gamma = Eigen::Vector3d::Zero(), gamma_rate = Eigen::Vector3d::Zero();
+};
+
+/// The zero of f in (a, b), where f(a) > 0 > f(b), by the Illinois method; f is a function of
+/// time. Returns the last point evaluated.
+template <typename F>
+double locate_zero(double a, double fa, double b, double fb, F&& f) {
+  double c = b;
+  int side = 0;
+  for (int it = 0; it < 60 && b - a > 1e-14 * std::max(1.0, std::abs(b)); ++it) {
+    c = (fa * b - fb * a) / (fa - fb);
+    const double fc = f(c);
+    if (fc == 0.0) break;
+    if ((fc > 0) == (fb > 0)) {
+      b = c;
+      fb = fc;
+      if (side == -1) fa /= 2;
+      side = -1;
+    } else {
+      a = c;
+      fa = fc;
+      if (side == 1) fb /= 2;
+      side = 1;
+    }
+  }
+  return c;
+}
 
 class JumpRun {
  public:
@@ -215,8 +273,9 @@ class JumpRun {
   /// both use data_).
   void read_state(const double* y, Vec15& U, Vec15& W);
   void write_state(const Vec15& U, const Vec15& W, double* y);
-  /// The controller command of the segment starting at t (phase, and the pulse if it is on).
-  ControllerCommand command(double t) const;
+  /// The controller command of phase p for the segment starting at t (the pulse if it is on).
+  ControllerCommand command(Phase p, double t) const;
+  ControllerCommand command(double t) const { return command(phase_, t); }
   void init_cvode();
   /// The workspace's CVODE memory of method lmm (made at its first use) with this run's
   /// settings; the phases (re)start it.
@@ -224,6 +283,21 @@ class JumpRun {
   void enter_phase(Phase p, double t);
   void collect_stats();
   Event advance(double t_target);
+  /// The checks at the start of a phase or segment at t, on the sample recorded there (a new one
+  /// if `new_sample`, as on both sides of a pulse edge): a body already below a fall bound falls;
+  /// in contact, a vertical force <= 0 is a lift-off (release()) and a force outside the cone a
+  /// slip.
+  Event start_segment(double t, bool new_sample);
+  /// At Gamma_z = 0 in contact, time t: lift-off if the toe, freed, would not accelerate into the
+  /// ground (the free dynamics under the airborne command); otherwise no consistent contact state.
+  Event release(double t);
+  /// The summary's touchdown report for chain point k at t, from the evaluated state.
+  void report_touchdown(int k, double t);
+  /// The summary's status, message and derived figures (flight time, jump height) for the
+  /// event that ended the run.
+  void finish(Event ev);
+  /// The vertical momentum balance over the contact, which ends at the last sample.
+  void close_momentum_balance();
   /// Appends the sample at t of state y (by default the integrator's, y_); false (and status
   /// error) if the state is not finite.
   bool record(double t, const double* y = nullptr);
@@ -240,9 +314,21 @@ class JumpRun {
   void fail(int flag, double t);
   std::string where(double t) const;
 
-  /// Updates the summary's extrema from the evaluated state (data_, U_, its CoG com): foot
-  /// rise, CoG apex, and in contact the peak contact force and friction ratio.
-  void track(const Eigen::Vector3d& com);
+  /// The probe of the evaluated state (data_, U_, W_) at t, with Gamma_1 as data_ holds it.
+  Probe probe_evaluated(double t) const;
+  /// The probe at t in the last step, from its polynomial: the state, and in contact Gamma_1 and
+  /// its rate from the polynomial's derivatives of the contact impulse. False if CVODE fails.
+  bool probe_polynomial(double t, Probe& p);
+  /// In contact: p's Gamma_1 and its rate at t from the step's polynomial.
+  bool polynomial_force(double t, Probe& p);
+  /// Updates the summary's extrema over the last CVODE return, from t0 (the one before) to t1:
+  /// the values at t1, and each maximum inside (t0, t1) located on the step's polynomial where
+  /// the quantity's rate changes sign from + to -. So the extrema are those of the computed
+  /// solution, whatever the output grid, and never past the event that ends a run.
+  bool track_step(double t0, double t1);
+  /// Updates the summary's extrema with one point: foot rise, CoG apex (and in the air its
+  /// apex), and in contact the peak contact force and friction ratio.
+  void track(const Probe& p);
 
   const Scenario& sc_;
   const SimulateOptions opts_;
@@ -268,6 +354,16 @@ class JumpRun {
   int n_roots_ = 0;
   bool stop_requested_ = false;
   std::string cvode_message_;
+  Probe last_probe_;      ///< at the last CVODE return (or the phase's start)
+  Probe step_end_probe_;  ///< root_cb's at the last step's end
+  bool step_end_valid_ = false;
+  int touchdown_point_ = -1;            ///< the chain point of a touchdown root
+  /// Added to each point's height in its touchdown root: kOnGround for a point that started the
+  /// phase on the ground and has not yet risen above kOnGround, else 0.
+  std::array<double, kN + 1> ground_margin_{};
+  double com_liftoff_z_ = 0;            ///< CoG height at lift-off, m
+  std::optional<double> com_apex_air_;  ///< highest CoG in the air, m
+  std::string inconsistency_;           ///< release()'s sentence when the toe cannot lift off
 
   // The workspace's (see Simulator::Workspace).
   void* ground_mem_ = nullptr;  ///< CVODE in contact (the squat and the push-off)
@@ -279,10 +375,12 @@ class JumpRun {
 
   JumpResult& result_;
   double foot_z0_ = 0, pz0_ = 0;
+  bool tracked_ = false;   ///< whether track() ran yet
   bool recorded_ = false;  ///< whether record() ran yet; then the last record's time and phase:
   double last_t_ = 0;
   Phase last_phase_ = Phase::squat;
   Eigen::Vector3d last_com_v_ = Eigen::Vector3d::Zero();
+  double last_com_z_ = 0;
 };
 
 std::string JumpRun::where(double t) const {
@@ -291,9 +389,9 @@ std::string JumpRun::where(double t) const {
   return os.str();
 }
 
-ControllerCommand JumpRun::command(double t) const {
+ControllerCommand JumpRun::command(Phase p, double t) const {
   const auto& c = sc_.control;
-  ControllerCommand cmd = phase_command(sc_, phase_);
+  ControllerCommand cmd = phase_command(sc_, p);
   const auto type = sc_.energise.type;
   const bool pulse = type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
   if (pulse && energised_ && t < t_pulse_end_) {
@@ -407,18 +505,22 @@ SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, voi
 SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
+  bool step_end = true;
   if (run->contact()) {
     // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
-    if (!run->contact_step_end(t, yv) && !run->evaluate(yv)) return 1;
+    step_end = run->contact_step_end(t, yv);
+    if (!step_end && !run->evaluate(yv)) return 1;
   } else {
     run->flight_positions(yv);  // in the air every root function needs only these
+    double tn = 0;
+    step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
   }
   const auto& d = run->data_;
   const Eigen::Vector3d com = center_of_mass(run->model_, d);
-  // Every root evaluation is on the accepted solution (each step's end, and the root search
-  // within a step), so without a trajectory the summary's extrema are taken here.
-  if (!run->opts_.trajectory && run->recorded_) run->track(com);
+  // CVODE evaluates the roots first at every step's end: keep what the extrema need there.
+  run->step_end_valid_ = step_end;
+  if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
   g[kRootFallCoG] = com.z() - run->sc_.fall.com_below;
   g[kRootFallTrunk] = d.X[kN - 1].z() - run->sc_.fall.trunk_below;
   double regular = 1.0;
@@ -430,8 +532,12 @@ SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self
     const auto& mu = run->sc_.friction.mu;
     g[kRootFriction] = mu ? *mu * gz - gh : gz - gh;  // slip, or where |Gamma_h|/Gamma_z passes 1
     g[kRootLoad] = gz - kFrictionWindow * run->weight_;
+    for (int k = 1; k <= kN; ++k)
+      g[kRootContactPoints + k - 1] = chain_point(run->model_, d, k).z() + run->ground_margin_[k];
   } else {
     g[kRootApex] = com_velocity(run->model_, d).z();
+    for (int k = 0; k <= kN; ++k)
+      g[kRootFlightPoints + k] = chain_point(run->model_, d, k).z() + run->ground_margin_[k];
   }
   return 0;
 }
@@ -567,10 +673,20 @@ void JumpRun::enter_phase(Phase p, double t) {
     flag = CVodeRootInit(mem_, n_roots_, root_cb);
   }
   if (flag == CV_SUCCESS) {
-    int dirs[kRootsContact] = {-1, -1, -1, -1, -1, -1};
+    int dirs[kMaxRoots];
+    std::fill(dirs, dirs + kMaxRoots, -1);
     flag = CVodeSetRootDirection(mem_, dirs);
   }
-  if (flag != CV_SUCCESS) fail(flag, t);
+  if (flag != CV_SUCCESS) {
+    fail(flag, t);
+    return;
+  }
+  // The extrema's first point of the phase: the state it starts from; and the points that start
+  // it on the ground.
+  if (!evaluate(y)) return;
+  last_probe_ = probe_evaluated(t);
+  for (int k = 0; k <= kN; ++k)
+    ground_margin_[k] = std::abs(last_probe_.point_z[k]) <= kOnGround ? kOnGround : 0.0;
 }
 
 void JumpRun::fail(int flag, double t) {
@@ -595,20 +711,130 @@ void JumpRun::fail_nonfinite(double t) {
   stop_requested_ = true;
 }
 
-void JumpRun::track(const Eigen::Vector3d& com) {
-  auto& s = result_.summary;
-  s.foot_rise = std::max(s.foot_rise, U_(2) - foot_z0_);
-  s.com_apex = std::max(s.com_apex, com.z());
+/// Whether the friction ratio is reported at vertical force gz: the window's end is a root,
+/// found where Gamma_z has just crossed, so allow for that.
+bool in_friction_window(double gz, double weight) {
+  return gz >= (1 - 1e-6) * kFrictionWindow * weight;
+}
+
+/// |Gamma_h| / Gamma_z and its rate along the polynomial.
+std::pair<double, double> friction_ratio(const Probe& p) {
+  const double gh = p.gamma.head<2>().norm(), gz = p.gamma.z();
+  const double gh_rate = gh > 0 ? p.gamma.head<2>().dot(p.gamma_rate.head<2>()) / gh : 0.0;
+  return {gh / gz, (gh_rate * gz - gh * p.gamma_rate.z()) / (gz * gz)};
+}
+
+Probe JumpRun::probe_evaluated(double t) const {
+  Probe p;
+  p.t = t;
+  p.com_z = center_of_mass(model_, data_).z();
+  p.com_vz = com_velocity(model_, data_).z();
+  p.foot_z = U_(2);
+  p.foot_vz = W_(2);
+  for (int k = 0; k <= kN; ++k) p.point_z[k] = chain_point(model_, data_, k).z();
+  p.contact = contact();
+  p.gamma = data_.Gamma1;
+  return p;
+}
+
+bool JumpRun::probe_polynomial(double t, Probe& p) {
+  if (CVodeGetDky(mem_, t, 0, ws_.sample) != CV_SUCCESS) return false;
+  const double* y = N_VGetArrayPointer(ws_.sample);
   if (contact()) {
-    const Eigen::Vector3d& g = data_.Gamma1;
-    s.peak_contact_force = s.peak_contact_force.cwiseMax(g.cwiseAbs());
-    // The window's end is a root, found where Gamma_z has just crossed: allow for that.
-    if (g.z() >= (1 - 1e-6) * kFrictionWindow * weight_)
-      s.max_friction_ratio = std::max(s.max_friction_ratio, g.head<2>().norm() / g.z());
+    get_state(y, U_, W_);
+    pin_toe(model_, U_, W_);
+    position_kinematics(model_, data_, U_, W_);
+  } else {
+    flight_positions(y);
   }
+  p = probe_evaluated(t);
+  return !contact() || polynomial_force(t, p);
+}
+
+bool JumpRun::polynomial_force(double t, Probe& p) {
+  // Gamma_1 and its rate: the polynomial's first and second derivatives of the contact impulse,
+  // whose rate is Gamma_1 + m g. The second needs a polynomial of order 2 or more.
+  if (CVodeGetDky(mem_, t, 1, dky_) != CV_SUCCESS) return false;
+  p.gamma = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse) -
+            model_.total_mass() * model_.gravity;
+  int order = 0;
+  p.has_rate = CVodeGetLastOrder(mem_, &order) == CV_SUCCESS && order >= 2 &&
+               CVodeGetDky(mem_, t, 2, dky_) == CV_SUCCESS;
+  if (p.has_rate)
+    p.gamma_rate = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse);
+  return true;
+}
+
+bool JumpRun::track_step(double t0, double t1) {
+  // The end: root_cb's probe when the return is the step's end, else from the polynomial.
+  Probe end;
+  if (step_end_valid_ && step_end_probe_.t == t1) {
+    end = step_end_probe_;
+    if (contact() && !polynomial_force(t1, end)) return false;
+  } else if (!probe_polynomial(t1, end)) {
+    return false;
+  }
+  // In contact, Gamma_1 and its rate at t0 along this step's polynomial.
+  Probe start = last_probe_;
+  if (contact() && !polynomial_force(t0, start)) return false;
+  track(end);
+  for (int k = 0; k <= kN; ++k)
+    if (end.point_z[k] > kOnGround) ground_margin_[k] = 0;
+  // Each quantity's maximum inside the step, where its rate turns from + to -.
+  using Rate = double (*)(const Probe&);
+  std::array<Rate, 6> rates{};
+  int n_rates = 0;
+  rates[n_rates++] = [](const Probe& p) { return p.com_vz; };
+  rates[n_rates++] = [](const Probe& p) { return p.foot_vz; };
+  if (contact() && start.has_rate && end.has_rate) {
+    rates[n_rates++] = [](const Probe& p) {
+      return p.gamma.x() < 0 ? -p.gamma_rate.x() : p.gamma_rate.x();
+    };
+    rates[n_rates++] = [](const Probe& p) {
+      return p.gamma.y() < 0 ? -p.gamma_rate.y() : p.gamma_rate.y();
+    };
+    rates[n_rates++] = [](const Probe& p) { return p.gamma_rate.z(); };
+    if (in_friction_window(start.gamma.z(), weight_) && in_friction_window(end.gamma.z(), weight_))
+      rates[n_rates++] = [](const Probe& p) { return friction_ratio(p).second; };
+  }
+  bool ok = true;
+  for (int i = 0; i < n_rates; ++i) {
+    const Rate rate = rates[i];
+    const double r0 = rate(start), r1 = rate(end);
+    if (!(r0 > 0 && r1 < 0)) continue;
+    auto rate_at = [&](double t) {
+      Probe p;
+      ok = ok && probe_polynomial(t, p);
+      if (!ok) return 0.0;
+      track(p);
+      return rate(p);
+    };
+    locate_zero(t0, r0, t1, r1, rate_at);
+  }
+  last_probe_ = end;
+  return ok;
+}
+
+void JumpRun::track(const Probe& p) {
+  auto& s = result_.summary;
+  s.foot_rise = std::max(s.foot_rise, p.foot_z - foot_z0_);
+  s.com_apex = tracked_ ? std::max(s.com_apex, p.com_z) : p.com_z;
+  tracked_ = true;
+  if (!p.contact) {
+    com_apex_air_ = com_apex_air_ ? std::max(*com_apex_air_, p.com_z) : p.com_z;
+    return;
+  }
+  s.peak_contact_force = s.peak_contact_force.cwiseMax(p.gamma.cwiseAbs());
+  if (!in_friction_window(p.gamma.z(), weight_)) return;
+  const double ratio = p.gamma.head<2>().norm() / p.gamma.z();
+  s.max_friction_ratio = std::max(s.max_friction_ratio, ratio);
+  if (ratio > 1 && !s.friction_ratio_above_1_time) s.friction_ratio_above_1_time = p.t;
 }
 
 SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
+  // An event's sample (the integrator's state) counts in the extrema; a grid sample, between
+  // the steps' ends, does not: track_step() takes the maxima inside the steps.
+  const bool event = !y;
   if (!y) y = N_VGetArrayPointer(y_);
   if (!evaluate(y, /*accelerations=*/false) ||
       !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
@@ -616,15 +842,13 @@ SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
     return false;
   }
   const Eigen::Vector3d com = center_of_mass(model_, data_), com_v = com_velocity(model_, data_);
-  if (!recorded_) {
-    foot_z0_ = U_(2);
-    pz0_ = linear_momentum(model_, data_).z();
-  }
+  if (!recorded_) pz0_ = linear_momentum(model_, data_).z();
   recorded_ = true;
   last_t_ = t;
   last_phase_ = phase_;
   last_com_v_ = com_v;
-  track(com);
+  last_com_z_ = com.z();
+  if (event) track(probe_evaluated(t));
   result_.summary.final_time = t;
   if (!opts_.trajectory) return true;
 
@@ -686,6 +910,7 @@ void JumpRun::energise(double t) {
     s.impulse = rep;
   } else if (type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint) {
     t_pulse_end_ = t + sc_.energise.width;
+    s.pulse_end_time = t_pulse_end_;
   }
 }
 
@@ -699,21 +924,25 @@ Event JumpRun::advance(double t_target) {
     fail(flag, t_target);
     return Event::failed;
   }
-  const int task = opts_.trajectory ? CV_ONE_STEP : CV_NORMAL;
   double t = s.final_time;  // the integrator's: every return ends in a sample at its time
   while (true) {
     if (t < t_target) {
       cvode_message_.clear();
-      flag = CVode(mem_, t_target, y_, &t, task);
+      const double t_before = t;
+      flag = CVode(mem_, t_target, y_, &t, CV_ONE_STEP);
       if (flag < 0) {
         fail(flag, t);
+        return Event::failed;
+      }
+      if (!track_step(t_before, t)) {
+        fail_nonfinite(t);
         return Event::failed;
       }
     } else {
       flag = CV_TSTOP_RETURN;
     }
     if (flag == CV_ROOT_RETURN) {
-      int found[kRootsContact] = {0, 0, 0, 0, 0, 0};
+      int found[kMaxRoots] = {};
       flag = CVodeGetRootInfo(mem_, found);
       if (flag != CV_SUCCESS) {
         fail(flag, t);
@@ -722,11 +951,18 @@ Event JumpRun::advance(double t_target) {
       if (!record_grid(t, /*through=*/false) || !record(t)) return Event::failed;
       if (found[kRootSingular]) return Event::singular;
       if (found[kRootFallCoG] || found[kRootFallTrunk]) return Event::fall;
+      const int first_point = contact() ? 1 : 0;
+      const int point_roots = contact() ? kRootContactPoints : kRootFlightPoints;
+      for (int k = first_point; k <= kN; ++k)
+        if (found[point_roots + k - first_point]) {
+          report_touchdown(k, t);
+          return Event::touchdown;
+        }
       if (contact()) {
-        if (found[kRootLiftoff]) return Event::liftoff;
+        if (found[kRootLiftoff]) return release(t);
         if (found[kRootFriction]) {
           if (sc_.friction.mu) return Event::slip;
-          if (!s.friction_ratio_above_1_time && data_.Gamma1.z() > kFrictionWindow * weight_)
+          if (!s.friction_ratio_above_1_time && in_friction_window(data_.Gamma1.z(), weight_))
             s.friction_ratio_above_1_time = t;
         }
       } else if (found[kRootApex]) {
@@ -740,8 +976,7 @@ Event JumpRun::advance(double t_target) {
     if (reached) return record_once(t) ? Event::reached : Event::failed;
     // One step a call: CVODE's step limit (per call) is the run's, per phase.
     long steps = 0;
-    if (task == CV_ONE_STEP && CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS &&
-        steps >= sc_.integrator.max_steps) {
+    if (CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS && steps >= sc_.integrator.max_steps) {
       cvode_message_ = std::to_string(steps) + " steps taken in the phase (integrator.max_steps)";
       fail(CV_TOO_MUCH_WORK, t);
       return Event::failed;
@@ -769,6 +1004,61 @@ bool JumpRun::record_grid(double t, bool through) {
   }
 }
 
+Event JumpRun::start_segment(double t, bool new_sample) {
+  if (stop_requested_) return Event::failed;
+  if (!(new_sample ? record(t) : record_once(t))) return Event::failed;
+  if (last_com_z_ < sc_.fall.com_below || data_.X[kN - 1].z() < sc_.fall.trunk_below)
+    return Event::fall;
+  if (!contact()) return Event::reached;
+  const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
+  if (gz <= 0.0) return release(t);
+  if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
+  return Event::reached;
+}
+
+Event JumpRun::release(double t) {
+  // The contact state at t, then the same state with the toe free under the airborne command.
+  Vec15 U, W;
+  get_state(N_VGetArrayPointer(y_), U, W);
+  pin_toe(model_, U, W);
+  forward_kinematics(model_, data_, U, W);
+  const Eigen::Vector3d gamma = data_.Gamma1;
+  const ControllerPlan air(sc_.control.muscles, command(Phase::airborne, t));
+  ControllerOutput out;
+  closed_loop_dynamics(model_, data_, air, U, W, Contact::flight, out);
+  const double toe_az = toe_acceleration(model_, data_).z();
+  if (toe_az >= 0.0) return Event::liftoff;
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers,
+                " with %.1f N of horizontal force still on the pinned toe; freed, the toe would "
+                "accelerate into the ground at %.1f m/s^2",
+                gamma.head<2>().norm(), -toe_az);
+  std::ostringstream os;
+  os << "the vertical contact force reached zero " << where(t) << numbers
+     << ", so it cannot lift off: it must slide, which the pinned toe cannot (friction.mu ends "
+        "the contact where the toe would start to slide)";
+  inconsistency_ = os.str();
+  return Event::inconsistent;
+}
+
+void JumpRun::report_touchdown(int k, double t) {
+  touchdown_point_ = k;
+  TouchdownReport td;
+  td.time = t;
+  td.point = kPointNames[k];
+  td.position = chain_point(model_, data_, k);
+  td.velocity = chain_point_velocity(model_, data_, k);
+  td.U = U_;
+  td.W = W_;
+  result_.summary.touchdown = td;
+}
+
+void JumpRun::close_momentum_balance() {
+  auto& s = result_.summary;
+  s.contact_impulse_z = N_VGetArrayPointer(y_)[kImpulse + 2];
+  s.momentum_gain_z = model_.total_mass() * last_com_v_.z() - pz0_;
+}
+
 void JumpRun::run() {
   init_cvode();
   if (opts_.trajectory) {
@@ -783,6 +1073,7 @@ void JumpRun::run() {
     for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
     pin_toe(model_, U, W);
     put_state(U, W, y);
+    foot_z0_ = U(2);
   }
   const double t_end = sc_.stop.time;
   t_energise_ = std::min(sc_.squat.duration, t_end);
@@ -790,81 +1081,88 @@ void JumpRun::run() {
   enter_phase(Phase::squat, 0.0);
   next_output_ = 1;
 
-  // A contact phase starts by checking the contact force it inherits.
-  auto check_contact_start = [&](double t) -> Event {
-    if (stop_requested_ || !record_once(t)) return Event::failed;
-    const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
-    if (gz <= 0.0) return Event::liftoff;
-    if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
-    return Event::reached;
-  };
-
-  Event ev = check_contact_start(0.0);
+  // The squat, then the energising at its end.
+  Event ev = start_segment(0.0, false);
   if (ev == Event::reached && t_energise_ > 0) ev = advance(t_energise_);
   double t = s.final_time;
   if (ev == Event::reached && t < t_end) {
-    // Energise at the end of the squat.
     energise(t);
     enter_phase(Phase::liftoff, t);
-    ev = check_contact_start(t);
+    ev = start_segment(t, false);
   }
-  // Contact (lift-off) until the force vanishes, with pulse edges as stop times.
-  while (ev == Event::reached && t < t_end && !stop_requested_) {
-    const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
-    ev = advance(edge);
-    t = s.final_time;
-    if (ev == Event::reached && t < t_end) {
-      enter_phase(phase_, t);  // pulse edge: restart across the discontinuity
-      ev = check_contact_start(t);
-    }
-  }
-  if (ev == Event::liftoff) {
-    t = s.final_time;
-    s.liftoff_time = t;
-    const double* yv = N_VGetArrayPointer(y_);
-    s.contact_impulse_z = yv[kImpulse + 2];
-    s.com_takeoff_velocity = last_com_v_;
-    s.momentum_gain_z = model_.total_mass() * last_com_v_.z() - pz0_;
-    enter_phase(Phase::airborne, t);
-    ev = record(t) ? Event::reached : Event::failed;
+  // Each phase up to its end event, with pulse edges as stop times: the integrator restarts
+  // across the discontinuity, and the edge is sampled on both sides.
+  auto integrate_phase = [&] {
     while (ev == Event::reached && t < t_end && !stop_requested_) {
       const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
       ev = advance(edge);
       t = s.final_time;
-      if (ev == Event::reached && t < t_end) enter_phase(phase_, t);
+      if (ev == Event::reached && t < t_end) {
+        enter_phase(phase_, t);
+        ev = start_segment(t, /*new_sample=*/true);
+      }
     }
+  };
+  integrate_phase();
+  close_momentum_balance();
+  if (ev == Event::liftoff) {
+    t = s.final_time;
+    s.liftoff_time = t;
+    s.com_takeoff_velocity = last_com_v_;
+    com_liftoff_z_ = last_com_z_;
+    enter_phase(Phase::airborne, t);
+    ev = start_segment(t, false);
+    integrate_phase();
   }
   collect_stats();
-  if (s.status != Status::error) {
-    switch (ev) {
-      case Event::apex:
-        s.status = Status::apex;
-        s.message = "apex reached " + where(s.final_time);
-        break;
-      case Event::slip:
-        s.status = Status::slip;
-        s.message = "the contact force left the friction cone " + where(s.final_time);
-        break;
-      case Event::fall:
-        s.status = Status::fall;
-        s.message = "the body fell below the bound " + where(s.final_time);
-        break;
-      case Event::singular:
-        s.status = Status::error;
-        s.message =
-            "a body's roll came within |cos roll| < 0.01 of +-pi/2, the singularity of "
-            "the angle convention, " +
-            where(s.final_time);
-        break;
-      default:
-        if (phase_ == Phase::airborne) {
-          s.status = Status::end;
-          s.message = "end time reached in the air";
-        } else {
-          s.status = Status::no_liftoff;
-          s.message = "end time reached without lift-off";
-        }
-    }
+  finish(ev);
+}
+
+void JumpRun::finish(Event ev) {
+  auto& s = result_.summary;
+  if (s.liftoff_time) {
+    s.flight_time = (s.touchdown ? s.touchdown->time : s.final_time) - *s.liftoff_time;
+    if (com_apex_air_) s.takeoff_rise = *com_apex_air_ - com_liftoff_z_;
+  }
+  s.jump_height = s.com_apex - standing_com_height(model_);
+  if (s.status == Status::error) return;
+  switch (ev) {
+    case Event::apex:
+      s.status = Status::apex;
+      s.message = "apex reached " + where(s.final_time);
+      break;
+    case Event::slip:
+      s.status = Status::slip;
+      s.message = "the contact force left the friction cone " + where(s.final_time);
+      break;
+    case Event::fall:
+      s.status = Status::fall;
+      s.message = "the body fell below the bound " + where(s.final_time);
+      break;
+    case Event::touchdown:
+      s.status = Status::touchdown;
+      s.message = std::string("the ") + kPointNames[touchdown_point_] + " reached the ground " +
+                  where(s.final_time);
+      break;
+    case Event::inconsistent:
+      s.status = Status::contact_inconsistent;
+      s.message = inconsistency_;
+      break;
+    case Event::singular:
+      s.status = Status::error;
+      s.message =
+          "a body's roll came within |cos roll| < 0.01 of +-pi/2, the singularity of "
+          "the angle convention, " +
+          where(s.final_time);
+      break;
+    default:
+      if (phase_ == Phase::airborne) {
+        s.status = Status::end;
+        s.message = "end time reached in the air";
+      } else {
+        s.status = Status::no_liftoff;
+        s.message = "end time reached without lift-off";
+      }
   }
 }
 
@@ -889,6 +1187,8 @@ std::vector<std::string> validate(const Scenario& sc) {
           "must keep |roll| away from pi/2 (the angle convention's singularity)");
   require(sc.squat.duration >= 0 && std::isfinite(sc.squat.duration), "squat.duration",
           "must be finite and >= 0 s");
+  const std::string below = squat_below_ground(sc);
+  require(below.empty(), "squat", below.c_str());
   require_finite(sc.energise.values, "energise.values");
   const bool pulse =
       sc.energise.type == EnergiseType::pulse_link || sc.energise.type == EnergiseType::pulse_joint;

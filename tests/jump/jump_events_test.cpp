@@ -8,7 +8,7 @@ namespace saltus {
 namespace {
 
 TEST(JumpEvents, ApexStopsTheRun) {
-  auto sc = paper_impulse_scenario();
+  auto sc = test::flight_scenario();
   sc.stop.at = StopAt::apex;
   const auto r = simulate(sc);
   EXPECT_EQ(r.summary.status, Status::apex);
@@ -19,7 +19,7 @@ TEST(JumpEvents, ApexStopsTheRun) {
 }
 
 TEST(JumpEvents, LiftOffWhenTheVerticalForceReachesZero) {
-  const auto r = simulate(paper_impulse_scenario());
+  const auto r = simulate(test::flight_scenario());
   ASSERT_TRUE(r.summary.liftoff_time);
   const double t = *r.summary.liftoff_time;
   // The last contact sample is at lift-off with Gamma_z = 0, the next is airborne.
@@ -49,6 +49,7 @@ TEST(JumpEvents, FallWhenTheCoGDropsBelowTheBound) {
   sc.energise.type = EnergiseType::none;
   sc.control.gravity_compensation = GravityCompensation::none;
   sc.control.gain_scale_after_squat = 0.05;
+  sc.fall.com_below = 0.6;  // reached before a point of the folding body reaches the ground
   sc.stop.time = 2.0;
   const auto r = simulate(sc);
   EXPECT_EQ(r.summary.status, Status::fall) << r.summary.message;
@@ -106,8 +107,8 @@ TEST(JumpEvents, IntegratorFailureIsReportedWithFlagTimeAndPhase) {
 }
 
 TEST(JumpEvents, ImpulseGivenAsTorquesMatchesImpulseGivenAsRates) {
-  const auto by_rates = simulate(paper_impulse_scenario());
-  auto sc = paper_impulse_scenario();
+  const auto by_rates = simulate(test::flight_scenario());
+  auto sc = test::flight_scenario();
   sc.energise.type = EnergiseType::impulse_torques;
   sc.energise.values = by_rates.summary.impulse->nd_pitch;
   const auto by_torques = simulate(sc);
@@ -122,7 +123,8 @@ TEST(JumpEvents, PulseAsJointTorquesEqualsPulseAsLinkTorques) {
   joint.energise.type = EnergiseType::pulse_joint;
   joint.energise.values = Eigen::Vector4d(100, -1100, 580, -920);
   const auto a = simulate(paper_pulse_scenario()).summary, b = simulate(joint).summary;
-  EXPECT_NEAR(*a.liftoff_time, *b.liftoff_time, 1e-9);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_NEAR(a.final_time, b.final_time, 1e-9);
   EXPECT_NEAR(a.foot_rise, b.foot_rise, 1e-9);
 }
 

@@ -8,7 +8,7 @@ namespace saltus {
 namespace {
 
 TEST(JumpInvariants, EnergyBalanceImpulse) {
-  const auto r = simulate(paper_impulse_scenario());
+  const auto r = simulate(test::flight_scenario());
   test::expect_energy_balance(r, 1e-6);
   // Something happened: the impulse added about 390 J.
   ASSERT_TRUE(r.summary.impulse);
@@ -16,13 +16,13 @@ TEST(JumpInvariants, EnergyBalanceImpulse) {
 }
 
 TEST(JumpInvariants, EnergyBalancePulseInternalFlight) {
-  auto sc = paper_pulse_scenario();
+  auto sc = test::pulse_flight_scenario();
   sc.control.flight = FlightControl::internal;
   test::expect_energy_balance(simulate(sc), 1e-6);
 }
 
 TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {
-  for (const auto& sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+  for (const auto& sc : {test::flight_scenario(), test::pulse_flight_scenario()}) {
     const auto r = simulate(sc);
     const auto& s = r.summary;
     ASSERT_TRUE(s.liftoff_time);
@@ -30,6 +30,15 @@ TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {
     EXPECT_NEAR(s.contact_impulse_z, s.momentum_gain_z, 1e-6 * std::abs(s.momentum_gain_z));
     // ... which is the total mass times the take-off velocity.
     EXPECT_NEAR(s.momentum_gain_z, 70.0 * s.com_takeoff_velocity->z(), 1e-9);
+  }
+  // A contact that ends without lift-off balances up to its end.
+  for (const auto& sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+    const auto r = simulate(sc);
+    const auto& s = r.summary;
+    ASSERT_FALSE(s.liftoff_time);
+    EXPECT_GT(s.momentum_gain_z, 200.0);
+    EXPECT_NEAR(s.contact_impulse_z, s.momentum_gain_z, 1e-6 * std::abs(s.momentum_gain_z));
+    EXPECT_NEAR(s.momentum_gain_z, 70.0 * r.trajectory.back().com_v.z(), 1e-9);
   }
 }
 
@@ -49,7 +58,7 @@ TEST(JumpInvariants, SquatHoldsStillForOneSecond) {
 }
 
 TEST(JumpInvariants, SagittalSymmetryKeepsRollAndYawZero) {
-  const auto r = simulate(paper_impulse_scenario());
+  const auto r = simulate(test::flight_scenario());
   for (const auto& s : r.trajectory) {
     for (int i = 0; i < 4; ++i) {
       ASSERT_LT(std::abs(s.U(3 + 3 * i + kRoll)), 1e-12);
@@ -86,7 +95,7 @@ TEST(JumpInvariants, PerturbedRollAndYawRecoverUnderTheFeedback) {
 }
 
 TEST(JumpInvariants, InternalFlightTorquesConserveAngularMomentum) {
-  auto sc = paper_impulse_scenario();
+  auto sc = test::flight_scenario();
   sc.control.flight = FlightControl::internal;
   sc.squat.omega(kRoll, 3) = 0.2;  // make it 3-D
   sc.squat.omega(kYaw, 1) = -0.3;
@@ -109,7 +118,7 @@ TEST(JumpInvariants, InternalFlightTorquesConserveAngularMomentum) {
 }
 
 TEST(JumpInvariants, PaperFlightModeReportsTheExternalTorque) {
-  const auto r = simulate(paper_impulse_scenario());
+  const auto r = simulate(test::flight_scenario());
   double in_air = 0;
   for (const auto& s : r.trajectory)
     if (s.phase == Phase::airborne) in_air = std::max(in_air, s.external_torque.norm());
@@ -136,7 +145,7 @@ TEST(JumpInvariants, PairTorquesComposeTheLinkTorques) {
 // In the air the integrator carries the whole-body CoG instead of the foot's X_1 and V_1: the
 // state is the same on both sides of lift-off, and the CoG follows the parabola exactly.
 TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
-  const auto r = simulate(paper_impulse_scenario());
+  const auto r = simulate(test::flight_scenario());
   ASSERT_TRUE(r.summary.liftoff_time);
   std::size_t k0 = 0;
   while (k0 < r.trajectory.size() && r.trajectory[k0].phase != Phase::airborne) ++k0;
@@ -147,7 +156,7 @@ TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
   EXPECT_EQ(before.t, *r.summary.liftoff_time);
   EXPECT_LE((before.U - after.U).cwiseAbs().maxCoeff(), 1e-14) << before.U - after.U;
   EXPECT_LE((before.W - after.W).cwiseAbs().maxCoeff(), 1e-13) << before.W - after.W;
-  const Model model = paper_impulse_scenario().model;
+  const Model model = test::flight_scenario().model;
   Data data(model);
   const Eigen::Vector3d g = model.gravity;
   double worst_x = 0, worst_v = 0;
@@ -169,7 +178,7 @@ TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
 }
 
 TEST(JumpInvariants, DefaultTolerancesGive1e8RelativeAccuracy) {
-  for (const auto& base : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+  for (const auto& base : {test::flight_scenario(), test::pulse_flight_scenario()}) {
     Scenario reference = base;
     reference.integrator.rtol = 1e-13;
     reference.integrator.atol = 1e-15;

@@ -9,6 +9,35 @@
 
 namespace saltus::test {
 
+/// A jump that flies (impulse_flight_scenario()).
+inline Scenario flight_scenario() { return impulse_flight_scenario(); }
+
+/// The paper's pulse jump with the link torques (1500, -700, 2000, -800) N m: the body lifts off
+/// after the pulse and flies.
+inline Scenario pulse_flight_scenario() {
+  Scenario sc = paper_pulse_scenario();
+  sc.name = "pulse-flight";
+  sc.energise.values = Eigen::Vector4d(1500, -700, 2000, -800);
+  return sc;
+}
+
+/// As flight_scenario() with the rates (2, 2, 6, -2.7) rad/s: the toe comes down again and
+/// reaches the ground at about t = 0.663 s.
+inline Scenario touchdown_scenario() {
+  Scenario sc = flight_scenario();
+  sc.name = "touchdown";
+  sc.energise.values = Eigen::Vector4d(2.0, 2.0, 6.0, -2.70);
+  return sc;
+}
+
+/// The lowest height of any chain point (toe, joints, head) over the samples, m.
+inline double lowest_point(const JumpResult& r) {
+  double z = INFINITY;
+  for (const auto& s : r.trajectory)
+    for (const auto& p : s.points) z = std::min(z, p.z());
+  return z;
+}
+
 /// The first sample at or after time t in the given phase.
 inline const Sample& sample_at(const JumpResult& r, double t) {
   for (const auto& s : r.trajectory)

@@ -13,7 +13,7 @@ void expect_rel(double got, double want, double rel, const char* what) {
 TEST(SimulateOptions, SummaryOnlyRunHasTheFullRunsEventsAndExtrema) {
   SimulateOptions summary_only;
   summary_only.trajectory = false;
-  for (const auto& sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+  for (const auto& sc : {test::flight_scenario(), test::pulse_flight_scenario()}) {
     SCOPED_TRACE(sc.name);
     const JumpResult full = simulate(sc), fast = simulate(sc, summary_only);
     EXPECT_FALSE(full.trajectory.empty());
@@ -31,15 +31,12 @@ TEST(SimulateOptions, SummaryOnlyRunHasTheFullRunsEventsAndExtrema) {
     EXPECT_EQ(a.contact_impulse_z, b.contact_impulse_z);
     EXPECT_EQ(a.momentum_gain_z, b.momentum_gain_z);
     EXPECT_EQ(a.com_takeoff_velocity, b.com_takeoff_velocity);
-    // The CoG apex is a root in both runs; the other extrema are sampled, on the integrator's
-    // steps here and on the 1 ms output grid there.
-    expect_rel(a.com_apex, b.com_apex, 1e-9, "CoG apex");
-    expect_rel(a.foot_rise, b.foot_rise, 1e-4, "foot rise");
-    for (int k : {0, 2})
-      expect_rel(a.peak_contact_force(k), b.peak_contact_force(k), 5e-3, "peak contact force");
-    expect_rel(a.max_friction_ratio, b.max_friction_ratio, 5e-3, "friction ratio");
-    // Sampling on a grid can only miss a maximum: neither run is far below the other.
-    EXPECT_GE(a.peak_contact_force.z(), 0.995 * b.peak_contact_force.z());
+    // The extrema are the computed solution's, located on the same steps, in both runs.
+    EXPECT_EQ(a.com_apex, b.com_apex);
+    EXPECT_EQ(a.foot_rise, b.foot_rise);
+    EXPECT_EQ(a.peak_contact_force, b.peak_contact_force);
+    EXPECT_EQ(a.max_friction_ratio, b.max_friction_ratio);
+    EXPECT_EQ(a.friction_ratio_above_1_time, b.friction_ratio_above_1_time);
   }
 }
 
@@ -47,7 +44,7 @@ TEST(SimulateOptions, SummaryOnlyContactForceIsTheDynamicsOne) {
   // Held in the squat (gravity compensation, before the energising at 0.14 s) the contact force is
   // the weight throughout. A summary-only run takes its peak at the steps' ends, from CVODE's
   // polynomial rather than from the dynamics: it must be the weight all the same.
-  Scenario sc = paper_impulse_scenario();
+  Scenario sc = test::flight_scenario();
   sc.stop.time = 0.12;
   SimulateOptions summary_only;
   summary_only.trajectory = false;
@@ -62,7 +59,7 @@ TEST(SimulateOptions, SummaryOnlyContactForceIsTheDynamicsOne) {
 TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
   SimulateOptions summary_only;
   summary_only.trajectory = false;
-  Scenario sc = paper_impulse_scenario();
+  Scenario sc = test::flight_scenario();
   sc.stop.at = StopAt::apex;
   const auto a = simulate(sc, summary_only), b = simulate(sc);
   EXPECT_EQ(a.summary.status, Status::apex);
@@ -75,7 +72,7 @@ TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
 }
 
 TEST(SimulateOptions, ExactJacobianAndDifferenceQuotientsGiveTheSameJump) {
-  for (Scenario sc : {paper_impulse_scenario(), paper_pulse_scenario()}) {
+  for (Scenario sc : {test::flight_scenario(), test::pulse_flight_scenario()}) {
     SCOPED_TRACE(sc.name);
     sc.integrator.rtol = 1e-10;
     sc.integrator.atol = 1e-12;
@@ -104,7 +101,7 @@ TEST(SimulateOptions, ExactJacobianAndDifferenceQuotientsGiveTheSameJump) {
 TEST(SimulateOptions, AdamsBdfIsAdamsOnTheGroundAndBdfInTheAir) {
   SimulateOptions summary_only;
   summary_only.trajectory = false;
-  Scenario sc = paper_impulse_scenario();
+  Scenario sc = test::flight_scenario();
   EXPECT_EQ(sc.integrator.method, IntegratorMethod::adams_bdf);  // the default
   sc.integrator.rtol = 1e-8;
   sc.integrator.atol = 1e-10;
@@ -205,40 +202,40 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
     return sc;
   };
   std::vector<std::pair<Scenario, SimulateOptions>> runs;
-  runs.emplace_back(loose(paper_impulse_scenario()), summary_only);
+  runs.emplace_back(loose(test::flight_scenario()), summary_only);
   {
-    Scenario sc = loose(paper_pulse_scenario());
+    Scenario sc = loose(test::pulse_flight_scenario());
     sc.integrator.method = IntegratorMethod::bdf;
     runs.emplace_back(sc, summary_only);
   }
   {
-    Scenario sc = loose(paper_impulse_scenario());
+    Scenario sc = loose(test::flight_scenario());
     sc.integrator.method = IntegratorMethod::adams;
     sc.integrator.jacobian = JacobianKind::difference;
     sc.integrator.max_step = 2e-3;
     runs.emplace_back(sc, summary_only);
   }
   {
-    Scenario sc = loose(paper_impulse_scenario());
+    Scenario sc = loose(test::flight_scenario());
     sc.integrator.max_steps = 40;  // CVODE gives up in the push-off
     runs.emplace_back(sc, summary_only);
   }
   {
-    Scenario sc = loose(paper_impulse_scenario());
+    Scenario sc = loose(test::flight_scenario());
     sc.model.bodies[3].mass *= 1.1;
     sc.energise.values(2) = 3.3;
     runs.emplace_back(sc, SimulateOptions{});
   }
-  runs.emplace_back(paper_impulse_scenario(), summary_only);
+  runs.emplace_back(test::flight_scenario(), summary_only);
   {
-    Scenario sc = loose(paper_pulse_scenario());
+    Scenario sc = loose(test::pulse_flight_scenario());
     sc.model = hemami_wyman_2012_physical();  // no model warning, where the paper's has one
     runs.emplace_back(sc, SimulateOptions{});
   }
   {
     // No squat: the impulse at t = 0, so the squat phase takes no step on the memory the
     // previous run's push-off used
-    Scenario sc = loose(paper_impulse_scenario());
+    Scenario sc = loose(test::flight_scenario());
     sc.squat.duration = 0.0;
     runs.emplace_back(sc, summary_only);
   }
@@ -258,7 +255,7 @@ TEST(Simulator, EachRunIsTheFreshRunBitForBit) {
   // The sequence is what it says: the failing run fails, the others jump.
   EXPECT_EQ(simulate(runs[3].first, summary_only).summary.status, Status::error);
   for (std::size_t k : {0, 1, 2, 4, 5, 6, 7})
-    EXPECT_EQ(simulate(runs[k].first, summary_only).summary.status, Status::end) << k;
+    EXPECT_TRUE(simulate(runs[k].first, summary_only).summary.liftoff_time) << k;
   EXPECT_FALSE(simulate(runs[5].first).warnings.empty());
   EXPECT_TRUE(simulate(runs[6].first).warnings.empty());
 }
@@ -271,7 +268,7 @@ TEST(Simulator, RunIntoAKeptResultReusesItsTrajectoryStorage) {
   result.trajectory.reserve(4096);  // more than a run reserves (stop.time / output_step + 16)
   const Sample* storage = result.trajectory.data();
   const std::size_t capacity = result.trajectory.capacity();
-  const Scenario sc = paper_impulse_scenario();
+  const Scenario sc = test::flight_scenario();
   simulator.simulate(sc, {}, result);
   ASSERT_GT(result.trajectory.size(), 100u);
   EXPECT_EQ(result.trajectory.data(), storage);

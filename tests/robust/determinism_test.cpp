@@ -108,7 +108,8 @@ std::string read_bytes(const fs::path& p) {
 class Determinism : public ::testing::TestWithParam<const char*> {
  protected:
   Scenario scenario() const {
-    return std::string(GetParam()) == "impulse" ? paper_impulse_scenario() : paper_pulse_scenario();
+    return std::string(GetParam()) == "impulse" ? impulse_flight_scenario()
+                                                : paper_pulse_scenario();
   }
 };
 
@@ -117,7 +118,6 @@ TEST_P(Determinism, TwoRunsAreBitIdentical) {
   const JumpResult a = simulate(sc);
   const JumpResult b = simulate(sc);
   ASSERT_GT(a.trajectory.size(), 100u);
-  ASSERT_TRUE(a.summary.liftoff_time);
   expect_identical(a, b);
 }
 

@@ -82,7 +82,7 @@ TEST(NumericalTrouble, RollReachingTheSingularityEndsTheRunWithAMessage) {
   sc.squat.duration = 2.0;
   sc.stop.time = 2.0;
   sc.control.gain_scale_squat = 0.0;  // nothing holds the roll
-  sc.squat.omega(kRoll, 3) = 40.0;    // the trunk spins about its x axis
+  sc.squat.omega(kRoll, 1) = 100.0;   // the leg spins about its x axis
   sc.fall.com_below = -100;
   sc.fall.trunk_below = -100;
   const JumpResult r = simulate(sc);
@@ -106,6 +106,7 @@ TEST(NumericalTrouble, ASquatThatCannotBeHeldFalls) {
   Scenario sc = paper_impulse_scenario();
   sc.control.gravity_compensation = GravityCompensation::none;
   sc.control.gain_scale_squat = 0.1;
+  sc.fall.com_below = 0.6;  // reached before a point of the folding body reaches the ground
   sc.squat.duration = 2.0;
   sc.stop.time = 2.0;
   const JumpResult r = simulate(sc);
@@ -121,8 +122,8 @@ TEST(NumericalTrouble, APulseThatPullsTheToeUpLeavesTheGroundAtOnce) {
   EXPECT_EQ(*r.summary.liftoff_time, *r.summary.energise_time);
   EXPECT_EQ(r.summary.phase_stats[static_cast<int>(Phase::liftoff)].steps, 0);
   EXPECT_FALSE(r.summary.message.empty());
-  // In the air the CoG only falls: the run ends with a defined status.
-  EXPECT_EQ(r.summary.status, Status::fall) << r.summary.message;
+  // In the air the body only falls, until it reaches the ground.
+  EXPECT_EQ(r.summary.status, Status::touchdown) << r.summary.message;
 }
 
 }  // namespace

@@ -240,4 +240,25 @@ Vector3<Scalar> chain_point(const ModelTpl<Scalar, N>& model, const DataTpl<Scal
   return data.X[k - 1] + data.A[k - 1] * model.bodies[k - 1].s;
 }
 
+/// Velocity of chain_point k (inertial, m/s): V_b + A_b (Omega_b x p_b) for the point p_b on
+/// body b (the toe r_1 on body 1, joint k and the head s_k on body k).
+template <typename Scalar, int N>
+Vector3<Scalar> chain_point_velocity(const ModelTpl<Scalar, N>& model,
+                                     const DataTpl<Scalar, N>& data, int k) {
+  if (k < 0 || k > N) throw std::out_of_range("chain_point_velocity: k must be in [0, N]");
+  const int b = k == 0 ? 0 : k - 1;
+  const Vector3<Scalar>& p = k == 0 ? model.bodies[0].r : model.bodies[b].s;
+  return data.V[b] + data.A[b] * data.omega[b].cross(p);
+}
+
+/// Toe acceleration (inertial, m/s^2) for the accelerations data.Wdot (solve_dynamics):
+/// dV_1/dt + A_1 (dOmega_1/dt x r_1 + Omega_1 x (Omega_1 x r_1)); zero when the toe is pinned.
+template <typename Scalar, int N>
+Vector3<Scalar> toe_acceleration(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+  const Vector3<Scalar>& w = data.omega[0];
+  const Vector3<Scalar>& r1 = model.bodies[0].r;
+  const Vector3<Scalar> dw = data.Wdot.template segment<3>(3);
+  return data.Wdot.template head<3>() + data.A[0] * (dw.cross(r1) + w.cross(w.cross(r1)));
+}
+
 }  // namespace saltus

@@ -33,4 +33,22 @@ VectorU<double, N> pinned_pitch_posture(const ModelTpl<double, N>& model,
   return pinned_posture(model, theta);
 }
 
+/// The body standing at rest: the foot flat, its toe (r_1) and ankle (s_1) both at ground height
+/// with the ankle behind the toe, every other body upright, the toe pinned at the origin. The
+/// reference posture of a jump height. Returns U; W is zero.
+template <int N>
+VectorU<double, N> standing_posture(const ModelTpl<double, N>& model) {
+  using std::atan2;
+  constexpr double pi = std::numbers::pi;
+  // A pitch p maps the foot's toe-to-ankle vector d (body frame) to
+  // (cos p d_x + sin p d_z, d_y, -sin p d_x + cos p d_z): level at p = atan2(d_z, d_x) - pi,
+  // the branch whose ankle lies behind the toe.
+  const Vector3<double> d = model.bodies[0].s - model.bodies[0].r;
+  double pitch = atan2(d.z(), d.x()) - pi;
+  if (pitch <= -pi) pitch += 2 * pi;
+  Eigen::Matrix<double, 3, N> theta = Eigen::Matrix<double, 3, N>::Zero();
+  theta(kPitch, 0) = pitch;
+  return pinned_posture(model, theta);
+}
+
 }  // namespace saltus

@@ -29,6 +29,14 @@ struct SquatAnalysis {
   double max_real_part = 0;  ///< 1/s; > 0: the gains cannot hold the squat
 };
 
+/// The squat's points (toe, joints, head) and whole-body CoG that lie below the ground, as one
+/// sentence with their heights; empty when none does.
+std::string squat_below_ground(const Scenario& scenario);
+
+/// The whole-body CoG height of the scenario's body standing (standing_posture()), m: the
+/// reference of Summary::jump_height.
+double standing_com_height(const Model& model);
+
 /// Linearises the squat phase by central differences of the closed loop at rest.
 SquatAnalysis analyse_squat(const Scenario& scenario);
 

@@ -30,6 +30,10 @@ enum class Status {
 };
 const char* to_string(Status s);
 
+/// The points of the chain that Sample::points holds and that touchdown watches, toe to head
+/// (chain_point k = 0..4).
+inline constexpr std::array<const char*, 5> kPointNames = {"toe", "ankle", "knee", "hip", "head"};
+
 /// One output sample (every output step and every event).
 struct Sample {
   double t = 0;
@@ -64,10 +68,10 @@ struct ImpulseReport {
 /// Where and how the body first reached the ground from above (Status::touchdown).
 struct TouchdownReport {
   double time = 0;
-  std::string point;           ///< the point's name (toe, ankle, knee, hip, head, ...)
-  Eigen::Vector3d position;    ///< the point, m (z = 0)
-  Eigen::Vector3d velocity;    ///< the point's velocity, m/s
-  VectorU<double, 4> U, W;     ///< the body's state there
+  std::string point;         ///< the point's name (toe, ankle, knee, hip, head, ...)
+  Eigen::Vector3d position;  ///< the point, m (z = 0)
+  Eigen::Vector3d velocity;  ///< the point's velocity, m/s
+  VectorU<double, 4> U, W;   ///< the body's state there
 };
 
 struct Summary {
@@ -79,12 +83,12 @@ struct Summary {
   double foot_rise = 0;  ///< max foot CoG z minus its initial value, m
   double com_apex = 0;   ///< max CoG z over the run, from its first sample, m
   std::optional<Eigen::Vector3d> com_takeoff_velocity;  ///< CoG velocity at lift-off, m/s
-  std::optional<double> flight_time;    ///< lift-off to touchdown, or to the end of the run, s
-  std::optional<double> takeoff_rise;   ///< CoG apex minus the CoG height at lift-off, m
+  std::optional<double> flight_time;   ///< lift-off to touchdown, or to the end of the run, s
+  std::optional<double> takeoff_rise;  ///< CoG apex minus the CoG height at lift-off, m
   /// CoG apex minus the CoG height of the same body standing (standing_com_height()), m
   double jump_height = 0;
   std::optional<TouchdownReport> touchdown;
-  Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();    ///< max |Gamma_1| per axis, N
+  Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();  ///< max |Gamma_1| per axis, N
   std::optional<ImpulseReport> impulse;
   /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z >= 5% of the weight (the end of
   /// that window is located as an event), and the first time it passed 1 (a pinned toe needs

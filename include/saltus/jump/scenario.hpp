@@ -127,6 +127,17 @@ inline Scenario paper_impulse_scenario() {
   return s;
 }
 
+/// The paper's impulse run with the pitch rates (4, 0, 6, -2.7) rad/s after the impulse
+/// (scenarios/impulse-flight.yaml): where Gamma_z reaches zero the freed toe accelerates upward,
+/// so the body lifts off and flies. (With the paper's own rates the toe, freed, would accelerate
+/// into the ground: that run ends in contact, Status::contact_inconsistent.)
+inline Scenario impulse_flight_scenario() {
+  Scenario s;
+  s.name = "impulse-flight";
+  s.energise.values = Eigen::Vector4d(4.0, 0.0, 6.0, -2.70);
+  return s;
+}
+
 /// The paper's section 4.2 run: the impulse spread as constant link torques over 50 ms.
 inline Scenario paper_pulse_scenario() {
   Scenario s;

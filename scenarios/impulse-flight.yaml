@@ -1,0 +1,25 @@
+# The paper's impulse jump (section 4.1) with other pitch rates after the impulse: where the
+# vertical contact force reaches zero the freed toe accelerates upward, so the body lifts off and
+# flies (with the paper's own rates it cannot: see the README). Run to 0.75 s.
+name: impulse-flight
+model: hemami_wyman_2012
+squat:
+  pitch: [-1.1781, 0.7854, -1.0472, 1.0472]   # rad, foot..trunk (-3pi/8, pi/4, -pi/3, pi/3)
+  duration: 0.14                              # s
+energise:
+  type: impulse
+  pitch_rates: [4.0, 0.0, 6.0, -2.70]        # rad/s after the impulse
+control:
+  gravity_compensation: pinned
+  gain_scale_squat: 1.0
+  gain_scale_after_squat: 0.5
+  velocity_gain_ratio: 0.25
+  flight: paper
+stop:
+  at: end
+  time: 0.75                                  # s
+integrator:
+  method: adams_bdf
+  rtol: 3.0e-11
+  atol: 3.0e-13
+  output_step: 0.001                          # s
