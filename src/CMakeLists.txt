@@ -9,6 +9,7 @@ set(SALTUS_SOURCES
   jump/simulator.cpp
   jump/sweep.cpp
   jump/analysis.cpp
+  jump/plausibility.cpp
 )
 
 add_library(saltus STATIC ${SALTUS_SOURCES})
@@ -33,7 +34,8 @@ if(SALTUS_NATIVE OR NOT SALTUS_RUNTIME_DISPATCH)
 endif()
 
 # Command-line tool: build/saltus
-add_executable(saltus_cli cli/main.cpp cli/commands.cpp cli/plot_command.cpp cli/sweep_command.cpp)
+add_executable(saltus_cli cli/main.cpp cli/args.cpp cli/commands.cpp cli/plot_command.cpp
+  cli/sweep_command.cpp)
 target_include_directories(saltus_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(saltus_cli PROPERTIES
   OUTPUT_NAME saltus

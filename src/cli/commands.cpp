@@ -1,17 +1,20 @@
 // saltus run, check and describe.
 #include "cli/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "saltus/core.hpp"
 #include "saltus/io/output.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/jump/analysis.hpp"
+#include "saltus/jump/plausibility.hpp"
 #include "saltus/jump/simulator.hpp"
 
 namespace saltus::cli {
@@ -30,14 +33,21 @@ std::optional<Scenario> load(const std::string& file) {
   return sc;
 }
 
-std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
-  if (!v) return "-";
+/// printf of one number, never "-0" ("-0.0000" is written "0.0000").
+std::string num(double v, const char* fmt = "%.4f") {
   char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, *v);
-  return buf;
+  std::snprintf(buf, sizeof buf, fmt, v);
+  std::string s = buf;
+  const auto digit = s.find_first_of("123456789");
+  const auto minus = s.find('-');
+  if (minus != std::string::npos && (digit == std::string::npos || s.find_first_of("eE") < digit))
+    s.erase(minus, 1);
+  return s;
 }
 
-std::string num(double v, const char* fmt = "%.4f") { return opt(std::optional<double>(v), fmt); }
+std::string opt(const std::optional<double>& v, const char* fmt = "%.4f") {
+  return v ? num(*v, fmt) : "-";
+}
 
 std::string vec(const Eigen::VectorXd& v, const char* fmt = "%.4f") {
   std::string s = "(";
@@ -45,74 +55,90 @@ std::string vec(const Eigen::VectorXd& v, const char* fmt = "%.4f") {
   return s + ")";
 }
 
-void row(const std::string& what, const std::string& saltus, const std::string& paper = "") {
-  if (paper.empty())
-    std::printf("  %-38s %s\n", what.c_str(), saltus.c_str());
-  else
-    std::printf("  %-38s %-34s %s\n", what.c_str(), saltus.c_str(), paper.c_str());
+/// "1 error", "2 errors".
+std::string count(long n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
 }
+
+/// Rows of text printed as aligned columns, two spaces in front.
+class Table {
+ public:
+  void row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+  void print() const {
+    std::vector<std::size_t> width;
+    for (const auto& r : rows_)
+      for (std::size_t c = 0; c < r.size(); ++c) {
+        if (width.size() <= c) width.push_back(0);
+        width[c] = std::max(width[c], r[c].size());
+      }
+    for (const auto& r : rows_) {
+      std::string line = " ";
+      for (std::size_t c = 0; c < r.size(); ++c) {
+        line += ' ';
+        line += r[c];
+        if (c + 1 < r.size()) line.append(width[c] - r[c].size(), ' ');
+      }
+      while (!line.empty() && line.back() == ' ') line.pop_back();
+      std::printf("%s\n", line.c_str());
+    }
+  }
+
+ private:
+  std::vector<std::vector<std::string>> rows_;
+};
 
 /// The summary of a run, optionally beside the values the paper reports (sections 4.1, 4.2).
 void print_summary(const Scenario& sc, const JumpResult& r, bool paper) {
   const auto& s = r.summary;
   const bool impulse = sc.energise.type == EnergiseType::impulse_rates ||
                        sc.energise.type == EnergiseType::impulse_torques;
-  auto p = [&](const char* impulse_value, const char* pulse_value) -> std::string {
-    if (!paper) return "";
-    return impulse ? impulse_value : pulse_value;
+  Table t;
+  auto row = [&](const std::string& what, const std::string& value, const char* impulse_value = "",
+                 const char* pulse_value = "") {
+    if (paper)
+      t.row({what, value, impulse ? impulse_value : pulse_value});
+    else
+      t.row({what, value});
   };
   std::printf("%s: %s (%s)\n", sc.name.empty() ? "run" : sc.name.c_str(), to_string(s.status),
               s.message.c_str());
-  if (paper) std::printf("  %-38s %-34s %s\n", "", "saltus", "paper");
+  if (paper) t.row({"", "saltus", "paper"});
   std::optional<double> after;
   if (s.liftoff_time && s.energise_time) after = *s.liftoff_time - *s.energise_time;
-  row("energise at (s)", opt(s.energise_time), p("0.14", "0.14"));
-  row("lift-off at (s)", opt(s.liftoff_time), p("~0.26", "-"));
-  row("lift-off after energising (s)", opt(after), p("~0.12", "-"));
-  row("apex at (s)", opt(s.apex_time), p("~0.6", "~0.6"));
-  row("foot rise (m)", num(s.foot_rise), p("~0.30", "-"));
-  row("CoG apex height (m)", num(s.com_apex), p("-", "-"));
+  row("energise at (s)", opt(s.energise_time), "0.14", "0.14");
+  row("lift-off at (s)", opt(s.liftoff_time), "~0.26", "-");
+  row("lift-off after energising (s)", opt(after), "~0.12", "-");
+  row("apex at (s)", opt(s.apex_time), "~0.6", "~0.6");
+  row("foot rise (m)", num(s.foot_rise), "~0.30", "-");
+  row("CoG apex height (m)", num(s.com_apex), "-", "-");
   row("CoG take-off velocity (m/s)",
-      s.com_takeoff_velocity ? vec(*s.com_takeoff_velocity) : std::string("-"), p("-", "-"));
+      s.com_takeoff_velocity ? vec(*s.com_takeoff_velocity) : std::string("-"), "-", "-");
   row("peak contact force |x|, |z| (N)",
       num(s.peak_contact_force.x(), "%.1f") + ", " + num(s.peak_contact_force.z(), "%.1f"),
-      p("100-140, 1100-1200", "-, ~4 x weight (2750)"));
+      "100-140, 1100-1200", "-, ~4 x weight (2750)");
   if (s.impulse) {
     const auto& i = *s.impulse;
-    row("foot CoG velocity after impulse (m/s)", vec(i.v1), p("(0.1560, 0, 0.3737)", ""));
-    row("impulsive contact force Gamma_d (N s)", vec(i.gamma_d), p("(-14.8850, 0, 222.5888)", ""));
+    row("foot CoG velocity after impulse (m/s)", vec(i.v1), "(0.1560, 0, 0.3737)");
+    row("impulsive contact force Gamma_d (N s)", vec(i.gamma_d), "(-14.8850, 0, 222.5888)");
     row("impulsive torques Nd, pitch (N m s)", vec(i.nd_pitch),
-        p("(59.6840, -84.1700, 74.9272, -45.9776)", ""));
-    row("energy of the impulse (J)", num(i.energy, "%.2f"), p("-", ""));
+        "(59.6840, -84.1700, 74.9272, -45.9776)");
+    row("energy of the impulse (J)", num(i.energy, "%.2f"), "-");
   }
   row("max |Gamma_h|/Gamma_z in contact", num(s.max_friction_ratio, "%.3f"));
   row("|Gamma_h| first exceeds Gamma_z at (s)", opt(s.friction_ratio_above_1_time));
   row("CVODE steps, rhs evaluations",
       std::to_string(s.stats.steps) + ", " + std::to_string(s.stats.rhs_evals));
+  t.print();
 }
 
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
-  std::string file, out;
-  bool paper = false, plot = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out") {
-      if (i + 1 >= args.size()) throw UsageError("--out needs a directory");
-      out = args[++i];
-    } else if (args[i] == "--paper") {
-      paper = true;
-    } else if (args[i] == "--plot") {
-      plot = true;
-    } else if (!args[i].empty() && args[i][0] == '-') {
-      throw UsageError("unknown option " + args[i]);
-    } else if (file.empty()) {
-      file = args[i];
-    } else {
-      throw UsageError("one scenario file only");
-    }
-  }
-  if (file.empty()) throw UsageError("missing SCENARIO.yaml");
+  const Args a = parse_args(args, {{"--out", true}, {"--paper"}, {"--plot"}});
+  if (a.positional.empty()) throw UsageError("missing SCENARIO.yaml");
+  if (a.positional.size() > 1) throw UsageError("one scenario file only");
+  const std::string& file = a.positional.front();
+  const std::string out = a.value("--out");
   if (out.empty()) throw UsageError("missing --out DIR");
   const auto sc = load(file);
   if (!sc) return 2;
@@ -123,53 +149,64 @@ int run_command(const std::vector<std::string>& args) {
     std::fprintf(stderr, "%s: error: %s\n", file.c_str(), e.what());
     return 2;
   }
+  // what the run shows to be implausible goes with the model's warnings
+  for (const auto& w : run_plausibility_warnings(*sc, result.summary)) {
+    std::fprintf(stderr, "%s: warning: %s\n", file.c_str(), w.c_str());
+    result.warnings.push_back(w);
+  }
   try {
     write_run_outputs(out, result, *sc);
   } catch (const OutputError& e) {
     std::fprintf(stderr, "saltus run: %s\n", e.what());
     return 1;
   }
-  print_summary(*sc, result, paper);
-  std::printf("wrote %s/%s and %s/%s\n", out.c_str(), kTrajectoryFileName, out.c_str(),
-              kSummaryFileName);
+  print_summary(*sc, result, a.has("--paper"));
+  std::printf("wrote %s/%s, %s/%s and %s/%s\n", out.c_str(), kTrajectoryFileName, out.c_str(),
+              kSummaryFileName, out.c_str(), kScenarioFileName);
   int status = result.summary.status == Status::error ? 1 : 0;
-  if (plot && plot_command({out}) != 0) status = 1;
+  if (a.has("--plot") && plot_command({out}) != 0) status = 1;
   return status;
 }
 
 int check_command(const std::vector<std::string>& args) {
-  if (args.size() != 1) throw UsageError("check takes one SCENARIO.yaml");
+  const Args a = parse_args(args, {});
+  if (a.positional.size() != 1) throw UsageError("check takes one SCENARIO.yaml");
+  const std::string& file = a.positional.front();
   Scenario sc;
-  const auto diags = check_scenario_file(args[0], &sc);
+  const auto diags = check_scenario_file(file, &sc);
   int errors = 0, warnings = 0;
   for (const auto& d : diags) {
     std::printf("%s\n", to_string(d).c_str());
     (d.severity == Diagnostic::Severity::error ? errors : warnings)++;
   }
+  // the squat analysis needs a scenario without errors
   if (!errors) {
     try {
-      const SquatAnalysis a = analyse_squat(sc);
-      for (const auto& w : squat_warnings(a)) {
-        std::printf("%s: warning: squat: %s\n", args[0].c_str(), w.c_str());
+      const SquatAnalysis an = analyse_squat(sc);
+      for (const auto& w : squat_warnings(an)) {
+        std::printf("%s: warning: squat: %s\n", file.c_str(), w.c_str());
         ++warnings;
       }
       std::printf(
-          "%s: squat: CoG x %.4f m over the base [%.4f, %.4f] m; linearised squat: "
-          "largest eigenvalue real part %.4g 1/s (%s)\n",
-          args[0].c_str(), a.com.x(), a.base_min_x, a.base_max_x, a.max_real_part,
-          a.max_real_part > 1e-6 ? "unstable" : "stable");
+          "%s: squat: CoG x %s m over the base [%s, %s] m; linearised squat: "
+          "largest eigenvalue real part %s 1/s (%s)\n",
+          file.c_str(), num(an.com.x()).c_str(), num(an.base_min_x).c_str(),
+          num(an.base_max_x).c_str(), num(an.max_real_part, "%.4g").c_str(),
+          an.max_real_part > 1e-6 ? "unstable" : "stable");
     } catch (const std::invalid_argument& e) {
-      std::printf("%s: error: %s\n", args[0].c_str(), e.what());
+      std::printf("%s: error: %s\n", file.c_str(), e.what());
       ++errors;
     }
   }
-  std::printf("%s: %d error(s), %d warning(s)\n", args[0].c_str(), errors, warnings);
+  std::printf("%s: %s, %s\n", file.c_str(), count(errors, "error").c_str(),
+              count(warnings, "warning").c_str());
   return errors ? 2 : 0;
 }
 
 int describe_command(const std::vector<std::string>& args) {
-  if (args.size() != 1) throw UsageError("describe takes one SCENARIO.yaml");
-  const auto sc = load(args[0]);
+  const Args a = parse_args(args, {});
+  if (a.positional.size() != 1) throw UsageError("describe takes one SCENARIO.yaml");
+  const auto sc = load(a.positional.front());
   if (!sc) return 2;
   const Model& m = sc->model;
   std::printf("model: %d bodies, total mass %.3f kg, weight %.2f N, g = %s m/s^2\n", 4,
@@ -207,9 +244,10 @@ int describe_command(const std::vector<std::string>& args) {
                 sc->control.velocity_gain_ratio);
     for (int i = 0; i < 4; ++i) {
       std::printf("    ");
-      for (int j = 0; j < 4; ++j) std::printf("%8.1f", K(i, j));
+      for (int j = 0; j < 4; ++j) std::printf("%8s", num(K(i, j), "%.1f").c_str());
       std::printf("    ");
-      for (int j = 0; j < 4; ++j) std::printf("%8.2f", sc->control.velocity_gain_ratio * K(i, j));
+      for (int j = 0; j < 4; ++j)
+        std::printf("%8s", num(sc->control.velocity_gain_ratio * K(i, j), "%.2f").c_str());
       std::printf("\n");
     }
   }

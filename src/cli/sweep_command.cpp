@@ -51,8 +51,8 @@ bool write_heat_map(const std::filesystem::path& dir, const SweepResult& r,
       const auto& row = r.rows[k];
       const bool ok = row.status != "invalid" && row.status != "error";
       d << row.values[1] << ' ' << row.values[0] << ' ';
-      if (ok)
-        d << row.foot_rise;
+      if (ok && row.foot_rise)
+        d << *row.foot_rise;
       else
         d << "NaN";
       d << '\n';
@@ -97,39 +97,29 @@ bool write_heat_map(const std::filesystem::path& dir, const SweepResult& r,
 }  // namespace
 
 int sweep_command(const std::vector<std::string>& args) {
-  std::string file, out;
+  const Args a = parse_args(args, {{"--vary", true}, {"--out", true}, {"--threads", true}});
+  if (a.positional.empty()) throw UsageError("missing SCENARIO.yaml");
+  if (a.positional.size() > 1) throw UsageError("one scenario file only");
+  const std::string& file = a.positional.front();
   std::vector<SweepAxis> axes;
-  int threads = 0;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--vary") {
-      if (i + 1 >= args.size()) throw UsageError("--vary needs KEY=START:STOP:COUNT");
-      try {
-        axes.push_back(parse_sweep_axis(args[++i]));
-      } catch (const SweepError& e) {
-        throw UsageError(e.what());
-      }
-    } else if (a == "--out") {
-      if (i + 1 >= args.size()) throw UsageError("--out needs a directory");
-      out = args[++i];
-    } else if (a == "--threads") {
-      if (i + 1 >= args.size()) throw UsageError("--threads needs a number");
-      const std::string& v = args[++i];
-      char* end = nullptr;
-      errno = 0;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || errno != 0 || n < 1 || n > 1024)
-        throw UsageError("--threads must be an integer in [1, 1024] (got '" + v + "')");
-      threads = static_cast<int>(n);
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown option " + a);
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      throw UsageError("one scenario file only");
+  for (const std::string& spec : a.values("--vary")) {
+    try {
+      axes.push_back(parse_sweep_axis(spec));
+    } catch (const SweepError& e) {
+      throw UsageError(e.what());
     }
   }
-  if (file.empty()) throw UsageError("missing SCENARIO.yaml");
+  const std::string out = a.value("--out");
+  int threads = 0;
+  if (a.has("--threads")) {
+    const std::string v = a.value("--threads");
+    char* end = nullptr;
+    errno = 0;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || errno != 0 || n < 1 || n > 1024)
+      throw UsageError("--threads must be an integer in [1, 1024] (got '" + v + "')");
+    threads = static_cast<int>(n);
+  }
   if (axes.empty()) throw UsageError("missing --vary KEY=START:STOP:COUNT");
   if (out.empty()) throw UsageError("missing --out DIR");
   for (std::size_t i = 0; i < axes.size(); ++i)
@@ -163,6 +153,8 @@ int sweep_command(const std::vector<std::string>& args) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     result = run_sweep(file, axes, threads, progress);
+  } catch (const SweepKeyError& e) {
+    throw UsageError(e.what());  // a key no point could take: nothing has run
   } catch (const SweepError& e) {
     std::fprintf(stderr, "saltus sweep: %s\n", e.what());
     return 2;
@@ -185,8 +177,8 @@ int sweep_command(const std::vector<std::string>& args) {
     invalid += r.status == "invalid";
     failed += r.status == "error";
   }
-  std::printf("wrote %s: %zu points (%zu invalid, %zu failed)\n", csv.c_str(), result.rows.size(),
-              invalid, failed);
+  std::printf("wrote %s: %zu point%s (%zu invalid, %zu failed)\n", csv.c_str(), result.rows.size(),
+              result.rows.size() == 1 ? "" : "s", invalid, failed);
   if (axes.size() == 2 && write_heat_map(out, result, axes))
     std::printf("wrote %s\n", (std::filesystem::path(out) / "foot_rise.png").c_str());
   std::printf(

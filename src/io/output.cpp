@@ -15,6 +15,11 @@
 #include <system_error>
 #include <utility>
 
+#include "resolved_scenario.hpp"
+#include "saltus/io/plot.hpp"
+#include "saltus/io/scenario_yaml.hpp"
+#include "saltus/version.hpp"
+
 namespace saltus {
 
 namespace fs = std::filesystem;
@@ -281,6 +286,11 @@ class JsonWriter {
     write_json_string(os_, v);
   }
   void value(const char* v) { value(std::string_view(v)); }
+  /// A number already formatted, written as it is.
+  void raw_number(std::string_view text) {
+    before_value();
+    os_ << text;
+  }
   void null() {
     before_value();
     os_ << "null";
@@ -369,6 +379,40 @@ class JsonWriter {
   std::string first_nonfinite_;
 };
 
+/// The resolved scenario as a JSON object: numbers exact, choices and names as strings.
+class JsonResolved : public detail::ResolvedWriter {
+ public:
+  explicit JsonResolved(JsonWriter& w) : w_(w) {}
+  void begin_map(std::string_view key, bool) override {
+    at(key);
+    w_.begin_object();
+  }
+  void end_map() override { w_.end_object(); }
+  void begin_list(std::string_view key, bool compact) override {
+    at(key);
+    w_.begin_array(compact);
+  }
+  void end_list() override { w_.end_array(); }
+  void number(std::string_view key, std::string_view text) override {
+    at(key);
+    w_.raw_number(text);
+  }
+  void word(std::string_view key, std::string_view text) override {
+    at(key);
+    w_.value(text);
+  }
+  void text(std::string_view key, std::string_view text) override {
+    at(key);
+    w_.value(text);
+  }
+
+ private:
+  void at(std::string_view key) {
+    if (!key.empty()) w_.key(key);
+  }
+  JsonWriter& w_;
+};
+
 void write_stats(JsonWriter& w, const PhaseStats& s) {
   w.member("steps", s.steps);
   w.member("rhs_evals", s.rhs_evals);
@@ -387,6 +431,7 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   w.member("status", to_string(s.status));
   w.member("message", s.message);
   w.member("scenario", scenario.name);
+  w.member("saltus_version", version_string());
   w.member("energise_time", s.energise_time);
   w.member("liftoff_time", s.liftoff_time);
   w.member("apex_time", s.apex_time);
@@ -455,6 +500,9 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   w.begin_array(false);
   for (const std::string& warning : result.warnings) w.value(warning);
   w.end_array();
+  w.key("resolved_scenario");
+  JsonResolved resolved(w);
+  detail::write_resolved_scenario(scenario, resolved);
   const std::string nonfinite = w.first_nonfinite();
   if (!nonfinite.empty()) w.member("nonfinite", true);
   w.end_object();
@@ -470,7 +518,7 @@ std::string system_message(int err) {
 }
 
 [[noreturn]] void throw_io(const std::string& what, const fs::path& p, int err) {
-  throw OutputError("saltus: " + what + " '" + p.string() + "': " + system_message(err));
+  throw OutputError(what + " '" + p.string() + "': " + system_message(err));
 }
 
 /// Creates (or truncates) p and writes data to it, synced to disk.
@@ -542,7 +590,7 @@ void write_summary_json(std::ostream& os, const JumpResult& result, const Scenar
 }
 
 void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scenario& scenario) {
-  if (dir.empty()) throw OutputError("saltus: empty output directory path");
+  if (dir.empty()) throw OutputError("empty output directory path");
 
   // Render (and check) everything first: nothing touches the file system unless the whole
   // output is good.
@@ -553,45 +601,53 @@ void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scen
     throw OutputError("summary: non-finite value at '" + nonfinite +
                       "' (final_time = " + format_time(result.summary.final_time) + ")");
   }
-  if (!csv || !json) throw OutputError("saltus: formatting the outputs failed");
+  if (!csv || !json) throw OutputError("formatting the outputs failed");
 
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
   if (st.type() == fs::file_type::not_found) {
     fs::create_directories(dir, ec);
     if (ec) {
-      throw OutputError("saltus: cannot create output directory '" + dir.string() +
-                        "': " + ec.message());
+      throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
     }
   } else if (ec) {
-    throw OutputError("saltus: cannot access output directory '" + dir.string() +
-                      "': " + ec.message());
+    throw OutputError("cannot access output directory '" + dir.string() + "': " + ec.message());
   } else if (!fs::is_directory(st)) {
-    throw OutputError("saltus: output path '" + dir.string() + "' exists and is not a directory");
+    throw OutputError("output path '" + dir.string() + "' exists and is not a directory");
   }
 
   struct Output {
     fs::path target, temp;
-    const std::string* data;
+    std::string data;
   };
   const std::string tag =
       std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1));
-  const std::string csv_data = std::move(csv).str();
-  const std::string json_data = std::move(json).str();
   const auto temp_name = [&tag](const char* name) {
     // appended piecewise: GCC 12 warns falsely (-Wrestrict) about "." + std::string(...)
     std::string s(".");
     s.append(name).append(".tmp-").append(tag);
     return s;
   };
-  Output outputs[2] = {
-      {dir / kTrajectoryFileName, dir / temp_name(kTrajectoryFileName), &csv_data},
-      {dir / kSummaryFileName, dir / temp_name(kSummaryFileName), &json_data},
+  Output outputs[3] = {
+      {dir / kTrajectoryFileName, dir / temp_name(kTrajectoryFileName), std::move(csv).str()},
+      {dir / kSummaryFileName, dir / temp_name(kSummaryFileName), std::move(json).str()},
+      {dir / kScenarioFileName, dir / temp_name(kScenarioFileName),
+       resolved_scenario_yaml(scenario)},
   };
+  // An older run's figures would describe another run: moved aside before the renames, removed
+  // after them.
+  const fs::path figures = dir / kFiguresDirName;
+  const fs::path stale_figures = dir / temp_name(kFiguresDirName);
+  bool figures_moved = false;
 
   std::size_t renamed = 0;
   try {
-    for (const Output& o : outputs) write_file(o.temp, *o.data);
+    for (const Output& o : outputs) write_file(o.temp, o.data);
+    if (fs::exists(fs::symlink_status(figures, ec))) {
+      if (::rename(figures.c_str(), stale_figures.c_str()) != 0)
+        throw_io("cannot move the older figures aside from", figures, errno);
+      figures_moved = true;
+    }
     for (const Output& o : outputs) {
       if (::rename(o.temp.c_str(), o.target.c_str()) != 0) {
         throw_io("cannot rename '" + o.temp.string() + "' to", o.target, errno);
@@ -601,11 +657,20 @@ void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scen
   } catch (...) {
     for (const Output& o : outputs) ::unlink(o.temp.c_str());
     if (renamed > 0) {
-      // One target is already new, the other still old: remove both so that no mismatched pair
-      // remains (unlink never removes a directory).
+      // Some targets are already new, the others still old: remove them all so that no
+      // mismatched set remains (unlink never removes a directory).
       for (const Output& o : outputs) ::unlink(o.target.c_str());
+      fs::remove_all(stale_figures, ec);
+    } else if (figures_moved) {
+      ::rename(stale_figures.c_str(), figures.c_str());
     }
     throw;
+  }
+  if (figures_moved) {
+    fs::remove_all(stale_figures, ec);
+    if (ec)
+      throw OutputError("cannot remove the older figures '" + stale_figures.string() +
+                        "': " + ec.message());
   }
   sync_directory(dir);
 }

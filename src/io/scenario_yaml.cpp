@@ -12,13 +12,19 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <map>
+#include <numbers>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <utility>
 
+#include "resolved_scenario.hpp"
+#include "saltus/jump/plausibility.hpp"
+#include "saltus/version.hpp"
 #include "scenario_tree.hpp"
 
 namespace saltus {
@@ -28,6 +34,70 @@ namespace {
 constexpr std::size_t kMaxBytes = std::size_t{1} << 20;  // 1 MiB
 constexpr int kMaxDepth = 16;
 constexpr int kMaxErrors = 100;  // more are summarised in one diagnostic
+
+// ---------------------------------------------------------------------------------------------
+// The keys and the named choices: what the reader accepts, and the order and the names the
+// resolved scenario is written with
+// ---------------------------------------------------------------------------------------------
+
+template <typename E>
+using Choices = std::span<const std::pair<std::string_view, E>>;
+
+constexpr std::string_view kTopKeys[] = {"name",  "model",    "bodies",    "gravity",
+                                         "squat", "energise", "control",   "friction",
+                                         "fall",  "stop",     "integrator"};
+constexpr std::string_view kBodyKeys[] = {"name", "mass", "inertia", "r", "s"};
+constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
+constexpr std::string_view kEnergiseKeys[] = {"type", "pitch_rates", "torques", "joint_torques",
+                                              "width"};
+constexpr std::string_view kControlKeys[] = {"gravity_compensation",
+                                             "gain_scale_squat",
+                                             "gain_scale_after_squat",
+                                             "velocity_gain_ratio",
+                                             "flight",
+                                             "desired_after_squat",
+                                             "muscles"};
+constexpr std::string_view kAxisKeys[] = {"roll", "pitch", "yaw"};  // rows kRoll, kPitch, kYaw
+constexpr std::string_view kMusclesKeys[] = {"E", "gains", "names"};
+constexpr std::string_view kFrictionKeys[] = {"mu"};
+constexpr std::string_view kFallKeys[] = {"com_below", "trunk_below"};
+constexpr std::string_view kStopKeys[] = {"at", "time"};
+constexpr std::string_view kIntegratorKeys[] = {"method",      "jacobian",  "rtol",    "atol",
+                                                "output_step", "max_steps", "max_step"};
+
+enum class ModelBase { paper, physical };
+constexpr std::pair<std::string_view, ModelBase> kModelBases[] = {
+    {"hemami_wyman_2012", ModelBase::paper}, {"hemami_wyman_2012_physical", ModelBase::physical}};
+constexpr std::pair<std::string_view, GravityCompensation> kGravityCompensations[] = {
+    {"pinned", GravityCompensation::pinned},
+    {"literal", GravityCompensation::literal},
+    {"none", GravityCompensation::none}};
+constexpr std::pair<std::string_view, FlightControl> kFlightControls[] = {
+    {"paper", FlightControl::paper}, {"internal", FlightControl::internal}};
+constexpr std::pair<std::string_view, StopAt> kStopAts[] = {{"end", StopAt::end},
+                                                            {"apex", StopAt::apex}};
+constexpr std::pair<std::string_view, IntegratorMethod> kIntegratorMethods[] = {
+    {"bdf", IntegratorMethod::bdf},
+    {"adams", IntegratorMethod::adams},
+    {"adams_bdf", IntegratorMethod::adams_bdf}};
+constexpr std::pair<std::string_view, JacobianKind> kJacobianKinds[] = {
+    {"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}};
+
+/// The energising forms: each EnergiseType as `type` and the key of its four values.
+struct EnergiseForm {
+  EnergiseType type;
+  std::string_view type_name;   ///< energise.type
+  std::string_view values_key;  ///< empty for none
+};
+constexpr EnergiseForm kEnergiseForms[] = {{EnergiseType::impulse_rates, "impulse", "pitch_rates"},
+                                           {EnergiseType::impulse_torques, "impulse", "torques"},
+                                           {EnergiseType::pulse_link, "pulse", "torques"},
+                                           {EnergiseType::pulse_joint, "pulse", "joint_torques"},
+                                           {EnergiseType::none, "none", ""}};
+
+Model base_model(ModelBase b) {
+  return b == ModelBase::paper ? hemami_wyman_2012() : hemami_wyman_2012_physical();
+}
 
 // ---------------------------------------------------------------------------------------------
 // Positions and the diagnostic sink
@@ -54,10 +124,20 @@ class Sink {
       add(Diagnostic::Severity::error, p, std::move(key), std::move(message));
     }
   }
+  void structural_error(Pos p, std::string key, std::string message) {
+    error(p, std::move(key), std::move(message));
+    if (errors_ <= kMaxErrors) diags_.back().structural = true;
+  }
   void warning(Pos p, std::string key, std::string message) {
     add(Diagnostic::Severity::warning, p, std::move(key), std::move(message));
   }
   int errors() const { return errors_; }
+  bool has_error_on(std::string_view key) const {
+    return std::any_of(diags_.begin(), diags_.end(), [&](const Diagnostic& d) {
+      return d.severity == Diagnostic::Severity::error &&
+             (d.key == key || d.key.rfind(std::string(key) + ".", 0) == 0);
+    });
+  }
   /// The diagnostics in file order (file-level ones first).
   std::vector<Diagnostic> take() {
     std::stable_sort(diags_.begin(), diags_.end(), [](const Diagnostic& a, const Diagnostic& b) {
@@ -138,11 +218,11 @@ std::string describe(const YAML::Node& n) {
   return "?";
 }
 
-std::string join_path(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "." + name;
+std::string join_path(const std::string& path, std::string_view name) {
+  return path.empty() ? std::string(name) : path + "." + std::string(name);
 }
 
-std::string join_list(std::initializer_list<std::string_view> names) {
+std::string join_list(std::span<const std::string_view> names) {
   std::string s;
   for (auto n : names) {
     if (!s.empty()) s += ", ";
@@ -218,6 +298,104 @@ NumStatus parse_number(const YAML::Node& n, double& out) {
   out = v;
   return NumStatus::ok;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Angle expressions: numbers and pi with + - * / and parentheses (-3*pi/8, 2*(pi/3))
+// ---------------------------------------------------------------------------------------------
+
+struct ExprResult {
+  double value = 0;
+  std::size_t error_at = std::string_view::npos;  ///< offset of the problem; npos = fine
+  std::string error;
+};
+
+/// Recursive descent over expr = term {(+|-) term}, term = factor {(*|/) factor},
+/// factor = (+|-) factor | number | pi | ( expr ). Spaces are allowed between tokens.
+class AngleExpr {
+ public:
+  explicit AngleExpr(std::string_view s) : s_(s) {}
+
+  ExprResult evaluate() {
+    ExprResult r;
+    r.value = expr();
+    skip_spaces();
+    if (!failed_ && i_ < s_.size()) fail("expected + - * / or the end");
+    if (failed_) {
+      r.error_at = error_at_;
+      r.error = error_;
+    }
+    return r;
+  }
+
+ private:
+  double expr() {
+    double v = term();
+    while (!failed_ && (peek() == '+' || peek() == '-')) {
+      const char op = s_[i_++];
+      const double t = term();
+      v = op == '+' ? v + t : v - t;
+    }
+    return v;
+  }
+  double term() {
+    double v = factor();
+    while (!failed_ && (peek() == '*' || peek() == '/')) {
+      const char op = s_[i_++];
+      const double f = factor();
+      v = op == '*' ? v * f : v / f;
+    }
+    return v;
+  }
+  double factor() {
+    const char c = peek();
+    if (failed_) return 0;
+    if (c == '+' || c == '-') {
+      ++i_;
+      const double f = factor();
+      return c == '-' ? -f : f;
+    }
+    if (c == '(') {
+      ++i_;
+      const double v = expr();
+      if (failed_) return 0;
+      if (peek() != ')') return fail("expected ')'");
+      ++i_;
+      return v;
+    }
+    if (s_.substr(i_, 2) == "pi") {
+      i_ += 2;
+      return std::numbers::pi;
+    }
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(s_.data() + i_, s_.data() + s_.size(), v);
+    if (ptr == s_.data() + i_ || ec != std::errc()) return fail("expected a number, pi or '('");
+    i_ = static_cast<std::size_t>(ptr - s_.data());
+    return v;
+  }
+
+  /// The next character after spaces (0 at the end).
+  char peek() {
+    skip_spaces();
+    return i_ < s_.size() ? s_[i_] : '\0';
+  }
+  void skip_spaces() {
+    while (i_ < s_.size() && s_[i_] == ' ') ++i_;
+  }
+  double fail(const char* what) {
+    if (!failed_) {
+      failed_ = true;
+      error_at_ = i_;
+      error_ = what;
+    }
+    return 0;
+  }
+
+  std::string_view s_;
+  std::size_t i_ = 0;
+  bool failed_ = false;
+  std::size_t error_at_ = 0;
+  std::string error_;
+};
 
 // ---------------------------------------------------------------------------------------------
 // Pre-parse checks: binary content and nesting depth
@@ -362,7 +540,7 @@ struct Field {
   Pos key_at;  ///< its key
 };
 
-using Fields = std::map<std::string, Field>;
+using Fields = std::map<std::string, Field, std::less<>>;
 
 class Reader {
  public:
@@ -373,6 +551,10 @@ class Reader {
  private:
   // -- generic ---------------------------------------------------------------------------------
   void err(const Field& f, const std::string& msg) { sink_.error(f.at, f.path, msg); }
+  /// An error no other value of the same type could mend (Diagnostic::structural).
+  void shape_err(const Field& f, const std::string& msg) {
+    sink_.structural_error(f.at, f.path, msg);
+  }
 
   Field element(const Field& parent, const YAML::Node& el, std::size_t i) const {
     Field f;
@@ -385,11 +567,11 @@ class Reader {
   }
 
   /// The entries of a mapping; reports non-mappings, non-string, duplicated and unknown keys.
-  Fields fields(const Field& map, std::initializer_list<std::string_view> allowed) {
+  Fields fields(const Field& map, std::span<const std::string_view> allowed) {
     Fields out;
     if (!map.node.IsMap()) {
-      err(map, "must be a mapping with keys " + join_list(allowed) + " (got " + describe(map.node) +
-                   ")");
+      shape_err(map, "must be a mapping with keys " + join_list(allowed) + " (got " +
+                         describe(map.node) + ")");
       return out;
     }
     std::map<std::string, int> first_line;
@@ -398,22 +580,22 @@ class Reader {
       const YAML::Node value = it->second;
       const Pos kp = pos_of(key.Mark()).valid() ? pos_of(key.Mark()) : map.at;
       if (!key.IsScalar()) {
-        sink_.error(kp, map.path, "keys must be strings (got " + describe(key) + ")");
+        sink_.structural_error(kp, map.path, "keys must be strings (got " + describe(key) + ")");
         continue;
       }
       const std::string name = key.Scalar();
       const std::string path = join_path(map.path, name);
       if (auto seen = first_line.find(name); seen != first_line.end()) {
-        sink_.error(kp, path,
-                    "duplicate key (first given at line " + std::to_string(seen->second) + ")");
+        sink_.structural_error(
+            kp, path, "duplicate key (first given at line " + std::to_string(seen->second) + ")");
         continue;
       }
       first_line[name] = kp.line;
       bool ok = false;
       for (auto a : allowed) ok = ok || a == name;
       if (!ok) {
-        sink_.error(kp, path,
-                    "unknown key \"" + clip(name) + "\"; allowed keys: " + join_list(allowed));
+        sink_.structural_error(
+            kp, path, "unknown key \"" + clip(name) + "\"; allowed keys: " + join_list(allowed));
         continue;
       }
       Field f;
@@ -427,7 +609,7 @@ class Reader {
     return out;
   }
 
-  static const Field* get(const Fields& fs, const std::string& name) {
+  static const Field* get(const Fields& fs, std::string_view name) {
     auto it = fs.find(name);
     return it == fs.end() ? nullptr : &it->second;
   }
@@ -436,7 +618,7 @@ class Reader {
     double v = 0;
     switch (parse_number(f.node, v)) {
       case NumStatus::not_a_number:
-        err(f, "must be " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
+        shape_err(f, "must be " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
         return false;
       case NumStatus::not_finite:
         err(f, "must be finite: " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
@@ -452,6 +634,72 @@ class Reader {
     return true;
   }
 
+  /// An angle in rad: a number or an angle expression (AngleExpr). A value beyond
+  /// kPlausibleAngleMax is a warning: likely given in degrees.
+  bool angle(const Field& f, const Range& r, double& out) {
+    double v = 0;
+    if (parse_number(f.node, v) == NumStatus::not_a_number && f.node.IsScalar() &&
+        !is_quoted(f.node)) {
+      const ExprResult e = AngleExpr(f.node.Scalar()).evaluate();
+      if (e.error_at != std::string_view::npos) {
+        // the column of the problem inside the scalar
+        const Pos at{f.at.line, f.at.column + static_cast<int>(e.error_at)};
+        sink_.structural_error(
+            at, f.path,
+            "must be a number in rad or an angle expression (numbers and pi with + - * / and "
+            "parentheses, e.g. -3*pi/8): at column " +
+                std::to_string(at.column) + ", " + e.error + " (got " + clip(f.node.Scalar()) +
+                ")");
+        return false;
+      }
+      if (!std::isfinite(e.value)) {
+        err(f, "must be finite: " + number_rule(r, "rad") + " (got " + clip(f.node.Scalar()) + ")");
+        return false;
+      }
+      if (!r.contains(e.value)) {
+        err(f, "must be " + number_rule(r, "rad") + " (got " + clip(f.node.Scalar()) + " = " +
+                   fmt(e.value) + ")");
+        return false;
+      }
+      out = e.value;
+    } else if (!number(f, r, "rad", out)) {
+      return false;
+    }
+    if (std::abs(out) > kPlausibleAngleMax)
+      sink_.warning(f.at, f.path,
+                    fmt(out) +
+                        " rad is more than a full turn (2 pi), which no posture needs: "
+                        "is it in degrees? (" +
+                        fmt(out) + " deg = " + fmt(out * std::numbers::pi / 180) + " rad)");
+    return true;
+  }
+
+  /// Four angles in rad, foot..trunk (angle()).
+  bool angles4(const Field& f, const Range& r, Eigen::Vector4d& out) {
+    const std::string rule = "must be a list of 4 numbers in rad, foot..trunk";
+    if (!f.node.IsSequence() || f.node.size() != 4) {
+      shape_err(f, rule + " (got " + describe(f.node) + ")");
+      return false;
+    }
+    bool ok = true;
+    Eigen::Vector4d v;
+    for (std::size_t i = 0; i < 4; ++i)
+      ok = angle(element(f, f.node[i], i), r, v(static_cast<Eigen::Index>(i))) && ok;
+    if (ok) out = v;
+    return ok;
+  }
+
+  /// Warns about each element of a list of pitch rates (from `first` on) beyond
+  /// kPlausiblePitchRateMax.
+  void plausible_pitch_rates(const Field& f, const std::vector<double>& rates,
+                             std::size_t first = 0) {
+    for (std::size_t i = first; i < rates.size(); ++i)
+      if (std::abs(rates[i]) > kPlausiblePitchRateMax)
+        sink_.warning(element(f, f.node[i], i).at, join_path(f.path, std::to_string(i)),
+                      "pitch rate " + fmt(rates[i]) + " rad/s is beyond what a body segment " +
+                          "reaches (" + fmt(kPlausiblePitchRateMax) + " rad/s)");
+  }
+
   /// A list of n numbers (n < 0: any length); nullopt if anything is wrong.
   std::optional<std::vector<double>> numbers(const Field& f, int n, const Range& r,
                                              const std::string& unit,
@@ -459,11 +707,11 @@ class Reader {
     const std::string list_rule = "must be a list of " + (n >= 0 ? std::to_string(n) + " " : "") +
                                   "numbers" + (unit.empty() ? "" : " in " + unit) + what;
     if (!f.node.IsSequence()) {
-      err(f, list_rule + " (got " + describe(f.node) + ")");
+      shape_err(f, list_rule + " (got " + describe(f.node) + ")");
       return std::nullopt;
     }
     if (n >= 0 && f.node.size() != static_cast<std::size_t>(n)) {
-      err(f, list_rule + " (got " + describe(f.node) + ")");
+      shape_err(f, list_rule + " (got " + describe(f.node) + ")");
       return std::nullopt;
     }
     std::vector<double> out;
@@ -495,7 +743,7 @@ class Reader {
 
   bool string(const Field& f, std::string& out) {
     if (!f.node.IsScalar()) {
-      err(f, "must be a string (got " + describe(f.node) + ")");
+      shape_err(f, "must be a string (got " + describe(f.node) + ")");
       return false;
     }
     out = f.node.Scalar();
@@ -503,8 +751,7 @@ class Reader {
   }
 
   template <typename E>
-  bool choice(const Field& f, std::initializer_list<std::pair<std::string_view, E>> options,
-              E& out) {
+  bool choice(const Field& f, Choices<E> options, E& out) {
     std::string names;
     for (const auto& o : options) names += (names.empty() ? "" : ", ") + std::string(o.first);
     if (f.node.IsScalar()) {
@@ -515,7 +762,7 @@ class Reader {
         }
       }
     }
-    err(f, "must be one of " + names + " (got " + describe(f.node) + ")");
+    shape_err(f, "must be one of " + names + " (got " + describe(f.node) + ")");
     return false;
   }
 
@@ -526,6 +773,7 @@ class Reader {
   void read_control(const Field& f, ControlSpec& c);
   void read_muscles(const Field& f, Muscles& m);
   void read_integrator(const Fields& fs, IntegratorSpec& integ);
+  void plausible_impulse(const Scenario& s, const Field* energise);
 
   Sink& sink_;
   const Field* muscles_E_ = nullptr;  // where E was given (for cross checks)
@@ -535,13 +783,13 @@ class Reader {
 void Reader::read_bodies(const Field& f, Model& model) {
   const std::string rule = "must be a list of exactly 4 mappings (foot, leg, thigh, trunk)";
   if (!f.node.IsSequence() || f.node.size() != 4) {
-    err(f, rule + " (got " + describe(f.node) + ")");
+    shape_err(f, rule + " (got " + describe(f.node) + ")");
     return;
   }
   for (std::size_t i = 0; i < 4; ++i) {
     const Field el = element(f, f.node[i], i);
     auto& b = model.bodies[i];
-    const Fields fs = fields(el, {"name", "mass", "inertia", "r", "s"});
+    const Fields fs = fields(el, kBodyKeys);
     if (auto* x = get(fs, "name")) string(*x, b.name);
     if (auto* x = get(fs, "mass")) number(*x, open_closed(0, 1e3), "kg", b.mass);
     if (auto* x = get(fs, "inertia"))
@@ -552,20 +800,23 @@ void Reader::read_bodies(const Field& f, Model& model) {
 }
 
 void Reader::read_squat(const Field& f, SquatSpec& squat) {
-  const Fields fs = fields(f, {"pitch", "roll", "yaw", "omega", "duration"});
-  if (auto* x = get(fs, "pitch")) vec4(*x, abs_le(10), "rad", squat.pitch);
-  if (auto* x = get(fs, "roll")) vec4(*x, abs_lt(1.5), "rad", squat.roll);
-  if (auto* x = get(fs, "yaw")) vec4(*x, abs_le(10), "rad", squat.yaw);
+  const Fields fs = fields(f, kSquatKeys);
+  if (auto* x = get(fs, "pitch")) angles4(*x, abs_le(10), squat.pitch);
+  if (auto* x = get(fs, "roll")) angles4(*x, abs_lt(1.5), squat.roll);
+  if (auto* x = get(fs, "yaw")) angles4(*x, abs_le(10), squat.yaw);
   if (auto* x = get(fs, "omega")) {
     const std::string rule =
         "must be a list of 4 lists [roll, pitch, yaw] in rad/s (body frames), one per body";
     if (!x->node.IsSequence() || x->node.size() != 4) {
-      err(*x, rule + " (got " + describe(x->node) + ")");
+      shape_err(*x, rule + " (got " + describe(x->node) + ")");
     } else {
       for (std::size_t i = 0; i < 4; ++i) {
         Vector3<double> w;
-        if (vec3(element(*x, x->node[i], i), abs_le(1e3), "rad/s", w, " [roll, pitch, yaw]"))
+        const Field body = element(*x, x->node[i], i);
+        if (vec3(body, abs_le(1e3), "rad/s", w, " [roll, pitch, yaw]")) {
           squat.omega.col(static_cast<Eigen::Index>(i)) = w;
+          plausible_pitch_rates(body, {0.0, w(kPitch)}, kPitch);
+        }
       }
     }
   }
@@ -573,30 +824,31 @@ void Reader::read_squat(const Field& f, SquatSpec& squat) {
 }
 
 void Reader::read_energise(const Field& f, EnergiseSpec& e) {
-  const Fields fs = fields(f, {"type", "pitch_rates", "torques", "joint_torques", "width"});
+  const Fields fs = fields(f, kEnergiseKeys);
   if (!f.node.IsMap()) return;
   const Field* type = get(fs, "type");
   if (!type) {
-    sink_.error(f.key_at, join_path(f.path, "type"),
-                "missing required key (one of impulse, pulse, none)");
+    sink_.structural_error(f.key_at, join_path(f.path, "type"),
+                           "missing required key (one of impulse, pulse, none)");
     return;
   }
   enum class Kind { impulse, pulse, none } kind{};
-  if (!choice(*type, {{"impulse", Kind::impulse}, {"pulse", Kind::pulse}, {"none", Kind::none}},
-              kind))
-    return;
+  static constexpr std::pair<std::string_view, Kind> kKinds[] = {
+      {"impulse", Kind::impulse}, {"pulse", Kind::pulse}, {"none", Kind::none}};
+  if (!choice<Kind>(*type, kKinds, kind)) return;
   const Field* rates = get(fs, "pitch_rates");
   const Field* torques = get(fs, "torques");
   const Field* joint = get(fs, "joint_torques");
   const Field* width = get(fs, "width");
   const Range values = abs_le(1e5);
   auto not_for = [&](const Field* x, const std::string& only) {
-    if (x) err(*x, "only allowed with type " + only + " (type is " + type->node.Scalar() + ")");
+    if (x)
+      shape_err(*x, "only allowed with type " + only + " (type is " + type->node.Scalar() + ")");
   };
   switch (kind) {
     case Kind::none:
       for (const Field* x : {rates, torques, joint, width})
-        if (x) err(*x, "not allowed with type none");
+        if (x) shape_err(*x, "not allowed with type none");
       e.type = EnergiseType::none;
       e.values.setZero();
       break;
@@ -604,11 +856,13 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
       not_for(joint, "pulse");
       not_for(width, "pulse");
       if ((rates != nullptr) == (torques != nullptr)) {
-        sink_.error(type->key_at, f.path,
-                    "type impulse needs exactly one of pitch_rates (rad/s) or torques (N m s)");
+        sink_.structural_error(
+            type->key_at, f.path,
+            "type impulse needs exactly one of pitch_rates (rad/s) or torques (N m s)");
       } else if (rates) {
         e.type = EnergiseType::impulse_rates;
-        vec4(*rates, values, "rad/s", e.values, ", pitch rates after the impulse, foot..trunk");
+        if (vec4(*rates, values, "rad/s", e.values, ", pitch rates after the impulse, foot..trunk"))
+          plausible_pitch_rates(*rates, {e.values.data(), e.values.data() + 4});
       } else {
         e.type = EnergiseType::impulse_torques;
         vec4(*torques, values, "N m s", e.values, ", impulsive pitch link torques, foot..trunk");
@@ -617,8 +871,8 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
     case Kind::pulse:
       not_for(rates, "impulse");
       if ((torques != nullptr) == (joint != nullptr)) {
-        sink_.error(type->key_at, f.path,
-                    "type pulse needs exactly one of torques or joint_torques (N m)");
+        sink_.structural_error(type->key_at, f.path,
+                               "type pulse needs exactly one of torques or joint_torques (N m)");
       } else if (torques) {
         e.type = EnergiseType::pulse_link;
         vec4(*torques, values, "N m", e.values, ", pitch link torques, foot..trunk");
@@ -633,7 +887,7 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
 }
 
 void Reader::read_muscles(const Field& f, Muscles& m) {
-  const Fields fs = fields(f, {"E", "gains", "names"});
+  const Fields fs = fields(f, kMusclesKeys);
   if (!f.node.IsMap()) return;
   Muscles out = m;
   int P = out.pairs();
@@ -646,7 +900,7 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
     const std::string rule =
         "must be a list of 4 rows (bodies foot..trunk) of P numbers, one per pair, 4 <= P <= 16";
     if (!E->node.IsSequence() || E->node.size() != 4) {
-      err(*E, rule + " (got " + describe(E->node) + ")");
+      shape_err(*E, rule + " (got " + describe(E->node) + ")");
       p_known = false;
       ok = false;
     } else {
@@ -654,8 +908,8 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
       for (std::size_t i = 0; i < 4; ++i) {
         const Field row = element(*E, E->node[i], i);
         if (!row.node.IsSequence()) {
-          err(row, "must be a list of P numbers (moment arms, one per pair) (got " +
-                       describe(row.node) + ")");
+          shape_err(row, "must be a list of P numbers (moment arms, one per pair) (got " +
+                             describe(row.node) + ")");
           ok = false;
           p_known = false;
           continue;
@@ -663,16 +917,16 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
         const int cols = static_cast<int>(row.node.size());
         if (i == 0) {
           if (cols < 4 || cols > kMaxPairs) {
-            err(row,
-                "must have 4 <= P <= 16 columns, one per pair (got " + describe(row.node) + ")");
+            shape_err(row, "must have 4 <= P <= 16 columns, one per pair (got " +
+                               describe(row.node) + ")");
             ok = false;
             p_known = false;
             continue;
           }
           P = cols;
         } else if (p_known && cols != P) {
-          err(row, "must have P = " + std::to_string(P) + " columns like row 0 (got " +
-                       describe(row.node) + ")");
+          shape_err(row, "must have P = " + std::to_string(P) + " columns like row 0 (got " +
+                             describe(row.node) + ")");
           ok = false;
           continue;
         }
@@ -704,13 +958,13 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
   };
   if (const Field* gains = get(fs, "gains")) {
     if (gains->node.IsMap()) {
-      const Fields gs = fields(*gains, {"roll", "pitch", "yaw"});
-      const char* axes[3] = {"roll", "pitch", "yaw"};
+      const Fields gs = fields(*gains, kAxisKeys);
+      const auto& axes = kAxisKeys;
       for (int a = 0; a < 3; ++a) {
         const Field* g = get(gs, axes[a]);
         if (!g) {
-          sink_.error(gains->key_at, join_path(gains->path, axes[a]),
-                      "missing required key (gains per axis need roll, pitch and yaw)");
+          sink_.structural_error(gains->key_at, join_path(gains->path, axes[a]),
+                                 "missing required key (gains per axis need roll, pitch and yaw)");
           ok = false;
           continue;
         }
@@ -727,15 +981,16 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
       else
         ok = false;
     } else {
-      err(*gains,
-          "must be a list of P numbers in N m/rad or a mapping {roll, pitch, yaw} of "
-          "such lists (got " +
-              describe(gains->node) + ")");
+      shape_err(*gains,
+                "must be a list of P numbers in N m/rad or a mapping {roll, pitch, yaw} of "
+                "such lists (got " +
+                    describe(gains->node) + ")");
       ok = false;
     }
   } else if (E) {
-    sink_.error(E->key_at, join_path(f.path, "gains"),
-                "missing required key: gains must be given with E (P numbers in N m/rad)");
+    sink_.structural_error(
+        E->key_at, join_path(f.path, "gains"),
+        "missing required key: gains must be given with E (P numbers in N m/rad)");
     ok = false;
   }
   if (const Field* names = get(fs, "names")) {
@@ -743,7 +998,7 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
         "must be a list of " + (p_known ? std::to_string(P) + " " : "") + "pair names" + per_pair;
     if (!names->node.IsSequence() ||
         (p_known && names->node.size() != static_cast<std::size_t>(P))) {
-      err(*names, rule + " (got " + describe(names->node) + ")");
+      shape_err(*names, rule + " (got " + describe(names->node) + ")");
       ok = false;
     } else {
       for (std::size_t k = 0; k < names->node.size(); ++k) {
@@ -758,6 +1013,8 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
           out.names[k] = s;
         }
       }
+      // no stale names past the last pair
+      for (std::size_t k = names->node.size(); k < out.names.size(); ++k) out.names[k].clear();
     }
   } else if (E && p_known) {
     for (int k = 0; k < kMaxPairs; ++k)
@@ -767,27 +1024,21 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
 }
 
 void Reader::read_control(const Field& f, ControlSpec& c) {
-  const Fields fs = fields(f, {"gravity_compensation", "gain_scale_squat", "gain_scale_after_squat",
-                               "velocity_gain_ratio", "flight", "desired_after_squat", "muscles"});
+  const Fields fs = fields(f, kControlKeys);
   if (auto* x = get(fs, "gravity_compensation"))
-    choice(*x,
-           {{"pinned", GravityCompensation::pinned},
-            {"literal", GravityCompensation::literal},
-            {"none", GravityCompensation::none}},
-           c.gravity_compensation);
+    choice<GravityCompensation>(*x, kGravityCompensations, c.gravity_compensation);
   if (auto* x = get(fs, "gain_scale_squat")) number(*x, closed(0, 100), "", c.gain_scale_squat);
   if (auto* x = get(fs, "gain_scale_after_squat"))
     number(*x, closed(0, 100), "", c.gain_scale_after_squat);
   if (auto* x = get(fs, "velocity_gain_ratio"))
     number(*x, closed(0, 100), "s", c.velocity_gain_ratio);
-  if (auto* x = get(fs, "flight"))
-    choice(*x, {{"paper", FlightControl::paper}, {"internal", FlightControl::internal}}, c.flight);
+  if (auto* x = get(fs, "flight")) choice<FlightControl>(*x, kFlightControls, c.flight);
   if (auto* x = get(fs, "desired_after_squat")) {
-    const Fields ds = fields(*x, {"roll", "pitch", "yaw"});
-    const char* axes[3] = {"roll", "pitch", "yaw"};
+    const Fields ds = fields(*x, kAxisKeys);
+    const auto& axes = kAxisKeys;
     for (int a = 0; a < 3; ++a) {
       Eigen::Vector4d v;
-      if (auto* d = get(ds, axes[a]); d && vec4(*d, abs_le(10), "rad", v))
+      if (auto* d = get(ds, axes[a]); d && angles4(*d, abs_le(10), v))
         c.desired_after_squat.row(a) = v.transpose();
     }
   }
@@ -795,15 +1046,8 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
 }
 
 void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
-  if (auto* x = get(fs, "method"))
-    choice(*x,
-           {{"bdf", IntegratorMethod::bdf},
-            {"adams", IntegratorMethod::adams},
-            {"adams_bdf", IntegratorMethod::adams_bdf}},
-           integ.method);
-  if (auto* x = get(fs, "jacobian"))
-    choice(*x, {{"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}},
-           integ.jacobian);
+  if (auto* x = get(fs, "method")) choice<IntegratorMethod>(*x, kIntegratorMethods, integ.method);
+  if (auto* x = get(fs, "jacobian")) choice<JacobianKind>(*x, kJacobianKinds, integ.jacobian);
   if (auto* x = get(fs, "rtol")) number(*x, closed(1e-14, 1e-2), "", integ.rtol);
   if (auto* x = get(fs, "atol")) number(*x, closed(1e-16, 1), "", integ.atol);
   if (auto* x = get(fs, "output_step")) number(*x, open_closed(0, 1), "s", integ.output_step);
@@ -824,8 +1068,7 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   top.node = root;
   top.at = pos_of(root.Mark()).valid() ? pos_of(root.Mark()) : Pos{1, 1};
   top.key_at = top.at;
-  const Fields fs = fields(top, {"name", "model", "bodies", "gravity", "squat", "energise",
-                                 "control", "friction", "fall", "stop", "integrator"});
+  const Fields fs = fields(top, kTopKeys);
 
   if (auto* x = get(fs, "name")) string(*x, s.name);
 
@@ -835,11 +1078,8 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   const Field* bodies = get(fs, "bodies");
   const Field* gravity = get(fs, "gravity");
   if (model) {
-    enum class Base { paper, physical } base = Base::paper;
-    if (choice(*model,
-               {{"hemami_wyman_2012", Base::paper}, {"hemami_wyman_2012_physical", Base::physical}},
-               base))
-      s.model = base == Base::paper ? hemami_wyman_2012() : hemami_wyman_2012_physical();
+    ModelBase base = ModelBase::paper;
+    if (choice<ModelBase>(*model, kModelBases, base)) s.model = base_model(base);
   }
   if (bodies) read_bodies(*bodies, s.model);
   if (gravity) {
@@ -859,34 +1099,33 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
 
   if (auto* x = get(fs, "squat")) read_squat(*x, s.squat);
   if (auto* x = get(fs, "energise")) read_energise(*x, s.energise);
+  if (sink_.errors() == errors_before_model) plausible_impulse(s, get(fs, "energise"));
   if (auto* x = get(fs, "control")) read_control(*x, s.control);
 
   if (auto* x = get(fs, "friction")) {
-    const Fields ff = fields(*x, {"mu"});
+    const Fields ff = fields(*x, kFrictionKeys);
     if (auto* mu = get(ff, "mu")) {
       double v = 0;
       if (number(*mu, open_closed(0, 100), "", v)) s.friction.mu = v;
     }
   }
   if (auto* x = get(fs, "fall")) {
-    const Fields ff = fields(*x, {"com_below", "trunk_below"});
+    const Fields ff = fields(*x, kFallKeys);
     if (auto* y = get(ff, "com_below")) number(*y, any(), "m", s.fall.com_below);
     if (auto* y = get(ff, "trunk_below")) number(*y, any(), "m", s.fall.trunk_below);
   }
   const Field* stop_time = nullptr;
   Fields stop_fields;
   if (auto* x = get(fs, "stop")) {
-    stop_fields = fields(*x, {"at", "time"});
-    if (auto* y = get(stop_fields, "at"))
-      choice(*y, {{"end", StopAt::end}, {"apex", StopAt::apex}}, s.stop.at);
+    stop_fields = fields(*x, kStopKeys);
+    if (auto* y = get(stop_fields, "at")) choice<StopAt>(*y, kStopAts, s.stop.at);
     if ((stop_time = get(stop_fields, "time")))
       if (!number(*stop_time, open_closed(0, 1000), "s", s.stop.time)) stop_time = nullptr;
   }
   const Field* integrator = get(fs, "integrator");
   Fields integ_fields;
   if (integrator) {
-    integ_fields = fields(*integrator, {"method", "jacobian", "rtol", "atol", "output_step",
-                                        "max_steps", "max_step"});
+    integ_fields = fields(*integrator, kIntegratorKeys);
     read_integrator(integ_fields, s.integrator);
   }
 
@@ -908,22 +1147,343 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
                   "must give at most 1e6 output samples: stop.time / output_step = " +
                       fmt(s.stop.time / s.integrator.output_step));
     }
-    if (s.integrator.output_step > s.stop.time / 10) {
-      const Field* step = get(integ_fields, "output_step");
-      const Pos at = step ? step->at : (integrator ? integrator->key_at : Pos{});
-      sink_.warning(at, "integrator.output_step",
-                    "output step " + fmt(s.integrator.output_step) +
-                        " s is larger than stop.time / 10 = " + fmt(s.stop.time / 10) +
-                        " s: fewer than 10 output samples");
-    }
-    if (s.squat.duration >= s.stop.time) {
-      const Pos at = stop_time ? stop_time->at : Pos{};
-      sink_.warning(at, "stop.time",
-                    "stop time " + fmt(s.stop.time) + " s is not after the squat (" +
-                        fmt(s.squat.duration) + " s): the run ends before energising");
-    }
+  }
+
+  // Warnings, whatever the errors elsewhere: only the values they compare must be good.
+  const bool times_read = !sink_.has_error_on("stop.time") &&
+                          !sink_.has_error_on("integrator.output_step") &&
+                          !sink_.has_error_on("squat.duration");
+  if (times_read && s.integrator.output_step > s.stop.time / 10) {
+    const Field* step = get(integ_fields, "output_step");
+    const Pos at = step ? step->at : (integrator ? integrator->key_at : Pos{});
+    sink_.warning(at, "integrator.output_step",
+                  "output step " + fmt(s.integrator.output_step) +
+                      " s is larger than stop.time / 10 = " + fmt(s.stop.time / 10) +
+                      " s: fewer than 10 output samples");
+  }
+  if (times_read && s.squat.duration >= s.stop.time) {
+    const Pos at = stop_time ? stop_time->at : Pos{};
+    sink_.warning(at, "stop.time",
+                  "stop time " + fmt(s.stop.time) + " s is not after the squat (" +
+                      fmt(s.squat.duration) + " s): the run ends before energising");
   }
 }
+
+void Reader::plausible_impulse(const Scenario& s, const Field* energise) {
+  std::optional<ImpulseEstimate> e;
+  try {
+    e = estimate_impulse(s);
+  } catch (const std::exception&) {
+    return;  // a model that cannot be simulated is reported as such
+  }
+  if (!e) return;
+  // on the key of the impulse's values
+  const auto form = std::find_if(std::begin(kEnergiseForms), std::end(kEnergiseForms),
+                                 [&](const EnergiseForm& f) { return f.type == s.energise.type; });
+  const std::string key = "energise." + std::string(form->values_key);
+  Pos at;
+  if (energise && energise->node.IsMap()) {
+    const YAML::Node values = energise->node[std::string(form->values_key)];
+    at = values && pos_of(values.Mark()).valid() ? pos_of(values.Mark()) : energise->key_at;
+  }
+  if (e->energy > kPlausibleImpulseEnergyMax)
+    sink_.warning(at, key,
+                  "the impulse adds " + fmt(e->energy) + " J at the squat, more than " +
+                      fmt(kPlausibleImpulseEnergyMax) + " J (the paper's adds about 390 J)");
+  if (e->apex > kPlausibleComApexMax)
+    sink_.warning(at, key,
+                  "the impulse sends the CoG up at " + fmt(e->com_vz) +
+                      " m/s: its ballistic apex is " + fmt(e->apex) + " m, above " +
+                      fmt(kPlausibleComApexMax) + " m");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The resolved scenario: the reader's keys, each with the value in effect
+// ---------------------------------------------------------------------------------------------
+
+/// Writes one key of a section; empty when the key does not apply to this scenario.
+struct KeyValue {
+  std::string_view key;
+  std::function<void(std::string_view key)> write;
+};
+
+class ResolvedWalk {
+ public:
+  explicit ResolvedWalk(detail::ResolvedWriter& out) : out_(out) {}
+
+  void write(const Scenario& s) {
+    const Model physical = hemami_wyman_2012_physical();
+    const bool is_physical = std::equal(
+        s.model.bodies.begin(), s.model.bodies.end(), physical.bodies.begin(),
+        [](const BodyTpl<double>& a, const BodyTpl<double>& b) { return a.inertia == b.inertia; });
+    out_.begin_map("", false);
+    section(kTopKeys,
+            {{"name", [&](auto k) { out_.text(k, s.name); }},
+             {"model",
+              [&](auto k) {
+                choice<ModelBase>(k, kModelBases,
+                                  is_physical ? ModelBase::physical : ModelBase::paper);
+              }},
+             {"bodies", [&](auto k) { bodies(k, s.model); }},
+             {"gravity", [&](auto k) { number(k, -s.model.gravity.z()); }},
+             {"squat", [&](auto k) { map(k, false, [&] { squat(s.squat); }); }},
+             {"energise", [&](auto k) { map(k, false, [&] { energise(s.energise); }); }},
+             {"control", [&](auto k) { map(k, false, [&] { control(s.control); }); }},
+             {"friction", [&](auto k) { map(k, true, [&] { friction(s.friction); }); }},
+             {"fall", [&](auto k) { map(k, false, [&] { fall(s.fall); }); }},
+             {"stop", [&](auto k) { map(k, false, [&] { stop(s.stop); }); }},
+             {"integrator", [&](auto k) { map(k, false, [&] { integrator(s.integrator); }); }}});
+    out_.end_map();
+  }
+
+ private:
+  /// The entries of one mapping in the order of its reader's keys: every key the reader knows
+  /// has a value here, and nothing else is written.
+  void section(std::span<const std::string_view> keys, std::initializer_list<KeyValue> values) {
+    for (const KeyValue& v : values)
+      if (std::find(keys.begin(), keys.end(), v.key) == keys.end())
+        throw std::logic_error("resolved scenario: key " + std::string(v.key) +
+                               " is not read back");
+    for (std::string_view k : keys) {
+      const auto v = std::find_if(values.begin(), values.end(),
+                                  [&](const KeyValue& kv) { return kv.key == k; });
+      if (v == values.end())
+        throw std::logic_error("resolved scenario: no value written for key " + std::string(k));
+      if (v->write) v->write(k);
+    }
+  }
+
+  void map(std::string_view k, bool compact, const std::function<void()>& body) {
+    out_.begin_map(k, compact);
+    body();
+    out_.end_map();
+  }
+  void number(std::string_view k, double v) { out_.number(k, detail::exact_number(v)); }
+  template <typename V>
+  void numbers(std::string_view k, const V& v) {
+    out_.begin_list(k, true);
+    for (Eigen::Index i = 0; i < v.size(); ++i) number("", v(i));
+    out_.end_list();
+  }
+  template <typename E>
+  void choice(std::string_view k, Choices<E> options, E value) {
+    for (const auto& o : options)
+      if (o.second == value) return out_.word(k, o.first);
+    throw std::logic_error("resolved scenario: key " + std::string(k) + " has no name");
+  }
+
+  void bodies(std::string_view k, const Model& m) {
+    out_.begin_list(k, false);
+    for (const BodyTpl<double>& b : m.bodies) {
+      out_.begin_map("", true);
+      section(kBodyKeys, {{"name", [&](auto n) { out_.text(n, b.name); }},
+                          {"mass", [&](auto n) { number(n, b.mass); }},
+                          {"inertia", [&](auto n) { numbers(n, b.inertia); }},
+                          {"r", [&](auto n) { numbers(n, b.r); }},
+                          {"s", [&](auto n) { numbers(n, b.s); }}});
+      out_.end_map();
+    }
+    out_.end_list();
+  }
+
+  void squat(const SquatSpec& q) {
+    section(kSquatKeys, {{"pitch", [&](auto k) { numbers(k, q.pitch); }},
+                         {"roll", [&](auto k) { numbers(k, q.roll); }},
+                         {"yaw", [&](auto k) { numbers(k, q.yaw); }},
+                         {"omega",
+                          [&](auto k) {
+                            out_.begin_list(k, true);
+                            for (int i = 0; i < 4; ++i) numbers("", q.omega.col(i));
+                            out_.end_list();
+                          }},
+                         {"duration", [&](auto k) { number(k, q.duration); }}});
+  }
+
+  void energise(const EnergiseSpec& e) {
+    const auto form = std::find_if(std::begin(kEnergiseForms), std::end(kEnergiseForms),
+                                   [&](const EnergiseForm& f) { return f.type == e.type; });
+    if (form == std::end(kEnergiseForms))
+      throw std::logic_error("resolved scenario: unknown energise type");
+    const bool pulse = form->type_name == "pulse";
+    auto values_for = [&](std::string_view key) -> std::function<void(std::string_view)> {
+      if (form->values_key != key) return {};
+      return [&](auto k) { numbers(k, e.values); };
+    };
+    section(kEnergiseKeys, {{"type", [&](auto k) { out_.word(k, form->type_name); }},
+                            {"pitch_rates", values_for("pitch_rates")},
+                            {"torques", values_for("torques")},
+                            {"joint_torques", values_for("joint_torques")},
+                            {"width", pulse ? std::function<void(std::string_view)>(
+                                                  [&](auto k) { number(k, e.width); })
+                                            : nullptr}});
+  }
+
+  void axes(const Eigen::Matrix<double, 3, 4>& rows) {
+    section(kAxisKeys, {{"roll", [&](auto k) { numbers(k, rows.row(kRoll)); }},
+                        {"pitch", [&](auto k) { numbers(k, rows.row(kPitch)); }},
+                        {"yaw", [&](auto k) { numbers(k, rows.row(kYaw)); }}});
+  }
+
+  void muscles(const Muscles& m) {
+    const int P = m.pairs();
+    section(kMusclesKeys, {{"E",
+                            [&](auto k) {
+                              out_.begin_list(k, false);
+                              for (int i = 0; i < 4; ++i) numbers("", m.E[kPitch].row(i));
+                              out_.end_list();
+                            }},
+                           {"gains",
+                            [&](auto k) {
+                              map(k, false, [&] {
+                                section(kAxisKeys,
+                                        {{"roll", [&](auto a) { numbers(a, m.gain[kRoll]); }},
+                                         {"pitch", [&](auto a) { numbers(a, m.gain[kPitch]); }},
+                                         {"yaw", [&](auto a) { numbers(a, m.gain[kYaw]); }}});
+                              });
+                            }},
+                           {"names", [&](auto k) {
+                              out_.begin_list(k, true);
+                              for (int p = 0; p < P; ++p)
+                                out_.text("", m.names[static_cast<std::size_t>(p)]);
+                              out_.end_list();
+                            }}});
+  }
+
+  void control(const ControlSpec& c) {
+    section(kControlKeys,
+            {{"gravity_compensation",
+              [&](auto k) {
+                choice<GravityCompensation>(k, kGravityCompensations, c.gravity_compensation);
+              }},
+             {"gain_scale_squat", [&](auto k) { number(k, c.gain_scale_squat); }},
+             {"gain_scale_after_squat", [&](auto k) { number(k, c.gain_scale_after_squat); }},
+             {"velocity_gain_ratio", [&](auto k) { number(k, c.velocity_gain_ratio); }},
+             {"flight", [&](auto k) { choice<FlightControl>(k, kFlightControls, c.flight); }},
+             {"desired_after_squat",
+              [&](auto k) { map(k, false, [&] { axes(c.desired_after_squat); }); }},
+             {"muscles", [&](auto k) { map(k, false, [&] { muscles(c.muscles); }); }}});
+  }
+
+  void friction(const FrictionSpec& f) {
+    section(kFrictionKeys,
+            {{"mu", f.mu ? std::function<void(std::string_view)>([&](auto k) { number(k, *f.mu); })
+                         : nullptr}});
+  }
+
+  void fall(const FallSpec& f) {
+    section(kFallKeys, {{"com_below", [&](auto k) { number(k, f.com_below); }},
+                        {"trunk_below", [&](auto k) { number(k, f.trunk_below); }}});
+  }
+
+  void stop(const StopSpec& st) {
+    section(kStopKeys, {{"at", [&](auto k) { choice<StopAt>(k, kStopAts, st.at); }},
+                        {"time", [&](auto k) { number(k, st.time); }}});
+  }
+
+  void integrator(const IntegratorSpec& i) {
+    section(kIntegratorKeys,
+            {{"method", [&](auto k) { choice<IntegratorMethod>(k, kIntegratorMethods, i.method); }},
+             {"jacobian", [&](auto k) { choice<JacobianKind>(k, kJacobianKinds, i.jacobian); }},
+             {"rtol", [&](auto k) { number(k, i.rtol); }},
+             {"atol", [&](auto k) { number(k, i.atol); }},
+             {"output_step", [&](auto k) { number(k, i.output_step); }},
+             {"max_steps", [&](auto k) { out_.number(k, std::to_string(i.max_steps)); }},
+             {"max_step", [&](auto k) { number(k, i.max_step); }}});
+  }
+
+  detail::ResolvedWriter& out_;
+};
+
+/// YAML text: block mappings indented by two, lists of numbers and the bodies on one line each.
+class YamlText : public detail::ResolvedWriter {
+ public:
+  void begin_map(std::string_view key, bool compact) override { open(key, true, compact); }
+  void end_map() override { close(); }
+  void begin_list(std::string_view key, bool compact) override { open(key, false, compact); }
+  void end_list() override { close(); }
+  void number(std::string_view key, std::string_view text) override { scalar(key, text); }
+  void word(std::string_view key, std::string_view text) override { scalar(key, text); }
+  void text(std::string_view key, std::string_view text) override {
+    scalar(key, double_quoted(text));
+  }
+
+  const std::string& str() const { return out_; }
+
+ private:
+  struct Frame {
+    bool map = true, compact = false;
+    int count = 0;
+    std::size_t indent = 0;
+  };
+
+  bool in_compact() const { return !stack_.empty() && stack_.back().compact; }
+
+  /// Starts an entry of the innermost container: the separator or the indent, and the key.
+  void entry(std::string_view key) {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    if (f.compact) {
+      if (f.count > 0) out_ += ", ";
+    } else {
+      out_.append(f.indent, ' ');
+      if (!f.map) out_ += "- ";
+    }
+    if (f.map) out_.append(key).append(": ");
+    ++f.count;
+  }
+  void end_entry() {
+    if (!in_compact() && !stack_.empty()) out_ += '\n';
+  }
+
+  void scalar(std::string_view key, std::string_view text) {
+    entry(key);
+    out_ += text;
+    end_entry();
+  }
+  void open(std::string_view key, bool map, bool compact) {
+    const bool inline_container = compact || in_compact();
+    const std::size_t indent = stack_.empty() ? 0 : stack_.back().indent + 2;
+    const bool root = stack_.empty();
+    entry(key);
+    if (inline_container) {
+      out_ += map ? '{' : '[';
+    } else if (!root) {
+      out_.pop_back();  // the space after "key:"
+      out_ += '\n';
+    }
+    stack_.push_back({map, inline_container, 0, root ? 0 : indent});
+  }
+  void close() {
+    const Frame f = stack_.back();
+    stack_.pop_back();
+    if (f.compact) {
+      out_ += f.map ? '}' : ']';
+      end_entry();
+    }
+  }
+
+  /// A YAML double-quoted scalar: quotes, backslashes and control characters escaped.
+  static std::string double_quoted(std::string_view s) {
+    std::string q = "\"";
+    for (const char c : s) {
+      if (c == '"' || c == '\\') {
+        q += '\\';
+        q += c;
+      } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x",
+                      static_cast<unsigned>(static_cast<unsigned char>(c)));
+        q += buf;
+      } else {
+        q += c;
+      }
+    }
+    return q + "\"";
+  }
+
+  std::string out_;
+  std::vector<Frame> stack_;
+};
 
 std::string format_errors(const std::vector<Diagnostic>& diags) {
   std::string s;
@@ -1046,6 +1606,8 @@ std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario
 
 namespace detail {
 
+void write_resolved_scenario(const Scenario& s, ResolvedWriter& out) { ResolvedWalk(out).write(s); }
+
 std::vector<Diagnostic> load_scenario_tree(const std::string& text, const std::string& filename,
                                            YAML::Node& root) {
   Sink sink(filename);
@@ -1126,6 +1688,13 @@ std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, S
     return sink.take();
   }
   return check_text(text, sink, out);
+}
+
+std::string resolved_scenario_yaml(const Scenario& s) {
+  YamlText yaml;
+  detail::write_resolved_scenario(s, yaml);
+  return "# saltus " + std::string(version_string()) +
+         ": the resolved scenario, every key with the value in effect\n" + yaml.str();
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& filename,

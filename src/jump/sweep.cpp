@@ -69,6 +69,16 @@ std::string shortest(double v) {
   return s;
 }
 
+/// parts[0..n) joined with dots.
+std::string join_parts(const std::vector<std::string>& parts, std::size_t n) {
+  std::string s;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j) s += '.';
+    s += parts[j];
+  }
+  return s;
+}
+
 /// Sets the node at parts[i..] below `node` to `text` (a plain scalar). Missing map keys are
 /// created; a list index out of range or a path through a scalar is a SweepError.
 void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
@@ -99,12 +109,45 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
       node[k].SetTag("?");
       return;
     }
-    if (!node[k] || node[k].IsNull()) node[k] = YAML::Node(YAML::NodeType::Map);
+    if (!node[k] || node[k].IsNull()) {
+      // a list element needs its list in the file: a created node is a mapping
+      std::size_t idx = 0;
+      if (parse_index(parts[i + 1], idx))
+        throw SweepError("--vary " + key + ": '" + join_parts(parts, i + 1) +
+                         "' is not in the scenario file; give the whole list there to vary "
+                         "element " +
+                         parts[i + 1]);
+      node[k] = YAML::Node(YAML::NodeType::Map);
+    }
     set_path(node[k], parts, i + 1, text, key);
     return;
   }
   throw SweepError("--vary " + key + ": '" + where + "' is a scalar, it has no element '" + k +
                    "'");
+}
+
+/// Whether dotted key `outer` is `inner` or a key above it ("energise" of "energise.width").
+bool is_key_or_above(const std::string& outer, const std::string& inner) {
+  return inner == outer ||
+         (inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
+          inner[outer.size()] == '.');
+}
+
+/// The errors of a point's scenario that no value of an axis could mend: structural errors on
+/// an axis key or on a key above it (check_scenario() gives the same for the file).
+std::vector<Diagnostic> axis_key_errors(const YAML::Node& root, const std::string& file,
+                                        const std::vector<SweepAxis>& axes) {
+  std::vector<Diagnostic> out;
+  for (const auto& d : detail::read_scenario_tree(root, file)) {
+    if (d.severity != Diagnostic::Severity::error || !d.structural || d.key.empty()) continue;
+    for (const auto& a : axes) {
+      if (is_key_or_above(d.key, a.key)) {
+        out.push_back(d);
+        break;
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<std::size_t> grid_index(const std::vector<SweepAxis>& axes, std::size_t index) {
@@ -188,6 +231,12 @@ SweepRow run_point(std::unique_ptr<Simulator>& simulator, const Scenario& sc) {
     row.com_apex = s.com_apex;
     row.peak_contact_force_x = s.peak_contact_force.x();
     row.peak_contact_force_z = s.peak_contact_force.z();
+    row.flight_time = s.flight_time;
+    row.takeoff_rise = s.takeoff_rise;
+    row.jump_height = s.jump_height;
+    if (s.com_takeoff_velocity) row.takeoff_velocity_z = s.com_takeoff_velocity->z();
+    row.friction_max_ratio = s.max_friction_ratio;
+    if (s.impulse) row.impulse_energy = s.impulse->energy;
   } catch (const std::exception& e) {
     simulator.reset();
     row.status = to_string(Status::error);
@@ -236,11 +285,26 @@ std::string csv_quote(const std::string& s) {
 
 std::string csv_number(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  std::snprintf(buf, sizeof buf, "%.10g", v + 0.0);  // + 0.0: -0 becomes 0
   return buf;
 }
 
+std::string csv_field(const std::string& s) {
+  return s.find_first_of(",\"\r\n") == std::string::npos ? s : csv_quote(s);
+}
+
 }  // namespace
+
+SweepKeyError::SweepKeyError(std::vector<Diagnostic> diagnostics)
+    : SweepError([&] {
+        std::string s;
+        for (const auto& d : diagnostics) {
+          if (!s.empty()) s += '\n';
+          s += to_string(d);
+        }
+        return s;
+      }()),
+      diagnostics_(std::move(diagnostics)) {}
 
 SweepAxis parse_sweep_axis(const std::string& spec) {
   const auto eq = spec.rfind('=');
@@ -326,7 +390,11 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   trees.reserve(static_cast<std::size_t>(threads));
   trees.emplace_back(std::move(root), axes);
   for (int i = 1; i < threads; ++i) trees.emplace_back(text, axes);
-  if (total > 0) trees[0].set(0);
+  if (total > 0) {
+    trees[0].set(0);
+    auto key_errors = axis_key_errors(trees[0].root(), scenario_file, axes);
+    if (!key_errors.empty()) throw SweepKeyError(std::move(key_errors));
+  }
 
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;
@@ -376,19 +444,28 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   return result;
 }
 
+std::vector<std::string> sweep_csv_header(const std::vector<std::string>& keys) {
+  std::vector<std::string> h(keys);
+  h.push_back("status");
+  for (const SweepColumn& c : kSweepColumns) h.emplace_back(c.name);
+  h.push_back("message");
+  return h;
+}
+
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result) {
   std::ostringstream os;
-  for (const auto& k : result.keys)
-    os << (k.find_first_of(",\"\r\n") == std::string::npos ? k : csv_quote(k)) << ',';
-  os << "status,liftoff_time,apex_time,foot_rise,com_apex,peak_contact_force_x,"
-        "peak_contact_force_z,message\n";
-  auto opt = [](const std::optional<double>& v) { return v ? csv_number(*v) : std::string(); };
+  const auto header = sweep_csv_header(result.keys);
+  for (std::size_t i = 0; i < header.size(); ++i) os << (i ? "," : "") << csv_field(header[i]);
+  os << '\n';
   for (const auto& r : result.rows) {
     for (double v : r.values) os << csv_number(v) << ',';
-    os << r.status << ',' << opt(r.liftoff_time) << ',' << opt(r.apex_time) << ','
-       << csv_number(r.foot_rise) << ',' << csv_number(r.com_apex) << ','
-       << csv_number(r.peak_contact_force_x) << ',' << csv_number(r.peak_contact_force_z) << ','
-       << csv_quote(r.message) << '\n';
+    os << r.status << ',';
+    for (const SweepColumn& c : kSweepColumns) {
+      const std::optional<double>& v = r.*c.value;
+      if (v) os << csv_number(*v);
+      os << ',';
+    }
+    os << csv_quote(r.message) << '\n';
   }
   std::filesystem::path tmp = path;
   tmp += ".tmp-" + std::to_string(::getpid());

@@ -168,3 +168,48 @@ TEST(Cli, EventScenariosEndWithTheirStatus) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+// DIR/scenario.yaml is the resolved scenario: running it gives the same outputs, byte for byte.
+TEST(Cli, RunFolderReproducesItself) {
+  for (const char* name : {"paper-pulse.yaml", "tests/slip.yaml"}) {
+    const fs::path first = fresh_dir("first"), second = fresh_dir("second");
+    auto r = saltus("run " + scenario(name) + " --out " + shell_quoted(first.string()));
+    ASSERT_EQ(r.status, 0) << r.text;
+    ASSERT_TRUE(fs::exists(first / "scenario.yaml")) << r.text;
+    r = saltus("run " + shell_quoted((first / "scenario.yaml").string()) + " --out " +
+               shell_quoted(second.string()));
+    ASSERT_EQ(r.status, 0) << r.text;
+    const std::string summary = file_text(first / "summary.json");
+    EXPECT_EQ(file_text(second / "summary.json"), summary) << name;
+    EXPECT_EQ(file_text(second / "trajectory.csv"), file_text(first / "trajectory.csv")) << name;
+    EXPECT_EQ(file_text(second / "scenario.yaml"), file_text(first / "scenario.yaml")) << name;
+    EXPECT_NE(summary.find("\"saltus_version\": \""), std::string::npos);
+    EXPECT_NE(summary.find("\"resolved_scenario\": {"), std::string::npos);
+    fs::remove_all(first);
+    fs::remove_all(second);
+  }
+}
+
+// Figures of an older run never stay beside a new run's CSV.
+TEST(Cli, RunRemovesAnOlderRunsFigures) {
+  const fs::path out = fresh_dir("figures");
+  fs::create_directories(out / "figures");
+  std::ofstream(out / "figures" / "cog.png") << "older run";
+  const auto r =
+      saltus("run " + scenario("tests/apex.yaml") + " --out " + shell_quoted(out.string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(out / "figures")) << r.text;
+  fs::remove_all(out);
+}

@@ -18,6 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "saltus/io/scenario_yaml.hpp"
+#include "saltus/version.hpp"
+
 namespace fs = std::filesystem;
 using namespace saltus;
 
@@ -434,7 +437,7 @@ TEST(SummaryJson, KeysNullsAndEscaping) {
   EXPECT_NE(j.find("\"message\": \"reached \\\"apex\\\"\\nline 2\\\\ tab\\t\""), std::string::npos)
       << j;
   EXPECT_NE(j.find("\"non-physical inertia of body 2\""), std::string::npos);
-  EXPECT_EQ(j.find("\"impulse\""), std::string::npos) << "no impulse report: no key";
+  EXPECT_EQ(j.find("\"impulse\": "), std::string::npos) << "no impulse report: no key";
   EXPECT_EQ(j.find("nonfinite"), std::string::npos);
   // phases in order, each with its own steps
   const auto squat = j.find("\"squat\"");
@@ -499,15 +502,17 @@ TEST_F(OutputDir, WritesBothFilesCreatingParents) {
   const Scenario sc = make_scenario();
   const fs::path dir = root_ / "a" / "b";
   write_run_outputs(dir, res, sc);
-  EXPECT_EQ(entries(dir), (std::set<std::string>{"trajectory.csv", "summary.json"}));
+  EXPECT_EQ(entries(dir),
+            (std::set<std::string>{"trajectory.csv", "summary.json", "scenario.yaml"}));
   EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_of(res));
   EXPECT_EQ(read_file(dir / kSummaryFileName), json_of(res, sc));
+  EXPECT_EQ(read_file(dir / kScenarioFileName), resolved_scenario_yaml(sc));
   // overwriting works too
   JumpResult res2 = make_result();
   res2.trajectory.pop_back();
   write_run_outputs(dir, res2, sc);
   EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_of(res2));
-  EXPECT_EQ(entries(dir).size(), 2u);
+  EXPECT_EQ(entries(dir).size(), 3u);
 }
 
 TEST_F(OutputDir, RegularFileAsDirectoryThrowsAndWritesNothing) {
@@ -545,7 +550,8 @@ TEST_F(OutputDir, NonFiniteSampleThrowsAndLeavesEarlierOutputsUntouched) {
     EXPECT_NE(std::string(e.what()).find("hip_y"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("t = 0.002"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(entries(dir), (std::set<std::string>{"trajectory.csv", "summary.json"}));
+  EXPECT_EQ(entries(dir),
+            (std::set<std::string>{"trajectory.csv", "summary.json", "scenario.yaml"}));
   EXPECT_EQ(read_file(dir / kTrajectoryFileName), csv_before);
   EXPECT_EQ(read_file(dir / kSummaryFileName), json_before);
 
@@ -582,6 +588,53 @@ TEST_F(OutputDir, FailureAfterFirstRenameRollsBack) {
   EXPECT_EQ(entries(dir), std::set<std::string>{"summary.json"});
   EXPECT_TRUE(fs::is_directory(dir / kSummaryFileName));
   EXPECT_EQ(read_file(dir / kSummaryFileName / "inside"), "x");
+}
+
+// An older run's figures would sit beside the new CSV: they are removed with the new outputs
+// written, and kept when the new outputs cannot be written.
+TEST_F(OutputDir, OlderFiguresAreRemoved) {
+  const fs::path dir = root_ / "run";
+  const auto old_figures = [&] {
+    fs::create_directories(dir / "figures");
+    std::ofstream(dir / "figures" / "cog.png") << "older run";
+  };
+  old_figures();
+  write_run_outputs(dir, make_result(), make_scenario());
+  EXPECT_EQ(entries(dir),
+            (std::set<std::string>{"trajectory.csv", "summary.json", "scenario.yaml"}));
+
+  old_figures();
+  JumpResult bad = make_result();
+  bad.trajectory[1].kinetic = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(write_run_outputs(dir, bad, make_scenario()), OutputError);
+  EXPECT_EQ(read_file(dir / "figures" / "cog.png"), "older run");
+
+  // A failing rename restores them beside the untouched older outputs.
+  fs::remove(dir / kScenarioFileName);
+  fs::remove(dir / kTrajectoryFileName);
+  fs::create_directories(dir / kTrajectoryFileName / "inside");
+  fs::remove(dir / kSummaryFileName);
+  EXPECT_THROW(write_run_outputs(dir, make_result(), make_scenario()), OutputError);
+  EXPECT_EQ(read_file(dir / "figures" / "cog.png"), "older run");
+  EXPECT_EQ(entries(dir), (std::set<std::string>{"trajectory.csv", "figures"}));
+  EXPECT_TRUE(fs::is_directory(dir / kTrajectoryFileName));
+}
+
+TEST(SummaryJson, VersionAndResolvedScenario) {
+  Scenario sc = make_scenario();
+  sc.squat.duration = 0.1 + 0.2;  // 0.30000000000000004: written exactly, not to 12 digits
+  const std::string j = json_of(make_result(), sc);
+  EXPECT_NE(j.find(std::string("\"saltus_version\": \"") + version_string() + "\""),
+            std::string::npos)
+      << j;
+  const auto resolved = j.find("\"resolved_scenario\": {");
+  ASSERT_NE(resolved, std::string::npos) << j;
+  EXPECT_NE(j.find("\"duration\": 0.30000000000000004", resolved), std::string::npos) << j;
+  EXPECT_NE(j.find("\"method\": \"adams_bdf\"", resolved), std::string::npos) << j;
+  EXPECT_NE(j.find("\"pitch\": [-1.1780972450961724, 0.7853981633974483", resolved),
+            std::string::npos)
+      << j;
+  EXPECT_TRUE(json_balanced(j)) << j;
 }
 
 TEST_F(OutputDir, UnwritableDirectoryThrows) {

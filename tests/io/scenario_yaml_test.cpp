@@ -657,3 +657,176 @@ TEST(ScenarioYaml, CheckNeverThrowsAndLeavesOutAloneOnError) {
 }
 
 }  // namespace
+
+// ----------------------------------------------------------------------------------------------
+// The resolved scenario
+// ----------------------------------------------------------------------------------------------
+
+namespace {
+
+/// Every field of two scenarios, compared exactly.
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  for (std::size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE("body " + std::to_string(i));
+    const auto &x = a.model.bodies[i], &y = b.model.bodies[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.mass, y.mass);
+    EXPECT_EQ(x.inertia, y.inertia);
+    EXPECT_EQ(x.r, y.r);
+    EXPECT_EQ(x.s, y.s);
+  }
+  EXPECT_EQ(a.model.gravity, b.model.gravity);
+  EXPECT_EQ(a.squat.pitch, b.squat.pitch);
+  EXPECT_EQ(a.squat.roll, b.squat.roll);
+  EXPECT_EQ(a.squat.yaw, b.squat.yaw);
+  EXPECT_EQ(a.squat.omega, b.squat.omega);
+  EXPECT_EQ(a.squat.duration, b.squat.duration);
+  EXPECT_EQ(a.energise.type, b.energise.type);
+  EXPECT_EQ(a.energise.values, b.energise.values);
+  EXPECT_EQ(a.energise.width, b.energise.width);
+  const auto &c = a.control, &d = b.control;
+  EXPECT_EQ(c.velocity_gain_ratio, d.velocity_gain_ratio);
+  EXPECT_EQ(c.gain_scale_squat, d.gain_scale_squat);
+  EXPECT_EQ(c.gain_scale_after_squat, d.gain_scale_after_squat);
+  EXPECT_EQ(c.gravity_compensation, d.gravity_compensation);
+  EXPECT_EQ(c.flight, d.flight);
+  EXPECT_EQ(c.desired_after_squat, d.desired_after_squat);
+  ASSERT_EQ(c.muscles.pairs(), d.muscles.pairs());
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(c.muscles.E[axis], d.muscles.E[axis]) << axis;
+    EXPECT_EQ(c.muscles.gain[axis], d.muscles.gain[axis]) << axis;
+  }
+  EXPECT_EQ(c.muscles.names, d.muscles.names);
+  EXPECT_EQ(a.friction.mu, b.friction.mu);
+  EXPECT_EQ(a.fall.com_below, b.fall.com_below);
+  EXPECT_EQ(a.fall.trunk_below, b.fall.trunk_below);
+  EXPECT_EQ(a.stop.at, b.stop.at);
+  EXPECT_EQ(a.stop.time, b.stop.time);
+  EXPECT_EQ(a.integrator.method, b.integrator.method);
+  EXPECT_EQ(a.integrator.jacobian, b.integrator.jacobian);
+  EXPECT_EQ(a.integrator.rtol, b.integrator.rtol);
+  EXPECT_EQ(a.integrator.atol, b.integrator.atol);
+  EXPECT_EQ(a.integrator.output_step, b.integrator.output_step);
+  EXPECT_EQ(a.integrator.max_steps, b.integrator.max_steps);
+  EXPECT_EQ(a.integrator.max_step, b.integrator.max_step);
+}
+
+/// The scenario read back from its resolved YAML (no errors allowed).
+Scenario round_trip(const Scenario& s) {
+  const std::string yaml = saltus::resolved_scenario_yaml(s);
+  Scenario back;
+  const auto d = check(yaml, &back);
+  EXPECT_TRUE(errors_of(d).empty()) << dump(d) << yaml;
+  return back;
+}
+
+/// A scenario with a value other than the default in every key, none of them short decimals.
+Scenario everything_changed() {
+  Scenario s;
+  s.name = "every \"key\": changed";
+  s.model = saltus::hemami_wyman_2012_physical();
+  s.model.bodies[0].name = "toes";
+  s.model.bodies[1].mass = 6.0 + 1.0 / 3.0;
+  s.model.bodies[2].inertia = Eigen::Vector3d(0.3, 0.2 + 1e-17, 0.25);
+  s.model.bodies[3].r = Eigen::Vector3d(0.01, -0.02, -0.3);
+  s.model.bodies[3].s = Eigen::Vector3d(0, 0.001, 0.29);
+  s.model.gravity = Eigen::Vector3d(0, 0, -9.80665);
+  s.squat.pitch = Eigen::Vector4d(-1.2, 0.8, -1.0 / 3.0, 1.1);
+  s.squat.roll = Eigen::Vector4d(0.1, -0.0, 0, -0.1);
+  s.squat.yaw = Eigen::Vector4d(0, 0, 0, 0.2);
+  s.squat.omega(1, 0) = 0.1 + 0.2;
+  s.squat.omega(0, 3) = -1e-9;
+  s.squat.duration = 0.17;
+  s.control.gain_scale_squat = 2;
+  s.control.gain_scale_after_squat = 0.75;
+  s.control.velocity_gain_ratio = 0.1;
+  s.control.gravity_compensation = saltus::GravityCompensation::literal;
+  s.control.flight = saltus::FlightControl::internal;
+  s.control.desired_after_squat(0, 3) = 0.01;
+  s.control.desired_after_squat(1, 2) = -0.3;
+  s.control.desired_after_squat(2, 1) = 0.02;
+  saltus::Muscles::MomentArms E(4, 5);
+  E << 1, -1, 0, 0, 0.5,  //
+      0, 1, -1, 0, 0,     //
+      0, 0, 1, -1, -0.5,  //
+      0, 0, 0, 1, 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    s.control.muscles.E[axis] = E;
+    s.control.muscles.gain[axis].resize(5);
+    for (int k = 0; k < 5; ++k) s.control.muscles.gain[axis](k) = 10.0 * axis + k + 0.125;
+  }
+  s.control.muscles.names = {};
+  for (int k = 0; k < 5; ++k) s.control.muscles.names[k] = std::string(3, char('a' + k));
+  s.friction.mu = 0.65;
+  s.fall.com_below = 0.3;
+  s.fall.trunk_below = -0.2;
+  s.stop.at = saltus::StopAt::apex;
+  s.stop.time = 1.25;
+  s.integrator.method = saltus::IntegratorMethod::bdf;
+  s.integrator.jacobian = saltus::JacobianKind::difference;
+  s.integrator.rtol = 1.5e-9;
+  s.integrator.atol = 2.5e-12;
+  s.integrator.output_step = 0.002;
+  s.integrator.max_steps = 123456;
+  s.integrator.max_step = 0.004;
+  return s;
+}
+
+}  // namespace
+
+TEST(ResolvedScenario, DefaultsRoundTrip) {
+  for (const Scenario& s :
+       {Scenario{}, saltus::paper_impulse_scenario(), saltus::paper_pulse_scenario()}) {
+    SCOPED_TRACE(s.name);
+    expect_same(round_trip(s), s);
+  }
+}
+
+TEST(ResolvedScenario, EveryKeyWithOtherValuesRoundTrips) {
+  const Scenario changed = everything_changed();
+  expect_same(round_trip(changed), changed);
+  // Every energising form, with values that are not short decimals.
+  for (const auto type : {saltus::EnergiseType::impulse_rates,
+                          saltus::EnergiseType::impulse_torques, saltus::EnergiseType::pulse_link,
+                          saltus::EnergiseType::pulse_joint, saltus::EnergiseType::none}) {
+    Scenario s = changed;
+    s.energise.type = type;
+    s.energise.values = type == saltus::EnergiseType::none
+                            ? Eigen::Vector4d::Zero()
+                            : Eigen::Vector4d(1.0 / 3.0, -2.7, 1e5, -0.1 - 0.2);
+    s.energise.width = 0.07;
+    SCOPED_TRACE(saltus::resolved_scenario_yaml(s));
+    const Scenario back = round_trip(s);
+    expect_same(back, type == saltus::EnergiseType::impulse_rates ||
+                              type == saltus::EnergiseType::impulse_torques ||
+                              type == saltus::EnergiseType::none
+                          ? [&] {
+                              Scenario t = s;
+                              t.energise.width = 0.05;  // not written: no pulse
+                              return t;
+                            }()
+                          : s);
+  }
+  // Unbounded friction is the absence of friction.mu.
+  Scenario unbounded = changed;
+  unbounded.friction.mu.reset();
+  expect_same(round_trip(unbounded), unbounded);
+}
+
+TEST(ResolvedScenario, EveryKeyIsWrittenAsTheReaderReadsIt) {
+  const std::string yaml = saltus::resolved_scenario_yaml(saltus::paper_pulse_scenario());
+  for (const char* line :
+       {"name: \"paper-pulse\"\n", "model: hemami_wyman_2012\n", "gravity: 9.81\n",
+        "  pitch: [-1.1780972450961724, 0.7853981633974483, -1.0471975511965976, "
+        "1.0471975511965976]\n",
+        "  omega: [[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]]\n", "  type: pulse\n",
+        "  torques: [1200, -1680, 1500, -920]\n", "  width: 0.05\n",
+        "    names: [\"toes\", \"ankle\", \"knee\", \"hip\", \"foot_thigh\", \"leg_trunk\"]\n",
+        "friction: {}\n", "  rtol: 3e-11\n", "  max_steps: 100000\n", "  max_step: 0\n"})
+    EXPECT_TRUE(contains(yaml, line)) << line << "\n" << yaml;
+  EXPECT_TRUE(contains(yaml,
+                       "  - {name: \"foot\", mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, "
+                       "-0.15], s: [0, 0, 0.15]}\n"))
+      << yaml;
+}

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -235,7 +236,8 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   ASSERT_EQ(lines.size(), 1u + 6u);
   EXPECT_EQ(lines[0],
             "energise.pitch_rates.0,squat.duration,status,liftoff_time,apex_time,foot_rise,"
-            "com_apex,peak_contact_force_x,peak_contact_force_z,message");
+            "com_apex,peak_contact_force_x,peak_contact_force_z,flight_time,takeoff_rise,"
+            "jump_height,takeoff_velocity_z,friction_max_ratio,impulse_energy,message");
   EXPECT_EQ(lines[1].rfind("2,0.1,apex,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[6].rfind("3,0.14,apex,", 0), 0u) << lines[6];
   std::ifstream so(dir / "stdout");
@@ -264,5 +266,128 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   ASSERT_TRUE(WIFEXITED(rc3));
   EXPECT_EQ(WEXITSTATUS(rc3), 2);
   EXPECT_FALSE(fs::exists(out2));
+  fs::remove_all(dir);
+}
+
+namespace {
+
+/// The fields of a CSV line (no quoted commas before the message).
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : line) {
+    if (c == '"') break;  // the quoted message: last
+    if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return f;
+}
+
+/// Runs `saltus ARGS`; returns the exit status, stdout and stderr together in *text.
+int saltus_cli(const std::string& args, std::string* text) {
+  const auto log = fs::temp_directory_path() / ("saltus-sweep-cli-" + std::to_string(::getpid()));
+  const std::string cmd =
+      std::string("'") + SALTUS_CLI + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  fs::remove(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+// Rows of points that did not run leave every numeric column empty; a run's columns come from
+// the one list kSweepColumns, new summary values included.
+TEST(SweepCsv, InvalidRowsHaveEmptyColumnsAndRunsTheNewValues) {
+  const auto dir = temp_dir("csv");
+  const auto file = fast_scenario(dir).string();
+  const auto r = saltus::run_sweep(file, {{"integrator.rtol", 1e-6, 1e3, 2}}, 1);
+  saltus::write_sweep_csv(dir / "sweep.csv", r);
+  const auto lines = lines_of(dir / "sweep.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  const auto header = saltus::sweep_csv_header(r.keys);
+  std::string joined;
+  for (const auto& h : header) joined += (joined.empty() ? "" : ",") + h;
+  EXPECT_EQ(lines[0], joined);
+  const auto ran = fields_of(lines[1]), invalid = fields_of(lines[2]);
+  ASSERT_EQ(ran.size(), header.size() - 1) << lines[1];
+  ASSERT_EQ(invalid.size(), header.size() - 1) << lines[2];
+  EXPECT_EQ(invalid[1], "invalid");
+  for (std::size_t c = 2; c < invalid.size(); ++c)
+    EXPECT_EQ(invalid[c], "") << header[c] << ": " << lines[2];
+  // the run: the values it reached (an impulse apex run), the take-off velocity upward
+  for (const char* name : {"liftoff_time", "apex_time", "foot_rise", "com_apex",
+                           "peak_contact_force_x", "peak_contact_force_z", "jump_height",
+                           "takeoff_velocity_z", "friction_max_ratio", "impulse_energy"}) {
+    const auto c =
+        static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    ASSERT_LT(c, ran.size()) << name;
+    EXPECT_NE(ran[c], "") << name;
+  }
+  const auto col = [&](const char* name) {
+    return std::stod(ran[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                                  header.begin())]);
+  };
+  EXPECT_GT(col("takeoff_velocity_z"), 2.0);
+  EXPECT_NEAR(col("impulse_energy"), 390.6, 1.0);
+  EXPECT_GT(col("friction_max_ratio"), 1.0);
+  EXPECT_EQ(r.rows[0].jump_height.has_value(), true);
+  EXPECT_FALSE(r.rows[1].foot_rise.has_value());
+  fs::remove_all(dir);
+}
+
+TEST(SweepCsv, NoNegativeZero) {
+  const auto dir = temp_dir("zero");
+  saltus::SweepResult r;
+  r.keys = {"squat.duration"};
+  saltus::SweepRow row;
+  row.values = {-0.0};
+  row.status = "apex";
+  row.foot_rise = -0.0;
+  r.rows.push_back(row);
+  saltus::write_sweep_csv(dir / "sweep.csv", r);
+  const auto lines = lines_of(dir / "sweep.csv");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1].rfind("0,apex,,,0,", 0), 0u) << lines[1];
+  fs::remove_all(dir);
+}
+
+// A key that no value could make valid is refused before anything runs, with check's message.
+TEST(SweepCli, KeyNoPointCouldTakeIsAUsageError) {
+  const auto dir = temp_dir("keys");
+  const auto file = fast_scenario(dir).string();
+  const auto out = dir / "out";
+  const std::pair<const char*, const char*> cases[] = {
+      {"energise.width", "energise.width: only allowed with type pulse (type is impulse)"},
+      {"squat.durration", "squat.durration: unknown key \"durration\""},
+      {"stop.at", "stop.at: must be one of end, apex"},
+      {"squat.pitch", "squat.pitch: must be a list of 4 numbers in rad"},
+      {"bodies.0.mass", "'bodies' is not in the scenario file"},
+  };
+  for (const auto& [key, message] : cases) {
+    std::string text;
+    const int rc = saltus_cli(
+        "sweep '" + file + "' --vary " + key + "=0.01:0.05:3 --out '" + out.string() + "'", &text);
+    EXPECT_EQ(rc, 2) << key << "\n" << text;
+    EXPECT_NE(text.find(message), std::string::npos) << key << "\n" << text;
+    EXPECT_FALSE(fs::exists(out)) << key;
+  }
+  // the library refuses it too, naming the file's line
+  try {
+    saltus::run_sweep(file, {{"energise.width", 0.01, 0.05, 3}}, 1);
+    FAIL() << "no SweepKeyError";
+  } catch (const saltus::SweepKeyError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u) << e.what();
+    EXPECT_EQ(e.diagnostics()[0].key, "energise.width");
+    EXPECT_EQ(e.diagnostics()[0].file, file);
+    EXPECT_EQ(e.diagnostics()[0].line, 2) << e.what();
+  }
   fs::remove_all(dir);
 }

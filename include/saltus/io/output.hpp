@@ -24,6 +24,7 @@ class OutputError : public std::runtime_error {
 /// File names write_run_outputs() creates inside its directory.
 inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
 inline constexpr const char* kSummaryFileName = "summary.json";
+inline constexpr const char* kScenarioFileName = "scenario.yaml";
 
 /// The CSV header of write_trajectory_csv() for `pairs` pitch pairs (68 + pairs columns):
 /// t, phase, foot_x..z, com_x..z, com_vx..vz, pitch_1..4, pitch_rate_1..4, roll_1..4, yaw_1..4,
@@ -41,16 +42,20 @@ std::vector<std::string> trajectory_columns(int pairs);
 void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles);
 
 /// The summary as a pretty-printed JSON object, numbers with 12 significant digits; absent
-/// optionals are null. A non-finite number is written as null and the object then carries
-/// "nonfinite": true (write_run_outputs() refuses such a result instead).
+/// optionals are null. It records the saltus version (`saltus_version`) and, last, the resolved
+/// scenario as an object (`resolved_scenario`, the keys of scenario.yaml, numbers exact). A
+/// non-finite number is written as null and the object then carries "nonfinite": true
+/// (write_run_outputs() refuses such a result instead).
 void write_summary_json(std::ostream& os, const JumpResult& result, const Scenario& scenario);
 
-/// Writes `dir`/trajectory.csv and `dir`/summary.json, creating `dir` (and its parents) if
-/// needed. All or nothing: every number is checked to be finite first; each file is written to a
-/// temporary in `dir`, flushed and synced, and only when both are complete are they renamed over
-/// the targets (trajectory first). On failure OutputError is thrown and the temporaries are
-/// removed; outputs from an earlier call then stay untouched, except if the failure comes after
-/// the first rename: then both targets are removed, so no mismatched pair remains.
+/// Writes `dir`/trajectory.csv, `dir`/summary.json and `dir`/scenario.yaml (the resolved
+/// scenario, resolved_scenario_yaml(): `saltus run` of it reproduces the run), creating `dir`
+/// (and its parents) if needed. All or nothing: every number is checked to be finite first; each
+/// file is written to a temporary in `dir`, flushed and synced, and only when all are complete
+/// are they renamed over the targets (trajectory first). An older `dir`/figures/ is removed: it
+/// described another run. On failure OutputError is thrown and the temporaries are removed;
+/// outputs from an earlier call then stay untouched, except if the failure comes after the first
+/// rename: then all targets (and the older figures) are removed, so no mismatched set remains.
 void write_run_outputs(const std::filesystem::path& dir, const JumpResult& result,
                        const Scenario& scenario);
 

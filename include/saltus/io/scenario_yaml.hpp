@@ -71,6 +71,10 @@ struct Diagnostic {
   /// The rule broken, with unit and allowed range, e.g. "must be a number > 0 and <= 10 s (got
   /// -0.1)".
   std::string message;
+  /// For errors: the key itself is wrong, whatever number it held: unknown, duplicated, missing
+  /// or not allowed with the other keys, or its value of the wrong type or shape (a list, a
+  /// mapping, a string or a name where something else is due). False for a value out of range.
+  bool structural = false;
 };
 
 /// "file:line:column: error: key: message" (warning for warnings). Without a position the
@@ -107,5 +111,13 @@ Scenario parse_scenario(const std::string& text, const std::string& filename,
 /// warnings go to *warnings if given.
 Scenario load_scenario(const std::filesystem::path& file,
                        std::vector<Diagnostic>* warnings = nullptr);
+
+/// The resolved scenario as YAML: every key above with the value in effect (defaults included,
+/// in the order listed), numbers in the shortest form that reads back exactly, so that
+/// check_scenario() of the text gives back `s` field by field. Keys that do not apply are left
+/// out (the other energise types' values, energise.width without a pulse, friction.mu for
+/// unbounded friction). What a file cannot say is not written: gravity is its z component, and
+/// control.muscles.E is the pitch axis's (a file gives one E for all axes).
+std::string resolved_scenario_yaml(const Scenario& s);
 
 }  // namespace saltus

@@ -14,7 +14,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "saltus/io/scenario_yaml.hpp"
 
 namespace saltus {
 
@@ -23,6 +26,19 @@ namespace saltus {
 class SweepError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+};
+
+/// A --vary key that no grid point could accept, whatever its value: unknown (misspelt), not
+/// allowed with the file's other keys (energise.width with an impulse), or holding a list, a
+/// mapping or a choice rather than a number. diagnostics() holds the errors `saltus check`
+/// gives for the key in the file; what() lists them, one to_string() per line.
+class SweepKeyError : public SweepError {
+ public:
+  explicit SweepKeyError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const noexcept { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
 };
 
 /// One axis of the grid: `count` values from `start` to `stop`, both included (count 1: start).
@@ -39,18 +55,51 @@ SweepAxis parse_sweep_axis(const std::string& spec);
 /// The values of one axis: start + (stop - start) * i / (count - 1), the last exactly `stop`.
 std::vector<double> sweep_values(const SweepAxis& axis);
 
-/// One grid point's outcome.
+/// One grid point's outcome. A value the run did not reach (no lift-off, no impulse) is absent,
+/// and so is every value of a point that did not run (status "invalid", or an exception).
 struct SweepRow {
   std::vector<double> values;  ///< one per axis, in axis order
-  /// to_string(Status) of the run ("apex", "end", "slip", "fall", "no_liftoff", "error"), or
-  /// "invalid" for a point whose scenario did not pass check_scenario().
+  /// to_string(Status) of the run ("apex", "end", "slip", "fall", "no_liftoff", "error", ...),
+  /// or "invalid" for a point whose scenario did not pass check_scenario().
   std::string status;
   std::string message;  ///< the run's message, the diagnostics, or the exception text
-  std::optional<double> liftoff_time, apex_time;
-  double foot_rise = 0, com_apex = 0;
-  double peak_contact_force_x = 0, peak_contact_force_z = 0;
+  std::optional<double> liftoff_time, apex_time;                     ///< s
+  std::optional<double> foot_rise, com_apex;                         ///< m
+  std::optional<double> peak_contact_force_x, peak_contact_force_z;  ///< N
+  std::optional<double> flight_time;                                 ///< s
+  std::optional<double> takeoff_rise;                                ///< m
+  std::optional<double> jump_height;                                 ///< m
+  std::optional<double> takeoff_velocity_z;  ///< CoG vertical velocity at lift-off, m/s
+  std::optional<double> friction_max_ratio;  ///< largest |Gamma_h|/Gamma_z in contact
+  std::optional<double> impulse_energy;      ///< J, impulse runs only
   bool operator==(const SweepRow&) const = default;
 };
+
+/// A numeric column of sweep.csv: its name and the row's value.
+struct SweepColumn {
+  std::string_view name;
+  std::optional<double> SweepRow::*value;
+};
+
+/// The numeric columns of sweep.csv, in order: after the varied keys and `status`, before
+/// `message`. The one list of the columns' names, for the writer and for readers.
+inline constexpr SweepColumn kSweepColumns[] = {
+    {"liftoff_time", &SweepRow::liftoff_time},
+    {"apex_time", &SweepRow::apex_time},
+    {"foot_rise", &SweepRow::foot_rise},
+    {"com_apex", &SweepRow::com_apex},
+    {"peak_contact_force_x", &SweepRow::peak_contact_force_x},
+    {"peak_contact_force_z", &SweepRow::peak_contact_force_z},
+    {"flight_time", &SweepRow::flight_time},
+    {"takeoff_rise", &SweepRow::takeoff_rise},
+    {"jump_height", &SweepRow::jump_height},
+    {"takeoff_velocity_z", &SweepRow::takeoff_velocity_z},
+    {"friction_max_ratio", &SweepRow::friction_max_ratio},
+    {"impulse_energy", &SweepRow::impulse_energy},
+};
+
+/// The header of sweep.csv: the varied keys, status, the kSweepColumns names, message.
+std::vector<std::string> sweep_csv_header(const std::vector<std::string>& keys);
 
 struct SweepResult {
   std::vector<std::string> keys;  ///< the varied keys, in axis order
@@ -77,17 +126,17 @@ std::string sweep_point_yaml(const std::string& scenario_text, const std::vector
 /// empty) is called from the calling thread with (done, total): about ten times a second while
 /// points finish, and with (total, total) at the end. Throws
 /// SweepError for an unreadable file, a file that check_scenario() cannot parse (not UTF-8 YAML,
-/// not one mapping, over 1 MiB), or a key path that cannot be set; a point with scenario errors
-/// is a row, never an exception. The file is parsed once per thread; each point sets its values
+/// not one mapping, over 1 MiB), or a key path that cannot be set, and SweepKeyError for a key
+/// no point could accept, all before any point runs; a point with scenario errors is a row,
+/// never an exception. The file is parsed once per thread; each point sets its values
 /// in its thread's tree and checks that, so its diagnostics give the file's lines.
 SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepAxis>& axes,
                       int threads = 0,
                       std::function<void(std::size_t done, std::size_t total)> progress = {});
 
-/// Writes the rows as CSV: the varied keys, status, liftoff_time, apex_time, foot_rise,
-/// com_apex, peak_contact_force_x, peak_contact_force_z, message (RFC 4180 quoted). Numbers with
-/// 10 significant digits; absent times are empty. Atomic: a temporary next to `path`, then
-/// rename. Throws std::runtime_error on an I/O error (the temporary is removed).
+/// Writes the rows as CSV (header sweep_csv_header(); message RFC 4180 quoted). Numbers with 10
+/// significant digits (0, never -0); absent values are empty. Atomic: a temporary next to
+/// `path`, then rename. Throws std::runtime_error on an I/O error (the temporary is removed).
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result);
 
 }  // namespace saltus
