@@ -580,7 +580,7 @@ void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Musc
   os << '\n';
   for (const Sample& s : result.trajectory) {
     os << s.t << ',' << to_string(s.phase);
-    for (const Column& c : cols) os << ',' << c.get(s);
+    for (const Column& c : cols) os << ',' << c.get(s) + 0.0;  // + 0.0: -0 is written 0
     os << '\n';
   }
 }

@@ -213,3 +213,123 @@ TEST(Cli, RunRemovesAnOlderRunsFigures) {
   EXPECT_FALSE(fs::exists(out / "figures")) << r.text;
   fs::remove_all(out);
 }
+
+// A pulse longer than the push-off: `run` warns after the run, and summary.json carries it.
+TEST(Cli, RunWarnsAboutAPulseStillOnAtLiftOff) {
+  const fs::path dir = fresh_dir("long-pulse");
+  fs::create_directories(dir);
+  const std::string file = write_file(dir / "long.yaml",
+                                      "energise: {type: pulse, torques: [1200, -1680, 1500, -920], "
+                                      "width: 0.3}\nstop: {at: apex, time: 0.75}\n");
+  const auto r = saltus("run " + file + " --out " + shell_quoted((dir / "out").string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("warning: energise.width: the pulse (0.3 s) is still on at lift-off"),
+            std::string::npos)
+      << r.text;
+  EXPECT_NE(file_text(dir / "out" / "summary.json").find("is still on at lift-off"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
+// check lists the warnings of a file with errors too, and counts with plurals.
+TEST(Cli, CheckListsWarningsWithErrors) {
+  const fs::path dir = fresh_dir("check-warnings");
+  fs::create_directories(dir);
+  const std::string bad =
+      write_file(dir / "bad.yaml", "squat: {pitch: [-1.2, 0.8, -1, 6.5]}\nstop: {at: sometime}\n");
+  auto r = saltus("check " + bad);
+  EXPECT_EQ(r.status, 2) << r.text;
+  EXPECT_NE(r.text.find("squat.pitch.3: 6.5 rad is more than a full turn"), std::string::npos)
+      << r.text;
+  EXPECT_NE(r.text.find(": 1 error, 3 warnings\n"), std::string::npos) << r.text;
+  r = saltus("check " + scenario("paper-impulse.yaml"));
+  EXPECT_NE(r.text.find(": 0 errors, 2 warnings\n"), std::string::npos) << r.text;
+  const std::string one = write_file(dir / "one.yaml",
+                                     "model: hemami_wyman_2012_physical\n"
+                                     "squat: {pitch: [-1.2, 0.8, -1, 6.5]}\n");
+  r = saltus("check " + one);
+  EXPECT_NE(r.text.find(": 0 errors, 1 warning\n"), std::string::npos) << r.text;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* command : {"run", "check", "describe", "plot", "sweep"}) {
+    const auto r = saltus(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command << "\n" << r.text;
+    EXPECT_EQ(r.text.rfind(std::string("usage: saltus ") + command, 0), 0u) << r.text;
+  }
+  // a usage error prints the command's usage
+  const auto r = saltus("run");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.text.find("usage: saltus run SCENARIO.yaml"), std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("usage: saltus <command>"), std::string::npos) << r.text;
+}
+
+TEST(Cli, OptionsTakeTheirValueAfterAnEqualsSign) {
+  const fs::path out = fresh_dir("equals");
+  auto r = saltus("run " + scenario("tests/apex.yaml") + " --out=" + shell_quoted(out.string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  r = saltus("run " + scenario("tests/apex.yaml") + " --out=");
+  EXPECT_EQ(r.status, 2) << r.text;
+  EXPECT_NE(r.text.find("--out needs a value"), std::string::npos) << r.text;
+  r = saltus("run " + scenario("tests/apex.yaml") + " --paper=yes --out " +
+             shell_quoted(out.string()));
+  EXPECT_EQ(r.status, 2) << r.text;
+  const fs::path sweep = out / "sweep";
+  r = saltus("sweep " + scenario("tests/apex.yaml") +
+             " --vary=squat.duration=0.1:0.14:2 --threads=1 --out=" + shell_quoted(sweep.string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_TRUE(fs::exists(sweep / "sweep.csv")) << r.text;
+  fs::remove_all(out);
+}
+
+TEST(Cli, OneCommandPrefixInMessages) {
+  const fs::path dir = fresh_dir("prefix");
+  fs::create_directories(dir);
+  write_file(dir / "file", "not a directory");
+  const auto r = saltus("run " + scenario("tests/apex.yaml") + " --out " +
+                        shell_quoted((dir / "file").string()));
+  EXPECT_EQ(r.status, 1) << r.text;
+  EXPECT_NE(r.text.find("saltus run: output path"), std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("saltus run: saltus"), std::string::npos) << r.text;
+  fs::remove_all(dir);
+}
+
+// The run's table: columns aligned with and without --paper, no "-0" anywhere.
+TEST(Cli, RunTableColumnsLineUpWithoutNegativeZero) {
+  for (const bool paper : {false, true}) {
+    const fs::path out = fresh_dir("table");
+    const auto r = saltus("run " + scenario("paper-impulse.yaml") + " --out " +
+                          shell_quoted(out.string()) + (paper ? " --paper" : ""));
+    ASSERT_EQ(r.status, 0) << r.text;
+    EXPECT_EQ(r.text.find("-0.0000"), std::string::npos) << r.text;
+    EXPECT_EQ(r.text.find("(-0,"), std::string::npos) << r.text;
+    // the value column starts where "0.1400" does on the first row, on every row
+    std::istringstream lines(r.text);
+    std::size_t value_col = std::string::npos, paper_col = std::string::npos;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("  ", 0) != 0) continue;  // a table row
+      if (line.find("saltus") != std::string::npos && line.find("paper") != std::string::npos) {
+        paper_col = line.find("paper");
+        continue;
+      }
+      if (line.rfind("  energise at (s)", 0) == 0) value_col = line.find("0.1400");
+      ASSERT_NE(value_col, std::string::npos) << line;
+      EXPECT_EQ(line[value_col - 1], ' ') << line;
+      EXPECT_NE(line[value_col], ' ') << line;
+      if (paper && line.find("Nd, pitch") != std::string::npos) {
+        EXPECT_EQ(line.find("(59.6840"), paper_col) << r.text;
+      }
+    }
+    if (paper) {
+      EXPECT_NE(paper_col, std::string::npos) << r.text;
+    }
+    std::ifstream csv(out / "trajectory.csv");
+    std::stringstream ss;
+    ss << csv.rdbuf();
+    EXPECT_EQ(ss.str().find(",-0,"), std::string::npos);
+    EXPECT_EQ(ss.str().find(",-0\n"), std::string::npos);
+    fs::remove_all(out);
+  }
+}

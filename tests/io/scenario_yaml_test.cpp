@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -62,10 +63,7 @@ void expect_single_error(const std::string& yaml, const std::string& key, int li
 // ----------------------------------------------------------------------------------------------
 
 void expect_paper_common(const Scenario& s) {
-  EXPECT_NEAR(s.squat.pitch(0), -1.1781, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(1), 0.7854, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(2), -1.0472, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(3), 1.0472, 1e-12);
+  EXPECT_EQ(s.squat.pitch, saltus::paper_squat_pitch());  // the exact squat, from pi
   EXPECT_TRUE(s.squat.roll.isZero());
   EXPECT_DOUBLE_EQ(s.squat.duration, 0.14);
   EXPECT_EQ(s.control.gravity_compensation, saltus::GravityCompensation::pinned);
@@ -829,4 +827,115 @@ TEST(ResolvedScenario, EveryKeyIsWrittenAsTheReaderReadsIt) {
                        "  - {name: \"foot\", mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, "
                        "-0.15], s: [0, 0, 0.15]}\n"))
       << yaml;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Angle expressions
+// ----------------------------------------------------------------------------------------------
+
+TEST(AngleExpressions, PiNumbersOperatorsAndParentheses) {
+  Scenario s;
+  const auto d = check(
+      "squat:\n"
+      "  pitch: [-3*pi/8, pi/4, -pi/3, pi/3]\n"
+      "  roll: [0, 2*(pi/3) - pi/2, -(pi) / 4, 1e-1 * pi]\n"
+      "  yaw: [ pi - pi, +pi/6, 0.5 * -pi, (pi + 1) / 2 ]\n"
+      "control:\n"
+      "  desired_after_squat: {pitch: [pi/8, 0, 0, -pi/8]}\n",
+      &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_EQ(s.squat.pitch, saltus::paper_squat_pitch());
+  constexpr double pi = std::numbers::pi;
+  EXPECT_EQ(s.squat.roll, Eigen::Vector4d(0, 2 * (pi / 3) - pi / 2, -pi / 4, 1e-1 * pi));
+  EXPECT_EQ(s.squat.yaw, Eigen::Vector4d(0, pi / 6, 0.5 * -pi, (pi + 1) / 2));
+  EXPECT_EQ(s.control.desired_after_squat(saltus::kPitch, 3), -pi / 8);
+  // the resolved scenario writes plain numbers
+  const std::string yaml = saltus::resolved_scenario_yaml(s);
+  EXPECT_FALSE(contains(yaml, "pi/")) << yaml;
+  EXPECT_TRUE(contains(yaml, "pitch: [-1.1780972450961724, 0.7853981633974483")) << yaml;
+}
+
+TEST(AngleExpressions, BadExpressionsNameLineAndColumn) {
+  // squat.pitch.1 starts at column 20 of line 2
+  expect_single_error("squat:\n  pitch: [-3*pi/8, pi/*4, 0, 0]\n", "squat.pitch.1", 2,
+                      "at column 23, expected a number, pi or '('");
+  const auto d = errors_of(check("squat:\n  pitch: [-3*pi/8, pi/*4, 0, 0]\n"));
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].column, 23);
+  expect_single_error("squat:\n  yaw: [(pi, 0, 0, 0]\n", "squat.yaw.0", 2, "expected ')'");
+  expect_single_error("squat:\n  yaw: [pi pi, 0, 0, 0]\n", "squat.yaw.0", 2,
+                      "expected + - * / or the end");
+  expect_single_error("squat:\n  yaw: [pie, 0, 0, 0]\n", "squat.yaw.0", 2, "at column 11");
+  expect_single_error("squat:\n  yaw: [pi/0, 0, 0, 0]\n", "squat.yaw.0", 2, "must be finite");
+  expect_single_error("squat:\n  roll: [pi/2, 0, 0, 0]\n", "squat.roll.0", 2,
+                      "(got pi/2 = 1.5708)");
+  // only angles take expressions
+  expect_single_error("squat:\n  duration: pi/20\n", "squat.duration", 2, "must be a number");
+  expect_single_error("energise: {type: impulse, pitch_rates: [pi, 0, 0, 0]}\n",
+                      "energise.pitch_rates.0", 1, "must be a number");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Plausibility warnings
+// ----------------------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<Diagnostic> warnings_on(const std::vector<Diagnostic>& d, const std::string& key) {
+  std::vector<Diagnostic> w;
+  for (const auto& x : d)
+    if (x.severity == Sev::warning && x.key == key) w.push_back(x);
+  return w;
+}
+
+}  // namespace
+
+TEST(Plausibility, AnglesLikeDegreesAndFastPitchRates) {
+  const auto d = check(
+      "squat:\n"
+      "  pitch: [-1.2, 0.8, -1, 6.5]\n"
+      "  omega: [[0, 0, 0], [0, 51, 0], [0, 0, 0], [0, 0, 0]]\n"
+      "energise: {type: impulse, pitch_rates: [2.7, -60, 3.6, -2.7]}\n"
+      "control: {desired_after_squat: {yaw: [0, 0, -7, 0]}}\n");
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  ASSERT_EQ(warnings_on(d, "squat.pitch.3").size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(warnings_on(d, "squat.pitch.3")[0].message, "in degrees?")) << dump(d);
+  EXPECT_EQ(warnings_on(d, "squat.pitch.3")[0].line, 2);
+  EXPECT_EQ(warnings_on(d, "control.desired_after_squat.yaw.2").size(), 1u) << dump(d);
+  ASSERT_EQ(warnings_on(d, "energise.pitch_rates.1").size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(warnings_on(d, "energise.pitch_rates.1")[0].message, "50 rad/s"));
+  EXPECT_EQ(warnings_on(d, "squat.omega.1.1").size(), 1u) << dump(d);
+  // the paper's values give none of these
+  for (const auto& x : check("energise: {type: impulse, pitch_rates: [2.7, -2.7, 3.6, -2.7]}\n"))
+    EXPECT_TRUE(contains(x.message, "triangle inequality")) << saltus::to_string(x);
+}
+
+TEST(Plausibility, ImpulseEnergyAndBallisticApexBeforeTheRun) {
+  // three times the paper's rates: nine times its 390 J is below 5 kJ, the apex is not
+  auto d = check("energise:\n  type: impulse\n  pitch_rates: [8.1, -8.1, 10.8, -8.1]\n");
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  auto w = warnings_on(d, "energise.pitch_rates");
+  ASSERT_EQ(w.size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "ballistic apex")) << dump(d);
+  EXPECT_EQ(w[0].line, 3);
+  // four times: both
+  d = check("energise:\n  type: impulse\n  pitch_rates: [10.8, -10.8, 14.4, -10.8]\n");
+  w = warnings_on(d, "energise.pitch_rates");
+  ASSERT_EQ(w.size(), 2u) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "the impulse adds")) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "5000 J")) << dump(d);
+  // impulsive torques too
+  d = check("energise: {type: impulse, torques: [240, -340, 300, -180]}\n");
+  EXPECT_EQ(warnings_on(d, "energise.torques").size(), 2u) << dump(d);
+}
+
+// Warnings come whatever the errors in other keys.
+TEST(Plausibility, WarningsAreListedWithErrors) {
+  const auto d = check(
+      "squat: {pitch: [-1.2, 0.8, -1, 6.5]}\n"
+      "stop: {at: sometime, time: 0.75}\n"
+      "integrator: {output_step: 0.1}\n");
+  EXPECT_EQ(errors_of(d).size(), 1u) << dump(d);
+  EXPECT_EQ(warnings_on(d, "squat.pitch.3").size(), 1u) << dump(d);
+  EXPECT_EQ(warnings_on(d, "integrator.output_step").size(), 1u) << dump(d);
 }
