@@ -40,10 +40,15 @@
 ///     # [10, 1e8], max_step s >= 0 (0 = no limit)
 ///
 /// Numbers must be plain YAML scalars: quoted numbers ("1.5") are strings and a type error;
-/// .nan / .inf are errors ("must be finite"). After the Scenario is built, saltus::validate()
-/// checks the model: a ModelError becomes an error and its warnings become warnings, on key
-/// `bodies` (or `model` when no bodies are given; the paper's own model has two warnings). Also
-/// warned: output_step > stop.time / 10, squat.duration >= stop.time.
+/// .nan / .inf are errors ("must be finite"). Angles in rad (squat pitch, roll, yaw and
+/// control.desired_after_squat) may be expressions of numbers and pi with + - * / and
+/// parentheses (-3*pi/8); a bad one is an error at its line and column. Plausibility warnings
+/// (saltus/jump/plausibility.hpp): an angle beyond 2 pi (degrees?), a pitch rate above 50 rad/s,
+/// an impulse adding more than 5 kJ or sending the CoG ballistically above 5 m. After the Scenario
+/// is built, saltus::validate() checks the model: a ModelError becomes an error and its warnings
+/// become warnings, on key `bodies` (or `model` when no bodies are given; the paper's own model has
+/// two warnings). Also warned: output_step > stop.time / 10, squat.duration >= stop.time. Warnings
+/// are given whatever the errors in other keys.
 ///
 /// Diagnostics come in file order; at most 100 errors are listed (then one "too many errors").
 /// Input limits: at most 1 MiB, UTF-8 text without NUL bytes, one YAML document whose top level is

@@ -19,7 +19,7 @@ inline constexpr double kPlausibleAngleMax = 2 * std::numbers::pi;
 inline constexpr double kPlausiblePitchRateMax = 50;
 /// J: the energy an impulse adds; the paper's impulse jump takes about 390 J.
 inline constexpr double kPlausibleImpulseEnergyMax = 5000;
-/// m: the CoG apex; the paper's jumps reach about 1.5 m.
+/// m: the CoG apex; the paper's jumps reach 1.53 and 1.62 m.
 inline constexpr double kPlausibleComApexMax = 5;
 
 /// An impulse at the squat as the run would apply it, the squat at rest (impulse runs only).
