@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "saltus/jump/plausibility.hpp"
+
 namespace {
 
 using saltus::Diagnostic;
@@ -938,4 +940,24 @@ TEST(Plausibility, WarningsAreListedWithErrors) {
   EXPECT_EQ(errors_of(d).size(), 1u) << dump(d);
   EXPECT_EQ(warnings_on(d, "squat.pitch.3").size(), 1u) << dump(d);
   EXPECT_EQ(warnings_on(d, "integrator.output_step").size(), 1u) << dump(d);
+}
+
+TEST(Plausibility, AfterARunThePulseOnAtLiftOffAndAHighApex) {
+  Scenario sc = saltus::paper_pulse_scenario();
+  sc.energise.width = 0.2;
+  saltus::Summary s;
+  s.energise_time = 0.14;
+  s.liftoff_time = 0.26;
+  s.com_apex = 1.6;
+  auto w = saltus::run_plausibility_warnings(sc, s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0], "energise.width: the pulse (0.2 s) is still on at lift-off")) << w[0];
+  s.pulse_end_time = 0.25;  // ended before lift-off
+  EXPECT_TRUE(saltus::run_plausibility_warnings(sc, s).empty());
+  s.com_apex = 5.5;
+  w = saltus::run_plausibility_warnings(sc, s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0], "CoG apex 5.500 m is above 5 m")) << w[0];
+  // an impulse run has no pulse
+  EXPECT_TRUE(saltus::run_plausibility_warnings(saltus::paper_impulse_scenario(), {}).empty());
 }

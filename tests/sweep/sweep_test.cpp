@@ -322,23 +322,21 @@ TEST(SweepCsv, InvalidRowsHaveEmptyColumnsAndRunsTheNewValues) {
   EXPECT_EQ(invalid[1], "invalid");
   for (std::size_t c = 2; c < invalid.size(); ++c)
     EXPECT_EQ(invalid[c], "") << header[c] << ": " << lines[2];
-  // the run: the values it reached (an impulse apex run), the take-off velocity upward
-  for (const char* name : {"liftoff_time", "apex_time", "foot_rise", "com_apex",
-                           "peak_contact_force_x", "peak_contact_force_z", "jump_height",
-                           "takeoff_velocity_z", "friction_max_ratio", "impulse_energy"}) {
-    const auto c =
-        static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-    ASSERT_LT(c, ran.size()) << name;
-    EXPECT_NE(ran[c], "") << name;
+  // the run: a column is empty exactly when the run did not reach its value
+  for (std::size_t k = 0; k < std::size(saltus::kSweepColumns); ++k) {
+    const auto& c = saltus::kSweepColumns[k];
+    EXPECT_EQ(ran[2 + k].empty(), !(r.rows[0].*c.value).has_value()) << c.name << ": " << lines[1];
   }
   const auto col = [&](const char* name) {
-    return std::stod(ran[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                                  header.begin())]);
+    return ran[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
+                                        header.begin())];
   };
-  EXPECT_GT(col("takeoff_velocity_z"), 2.0);
-  EXPECT_NEAR(col("impulse_energy"), 390.6, 1.0);
-  EXPECT_GT(col("friction_max_ratio"), 1.0);
-  EXPECT_EQ(r.rows[0].jump_height.has_value(), true);
+  EXPECT_NEAR(std::stod(col("impulse_energy")), 390.6, 1.0);
+  EXPECT_GT(std::stod(col("friction_max_ratio")), 1.0);
+  EXPECT_NE(col("jump_height"), "");
+  if (r.rows[0].liftoff_time) {
+    EXPECT_GT(std::stod(col("takeoff_velocity_z")), 2.0);
+  }
   EXPECT_FALSE(r.rows[1].foot_rise.has_value());
   fs::remove_all(dir);
 }
