@@ -168,19 +168,41 @@ int run_command(const std::vector<std::string>& args) {
   return status;
 }
 
+namespace {
+
+/// The first error on a key the squat analysis reads (the model, the squat, the control), or on
+/// the file as a whole; nullptr if there is none.
+const Diagnostic* error_under_squat(const std::vector<Diagnostic>& diags) {
+  static constexpr std::string_view kSquatKeys[] = {"model", "bodies", "gravity", "squat",
+                                                    "control"};
+  for (const auto& d : diags) {
+    if (d.severity != Diagnostic::Severity::error) continue;
+    if (d.key.empty()) return &d;
+    const std::string_view top = std::string_view(d.key).substr(0, d.key.find('.'));
+    if (std::find(std::begin(kSquatKeys), std::end(kSquatKeys), top) != std::end(kSquatKeys))
+      return &d;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 int check_command(const std::vector<std::string>& args) {
   const Args a = parse_args(args, {});
   if (a.positional.size() != 1) throw UsageError("check takes one SCENARIO.yaml");
   const std::string& file = a.positional.front();
   Scenario sc;
-  const auto diags = check_scenario_file(file, &sc);
+  const auto diags = check_scenario_file(file, nullptr, &sc);
   int errors = 0, warnings = 0;
   for (const auto& d : diags) {
     std::printf("%s\n", to_string(d).c_str());
     (d.severity == Diagnostic::Severity::error ? errors : warnings)++;
   }
-  // the squat analysis needs a scenario without errors
-  if (!errors) {
+  // the squat analysis needs good model, squat and control keys; errors elsewhere do not matter
+  if (const Diagnostic* bad = error_under_squat(diags)) {
+    std::printf("%s: squat not analysed: error in %s\n", file.c_str(),
+                bad->key.empty() ? "the file" : bad->key.c_str());
+  } else {
     try {
       const SquatAnalysis an = analyse_squat(sc);
       for (const auto& w : squat_warnings(an)) {

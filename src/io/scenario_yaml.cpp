@@ -1581,8 +1581,8 @@ bool load_tree(const std::string& text, Sink& sink, YAML::Node& root) {
 }
 
 /// The keys and values of a scenario's tree, then validate(); the Scenario goes to *out if there
-/// is no error.
-void read_tree(const YAML::Node& root, Sink& sink, Scenario* out) {
+/// is no error, and to *as_read in any case.
+void read_tree(const YAML::Node& root, Sink& sink, Scenario* out, Scenario* as_read = nullptr) {
   Scenario s;
   s.name.clear();
   try {
@@ -1593,12 +1593,14 @@ void read_tree(const YAML::Node& root, Sink& sink, Scenario* out) {
   } catch (const std::exception& e) {
     sink.error({}, "", std::string("internal error reading the scenario: ") + e.what());
   }
+  if (as_read) *as_read = s;
   if (sink.errors() == 0 && out) *out = std::move(s);
 }
 
-std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario* out) {
+std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario* out,
+                                   Scenario* as_read = nullptr) {
   YAML::Node root;
-  if (load_tree(text, sink, root)) read_tree(root, sink, out);
+  if (load_tree(text, sink, root)) read_tree(root, sink, out, as_read);
   return sink.take();
 }
 
@@ -1649,7 +1651,8 @@ std::vector<Diagnostic> check_scenario(const std::string& text, const std::strin
   return check_text(text, sink, out);
 }
 
-std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, Scenario* out) {
+std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, Scenario* out,
+                                            Scenario* as_read) {
   namespace fs = std::filesystem;
   const std::string name = file.string();
   Sink sink(name);
@@ -1687,7 +1690,7 @@ std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, S
     sink.error({}, "", "cannot open: read error");
     return sink.take();
   }
-  return check_text(text, sink, out);
+  return check_text(text, sink, out, as_read);
 }
 
 std::string resolved_scenario_yaml(const Scenario& s) {

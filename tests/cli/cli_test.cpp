@@ -242,6 +242,15 @@ TEST(Cli, CheckListsWarningsWithErrors) {
   EXPECT_NE(r.text.find("squat.pitch.3: 6.5 rad is more than a full turn"), std::string::npos)
       << r.text;
   EXPECT_NE(r.text.find(": 1 error, 3 warnings\n"), std::string::npos) << r.text;
+  // the error is outside the keys the squat analysis reads: the squat is analysed
+  EXPECT_NE(r.text.find(": squat: CoG x "), std::string::npos) << r.text;
+  const std::string squat_error =
+      write_file(dir / "squat.yaml", "squat: {pitch: [-1.2, 0.8, -1, 6.5], duration: -1}\n");
+  r = saltus("check " + squat_error);
+  EXPECT_NE(r.text.find("squat.pitch.3: 6.5 rad is more than a full turn"), std::string::npos)
+      << r.text;
+  EXPECT_NE(r.text.find(": squat not analysed: error in squat.duration\n"), std::string::npos)
+      << r.text;
   r = saltus("check " + scenario("paper-impulse.yaml"));
   EXPECT_NE(r.text.find(": 0 errors, 2 warnings\n"), std::string::npos) << r.text;
   const std::string one = write_file(dir / "one.yaml",

@@ -104,9 +104,11 @@ std::vector<Diagnostic> check_scenario(const std::string& text, const std::strin
                                        Scenario* out = nullptr);
 
 /// check_scenario() for a file: a missing or unreadable file is an error "cannot open", a file
-/// larger than 1 MiB an error without being read.
+/// larger than 1 MiB an error without being read. If `as_read` is not null and the file's keys
+/// were read, *as_read gets the scenario as read even with errors (keys with errors keep their
+/// defaults), for analyses of the keys that are good.
 std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file,
-                                            Scenario* out = nullptr);
+                                            Scenario* out = nullptr, Scenario* as_read = nullptr);
 
 /// Parses YAML text. Throws ScenarioError on any error; the warnings go to *warnings if given.
 Scenario parse_scenario(const std::string& text, const std::string& filename,
