@@ -6,7 +6,8 @@
 /// and checked with check_scenario(text, file + " [sweep point k]"), exactly as a file would be.
 /// A point whose scenario has errors becomes a row with status "invalid" and the diagnostics; a
 /// run that fails (Status::error, or an exception from simulate()) is a row with that status and
-/// message. Nothing in a sweep aborts because of one point.
+/// message. Nothing in a sweep aborts because of one point; but a key that no point could accept
+/// (SweepKeyError) stops the sweep before any point runs.
 
 #include <cstddef>
 #include <filesystem>
