@@ -34,10 +34,10 @@ inline constexpr const char* kScenarioFileName = "scenario.yaml";
 /// hip_x..z, head_x..z.
 std::vector<std::string> trajectory_columns(int pairs);
 
-/// One header row, then one row per Sample. Numbers with 10 significant digits (0, never -0; classic locale,
-/// default float format; the stream's formatting state is restored afterwards); the phase as its
-/// name. Every sample must carry muscles.pairs() pitch pair torques, and every number must be
-/// finite: otherwise OutputError (naming the column and time) is thrown before anything is
+/// One header row, then one row per Sample. Numbers with 10 significant digits (0, never -0;
+/// classic locale, default float format; the stream's formatting state is restored afterwards); the
+/// phase as its name. Every sample must carry muscles.pairs() pitch pair torques, and every number
+/// must be finite: otherwise OutputError (naming the column and time) is thrown before anything is
 /// written.
 void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles);
 
