@@ -3,6 +3,7 @@ set(SALTUS_SOURCES
   version.cpp
   core/compiled.cpp
   io/scenario_yaml.cpp
+  io/resolved_scenario.cpp
   io/output.cpp
   io/plot.cpp
   jump/result.cpp

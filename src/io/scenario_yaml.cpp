@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <functional>
 #include <initializer_list>
 #include <map>
 #include <numbers>
@@ -22,82 +21,19 @@
 #include <string_view>
 #include <utility>
 
-#include "resolved_scenario.hpp"
 #include "saltus/jump/plausibility.hpp"
-#include "saltus/version.hpp"
+#include "scenario_keys.hpp"
 #include "scenario_tree.hpp"
 
 namespace saltus {
 
 namespace {
 
+using namespace detail::keys;
+
 constexpr std::size_t kMaxBytes = std::size_t{1} << 20;  // 1 MiB
 constexpr int kMaxDepth = 16;
 constexpr int kMaxErrors = 100;  // more are summarised in one diagnostic
-
-// ---------------------------------------------------------------------------------------------
-// The keys and the named choices: what the reader accepts, and the order and the names the
-// resolved scenario is written with
-// ---------------------------------------------------------------------------------------------
-
-template <typename E>
-using Choices = std::span<const std::pair<std::string_view, E>>;
-
-constexpr std::string_view kTopKeys[] = {"name",  "model",    "bodies",    "gravity",
-                                         "squat", "energise", "control",   "friction",
-                                         "fall",  "stop",     "integrator"};
-constexpr std::string_view kBodyKeys[] = {"name", "mass", "inertia", "r", "s"};
-constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
-constexpr std::string_view kEnergiseKeys[] = {"type", "pitch_rates", "torques", "joint_torques",
-                                              "width"};
-constexpr std::string_view kControlKeys[] = {"gravity_compensation",
-                                             "gain_scale_squat",
-                                             "gain_scale_after_squat",
-                                             "velocity_gain_ratio",
-                                             "flight",
-                                             "desired_after_squat",
-                                             "muscles"};
-constexpr std::string_view kAxisKeys[] = {"roll", "pitch", "yaw"};  // rows kRoll, kPitch, kYaw
-constexpr std::string_view kMusclesKeys[] = {"E", "gains", "names"};
-constexpr std::string_view kFrictionKeys[] = {"mu"};
-constexpr std::string_view kFallKeys[] = {"com_below", "trunk_below"};
-constexpr std::string_view kStopKeys[] = {"at", "time"};
-constexpr std::string_view kIntegratorKeys[] = {"method",      "jacobian",  "rtol",    "atol",
-                                                "output_step", "max_steps", "max_step"};
-
-enum class ModelBase { paper, physical };
-constexpr std::pair<std::string_view, ModelBase> kModelBases[] = {
-    {"hemami_wyman_2012", ModelBase::paper}, {"hemami_wyman_2012_physical", ModelBase::physical}};
-constexpr std::pair<std::string_view, GravityCompensation> kGravityCompensations[] = {
-    {"pinned", GravityCompensation::pinned},
-    {"literal", GravityCompensation::literal},
-    {"none", GravityCompensation::none}};
-constexpr std::pair<std::string_view, FlightControl> kFlightControls[] = {
-    {"paper", FlightControl::paper}, {"internal", FlightControl::internal}};
-constexpr std::pair<std::string_view, StopAt> kStopAts[] = {{"end", StopAt::end},
-                                                            {"apex", StopAt::apex}};
-constexpr std::pair<std::string_view, IntegratorMethod> kIntegratorMethods[] = {
-    {"bdf", IntegratorMethod::bdf},
-    {"adams", IntegratorMethod::adams},
-    {"adams_bdf", IntegratorMethod::adams_bdf}};
-constexpr std::pair<std::string_view, JacobianKind> kJacobianKinds[] = {
-    {"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}};
-
-/// The energising forms: each EnergiseType as `type` and the key of its four values.
-struct EnergiseForm {
-  EnergiseType type;
-  std::string_view type_name;   ///< energise.type
-  std::string_view values_key;  ///< empty for none
-};
-constexpr EnergiseForm kEnergiseForms[] = {{EnergiseType::impulse_rates, "impulse", "pitch_rates"},
-                                           {EnergiseType::impulse_torques, "impulse", "torques"},
-                                           {EnergiseType::pulse_link, "pulse", "torques"},
-                                           {EnergiseType::pulse_joint, "pulse", "joint_torques"},
-                                           {EnergiseType::none, "none", ""}};
-
-Model base_model(ModelBase b) {
-  return b == ModelBase::paper ? hemami_wyman_2012() : hemami_wyman_2012_physical();
-}
 
 // ---------------------------------------------------------------------------------------------
 // Positions and the diagnostic sink
@@ -1197,294 +1133,6 @@ void Reader::plausible_impulse(const Scenario& s, const Field* energise) {
                       fmt(kPlausibleComApexMax) + " m");
 }
 
-// ---------------------------------------------------------------------------------------------
-// The resolved scenario: the reader's keys, each with the value in effect
-// ---------------------------------------------------------------------------------------------
-
-/// Writes one key of a section; empty when the key does not apply to this scenario.
-struct KeyValue {
-  std::string_view key;
-  std::function<void(std::string_view key)> write;
-};
-
-class ResolvedWalk {
- public:
-  explicit ResolvedWalk(detail::ResolvedWriter& out) : out_(out) {}
-
-  void write(const Scenario& s) {
-    const Model physical = hemami_wyman_2012_physical();
-    const bool is_physical = std::equal(
-        s.model.bodies.begin(), s.model.bodies.end(), physical.bodies.begin(),
-        [](const BodyTpl<double>& a, const BodyTpl<double>& b) { return a.inertia == b.inertia; });
-    out_.begin_map("", false);
-    section(kTopKeys,
-            {{"name", [&](auto k) { out_.text(k, s.name); }},
-             {"model",
-              [&](auto k) {
-                choice<ModelBase>(k, kModelBases,
-                                  is_physical ? ModelBase::physical : ModelBase::paper);
-              }},
-             {"bodies", [&](auto k) { bodies(k, s.model); }},
-             {"gravity", [&](auto k) { number(k, -s.model.gravity.z()); }},
-             {"squat", [&](auto k) { map(k, false, [&] { squat(s.squat); }); }},
-             {"energise", [&](auto k) { map(k, false, [&] { energise(s.energise); }); }},
-             {"control", [&](auto k) { map(k, false, [&] { control(s.control); }); }},
-             {"friction", [&](auto k) { map(k, true, [&] { friction(s.friction); }); }},
-             {"fall", [&](auto k) { map(k, false, [&] { fall(s.fall); }); }},
-             {"stop", [&](auto k) { map(k, false, [&] { stop(s.stop); }); }},
-             {"integrator", [&](auto k) { map(k, false, [&] { integrator(s.integrator); }); }}});
-    out_.end_map();
-  }
-
- private:
-  /// The entries of one mapping in the order of its reader's keys: every key the reader knows
-  /// has a value here, and nothing else is written.
-  void section(std::span<const std::string_view> keys, std::initializer_list<KeyValue> values) {
-    for (const KeyValue& v : values)
-      if (std::find(keys.begin(), keys.end(), v.key) == keys.end())
-        throw std::logic_error("resolved scenario: key " + std::string(v.key) +
-                               " is not read back");
-    for (std::string_view k : keys) {
-      const auto v = std::find_if(values.begin(), values.end(),
-                                  [&](const KeyValue& kv) { return kv.key == k; });
-      if (v == values.end())
-        throw std::logic_error("resolved scenario: no value written for key " + std::string(k));
-      if (v->write) v->write(k);
-    }
-  }
-
-  void map(std::string_view k, bool compact, const std::function<void()>& body) {
-    out_.begin_map(k, compact);
-    body();
-    out_.end_map();
-  }
-  void number(std::string_view k, double v) { out_.number(k, detail::exact_number(v)); }
-  template <typename V>
-  void numbers(std::string_view k, const V& v) {
-    out_.begin_list(k, true);
-    for (Eigen::Index i = 0; i < v.size(); ++i) number("", v(i));
-    out_.end_list();
-  }
-  template <typename E>
-  void choice(std::string_view k, Choices<E> options, E value) {
-    for (const auto& o : options)
-      if (o.second == value) return out_.word(k, o.first);
-    throw std::logic_error("resolved scenario: key " + std::string(k) + " has no name");
-  }
-
-  void bodies(std::string_view k, const Model& m) {
-    out_.begin_list(k, false);
-    for (const BodyTpl<double>& b : m.bodies) {
-      out_.begin_map("", true);
-      section(kBodyKeys, {{"name", [&](auto n) { out_.text(n, b.name); }},
-                          {"mass", [&](auto n) { number(n, b.mass); }},
-                          {"inertia", [&](auto n) { numbers(n, b.inertia); }},
-                          {"r", [&](auto n) { numbers(n, b.r); }},
-                          {"s", [&](auto n) { numbers(n, b.s); }}});
-      out_.end_map();
-    }
-    out_.end_list();
-  }
-
-  void squat(const SquatSpec& q) {
-    section(kSquatKeys, {{"pitch", [&](auto k) { numbers(k, q.pitch); }},
-                         {"roll", [&](auto k) { numbers(k, q.roll); }},
-                         {"yaw", [&](auto k) { numbers(k, q.yaw); }},
-                         {"omega",
-                          [&](auto k) {
-                            out_.begin_list(k, true);
-                            for (int i = 0; i < 4; ++i) numbers("", q.omega.col(i));
-                            out_.end_list();
-                          }},
-                         {"duration", [&](auto k) { number(k, q.duration); }}});
-  }
-
-  void energise(const EnergiseSpec& e) {
-    const auto form = std::find_if(std::begin(kEnergiseForms), std::end(kEnergiseForms),
-                                   [&](const EnergiseForm& f) { return f.type == e.type; });
-    if (form == std::end(kEnergiseForms))
-      throw std::logic_error("resolved scenario: unknown energise type");
-    const bool pulse = form->type_name == "pulse";
-    auto values_for = [&](std::string_view key) -> std::function<void(std::string_view)> {
-      if (form->values_key != key) return {};
-      return [&](auto k) { numbers(k, e.values); };
-    };
-    section(kEnergiseKeys, {{"type", [&](auto k) { out_.word(k, form->type_name); }},
-                            {"pitch_rates", values_for("pitch_rates")},
-                            {"torques", values_for("torques")},
-                            {"joint_torques", values_for("joint_torques")},
-                            {"width", pulse ? std::function<void(std::string_view)>(
-                                                  [&](auto k) { number(k, e.width); })
-                                            : nullptr}});
-  }
-
-  void axes(const Eigen::Matrix<double, 3, 4>& rows) {
-    section(kAxisKeys, {{"roll", [&](auto k) { numbers(k, rows.row(kRoll)); }},
-                        {"pitch", [&](auto k) { numbers(k, rows.row(kPitch)); }},
-                        {"yaw", [&](auto k) { numbers(k, rows.row(kYaw)); }}});
-  }
-
-  void muscles(const Muscles& m) {
-    const int P = m.pairs();
-    section(kMusclesKeys, {{"E",
-                            [&](auto k) {
-                              out_.begin_list(k, false);
-                              for (int i = 0; i < 4; ++i) numbers("", m.E[kPitch].row(i));
-                              out_.end_list();
-                            }},
-                           {"gains",
-                            [&](auto k) {
-                              map(k, false, [&] {
-                                section(kAxisKeys,
-                                        {{"roll", [&](auto a) { numbers(a, m.gain[kRoll]); }},
-                                         {"pitch", [&](auto a) { numbers(a, m.gain[kPitch]); }},
-                                         {"yaw", [&](auto a) { numbers(a, m.gain[kYaw]); }}});
-                              });
-                            }},
-                           {"names", [&](auto k) {
-                              out_.begin_list(k, true);
-                              for (int p = 0; p < P; ++p)
-                                out_.text("", m.names[static_cast<std::size_t>(p)]);
-                              out_.end_list();
-                            }}});
-  }
-
-  void control(const ControlSpec& c) {
-    section(kControlKeys,
-            {{"gravity_compensation",
-              [&](auto k) {
-                choice<GravityCompensation>(k, kGravityCompensations, c.gravity_compensation);
-              }},
-             {"gain_scale_squat", [&](auto k) { number(k, c.gain_scale_squat); }},
-             {"gain_scale_after_squat", [&](auto k) { number(k, c.gain_scale_after_squat); }},
-             {"velocity_gain_ratio", [&](auto k) { number(k, c.velocity_gain_ratio); }},
-             {"flight", [&](auto k) { choice<FlightControl>(k, kFlightControls, c.flight); }},
-             {"desired_after_squat",
-              [&](auto k) { map(k, false, [&] { axes(c.desired_after_squat); }); }},
-             {"muscles", [&](auto k) { map(k, false, [&] { muscles(c.muscles); }); }}});
-  }
-
-  void friction(const FrictionSpec& f) {
-    section(kFrictionKeys,
-            {{"mu", f.mu ? std::function<void(std::string_view)>([&](auto k) { number(k, *f.mu); })
-                         : nullptr}});
-  }
-
-  void fall(const FallSpec& f) {
-    section(kFallKeys, {{"com_below", [&](auto k) { number(k, f.com_below); }},
-                        {"trunk_below", [&](auto k) { number(k, f.trunk_below); }}});
-  }
-
-  void stop(const StopSpec& st) {
-    section(kStopKeys, {{"at", [&](auto k) { choice<StopAt>(k, kStopAts, st.at); }},
-                        {"time", [&](auto k) { number(k, st.time); }}});
-  }
-
-  void integrator(const IntegratorSpec& i) {
-    section(kIntegratorKeys,
-            {{"method", [&](auto k) { choice<IntegratorMethod>(k, kIntegratorMethods, i.method); }},
-             {"jacobian", [&](auto k) { choice<JacobianKind>(k, kJacobianKinds, i.jacobian); }},
-             {"rtol", [&](auto k) { number(k, i.rtol); }},
-             {"atol", [&](auto k) { number(k, i.atol); }},
-             {"output_step", [&](auto k) { number(k, i.output_step); }},
-             {"max_steps", [&](auto k) { out_.number(k, std::to_string(i.max_steps)); }},
-             {"max_step", [&](auto k) { number(k, i.max_step); }}});
-  }
-
-  detail::ResolvedWriter& out_;
-};
-
-/// YAML text: block mappings indented by two, lists of numbers and the bodies on one line each.
-class YamlText : public detail::ResolvedWriter {
- public:
-  void begin_map(std::string_view key, bool compact) override { open(key, true, compact); }
-  void end_map() override { close(); }
-  void begin_list(std::string_view key, bool compact) override { open(key, false, compact); }
-  void end_list() override { close(); }
-  void number(std::string_view key, std::string_view text) override { scalar(key, text); }
-  void word(std::string_view key, std::string_view text) override { scalar(key, text); }
-  void text(std::string_view key, std::string_view text) override {
-    scalar(key, double_quoted(text));
-  }
-
-  const std::string& str() const { return out_; }
-
- private:
-  struct Frame {
-    bool map = true, compact = false;
-    int count = 0;
-    std::size_t indent = 0;
-  };
-
-  bool in_compact() const { return !stack_.empty() && stack_.back().compact; }
-
-  /// Starts an entry of the innermost container: the separator or the indent, and the key.
-  void entry(std::string_view key) {
-    if (stack_.empty()) return;
-    Frame& f = stack_.back();
-    if (f.compact) {
-      if (f.count > 0) out_ += ", ";
-    } else {
-      out_.append(f.indent, ' ');
-      if (!f.map) out_ += "- ";
-    }
-    if (f.map) out_.append(key).append(": ");
-    ++f.count;
-  }
-  void end_entry() {
-    if (!in_compact() && !stack_.empty()) out_ += '\n';
-  }
-
-  void scalar(std::string_view key, std::string_view text) {
-    entry(key);
-    out_ += text;
-    end_entry();
-  }
-  void open(std::string_view key, bool map, bool compact) {
-    const bool inline_container = compact || in_compact();
-    const std::size_t indent = stack_.empty() ? 0 : stack_.back().indent + 2;
-    const bool root = stack_.empty();
-    entry(key);
-    if (inline_container) {
-      out_ += map ? '{' : '[';
-    } else if (!root) {
-      out_.pop_back();  // the space after "key:"
-      out_ += '\n';
-    }
-    stack_.push_back({map, inline_container, 0, root ? 0 : indent});
-  }
-  void close() {
-    const Frame f = stack_.back();
-    stack_.pop_back();
-    if (f.compact) {
-      out_ += f.map ? '}' : ']';
-      end_entry();
-    }
-  }
-
-  /// A YAML double-quoted scalar: quotes, backslashes and control characters escaped.
-  static std::string double_quoted(std::string_view s) {
-    std::string q = "\"";
-    for (const char c : s) {
-      if (c == '"' || c == '\\') {
-        q += '\\';
-        q += c;
-      } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\x%02x",
-                      static_cast<unsigned>(static_cast<unsigned char>(c)));
-        q += buf;
-      } else {
-        q += c;
-      }
-    }
-    return q + "\"";
-  }
-
-  std::string out_;
-  std::vector<Frame> stack_;
-};
-
 std::string format_errors(const std::vector<Diagnostic>& diags) {
   std::string s;
   for (const auto& d : diags) {
@@ -1608,8 +1256,6 @@ std::vector<Diagnostic> check_text(const std::string& text, Sink& sink, Scenario
 
 namespace detail {
 
-void write_resolved_scenario(const Scenario& s, ResolvedWriter& out) { ResolvedWalk(out).write(s); }
-
 std::vector<Diagnostic> load_scenario_tree(const std::string& text, const std::string& filename,
                                            YAML::Node& root) {
   Sink sink(filename);
@@ -1691,13 +1337,6 @@ std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, S
     return sink.take();
   }
   return check_text(text, sink, out, as_read);
-}
-
-std::string resolved_scenario_yaml(const Scenario& s) {
-  YamlText yaml;
-  detail::write_resolved_scenario(s, yaml);
-  return "# saltus " + std::string(version_string()) +
-         ": the resolved scenario, every key with the value in effect\n" + yaml.str();
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& filename,
