@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
+
+#include "saltus/jump/plausibility.hpp"
 
 namespace {
 
@@ -62,10 +65,7 @@ void expect_single_error(const std::string& yaml, const std::string& key, int li
 // ----------------------------------------------------------------------------------------------
 
 void expect_paper_common(const Scenario& s) {
-  EXPECT_NEAR(s.squat.pitch(0), -1.1781, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(1), 0.7854, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(2), -1.0472, 1e-12);
-  EXPECT_NEAR(s.squat.pitch(3), 1.0472, 1e-12);
+  EXPECT_EQ(s.squat.pitch, saltus::paper_squat_pitch());  // the exact squat, from pi
   EXPECT_TRUE(s.squat.roll.isZero());
   EXPECT_DOUBLE_EQ(s.squat.duration, 0.14);
   EXPECT_EQ(s.control.gravity_compensation, saltus::GravityCompensation::pinned);
@@ -657,3 +657,307 @@ TEST(ScenarioYaml, CheckNeverThrowsAndLeavesOutAloneOnError) {
 }
 
 }  // namespace
+
+// ----------------------------------------------------------------------------------------------
+// The resolved scenario
+// ----------------------------------------------------------------------------------------------
+
+namespace {
+
+/// Every field of two scenarios, compared exactly.
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  for (std::size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE("body " + std::to_string(i));
+    const auto &x = a.model.bodies[i], &y = b.model.bodies[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.mass, y.mass);
+    EXPECT_EQ(x.inertia, y.inertia);
+    EXPECT_EQ(x.r, y.r);
+    EXPECT_EQ(x.s, y.s);
+  }
+  EXPECT_EQ(a.model.gravity, b.model.gravity);
+  EXPECT_EQ(a.squat.pitch, b.squat.pitch);
+  EXPECT_EQ(a.squat.roll, b.squat.roll);
+  EXPECT_EQ(a.squat.yaw, b.squat.yaw);
+  EXPECT_EQ(a.squat.omega, b.squat.omega);
+  EXPECT_EQ(a.squat.duration, b.squat.duration);
+  EXPECT_EQ(a.energise.type, b.energise.type);
+  EXPECT_EQ(a.energise.values, b.energise.values);
+  EXPECT_EQ(a.energise.width, b.energise.width);
+  const auto &c = a.control, &d = b.control;
+  EXPECT_EQ(c.velocity_gain_ratio, d.velocity_gain_ratio);
+  EXPECT_EQ(c.gain_scale_squat, d.gain_scale_squat);
+  EXPECT_EQ(c.gain_scale_after_squat, d.gain_scale_after_squat);
+  EXPECT_EQ(c.gravity_compensation, d.gravity_compensation);
+  EXPECT_EQ(c.flight, d.flight);
+  EXPECT_EQ(c.desired_after_squat, d.desired_after_squat);
+  ASSERT_EQ(c.muscles.pairs(), d.muscles.pairs());
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(c.muscles.E[axis], d.muscles.E[axis]) << axis;
+    EXPECT_EQ(c.muscles.gain[axis], d.muscles.gain[axis]) << axis;
+  }
+  EXPECT_EQ(c.muscles.names, d.muscles.names);
+  EXPECT_EQ(a.friction.mu, b.friction.mu);
+  EXPECT_EQ(a.fall.com_below, b.fall.com_below);
+  EXPECT_EQ(a.fall.trunk_below, b.fall.trunk_below);
+  EXPECT_EQ(a.stop.at, b.stop.at);
+  EXPECT_EQ(a.stop.time, b.stop.time);
+  EXPECT_EQ(a.integrator.method, b.integrator.method);
+  EXPECT_EQ(a.integrator.jacobian, b.integrator.jacobian);
+  EXPECT_EQ(a.integrator.rtol, b.integrator.rtol);
+  EXPECT_EQ(a.integrator.atol, b.integrator.atol);
+  EXPECT_EQ(a.integrator.output_step, b.integrator.output_step);
+  EXPECT_EQ(a.integrator.max_steps, b.integrator.max_steps);
+  EXPECT_EQ(a.integrator.max_step, b.integrator.max_step);
+}
+
+/// The scenario read back from its resolved YAML (no errors allowed).
+Scenario round_trip(const Scenario& s) {
+  const std::string yaml = saltus::resolved_scenario_yaml(s);
+  Scenario back;
+  const auto d = check(yaml, &back);
+  EXPECT_TRUE(errors_of(d).empty()) << dump(d) << yaml;
+  return back;
+}
+
+/// A scenario with a value other than the default in every key, none of them short decimals.
+Scenario everything_changed() {
+  Scenario s;
+  s.name = "every \"key\": changed";
+  s.model = saltus::hemami_wyman_2012_physical();
+  s.model.bodies[0].name = "toes";
+  s.model.bodies[1].mass = 6.0 + 1.0 / 3.0;
+  s.model.bodies[2].inertia = Eigen::Vector3d(0.3, 0.2 + 1e-17, 0.25);
+  s.model.bodies[3].r = Eigen::Vector3d(0.01, -0.02, -0.3);
+  s.model.bodies[3].s = Eigen::Vector3d(0, 0.001, 0.29);
+  s.model.gravity = Eigen::Vector3d(0, 0, -9.80665);
+  s.squat.pitch = Eigen::Vector4d(-1.2, 0.8, -1.0 / 3.0, 1.1);
+  s.squat.roll = Eigen::Vector4d(0.1, -0.0, 0, -0.1);
+  s.squat.yaw = Eigen::Vector4d(0, 0, 0, 0.2);
+  s.squat.omega(1, 0) = 0.1 + 0.2;
+  s.squat.omega(0, 3) = -1e-9;
+  s.squat.duration = 0.17;
+  s.control.gain_scale_squat = 2;
+  s.control.gain_scale_after_squat = 0.75;
+  s.control.velocity_gain_ratio = 0.1;
+  s.control.gravity_compensation = saltus::GravityCompensation::literal;
+  s.control.flight = saltus::FlightControl::internal;
+  s.control.desired_after_squat(0, 3) = 0.01;
+  s.control.desired_after_squat(1, 2) = -0.3;
+  s.control.desired_after_squat(2, 1) = 0.02;
+  saltus::Muscles::MomentArms E(4, 5);
+  E << 1, -1, 0, 0, 0.5,  //
+      0, 1, -1, 0, 0,     //
+      0, 0, 1, -1, -0.5,  //
+      0, 0, 0, 1, 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    s.control.muscles.E[axis] = E;
+    s.control.muscles.gain[axis].resize(5);
+    for (int k = 0; k < 5; ++k) s.control.muscles.gain[axis](k) = 10.0 * axis + k + 0.125;
+  }
+  s.control.muscles.names = {};
+  for (int k = 0; k < 5; ++k) s.control.muscles.names[k] = std::string(3, char('a' + k));
+  s.friction.mu = 0.65;
+  s.fall.com_below = 0.3;
+  s.fall.trunk_below = -0.2;
+  s.stop.at = saltus::StopAt::apex;
+  s.stop.time = 1.25;
+  s.integrator.method = saltus::IntegratorMethod::bdf;
+  s.integrator.jacobian = saltus::JacobianKind::difference;
+  s.integrator.rtol = 1.5e-9;
+  s.integrator.atol = 2.5e-12;
+  s.integrator.output_step = 0.002;
+  s.integrator.max_steps = 123456;
+  s.integrator.max_step = 0.004;
+  return s;
+}
+
+}  // namespace
+
+TEST(ResolvedScenario, DefaultsRoundTrip) {
+  for (const Scenario& s :
+       {Scenario{}, saltus::paper_impulse_scenario(), saltus::paper_pulse_scenario()}) {
+    SCOPED_TRACE(s.name);
+    expect_same(round_trip(s), s);
+  }
+}
+
+TEST(ResolvedScenario, EveryKeyWithOtherValuesRoundTrips) {
+  const Scenario changed = everything_changed();
+  expect_same(round_trip(changed), changed);
+  // Every energising form, with values that are not short decimals.
+  for (const auto type : {saltus::EnergiseType::impulse_rates,
+                          saltus::EnergiseType::impulse_torques, saltus::EnergiseType::pulse_link,
+                          saltus::EnergiseType::pulse_joint, saltus::EnergiseType::none}) {
+    Scenario s = changed;
+    s.energise.type = type;
+    s.energise.values = type == saltus::EnergiseType::none
+                            ? Eigen::Vector4d::Zero()
+                            : Eigen::Vector4d(1.0 / 3.0, -2.7, 1e5, -0.1 - 0.2);
+    s.energise.width = 0.07;
+    SCOPED_TRACE(saltus::resolved_scenario_yaml(s));
+    const Scenario back = round_trip(s);
+    expect_same(back, type == saltus::EnergiseType::impulse_rates ||
+                              type == saltus::EnergiseType::impulse_torques ||
+                              type == saltus::EnergiseType::none
+                          ? [&] {
+                              Scenario t = s;
+                              t.energise.width = 0.05;  // not written: no pulse
+                              return t;
+                            }()
+                          : s);
+  }
+  // Unbounded friction is the absence of friction.mu.
+  Scenario unbounded = changed;
+  unbounded.friction.mu.reset();
+  expect_same(round_trip(unbounded), unbounded);
+}
+
+TEST(ResolvedScenario, EveryKeyIsWrittenAsTheReaderReadsIt) {
+  const std::string yaml = saltus::resolved_scenario_yaml(saltus::paper_pulse_scenario());
+  for (const char* line :
+       {"name: \"paper-pulse\"\n", "model: hemami_wyman_2012\n", "gravity: 9.81\n",
+        "  pitch: [-1.1780972450961724, 0.7853981633974483, -1.0471975511965976, "
+        "1.0471975511965976]\n",
+        "  omega: [[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]]\n", "  type: pulse\n",
+        "  torques: [1200, -1680, 1500, -920]\n", "  width: 0.05\n",
+        "    names: [\"toes\", \"ankle\", \"knee\", \"hip\", \"foot_thigh\", \"leg_trunk\"]\n",
+        "friction: {}\n", "  rtol: 3e-11\n", "  max_steps: 100000\n", "  max_step: 0\n"})
+    EXPECT_TRUE(contains(yaml, line)) << line << "\n" << yaml;
+  EXPECT_TRUE(contains(yaml,
+                       "  - {name: \"foot\", mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, "
+                       "-0.15], s: [0, 0, 0.15]}\n"))
+      << yaml;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Angle expressions
+// ----------------------------------------------------------------------------------------------
+
+TEST(AngleExpressions, PiNumbersOperatorsAndParentheses) {
+  Scenario s;
+  const auto d = check(
+      "squat:\n"
+      "  pitch: [-3*pi/8, pi/4, -pi/3, pi/3]\n"
+      "  roll: [0, 2*(pi/3) - pi/2, -(pi) / 4, 1e-1 * pi]\n"
+      "  yaw: [ pi - pi, +pi/6, 0.5 * -pi, (pi + 1) / 2 ]\n"
+      "control:\n"
+      "  desired_after_squat: {pitch: [pi/8, 0, 0, -pi/8]}\n",
+      &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_EQ(s.squat.pitch, saltus::paper_squat_pitch());
+  constexpr double pi = std::numbers::pi;
+  EXPECT_EQ(s.squat.roll, Eigen::Vector4d(0, 2 * (pi / 3) - pi / 2, -pi / 4, 1e-1 * pi));
+  EXPECT_EQ(s.squat.yaw, Eigen::Vector4d(0, pi / 6, 0.5 * -pi, (pi + 1) / 2));
+  EXPECT_EQ(s.control.desired_after_squat(saltus::kPitch, 3), -pi / 8);
+  // the resolved scenario writes plain numbers
+  const std::string yaml = saltus::resolved_scenario_yaml(s);
+  EXPECT_FALSE(contains(yaml, "pi/")) << yaml;
+  EXPECT_TRUE(contains(yaml, "pitch: [-1.1780972450961724, 0.7853981633974483")) << yaml;
+}
+
+TEST(AngleExpressions, BadExpressionsNameLineAndColumn) {
+  // squat.pitch.1 starts at column 20 of line 2
+  expect_single_error("squat:\n  pitch: [-3*pi/8, pi/*4, 0, 0]\n", "squat.pitch.1", 2,
+                      "at column 23, expected a number, pi or '('");
+  const auto d = errors_of(check("squat:\n  pitch: [-3*pi/8, pi/*4, 0, 0]\n"));
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].column, 23);
+  expect_single_error("squat:\n  yaw: [(pi, 0, 0, 0]\n", "squat.yaw.0", 2, "expected ')'");
+  expect_single_error("squat:\n  yaw: [pi pi, 0, 0, 0]\n", "squat.yaw.0", 2,
+                      "expected + - * / or the end");
+  expect_single_error("squat:\n  yaw: [pie, 0, 0, 0]\n", "squat.yaw.0", 2, "at column 11");
+  expect_single_error("squat:\n  yaw: [pi/0, 0, 0, 0]\n", "squat.yaw.0", 2, "must be finite");
+  expect_single_error("squat:\n  roll: [pi/2, 0, 0, 0]\n", "squat.roll.0", 2,
+                      "(got pi/2 = 1.5708)");
+  // only angles take expressions
+  expect_single_error("squat:\n  duration: pi/20\n", "squat.duration", 2, "must be a number");
+  expect_single_error("energise: {type: impulse, pitch_rates: [pi, 0, 0, 0]}\n",
+                      "energise.pitch_rates.0", 1, "must be a number");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Plausibility warnings
+// ----------------------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<Diagnostic> warnings_on(const std::vector<Diagnostic>& d, const std::string& key) {
+  std::vector<Diagnostic> w;
+  for (const auto& x : d)
+    if (x.severity == Sev::warning && x.key == key) w.push_back(x);
+  return w;
+}
+
+}  // namespace
+
+TEST(Plausibility, AnglesLikeDegreesAndFastPitchRates) {
+  const auto d = check(
+      "squat:\n"
+      "  pitch: [-1.2, 0.8, -1, 6.5]\n"
+      "  omega: [[0, 0, 0], [0, 51, 0], [0, 0, 0], [0, 0, 0]]\n"
+      "energise: {type: impulse, pitch_rates: [2.7, -60, 3.6, -2.7]}\n"
+      "control: {desired_after_squat: {yaw: [0, 0, -7, 0]}}\n");
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  ASSERT_EQ(warnings_on(d, "squat.pitch.3").size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(warnings_on(d, "squat.pitch.3")[0].message, "in degrees?")) << dump(d);
+  EXPECT_EQ(warnings_on(d, "squat.pitch.3")[0].line, 2);
+  EXPECT_EQ(warnings_on(d, "control.desired_after_squat.yaw.2").size(), 1u) << dump(d);
+  ASSERT_EQ(warnings_on(d, "energise.pitch_rates.1").size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(warnings_on(d, "energise.pitch_rates.1")[0].message, "50 rad/s"));
+  EXPECT_EQ(warnings_on(d, "squat.omega.1.1").size(), 1u) << dump(d);
+  // the paper's values give none of these
+  for (const auto& x : check("energise: {type: impulse, pitch_rates: [2.7, -2.7, 3.6, -2.7]}\n"))
+    EXPECT_TRUE(contains(x.message, "triangle inequality")) << saltus::to_string(x);
+}
+
+TEST(Plausibility, ImpulseEnergyAndBallisticApexBeforeTheRun) {
+  // three times the paper's rates: nine times its 390 J is below 5 kJ, the apex is not
+  auto d = check("energise:\n  type: impulse\n  pitch_rates: [8.1, -8.1, 10.8, -8.1]\n");
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  auto w = warnings_on(d, "energise.pitch_rates");
+  ASSERT_EQ(w.size(), 1u) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "ballistic apex")) << dump(d);
+  EXPECT_EQ(w[0].line, 3);
+  // four times: both
+  d = check("energise:\n  type: impulse\n  pitch_rates: [10.8, -10.8, 14.4, -10.8]\n");
+  w = warnings_on(d, "energise.pitch_rates");
+  ASSERT_EQ(w.size(), 2u) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "the impulse adds")) << dump(d);
+  EXPECT_TRUE(contains(w[0].message, "5000 J")) << dump(d);
+  // impulsive torques too
+  d = check("energise: {type: impulse, torques: [240, -340, 300, -180]}\n");
+  EXPECT_EQ(warnings_on(d, "energise.torques").size(), 2u) << dump(d);
+}
+
+// Warnings come whatever the errors in other keys.
+TEST(Plausibility, WarningsAreListedWithErrors) {
+  const auto d = check(
+      "squat: {pitch: [-1.2, 0.8, -1, 6.5]}\n"
+      "stop: {at: sometime, time: 0.75}\n"
+      "integrator: {output_step: 0.1}\n");
+  EXPECT_EQ(errors_of(d).size(), 1u) << dump(d);
+  EXPECT_EQ(warnings_on(d, "squat.pitch.3").size(), 1u) << dump(d);
+  EXPECT_EQ(warnings_on(d, "integrator.output_step").size(), 1u) << dump(d);
+}
+
+TEST(Plausibility, AfterARunThePulseOnAtLiftOffAndAHighApex) {
+  Scenario sc = saltus::paper_pulse_scenario();
+  sc.energise.width = 0.2;
+  saltus::Summary s;
+  s.energise_time = 0.14;
+  s.liftoff_time = 0.26;
+  s.com_apex = 1.6;
+  auto w = saltus::run_plausibility_warnings(sc, s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0], "energise.width: the pulse (0.2 s) is still on at lift-off")) << w[0];
+  s.pulse_end_time = 0.25;  // ended before lift-off
+  EXPECT_TRUE(saltus::run_plausibility_warnings(sc, s).empty());
+  s.com_apex = 5.5;
+  w = saltus::run_plausibility_warnings(sc, s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(contains(w[0], "CoG apex 5.500 m is above 5 m")) << w[0];
+  // an impulse run has no pulse
+  EXPECT_TRUE(saltus::run_plausibility_warnings(saltus::paper_impulse_scenario(), {}).empty());
+}

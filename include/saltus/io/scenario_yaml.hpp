@@ -40,10 +40,15 @@
 ///     # [10, 1e8], max_step s >= 0 (0 = no limit)
 ///
 /// Numbers must be plain YAML scalars: quoted numbers ("1.5") are strings and a type error;
-/// .nan / .inf are errors ("must be finite"). After the Scenario is built, saltus::validate()
-/// checks the model: a ModelError becomes an error and its warnings become warnings, on key
-/// `bodies` (or `model` when no bodies are given; the paper's own model has two warnings). Also
-/// warned: output_step > stop.time / 10, squat.duration >= stop.time.
+/// .nan / .inf are errors ("must be finite"). Angles in rad (squat pitch, roll, yaw and
+/// control.desired_after_squat) may be expressions of numbers and pi with + - * / and
+/// parentheses (-3*pi/8); a bad one is an error at its line and column. Plausibility warnings
+/// (saltus/jump/plausibility.hpp): an angle beyond 2 pi (degrees?), a pitch rate above 50 rad/s,
+/// an impulse adding more than 5 kJ or sending the CoG ballistically above 5 m. After the Scenario
+/// is built, saltus::validate() checks the model: a ModelError becomes an error and its warnings
+/// become warnings, on key `bodies` (or `model` when no bodies are given; the paper's own model has
+/// two warnings). Also warned: output_step > stop.time / 10, squat.duration >= stop.time. Warnings
+/// are given whatever the errors in other keys.
 ///
 /// Diagnostics come in file order; at most 100 errors are listed (then one "too many errors").
 /// Input limits: at most 1 MiB, UTF-8 text without NUL bytes, one YAML document whose top level is
@@ -71,6 +76,10 @@ struct Diagnostic {
   /// The rule broken, with unit and allowed range, e.g. "must be a number > 0 and <= 10 s (got
   /// -0.1)".
   std::string message;
+  /// For errors: the key itself is wrong, whatever number it held: unknown, duplicated, missing
+  /// or not allowed with the other keys, or its value of the wrong type or shape (a list, a
+  /// mapping, a string or a name where something else is due). False for a value out of range.
+  bool structural = false;
 };
 
 /// "file:line:column: error: key: message" (warning for warnings). Without a position the
@@ -95,9 +104,11 @@ std::vector<Diagnostic> check_scenario(const std::string& text, const std::strin
                                        Scenario* out = nullptr);
 
 /// check_scenario() for a file: a missing or unreadable file is an error "cannot open", a file
-/// larger than 1 MiB an error without being read.
+/// larger than 1 MiB an error without being read. If `as_read` is not null and the file's keys
+/// were read, *as_read gets the scenario as read even with errors (keys with errors keep their
+/// defaults), for analyses of the keys that are good.
 std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file,
-                                            Scenario* out = nullptr);
+                                            Scenario* out = nullptr, Scenario* as_read = nullptr);
 
 /// Parses YAML text. Throws ScenarioError on any error; the warnings go to *warnings if given.
 Scenario parse_scenario(const std::string& text, const std::string& filename,
@@ -107,5 +118,13 @@ Scenario parse_scenario(const std::string& text, const std::string& filename,
 /// warnings go to *warnings if given.
 Scenario load_scenario(const std::filesystem::path& file,
                        std::vector<Diagnostic>* warnings = nullptr);
+
+/// The resolved scenario as YAML: every key above with the value in effect (defaults included,
+/// in the order listed), numbers in the shortest form that reads back exactly, so that
+/// check_scenario() of the text gives back `s` field by field. Keys that do not apply are left
+/// out (the other energise types' values, energise.width without a pulse, friction.mu for
+/// unbounded friction). What a file cannot say is not written: gravity is its z component, and
+/// control.muscles.E is the pitch axis's (a file gives one E for all axes).
+std::string resolved_scenario_yaml(const Scenario& s);
 
 }  // namespace saltus
