@@ -4,7 +4,7 @@
 name: impulse-flight
 model: hemami_wyman_2012
 squat:
-  pitch: [-1.1781, 0.7854, -1.0472, 1.0472]   # rad, foot..trunk (-3pi/8, pi/4, -pi/3, pi/3)
+  pitch: [-3*pi/8, pi/4, -pi/3, pi/3]       # rad, foot..trunk
   duration: 0.14                              # s
 energise:
   type: impulse

@@ -1,4 +1,4 @@
-# Jump test: the paper impulse (section 4.1), stopping at the apex of the flight.
+# Jump test: the impulse of scenarios/impulse-flight.yaml, stopping at the apex of the flight.
 name: apex
 model: hemami_wyman_2012
 squat:
@@ -6,7 +6,7 @@ squat:
   duration: 0.14                              # s
 energise:
   type: impulse
-  pitch_rates: [2.70, -2.70, 3.6, -2.70]      # rad/s after the impulse
+  pitch_rates: [4.0, 0.0, 6.0, -2.70]        # rad/s after the impulse
 control:
   gravity_compensation: pinned
   gain_scale_squat: 1.0

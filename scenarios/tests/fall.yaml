@@ -13,6 +13,8 @@ control:
   gain_scale_after_squat: 0.05
   velocity_gain_ratio: 0.25
   flight: paper
+fall:
+  com_below: 0.6                              # m: reached before a point of the folding body reaches the ground
 stop:
   at: end
   time: 2.0                                   # s

@@ -21,6 +21,7 @@
 #include <string_view>
 #include <utility>
 
+#include "saltus/jump/analysis.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "scenario_keys.hpp"
 #include "scenario_tree.hpp"
@@ -1033,7 +1034,15 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     }
   }
 
-  if (auto* x = get(fs, "squat")) read_squat(*x, s.squat);
+  const int errors_before_squat = sink_.errors();
+  if (auto* x = get(fs, "squat")) {
+    read_squat(*x, s.squat);
+    // A squat that puts the body below the ground: the simulator's rule, at the squat's line.
+    if (sink_.errors() == errors_before_model && sink_.errors() == errors_before_squat) {
+      const std::string below = squat_below_ground(s);
+      if (!below.empty()) sink_.error(x->key_at, "squat", below);
+    }
+  }
   if (auto* x = get(fs, "energise")) read_energise(*x, s.energise);
   if (sink_.errors() == errors_before_model) plausible_impulse(s, get(fs, "energise"));
   if (auto* x = get(fs, "control")) read_control(*x, s.control);
