@@ -23,6 +23,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <utility>
 
 extern char** environ;
@@ -375,6 +376,17 @@ std::string fixed(double v, int decimals) {
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                 "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
+/// Relative rounding of the numbers in trajectory.csv (10 significant digits).
+constexpr double kCsvResolution = 1e-9;
+
+/// The GIF: each frame shows for kGifDelay hundredths of a second, and the frames are
+/// kGifFrameStep of simulated time apart (or more, see frame_step()): 4x slower than real time.
+constexpr int kGifDelay = 4;
+constexpr double kGifFrameStep = 0.01;
+
+/// The four bodies, foot to trunk.
+const char* const kBodies[4] = {"foot", "leg", "thigh", "trunk"};
+
 struct Event {
   std::string name;
   double t;
@@ -506,6 +518,8 @@ class ScriptBuilder {
         work_(std::move(work)),
         out_(std::move(out)),
         t_(tr.get("t")) {
+    std::stable_sort(events_.begin(), events_.end(),
+                     [](const Event& a, const Event& b) { return a.t < b.t; });
     tmax_ = *std::max_element(t_.begin(), t_.end());
     if (!(tmax_ > 0)) tmax_ = 1;
   }
@@ -518,12 +532,14 @@ class ScriptBuilder {
     pitch("pitch_angles.png", "pitch_", "Pitch angles (relative to the vertical)",
           "pitch angle (rad)");
     pitch("pitch_rates.png", "pitch_rate_", "Pitch angular velocities", "pitch rate (rad/s)");
+    const bool spatial = out_of_plane();
+    if (spatial) roll_yaw();
     cog();
     energy();
     joint_torques();
     const Points pts = points();
     stick_strip(pts, false);
-    if (out_of_plane()) stick_strip(pts, true);
+    if (spatial) stick_strip(pts, true);
     animation(pts);
     write_string_file(work_ / "figures.gp", s_.str());
     return files_;
@@ -558,11 +574,25 @@ class ScriptBuilder {
     s_ << "set xrange [0:" << num(tmax_) << "]\n"
        << "set xlabel 't (s)'\n"
           "unset arrow\nunset label\n";
+    // A pulse's span is shaded; each event is a thin dashed line named above the frame.
+    s_ << "unset object\n";
+    const auto te = event("energise"), tp = event("pulse end");
+    if (te && tp && *tp > *te) {
+      s_ << "set object rect from first " << num(*te) << ", graph 0 to first " << num(*tp)
+         << ", graph 1 fc rgb '#f2e8d5' fs solid 1.0 noborder behind\n";
+    }
+    // Names of events closer than 7% of the axis to the previous one go to the right of its
+    // line, below the frame's top, so that they do not overlap.
+    double previous = -1e300;
     for (const Event& e : events_) {
+      const bool crowded = e.t - previous < 0.07 * tmax_;
       s_ << "set arrow from first " << num(e.t) << ", graph 0 to first " << num(e.t)
          << ", graph 1 nohead dt 2 lw 1 lc rgb '#555555' back\n"
          << "set label " << dq(e.name) << " at first " << num(e.t)
-         << ", graph 1 center offset character 0,0.6 font ',9' tc rgb '#444444' front\n";
+         << (crowded ? ", graph 1 left offset character 0.4,-0.7"
+                     : ", graph 1 center offset character 0,0.6")
+         << " font ',9' tc rgb '#444444' front\n";
+      if (!crowded) previous = e.t;
     }
     s_ << "set title offset character 0,0.9\n";
   }
@@ -598,6 +628,12 @@ class ScriptBuilder {
     for (const char* j : {"toes", "ankle", "knee", "hip"}) {
       d_.add(std::string("joint_torque_") + j, tr_.get(std::string("joint_torque_") + j));
     }
+    for (const char* prefix : {"roll_", "yaw_"}) {
+      for (int i = 1; i <= 4; ++i) {
+        const std::string n = prefix + std::to_string(i);
+        if (tr_.has(n)) d_.add(n, tr_.get(n));
+      }
+    }
     while (tr_.has("u_pitch_" + std::to_string(pairs_ + 1))) {
       ++pairs_;
       d_.add("u_pitch_" + std::to_string(pairs_), tr_.get("u_pitch_" + std::to_string(pairs_)));
@@ -609,7 +645,8 @@ class ScriptBuilder {
     for (std::size_t r = 0; r < e.size(); ++r) {
       bal[r] = e[r] - w[r];
       drift[r] = bal[r] - (e[0] - w[0]);
-      max_drift_ = std::max(max_drift_, std::abs(drift[r]));
+      min_drift_ = std::min(min_drift_, drift[r]);
+      max_drift_ = std::max(max_drift_, drift[r]);
       energy_scale_ = std::max({energy_scale_, std::abs(e[r]), std::abs(w[r])});
     }
     d_.add("balance", bal);
@@ -628,15 +665,31 @@ class ScriptBuilder {
 
   void pitch(const std::string& file, const std::string& prefix, const std::string& what,
              const std::string& ylabel) {
-    static const char* const bodies[4] = {"foot", "leg", "thigh", "trunk"};
     begin(file, 1100, 800);
     multiplot(2, 2, what + " — " + title_);
     time_axis();
     for (int i = 0; i < 4; ++i) {
-      s_ << "set title " << dq(std::string(bodies[i]) + " (body " + std::to_string(i + 1) + ")")
+      s_ << "set title " << dq(std::string(kBodies[i]) + " (body " + std::to_string(i + 1) + ")")
          << "\nset ylabel " << dq(ylabel) << "\nunset key\nplot " << series() << ' '
          << using_t(prefix + std::to_string(i + 1)) << " with lines lw 1.5 lc rgb '" << kColours[i]
          << "' notitle\n";
+    }
+    end();
+  }
+
+  /// Roll and yaw of the four bodies (drawn only for a run with out-of-plane motion).
+  void roll_yaw() {
+    begin("roll_yaw.png", 1000, 860);
+    multiplot(2, 1, "Roll and yaw angles — " + title_, 0.86);
+    time_axis();
+    for (const auto& [prefix, title, ylabel] : {std::tuple{"roll_", "Roll (about x)", "roll (rad)"},
+                                                std::tuple{"yaw_", "Yaw (about z)", "yaw (rad)"}}) {
+      std::vector<std::pair<std::string, std::string>> curves;
+      for (int i = 1; i <= 4; ++i) {
+        const std::string n = prefix + std::to_string(i);
+        if (tr_.has(n)) curves.emplace_back(n, kBodies[i - 1]);
+      }
+      panel(title, ylabel, curves);
     }
     end();
   }
@@ -663,12 +716,17 @@ class ScriptBuilder {
            {"energy", "total"},
            {"work", "muscle work"},
            {"balance", "total − work"}});
-    // Drift panel: never zoom in below 0.1% of the energies (rounding noise would look like a
-    // violation).
-    const double span = std::max(max_drift_ * 1.2, 1e-3 * std::max(energy_scale_, 1.0));
-    s_ << "set yrange [" << num(-span) << ":" << num(span) << "]\n";
+    // Drift panel: the axis spans the drift itself, but not less than the energies' rounding
+    // in trajectory.csv (10 significant digits), so that rounding noise shows as such.
+    const double resolution = kCsvResolution * std::max(energy_scale_, 1.0);
+    double lo = min_drift_, hi = max_drift_;
+    const double pad = std::max(0.1 * (hi - lo), 0.5 * resolution);
+    lo -= pad;
+    hi += pad;
+    s_ << "set yrange [" << num(lo) << ":" << num(hi) << "]\n"
+       << "set format y '% h'\n";
     panel("Energy balance: (total − work) − its value at t = 0;  max |drift| = " +
-              num(max_drift_, 3) + " J",
+              num(std::max(std::abs(min_drift_), std::abs(max_drift_)), 3) + " J",
           "drift (J)", {{"drift", "(total − work) drift"}}, false);
     end();
   }
@@ -864,18 +922,38 @@ class ScriptBuilder {
     end();
   }
 
+  /// Simulated time between GIF frames: kGifFrameStep, or the largest gap between samples if
+  /// that is longer (so that no two frames show the same sample).
+  double frame_step() const {
+    double gap = 0;
+    for (std::size_t r = 1; r < t_.size(); ++r) gap = std::max(gap, t_[r] - t_[r - 1]);
+    return std::max(kGifFrameStep, gap);
+  }
+
+  /// The GIF's frames: the sample nearest to each time t_0 + k step, through the last sample.
+  std::vector<std::size_t> frame_rows(double step) const {
+    const double t0 = t_.front();
+    const auto frames = static_cast<std::size_t>(std::lround((t_.back() - t0) / step)) + 1;
+    std::vector<std::size_t> rows(frames);
+    for (std::size_t k = 0; k < frames; ++k) rows[k] = row_at(t0 + static_cast<double>(k) * step);
+    return rows;
+  }
+
+  /// "4x slower than real time", "2x faster than real time" or "real time".
+  static std::string slowdown_text(double slowdown) {
+    const auto factor = [](double f) {
+      return std::abs(f - std::round(f)) < 0.05 ? fixed(f, 0) : fixed(f, 1);
+    };
+    if (std::abs(slowdown - 1) < 0.05) return "real time";
+    if (slowdown > 1) return factor(slowdown) + "x slower than real time";
+    return factor(1 / slowdown) + "x faster than real time";
+  }
+
   void animation(const Points& p) {
     const std::vector<double>& cx = tr_.get("com_x");
-    // Frames every ~10 ms, plus the last sample.
-    std::vector<std::size_t> rows;
-    double next = t_.front();
-    for (std::size_t r = 0; r < t_.size(); ++r) {
-      if (t_[r] >= next - 1e-9) {
-        rows.push_back(r);
-        next = t_[r] + 0.01;
-      }
-    }
-    if (rows.back() != t_.size() - 1) rows.push_back(t_.size() - 1);
+    const double step = frame_step();
+    const std::vector<std::size_t> rows = frame_rows(step);
+    const double slowdown = kGifDelay / 100.0 / step;
 
     double xlo = 1e300, xhi = -1e300, zhi = 0;
     for (std::size_t r = 0; r < t_.size(); ++r) {
@@ -909,8 +987,8 @@ class ScriptBuilder {
         std::clamp(static_cast<int>(std::lround(ph * (xhi - xlo) / (ztop + 0.1))) + 160, 400, 1200);
     files_.push_back("jump.gif");
     s_ << "\n# ---- jump.gif ----\nreset\n"
-       << "set terminal gif animate delay 4 loop 0 optimize size " << pw << "," << ph
-       << " enhanced font 'DejaVu Sans,10'\n"
+       << "set terminal gif animate delay " << kGifDelay << " loop 0 optimize size " << pw << ","
+       << ph << " enhanced font 'DejaVu Sans,10'\n"
        << "set output " << gq(out_ / "jump.gif") << "\n";
     stick_styles();
     s_ << "set size ratio -1\n"
@@ -919,7 +997,9 @@ class ScriptBuilder {
        << "set xlabel 'x (m)'\nset ylabel 'z (m)'\n"
           "set grid lc rgb '#dddddd'\n"
           "set key top left font ',9' samplen 1.5\n"
-          "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb '#7f6a4f' back\n";
+          "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb '#7f6a4f' back\n"
+       << "set label " << dq(slowdown_text(slowdown))
+       << " at graph 0.98, graph 0.96 right font ',10' tc rgb '#444444' front\n";
     const std::string path = series() + " every ::0::";
     const std::string cols =
         " using " + std::to_string(d_.col("com_x")) + ":" + std::to_string(d_.col("com_z"));
@@ -946,7 +1026,7 @@ class ScriptBuilder {
   double tmax_ = 1;
   DataFile d_;
   int pairs_ = 0;
-  double max_drift_ = 0, energy_scale_ = 0;
+  double min_drift_ = 0, max_drift_ = 0, energy_scale_ = 0;
   std::ostringstream s_;
   std::vector<std::string> files_;
 };
@@ -959,6 +1039,7 @@ std::vector<Event> read_events(const fs::path& dir, const Trajectory& tr, std::s
   if (fs::exists(summary, ec)) {
     const SummaryReader s(read_text_file(summary), summary.string());
     if (const auto t = s.number("energise_time")) events.push_back({"energise", *t});
+    if (const auto t = s.number("pulse_end_time")) events.push_back({"pulse end", *t});
     if (const auto t = s.number("liftoff_time")) events.push_back({"lift-off", *t});
     if (const auto t = s.number("apex_time")) events.push_back({"apex", *t});
     const std::string name = s.text("scenario");

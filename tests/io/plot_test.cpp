@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <locale>
 #include <set>
@@ -29,16 +32,19 @@ const std::vector<std::string> kExpected = {
     "contact_forces.png", "pitch_angles.png",  "pitch_rates.png", "cog.png",
     "energy.png",         "joint_torques.png", "stick_strip.png", "jump.gif"};
 
-bool have_gnuplot() {
+/// gnuplot's path on PATH, or empty.
+fs::path gnuplot_path() {
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "");
   std::string dir;
   while (std::getline(dirs, dir, ':')) {
     const fs::path p = fs::path(dir.empty() ? "." : dir) / "gnuplot";
-    if (::access(p.c_str(), X_OK) == 0) return true;
+    if (::access(p.c_str(), X_OK) == 0) return p;
   }
-  return false;
+  return {};
 }
+
+bool have_gnuplot() { return !gnuplot_path().empty(); }
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -77,8 +83,9 @@ std::uint32_t be32(const std::string& b, std::size_t at) {
          static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3]));
 }
 
-/// The number of image descriptors in a GIF (-1 if it is malformed).
-int gif_frames(const std::string& b) {
+/// The number of image descriptors in a GIF (-1 if it is malformed); `delays`, if given, gets
+/// the delay of every graphic control extension (hundredths of a second), in order.
+int gif_frames(const std::string& b, std::vector<int>* delays = nullptr) {
   const auto u8 = [&b](std::size_t i) { return static_cast<unsigned char>(b[i]); };
   if (b.size() < 13 || b.compare(0, 6, "GIF89a") != 0) return -1;
   std::size_t i = 13;
@@ -92,6 +99,8 @@ int gif_frames(const std::string& b) {
     const unsigned char tag = u8(i);
     if (tag == 0x3B) return frames;  // trailer
     if (tag == 0x21) {               // extension: label, then sub-blocks
+      if (delays && i + 6 < b.size() && u8(i + 1) == 0xF9)
+        delays->push_back(u8(i + 4) | u8(i + 5) << 8);
       i += 2;
       skip_sub_blocks(i);
     } else if (tag == 0x2C) {  // image descriptor
@@ -109,8 +118,9 @@ int gif_frames(const std::string& b) {
   return -1;
 }
 
-/// Multiplies every value of the CSV column `name` by `factor`.
-void scale_column(const fs::path& csv, const std::string& name, double factor) {
+/// Replaces every value v of the CSV column `name` by f(v, t) (t: the row's first cell).
+void transform_column(const fs::path& csv, const std::string& name,
+                      const std::function<double(double, double)>& f) {
   std::istringstream in(read_bytes(csv));
   std::ostringstream out;
   out.imbue(std::locale::classic());
@@ -130,12 +140,13 @@ void scale_column(const fs::path& csv, const std::string& name, double factor) {
   ASSERT_LT(col, header.size()) << "no column " << name;
   while (std::getline(in, line)) {
     std::stringstream r(line);
-    std::string cell;
+    std::string cell, t;
     std::size_t k = 0;
     while (std::getline(r, cell, ',')) {
+      if (k == 0) t = cell;
       if (k) out << ',';
       if (k == col)
-        out << std::stod(cell) * factor;
+        out << f(std::stod(cell), std::stod(t));
       else
         out << cell;
       ++k;
@@ -143,6 +154,50 @@ void scale_column(const fs::path& csv, const std::string& name, double factor) {
     out << '\n';
   }
   write_bytes(csv, out.str());
+}
+
+/// Multiplies every value of the CSV column `name` by `factor`.
+void scale_column(const fs::path& csv, const std::string& name, double factor) {
+  transform_column(csv, name, [factor](double v, double) { return v * factor; });
+}
+
+/// Options whose gnuplot copies the script it is given to `dir`/figures.gp, then runs it.
+PlotOptions capturing_gnuplot(const fs::path& dir) {
+  const fs::path wrapper = dir / "gnuplot-wrapper.sh";
+  std::ofstream(wrapper) << "#!/bin/sh\ncp \"$1\" '" << (dir / "figures.gp").string()
+                         << "' || exit 1\nexec '" << gnuplot_path().string() << "' \"$1\"\n";
+  fs::permissions(wrapper, fs::perms::owner_all);
+  PlotOptions options;
+  options.gnuplot = wrapper;
+  return options;
+}
+
+/// The part of a captured script that draws `file`.
+std::string script_of(const fs::path& dir, const std::string& file) {
+  const std::string script = read_bytes(dir / "figures.gp");
+  const std::size_t begin = script.find("# ---- " + file + " ----");
+  if (begin == std::string::npos) return {};
+  const std::size_t end = script.find("# ---- ", begin + 8);
+  return script.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
+/// The numbers of CSV column `name` (empty if there is no such column).
+std::vector<double> csv_column(const fs::path& csv, const std::string& name) {
+  std::istringstream in(read_bytes(csv));
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  std::size_t col = 0;
+  bool found = false;
+  for (std::string cell; std::getline(h, cell, ',') && !found;) found = cell == name || !++col;
+  std::vector<double> out;
+  while (found && std::getline(in, line)) {
+    std::stringstream r(line);
+    std::string cell;
+    for (std::size_t k = 0; k <= col; ++k) std::getline(r, cell, ',');
+    out.push_back(std::stod(cell));
+  }
+  return out;
 }
 
 void expect_valid_figure(const fs::path& p) {
@@ -272,6 +327,130 @@ TEST_F(PlotTest, MalformedDataIsAnErrorAndKeepsOldFigures) {
   write_bytes(dir / kTrajectoryFileName, "t,phase,gamma_x\n0,squat,1\n");  // columns missing
   EXPECT_THROW(render_figures(dir), PlotError);
   EXPECT_EQ(read_bytes(dir / "figures" / "cog.png"), old);
+}
+
+TEST_F(PlotTest, OutOfPlaneRunHasRollAndYawFigure) {
+  const fs::path dir = fresh_dir("spatial");
+  Scenario s = paper_impulse_scenario();
+  s.stop.time = 0.3;
+  s.squat.roll << 0.05, 0.0, -0.05, 0.02;
+  write_run_outputs(dir, simulate(s), s);
+  const std::vector<fs::path> files = render_figures(dir, capturing_gnuplot(dir));
+  std::vector<std::string> names;
+  for (const fs::path& p : files) names.push_back(p.filename().string());
+  const std::vector<std::string> expected = {"contact_forces.png",
+                                             "pitch_angles.png",
+                                             "pitch_rates.png",
+                                             "roll_yaw.png",
+                                             "cog.png",
+                                             "energy.png",
+                                             "joint_torques.png",
+                                             "stick_strip.png",
+                                             "frontal_strip.png",
+                                             "jump.gif"};
+  EXPECT_EQ(names, expected);
+  expect_valid_figure(dir / "figures" / "roll_yaw.png");
+  // Two panels of the four bodies: roll_1..4, then yaw_1..4.
+  const std::string gp = script_of(dir, "roll_yaw.png");
+  std::size_t curves = 0;
+  for (std::size_t at = 0; (at = gp.find(" with lines ", at)) != std::string::npos; ++at) ++curves;
+  EXPECT_EQ(curves, 8u) << gp;
+  for (const char* body : {"foot", "leg", "thigh", "trunk"})
+    EXPECT_NE(gp.find(std::string("title \"") + body + "\""), std::string::npos) << body;
+}
+
+TEST_F(PlotTest, AnimationSaysHowMuchSlowerThanRealTime) {
+  // Each frame's delay over the simulated time between frames is the factor the frames print.
+  for (const double output_step : {0.001, 0.02}) {
+    const fs::path dir = fresh_dir("gif" + std::to_string(output_step));
+    Scenario s = paper_impulse_scenario();
+    s.stop.time = 0.4;
+    s.integrator.output_step = output_step;
+    write_run_outputs(dir, simulate(s), s);
+    render_figures(dir, capturing_gnuplot(dir));
+    std::vector<int> delays;
+    const int frames = gif_frames(read_bytes(dir / "figures" / "jump.gif"), &delays);
+    ASSERT_GT(frames, 10) << output_step;
+    ASSERT_EQ(delays.size(), static_cast<std::size_t>(frames));
+    const std::vector<double> t = csv_column(dir / kTrajectoryFileName, "t");
+    const double frame_step = (t.back() - t.front()) / (frames - 1);
+    for (int d : delays) EXPECT_EQ(d, delays.front());
+    const double slowdown = delays.front() / 100.0 / frame_step;
+    const std::string label = std::to_string(std::lround(slowdown)) + "x slower than real time";
+    EXPECT_NEAR(slowdown, std::round(slowdown), 1e-6) << output_step;
+    EXPECT_NE(script_of(dir, "jump.gif").find("set label \"" + label + "\""), std::string::npos)
+        << label;
+  }
+}
+
+TEST_F(PlotTest, DriftAxisFitsTheDrift) {
+  // The run's own drift (rounding-sized), then an added drift of 0.05 J/s.
+  for (const double added : {0.0, 0.05}) {
+    const fs::path dir = copy_run("drift" + std::to_string(added));
+    const fs::path csv = dir / kTrajectoryFileName;
+    transform_column(csv, "work", [added](double v, double t) { return v + added * t; });
+    render_figures(dir, capturing_gnuplot(dir));
+    const std::vector<double> e = csv_column(csv, "energy"), w = csv_column(csv, "work");
+    double lo = 0, hi = 0, scale = 0;
+    for (std::size_t r = 0; r < e.size(); ++r) {
+      const double drift = (e[r] - w[r]) - (e[0] - w[0]);
+      lo = std::min(lo, drift);
+      hi = std::max(hi, drift);
+      scale = std::max({scale, std::abs(e[r]), std::abs(w[r])});
+    }
+    // The drift panel's range: the last yrange of the energy figure.
+    const std::string gp = script_of(dir, "energy.png");
+    const std::size_t at = gp.rfind("set yrange [");
+    ASSERT_NE(at, std::string::npos) << gp;
+    double axis_lo = 0, axis_hi = 0;
+    char colon = 0;
+    std::istringstream(gp.substr(at + 12)) >> axis_lo >> colon >> axis_hi;
+    EXPECT_LE(axis_lo, lo) << added;
+    EXPECT_GE(axis_hi, hi) << added;
+    // It fits: the data fill most of it, less the CSV's rounding (10 significant digits).
+    EXPECT_LT(axis_hi - axis_lo, 1.5 * (hi - lo) + 1e-9 * std::max(scale, 1.0))
+        << added << ": [" << axis_lo << ", " << axis_hi << "]";
+  }
+}
+
+TEST_F(PlotTest, PulseEdgesAreMarked) {
+  const fs::path dir = copy_run("pulse");
+  // A pulse edge is sampled twice, like a phase boundary.
+  {
+    std::istringstream in(read_bytes(dir / kTrajectoryFileName));
+    std::ostringstream out;
+    for (std::string line; std::getline(in, line);) {
+      out << line << '\n';
+      if (line.rfind("0.19,", 0) == 0) out << line << '\n';
+    }
+    write_bytes(dir / kTrajectoryFileName, out.str());
+  }
+  const auto summary = [&](const std::string& pulse_end) {
+    write_bytes(dir / kSummaryFileName,
+                "{\"status\": \"end\", \"scenario\": \"hand-written\", \"energise_time\": 0.14, "
+                "\"pulse_end_time\": " +
+                    pulse_end + ", \"liftoff_time\": 0.26, \"apex_time\": null}\n");
+  };
+  summary("0.19");
+  render_figures(dir, capturing_gnuplot(dir));
+  for (const char* file : {"contact_forces.png", "pitch_angles.png", "energy.png"}) {
+    const std::string gp = script_of(dir, file);
+    EXPECT_NE(gp.find("set arrow from first 0.14, graph 0 to first 0.14, graph 1"),
+              std::string::npos)
+        << file;
+    EXPECT_NE(gp.find("set arrow from first 0.19, graph 0 to first 0.19, graph 1"),
+              std::string::npos)
+        << file;
+    EXPECT_NE(gp.find("set label \"pulse end\" at first 0.19"), std::string::npos) << file;
+  }
+  for (const std::string& f : kExpected) expect_valid_figure(dir / "figures" / f);
+
+  // No pulse: no pulse end.
+  summary("null");
+  render_figures(dir, capturing_gnuplot(dir));
+  EXPECT_EQ(script_of(dir, "contact_forces.png").find("pulse end"), std::string::npos);
+  EXPECT_EQ(script_of(dir, "contact_forces.png").find("set arrow from first 0.19"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -21,18 +21,25 @@ struct PlotOptions {
   std::filesystem::path gnuplot = "gnuplot";
 };
 
-/// File names render_figures() creates inside DIR/figures/, in the order returned.
-/// frontal_strip.png only when the run has out-of-plane motion (any |roll_i| or |yaw_i| > 1e-6).
+/// The directory inside a run's directory that render_figures() fills.
 inline constexpr const char* kFiguresDirName = "figures";
 
 /// Renders the figures of the run in `run_dir` and returns their paths (inside
-/// run_dir/figures/): contact_forces.png, pitch_angles.png, pitch_rates.png, cog.png,
-/// energy.png, joint_torques.png, stick_strip.png, [frontal_strip.png,] jump.gif.
+/// run_dir/figures/), in this order: contact_forces.png, pitch_angles.png, pitch_rates.png,
+/// [roll_yaw.png,] cog.png, energy.png, joint_torques.png, stick_strip.png,
+/// [frontal_strip.png,] jump.gif. The bracketed two only for a run with out-of-plane motion (any
+/// |roll_i| or |yaw_i| > 1e-6).
 ///
 /// gnuplot is checked first: if it cannot be found, PlotError("gnuplot not found: install it
 /// with `apt-get install gnuplot-nox`") is thrown before anything is read or written. Columns are
-/// found by their header names. summary.json provides the event times (energise, lift-off,
-/// apex); without it they are taken from the phase column (no apex then).
+/// found by their header names. summary.json provides the event times (energise, the pulse's
+/// end when `pulse_end_time` is a number, lift-off, apex), drawn as dashed lines on the time
+/// axes with the pulse's span shaded, and the pair names (`pair_names`) for the legends; without
+/// it the events are taken from the phase column (no pulse end or apex then) and the pairs are
+/// "pair k". Repeated times (a phase boundary or a pulse edge is sampled twice) are fine.
+///
+/// jump.gif shows one frame per 10 ms of simulated time (more if the samples are farther apart)
+/// for 40 ms each, and says on every frame how much slower than real time it runs.
 ///
 /// All or nothing: the figures are rendered into run_dir/figures.tmp-<pid>, checked (every
 /// expected file exists and is non-empty), and only then renamed to run_dir/figures, replacing
