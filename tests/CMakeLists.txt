@@ -46,6 +46,7 @@ saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 # --- end core tests -----------------------------------------------------------
 
 saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
+saltus_add_test(NAME muscles_test SOURCES control/muscles_test.cpp LABELS unit)
 saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp LABELS invariants)
 
 # --- jump tests ---------------------------------------------------------------

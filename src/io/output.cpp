@@ -387,6 +387,12 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   w.member("status", to_string(s.status));
   w.member("message", s.message);
   w.member("scenario", scenario.name);
+  // The muscle pairs' names, in the order of trajectory.csv's u_pitch_1..P.
+  w.key("pair_names");
+  w.begin_array(true);
+  const Muscles& muscles = scenario.control.muscles;
+  for (int k = 0; k < muscles.pairs(); ++k) w.value(muscles.names[static_cast<std::size_t>(k)]);
+  w.end_array();
   w.member("energise_time", s.energise_time);
   w.member("liftoff_time", s.liftoff_time);
   w.member("apex_time", s.apex_time);

@@ -191,6 +191,8 @@ class SummaryReader {
         numbers_[key] = std::nullopt;
       } else if (c == '-' || (c >= '0' && c <= '9')) {
         numbers_[key] = number();
+      } else if (c == '[') {
+        if (auto list = string_list()) string_lists_[key] = std::move(*list);
       } else {
         skip_value(0);
       }
@@ -212,6 +214,11 @@ class SummaryReader {
   std::string text(const std::string& key) const {
     const auto it = strings_.find(key);
     return it == strings_.end() ? std::string() : it->second;
+  }
+  /// The member's strings if it is an array of strings; empty otherwise.
+  std::vector<std::string> texts(const std::string& key) const {
+    const auto it = string_lists_.find(key);
+    return it == string_lists_.end() ? std::vector<std::string>() : it->second;
   }
 
  private:
@@ -279,6 +286,35 @@ class SummaryReader {
     i_ += static_cast<std::size_t>(r.ptr - first);
     return v;
   }
+  /// An array; its strings, or nullopt if an element is not a string.
+  std::optional<std::vector<std::string>> string_list() {
+    expect('[');
+    std::vector<std::string> out;
+    bool strings = true;
+    ws();
+    if (peek() == ']') {
+      ++i_;
+      return out;
+    }
+    while (true) {
+      ws();
+      if (peek() == '"') {
+        out.push_back(string());
+      } else {
+        skip_value(1);
+        strings = false;
+      }
+      ws();
+      if (peek() == ',') {
+        ++i_;
+        continue;
+      }
+      expect(']');
+      break;
+    }
+    if (!strings) return std::nullopt;
+    return out;
+  }
   void skip_value(int depth) {
     if (depth > 64) fail("nested too deeply");
     ws();
@@ -325,6 +361,7 @@ class SummaryReader {
   std::size_t i_ = 0;
   std::map<std::string, std::optional<double>> numbers_;
   std::map<std::string, std::string> strings_;
+  std::map<std::string, std::vector<std::string>> string_lists_;
 };
 
 // ---------------------------------------------------------------------------
@@ -356,6 +393,16 @@ std::string dq(const std::string& s) {
     out += c;
   }
   return out + "\"";
+}
+
+/// Text shown literally in a dq() string: enhanced text's control characters escaped.
+std::string literal_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::strchr("^_@&~{}", c) != nullptr) out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 std::string num(double v, int precision = 10) {
@@ -390,6 +437,13 @@ const char* const kBodies[4] = {"foot", "leg", "thigh", "trunk"};
 struct Event {
   std::string name;
   double t;
+};
+
+/// What summary.json says about a run, for the figures.
+struct RunInfo {
+  std::string title;
+  std::vector<Event> events;
+  std::vector<std::string> pair_names;  ///< in the order of u_pitch_1..P; may be empty
 };
 
 struct KeyFrame {
@@ -510,11 +564,11 @@ struct Points {
 
 class ScriptBuilder {
  public:
-  ScriptBuilder(const Trajectory& tr, std::vector<Event> events, std::string run_title,
-                fs::path work, fs::path out)
+  ScriptBuilder(const Trajectory& tr, RunInfo info, fs::path work, fs::path out)
       : tr_(tr),
-        events_(std::move(events)),
-        title_(std::move(run_title)),
+        events_(std::move(info.events)),
+        title_(std::move(info.title)),
+        pair_names_(std::move(info.pair_names)),
         work_(std::move(work)),
         out_(std::move(out)),
         t_(tr.get("t")) {
@@ -732,17 +786,23 @@ class ScriptBuilder {
   }
 
   void joint_torques() {
-    begin("joint_torques.png", 1000, 860);
-    multiplot(2, 1, "Torques — " + title_, 0.86);
+    begin("joint_torques.png", 1100, 860);
+    multiplot(2, 1, "Torques — " + title_, 0.72);
     time_axis();
-    panel("Joint torques (pitch)", "torque (N m)",
-          {{"joint_torque_toes", "toes"},
-           {"joint_torque_ankle", "ankle"},
-           {"joint_torque_knee", "knee"},
-           {"joint_torque_hip", "hip"}});
+    // What a positive torque does (README, Conventions).
+    panel("Joint torques (pitch), u = E_4^{-1} N", "torque (N m)",
+          {{"joint_torque_toes", "toes (+: heel up)"},
+           {"joint_torque_ankle", "ankle (+: dorsiflexes)"},
+           {"joint_torque_knee", "knee (+: extends)"},
+           {"joint_torque_hip", "hip (+: flexes)"}});
     std::vector<std::pair<std::string, std::string>> pairs;
-    for (int k = 1; k <= pairs_; ++k)
-      pairs.emplace_back("u_pitch_" + std::to_string(k), "pair " + std::to_string(k));
+    for (int k = 1; k <= pairs_; ++k) {
+      const auto name = static_cast<std::size_t>(k - 1) < pair_names_.size()
+                            ? literal_text(pair_names_[static_cast<std::size_t>(k - 1)])
+                            : std::string();
+      pairs.emplace_back("u_pitch_" + std::to_string(k),
+                         std::to_string(k) + (name.empty() ? "" : " " + name));
+    }
     if (pairs.empty()) {
       s_ << "set title 'Muscle pair torques (none in this run)'\nunset key\nplot 1/0 notitle\n";
     } else {
@@ -1021,6 +1081,7 @@ class ScriptBuilder {
   const Trajectory& tr_;
   std::vector<Event> events_;
   std::string title_;
+  std::vector<std::string> pair_names_;
   fs::path work_, out_;
   const std::vector<double>& t_;
   double tmax_ = 1;
@@ -1031,31 +1092,35 @@ class ScriptBuilder {
   std::vector<std::string> files_;
 };
 
-/// Event times from summary.json, or from the phase column without one.
-std::vector<Event> read_events(const fs::path& dir, const Trajectory& tr, std::string& title) {
-  std::vector<Event> events;
+/// The title, event times and pair names from summary.json; without one, the directory's name
+/// and the events of the phase column.
+RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
+  RunInfo info;
   const fs::path summary = dir / "summary.json";
   std::error_code ec;
   if (fs::exists(summary, ec)) {
     const SummaryReader s(read_text_file(summary), summary.string());
-    if (const auto t = s.number("energise_time")) events.push_back({"energise", *t});
-    if (const auto t = s.number("pulse_end_time")) events.push_back({"pulse end", *t});
-    if (const auto t = s.number("liftoff_time")) events.push_back({"lift-off", *t});
-    if (const auto t = s.number("apex_time")) events.push_back({"apex", *t});
+    if (const auto t = s.number("energise_time")) info.events.push_back({"energise", *t});
+    if (const auto t = s.number("pulse_end_time")) info.events.push_back({"pulse end", *t});
+    if (const auto t = s.number("liftoff_time")) info.events.push_back({"lift-off", *t});
+    if (const auto t = s.number("apex_time")) info.events.push_back({"apex", *t});
     const std::string name = s.text("scenario");
     const std::string status = s.text("status");
-    title = (name.empty() ? dir.filename().string() : name) +
-            (status.empty() ? "" : " (" + status + ")");
-    return events;
+    info.title = (name.empty() ? dir.filename().string() : name) +
+                 (status.empty() ? "" : " (" + status + ")");
+    info.pair_names = s.texts("pair_names");
+    return info;
   }
-  title = dir.filename().string();
+  info.title = dir.filename().string();
   const std::vector<std::string>& phase = tr.phase();
   const std::vector<double>& t = tr.get("t");
   for (std::size_t r = 1; r < phase.size(); ++r) {
-    if (phase[r] != phase[r - 1] && phase[r] == "liftoff") events.push_back({"energise", t[r]});
-    if (phase[r] != phase[r - 1] && phase[r] == "airborne") events.push_back({"lift-off", t[r]});
+    if (phase[r] != phase[r - 1] && phase[r] == "liftoff")
+      info.events.push_back({"energise", t[r]});
+    if (phase[r] != phase[r - 1] && phase[r] == "airborne")
+      info.events.push_back({"lift-off", t[r]});
   }
-  return events;
+  return info;
 }
 
 void check_outputs(const fs::path& dir, const std::vector<std::string>& files) {
@@ -1082,8 +1147,7 @@ std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions&
                     "' does not exist (write it with `saltus run ... --out DIR`)");
   }
   const Trajectory tr(csv);
-  std::string title;
-  const std::vector<Event> events = read_events(run_dir, tr, title);
+  RunInfo info = read_run_info(run_dir, tr);
 
   const std::string tag = std::to_string(::getpid());
   const fs::path work = fs::temp_directory_path() /
@@ -1099,7 +1163,7 @@ std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions&
   if (ec) throw PlotError("cannot create '" + staging.string() + "': " + ec.message());
   TreeGuard staging_guard(staging);
 
-  ScriptBuilder builder(tr, events, title, work, staging);
+  ScriptBuilder builder(tr, std::move(info), work, staging);
   const std::vector<std::string> files = builder.build();
   run_gnuplot(gnuplot, work / "figures.gp", work);
   check_outputs(staging, files);

@@ -600,3 +600,14 @@ TEST_F(OutputDir, UnwritableDirectoryThrows) {
   EXPECT_THROW(write_run_outputs(dir / "sub", make_result(), make_scenario()), OutputError);
   EXPECT_TRUE(entries(dir).empty());
 }
+
+// The pairs' names, for the figures' legends: one per pair, in E's column order.
+TEST(SummaryJson, PairNames) {
+  Scenario sc = make_scenario();
+  EXPECT_NE(json_of(make_result(), sc)
+                .find("\"pair_names\": [\"toes\", \"ankle\", \"knee\", \"hip\", \"gastrocnemius\", "
+                      "\"rectus_femoris_hamstrings\"],"),
+            std::string::npos);
+  sc.control.muscles.names[1] = "a \"quoted\" name";
+  EXPECT_NE(json_of(make_result(), sc).find(", \"a \\\"quoted\\\" name\", "), std::string::npos);
+}

@@ -453,4 +453,19 @@ TEST_F(PlotTest, PulseEdgesAreMarked) {
             std::string::npos);
 }
 
+TEST_F(PlotTest, PairLegendsUseThePairNames) {
+  const fs::path dir = copy_run("pairs");
+  render_figures(dir, capturing_gnuplot(dir));
+  std::string gp = script_of(dir, "joint_torques.png");
+  EXPECT_NE(gp.find("title \"5 gastrocnemius\""), std::string::npos) << gp;
+  // Enhanced text would make the underscores subscripts.
+  EXPECT_NE(gp.find("title \"6 rectus\\\\_femoris\\\\_hamstrings\""), std::string::npos) << gp;
+
+  // A summary without the names: the pairs' numbers.
+  write_bytes(dir / kSummaryFileName, "{\"status\": \"end\", \"energise_time\": 0.14}\n");
+  render_figures(dir, capturing_gnuplot(dir));
+  gp = script_of(dir, "joint_torques.png");
+  EXPECT_NE(gp.find("title \"5\""), std::string::npos) << gp;
+}
+
 }  // namespace

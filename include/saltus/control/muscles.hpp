@@ -46,8 +46,18 @@ struct MusclesTpl {
 
 using Muscles = MusclesTpl<4>;
 
-/// The paper's six pairs per axis: toes, ankle, knee, hip, foot-thigh (gastrocnemius-like),
-/// leg-trunk (rectus femoris / hamstrings); gains [50 250 150 150 150 150] N m/rad on every axis.
+/// The paper's six pairs per axis, gains [50 250 150 150 150 150] N m/rad on every axis. Four
+/// single-joint pairs: toes (ground-foot), ankle (foot-leg), knee (leg-thigh), hip
+/// (thigh-trunk); and two two-joint pairs: gastrocnemius (foot-thigh, across ankle and knee) and
+/// rectus_femoris_hamstrings (leg-trunk, across knee and hip).
+///
+/// Signs (pitch; relative angles ankle = pitch_leg - pitch_foot, knee = pitch_thigh - pitch_leg,
+/// hip = pitch_trunk - pitch_thigh): the single-joint pair k's torque u_k is the torque conjugate
+/// to its joint's angle (E_4 = D' for q = D pitch), so u > 0 turns the foot's ankle end up about
+/// the toe (heel up) at the toes, dorsiflexes the ankle, extends the knee and flexes the hip.
+/// Column 5 = -(ankle + knee): u_5 > 0 plantar-flexes the ankle and flexes the knee, as the
+/// gastrocnemius does. Column 6 = knee + hip: u_6 > 0 extends the knee and flexes the hip (rectus
+/// femoris), u_6 < 0 flexes the knee and extends the hip (hamstrings).
 inline Muscles paper_muscles() {
   Muscles m;
   Muscles::MomentArms E(4, 6);
@@ -61,7 +71,8 @@ inline Muscles paper_muscles() {
     m.E[a] = E;
     m.gain[a] = g;
   }
-  const char* names[6] = {"toes", "ankle", "knee", "hip", "foot_thigh", "leg_trunk"};
+  const char* names[6] = {"toes", "ankle",         "knee",
+                          "hip",  "gastrocnemius", "rectus_femoris_hamstrings"};
   for (int k = 0; k < 6; ++k) m.names[k] = names[k];
   return m;
 }
