@@ -58,6 +58,11 @@ class Sink {
     add(Diagnostic::Severity::warning, p, std::move(key), std::move(message));
   }
   int errors() const { return errors_; }
+  /// The unit of the number at `key`: recorded when units were asked for (scenario_units()).
+  void unit(const std::string& key, const std::string& unit) {
+    if (units_) (*units_)[key] = unit.substr(0, unit.find(" ("));
+  }
+  void record_units(std::map<std::string, std::string>* units) { units_ = units; }
   /// The diagnostics in file order (file-level ones first).
   std::vector<Diagnostic> take() {
     std::stable_sort(diags_.begin(), diags_.end(), [](const Diagnostic& a, const Diagnostic& b) {
@@ -84,6 +89,7 @@ class Sink {
   std::string file_;
   std::vector<Diagnostic> diags_;
   int errors_ = 0;
+  std::map<std::string, std::string>* units_ = nullptr;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -433,6 +439,7 @@ class Reader {
   }
 
   bool number(const Field& f, const Range& r, const std::string& unit, double& out) {
+    sink_.unit(f.path, unit);
     double v = 0;
     switch (parse_number(f.node, v)) {
       case NumStatus::not_a_number:
@@ -1085,6 +1092,14 @@ std::vector<Diagnostic> check_scenario(const std::string& text, const std::strin
                                        Scenario* out) {
   Sink sink(filename);
   return check_text(text, sink, out);
+}
+
+std::map<std::string, std::string> scenario_units(const std::string& text) {
+  std::map<std::string, std::string> units;
+  Sink sink("");
+  sink.record_units(&units);
+  check_text(text, sink, nullptr);
+  return units;
 }
 
 std::vector<Diagnostic> check_scenario_file(const std::filesystem::path& file, Scenario* out) {

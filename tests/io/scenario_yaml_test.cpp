@@ -657,3 +657,21 @@ TEST(ScenarioYaml, CheckNeverThrowsAndLeavesOutAloneOnError) {
 }
 
 }  // namespace
+
+// The units of the numbers a scenario gives, by their diagnostics' keys (the sweep's axis labels).
+TEST(ScenarioUnits, ByDottedKey) {
+  const auto units = saltus::scenario_units(
+      "squat: {duration: 0.1}\n"
+      "energise: {type: pulse, torques: [1, 2, 3, 4], width: 0.05}\n"
+      "control: {gain_scale_squat: 1.0}\n"
+      "bodies: [{mass: 2}, {}, {}, {}]\n");
+  EXPECT_EQ(units.at("squat.duration"), "s");
+  EXPECT_EQ(units.at("energise.torques.2"), "N m");
+  EXPECT_EQ(units.at("energise.width"), "s");
+  EXPECT_EQ(units.at("control.gain_scale_squat"), "");
+  EXPECT_EQ(units.at("bodies.0.mass"), "kg");
+  EXPECT_EQ(units.count("stop.time"), 0u);
+  EXPECT_EQ(saltus::scenario_units("energise: {type: impulse, torques: [1, 2, 3, 4]}\n")
+                .at("energise.torques.0"),
+            "N m s");
+}

@@ -50,6 +50,7 @@
 /// a mapping, collections nested at most 16 levels deep.
 
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -93,6 +94,11 @@ class ScenarioError : public std::runtime_error {
 /// error and `out` is not null, stores the Scenario in *out (otherwise *out is left untouched).
 std::vector<Diagnostic> check_scenario(const std::string& text, const std::string& filename,
                                        Scenario* out = nullptr);
+
+/// The unit of every number the scenario text gives, by the dotted key of check_scenario()'s
+/// diagnostics ("squat.duration" -> "s", "energise.pitch_rates.0" -> "rad/s"); "" for a number
+/// without a unit (a gain scale, a tolerance). Keys the text does not give are absent.
+std::map<std::string, std::string> scenario_units(const std::string& text);
 
 /// check_scenario() for a file: a missing or unreadable file is an error "cannot open", a file
 /// larger than 1 MiB an error without being read.
