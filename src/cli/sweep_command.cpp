@@ -7,91 +7,64 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "saltus/io/plot.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/jump/sweep.hpp"
 
 namespace saltus::cli {
 namespace {
 
-bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-std::string gp_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+std::string read_text(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
 }
 
-/// DIR/foot_rise.png: foot rise over the two keys (x: second axis, y: first axis).
-bool write_heat_map(const std::filesystem::path& dir, const SweepResult& r,
-                    const std::vector<SweepAxis>& axes) {
-  if (!gnuplot_available()) {
-    std::fprintf(stderr,
-                 "saltus sweep: gnuplot not found, %s not drawn "
-                 "(install it with `apt-get install gnuplot-nox`)\n",
-                 (dir / "foot_rise.png").c_str());
+/// DIR/METRIC.png: the metric against the key, or a heat map over the two keys. The keys' units
+/// are those of the scenario's values at grid point 0. A figure that cannot be drawn is a
+/// message, not a failure of the sweep.
+bool write_sweep_figure(const std::filesystem::path& dir, const std::string& file,
+                        const std::vector<SweepAxis>& axes, const SweepMetric& metric) {
+  SweepFigure f;
+  f.csv = dir / "sweep.csv";
+  f.metric = metric.name;
+  f.metric_unit = metric.unit;
+  f.png = dir / (f.metric + ".png");
+  std::map<std::string, std::string> units;
+  try {
+    units = scenario_units(sweep_point_yaml(read_text(file), axes, 0));
+  } catch (const SweepError&) {  // the run has set these keys already: not expected
+  }
+  for (const SweepAxis& a : axes) {
+    f.keys.push_back(a.key);
+    const auto it = units.find(a.key);
+    f.key_units.push_back(it == units.end() ? "" : it->second);
+  }
+  try {
+    render_sweep_figure(f);
+  } catch (const PlotError& e) {
+    std::fprintf(stderr, "saltus sweep: %s; %s not drawn\n", e.what(), f.png.c_str());
     return false;
   }
-  const auto pid = std::to_string(::getpid());
-  const auto data = dir / ("foot_rise.dat.tmp-" + pid);
-  const auto script = dir / ("foot_rise.gp.tmp-" + pid);
-  const auto png_tmp = dir / ("foot_rise.png.tmp-" + pid);
-  const auto png = dir / "foot_rise.png";
-  {
-    std::ofstream d(data);
-    const std::size_t n2 = static_cast<std::size_t>(axes[1].count);
-    for (std::size_t k = 0; k < r.rows.size(); ++k) {
-      const auto& row = r.rows[k];
-      const bool ok = row.status != "invalid" && row.status != "error";
-      d << row.values[1] << ' ' << row.values[0] << ' ';
-      if (ok)
-        d << row.foot_rise;
-      else
-        d << "NaN";
-      d << '\n';
-      if ((k + 1) % n2 == 0) d << '\n';
-    }
-  }
-  {
-    std::ofstream g(script);
-    g << "set terminal pngcairo noenhanced size 900,700\n"
-      << "set output " << gp_quote(png_tmp.string()) << "\n"
-      << "set title 'foot rise (m)'\n"
-      << "set xlabel " << gp_quote(axes[1].key) << "\n"
-      << "set ylabel " << gp_quote(axes[0].key) << "\n"
-      << "set cblabel 'foot rise (m)'\n"
-      << "set view map\nset palette rgbformulae 33,13,10\n"
-      << "set datafile missing 'NaN'\n"
-      << "set autoscale fix\n";
-    if (axes[0].count > 1 && axes[1].count > 1)
-      g << "plot " << gp_quote(data.string()) << " using 1:2:3 with image notitle\n";
-    else
-      g << "set pm3d map\nsplot " << gp_quote(data.string()) << " using 1:2:3 with pm3d notitle\n";
-  }
-  const std::string cmd = "gnuplot " + gp_quote(script.string()) + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::error_code ec;
-  std::filesystem::remove(data, ec);
-  std::filesystem::remove(script, ec);
-  if (rc != 0 || !std::filesystem::exists(png_tmp) ||
-      std::filesystem::file_size(png_tmp, ec) == 0) {
-    std::filesystem::remove(png_tmp, ec);
-    std::fprintf(stderr, "saltus sweep: gnuplot failed, %s not drawn\n", png.c_str());
-    return false;
-  }
-  std::filesystem::rename(png_tmp, png, ec);
-  if (ec) {
-    std::filesystem::remove(png_tmp, ec);
-    return false;
-  }
+  std::printf("wrote %s\n", f.png.c_str());
   return true;
+}
+
+/// The metric called `name`; a usage error naming the metrics if there is none.
+const SweepMetric& metric_named(const std::string& name) {
+  if (const SweepMetric* m = find_sweep_metric(name)) return *m;
+  std::string names;
+  for (const SweepMetric& m : sweep_metrics())
+    names += std::string(names.empty() ? "" : ", ") + m.name;
+  throw UsageError("--metric '" + name + "' is not a numeric column of sweep.csv (" + names + ")");
 }
 
 }  // namespace
@@ -100,6 +73,7 @@ int sweep_command(const std::vector<std::string>& args) {
   std::string file, out;
   std::vector<SweepAxis> axes;
   int threads = 0;
+  const SweepMetric* metric = find_sweep_metric("foot_rise");
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--vary") {
@@ -112,6 +86,9 @@ int sweep_command(const std::vector<std::string>& args) {
     } else if (a == "--out") {
       if (i + 1 >= args.size()) throw UsageError("--out needs a directory");
       out = args[++i];
+    } else if (a == "--metric") {
+      if (i + 1 >= args.size()) throw UsageError("--metric needs a column name of sweep.csv");
+      metric = &metric_named(args[++i]);
     } else if (a == "--threads") {
       if (i + 1 >= args.size()) throw UsageError("--threads needs a number");
       const std::string& v = args[++i];
@@ -187,8 +164,7 @@ int sweep_command(const std::vector<std::string>& args) {
   }
   std::printf("wrote %s: %zu points (%zu invalid, %zu failed)\n", csv.c_str(), result.rows.size(),
               invalid, failed);
-  if (axes.size() == 2 && write_heat_map(out, result, axes))
-    std::printf("wrote %s\n", (std::filesystem::path(out) / "foot_rise.png").c_str());
+  if (axes.size() <= 2) write_sweep_figure(out, file, axes, *metric);
   std::printf(
       "throughput: %.1f runs/s on %d thread%s (%.3f s setting, checking and running the "
       "points; %.3f s in all)\n",

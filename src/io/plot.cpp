@@ -1135,7 +1135,184 @@ void check_outputs(const fs::path& dir, const std::vector<std::string>& files) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Sweep figures
+// ---------------------------------------------------------------------------
+
+/// The viridis palette, sampled at 0, 0.1, ..., 1.
+constexpr const char* kViridis =
+    "set palette defined (0 '#440154', 1 '#482475', 2 '#414487', 3 '#355f8d', 4 '#2a788e', "
+    "5 '#21918c', 6 '#22a884', 7 '#44bf70', 8 '#7ad151', 9 '#bddf26', 10 '#fde725')\n";
+
+/// An RFC 4180 CSV file as rows of cells (quoted cells unquoted; a quoted cell may hold commas,
+/// quotes and line breaks).
+std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
+  const std::string text = read_text_file(file);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = any = true;
+    } else if (c == ',') {
+      row.push_back(std::move(cell));
+      cell.clear();
+      any = true;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      if (any || !cell.empty()) row.push_back(std::move(cell));
+      if (!row.empty()) rows.push_back(std::move(row));
+      row.clear();
+      cell.clear();
+      any = false;
+    } else {
+      cell += c;
+      any = true;
+    }
+  }
+  if (quoted) throw PlotError(file.string() + ": unterminated quoted cell");
+  if (any || !cell.empty()) row.push_back(std::move(cell));
+  if (!row.empty()) rows.push_back(std::move(row));
+  return rows;
+}
+
+/// The cell as a finite number, or NaN (empty, text, non-finite).
+double cell_number(const std::string& cell) {
+  double v = 0;
+  const char* first = cell.data();
+  const char* last = cell.data() + cell.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, v);
+  return (first != last && r.ec == std::errc() && r.ptr == last && std::isfinite(v)) ? v
+                                                                                     : std::nan("");
+}
+
+/// "name (unit)", or the name alone.
+std::string with_unit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " (" + unit + ")";
+}
+
+/// The columns of the figure's keys then its metric, as numbers (NaN where a cell is empty).
+std::vector<std::vector<double>> sweep_columns(const SweepFigure& f) {
+  const auto rows = read_csv(f.csv);
+  if (rows.empty()) throw PlotError(f.csv.string() + ": empty file (no header)");
+  std::vector<std::string> names = f.keys;
+  names.push_back(f.metric);
+  std::vector<std::vector<double>> cols;
+  for (const std::string& name : names) {
+    const auto at = std::find(rows[0].begin(), rows[0].end(), name);
+    if (at == rows[0].end()) throw PlotError(f.csv.string() + ": no column '" + name + "'");
+    const auto k = static_cast<std::size_t>(at - rows[0].begin());
+    std::vector<double> col;
+    for (std::size_t r = 1; r < rows.size(); ++r)
+      col.push_back(k < rows[r].size() ? cell_number(rows[r][k]) : std::nan(""));
+    cols.push_back(std::move(col));
+  }
+  return cols;
+}
+
+/// The data file and the script of a sweep figure, writing `output`.
+void sweep_script(const SweepFigure& f, const std::vector<std::vector<double>>& cols,
+                  const fs::path& data, const fs::path& script, const fs::path& output) {
+  std::ostringstream d;
+  d.imbue(std::locale::classic());
+  d << std::setprecision(10);
+  const std::size_t n = cols[0].size();
+  for (std::size_t r = 0; r < n; ++r) {
+    // Two keys: x is the second key, y the first; a blank line after each value of the first.
+    if (f.keys.size() == 2) {
+      if (r > 0 && cols[0][r] != cols[0][r - 1]) d << '\n';
+      d << cols[1][r] << ' ' << cols[0][r] << ' ' << cols[2][r] << '\n';
+    } else {
+      d << cols[0][r] << ' ' << cols[1][r] << '\n';
+    }
+  }
+  write_string_file(data, d.str());
+
+  const std::string metric = with_unit(f.metric, f.metric_unit);
+  std::ostringstream g;
+  g << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\n"
+    << "set output " << gq(output) << "\n"
+    << "set grid lc rgb '#dddddd'\n";
+  if (f.keys.size() == 1) {
+    g << "set title " << gq(metric + " against " + f.keys[0]) << "\n"
+      << "set xlabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set ylabel " << gq(metric) << "\n"
+      << "plot " << gq(data) << " using 1:2 with linespoints lw 1.5 pt 7 ps 0.8 lc rgb '"
+      << kColours[0] << "' notitle\n";
+  } else {
+    const bool grid = n > 1 && cols[0].front() != cols[0].back() && cols[1][0] != cols[1][1];
+    // Points without a value show the grey background.
+    const bool gaps =
+        std::any_of(cols[2].begin(), cols[2].end(), [](double v) { return std::isnan(v); });
+    g << "set title "
+      << gq(metric + " over " + f.keys[0] + " and " + f.keys[1] +
+            (gaps ? "  (grey: no value)" : ""))
+      << "\n"
+      << "set object 1 rect from graph 0, graph 0 to graph 1, graph 1 behind fc rgb '#c8c8c8' "
+         "fs solid noborder\n"
+      << "set xlabel " << gq(with_unit(f.keys[1], f.key_units[1])) << "\n"
+      << "set ylabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set cblabel " << gq(metric) << "\n"
+      << kViridis << "set autoscale fix\n";
+    // An image needs a grid of at least 2 x 2; a single row or column is a pm3d map.
+    if (grid)
+      g << "plot " << gq(data) << " using 1:2:3 with image notitle\n";
+    else
+      g << "set view map\nsplot " << gq(data) << " using 1:2:3 with pm3d notitle\n";
+  }
+  g << "set output\n";
+  write_string_file(script, g.str());
+}
+
 }  // namespace
+
+void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options) {
+  const fs::path gnuplot = find_gnuplot(options.gnuplot);
+  if (figure.keys.empty() || figure.keys.size() > 2 ||
+      figure.key_units.size() != figure.keys.size())
+    throw PlotError("a sweep figure needs one or two keys, each with its unit");
+  const std::vector<std::vector<double>> cols = sweep_columns(figure);
+
+  const std::string tag = std::to_string(::getpid());
+  const fs::path work = fs::temp_directory_path() /
+                        ("saltus-plot-" + tag + "-" + std::to_string(work_counter.fetch_add(1)));
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  fs::create_directories(work, ec);
+  if (ec) throw PlotError("cannot create '" + work.string() + "': " + ec.message());
+  TreeGuard work_guard(work);
+  fs::path tmp = figure.png;
+  tmp += ".tmp-" + tag;
+  sweep_script(figure, cols, work / "sweep.dat", work / "sweep.gp", tmp);
+  try {
+    run_gnuplot(gnuplot, work / "sweep.gp", work);
+    check_outputs(tmp.parent_path(), {tmp.filename().string()});
+  } catch (const PlotError&) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, figure.png, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw PlotError("cannot rename '" + tmp.string() + "' to '" + figure.png.string() +
+                    "': " + ec.message());
+  }
+}
 
 std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions& options) {
   const fs::path gnuplot = find_gnuplot(options.gnuplot);

@@ -376,12 +376,29 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   return result;
 }
 
+const std::vector<SweepMetric>& sweep_metrics() {
+  static const std::vector<SweepMetric> metrics = {{"liftoff_time", "s"},
+                                                   {"apex_time", "s"},
+                                                   {"foot_rise", "m"},
+                                                   {"com_apex", "m"},
+                                                   {"peak_contact_force_x", "N"},
+                                                   {"peak_contact_force_z", "N"}};
+  return metrics;
+}
+
+const SweepMetric* find_sweep_metric(const std::string& name) {
+  for (const SweepMetric& m : sweep_metrics())
+    if (name == m.name) return &m;
+  return nullptr;
+}
+
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result) {
   std::ostringstream os;
   for (const auto& k : result.keys)
     os << (k.find_first_of(",\"\r\n") == std::string::npos ? k : csv_quote(k)) << ',';
-  os << "status,liftoff_time,apex_time,foot_rise,com_apex,peak_contact_force_x,"
-        "peak_contact_force_z,message\n";
+  os << "status,";
+  for (const SweepMetric& m : sweep_metrics()) os << m.name << ',';
+  os << "message\n";
   auto opt = [](const std::optional<double>& v) { return v ? csv_number(*v) : std::string(); };
   for (const auto& r : result.rows) {
     for (double v : r.values) os << csv_number(v) << ',';

@@ -161,10 +161,13 @@ void scale_column(const fs::path& csv, const std::string& name, double factor) {
   transform_column(csv, name, [factor](double v, double) { return v * factor; });
 }
 
-/// Options whose gnuplot copies the script it is given to `dir`/figures.gp, then runs it.
+/// Options whose gnuplot copies the script it is given to `dir`/figures.gp and the script's
+/// directory (its data files) to `dir`/work, then runs it.
 PlotOptions capturing_gnuplot(const fs::path& dir) {
   const fs::path wrapper = dir / "gnuplot-wrapper.sh";
   std::ofstream(wrapper) << "#!/bin/sh\ncp \"$1\" '" << (dir / "figures.gp").string()
+                         << "' || exit 1\nrm -rf '" << (dir / "work").string()
+                         << "'\ncp -r \"$(dirname \"$1\")\" '" << (dir / "work").string()
                          << "' || exit 1\nexec '" << gnuplot_path().string() << "' \"$1\"\n";
   fs::permissions(wrapper, fs::perms::owner_all);
   PlotOptions options;
@@ -466,6 +469,68 @@ TEST_F(PlotTest, PairLegendsUseThePairNames) {
   render_figures(dir, capturing_gnuplot(dir));
   gp = script_of(dir, "joint_torques.png");
   EXPECT_NE(gp.find("title \"5\""), std::string::npos) << gp;
+}
+
+// A sweep's CSV as write_sweep_csv() writes it, with a point whose cells are empty (invalid) and
+// a quoted message holding a comma, a quote and a line break.
+const char* const kSweepCsv =
+    "energise.pitch_rates.0,squat.duration,status,foot_rise,apex_time,message\n"
+    "2,0.1,apex,0.29,0.55,\"\"\n"
+    "2,0.2,apex,0.30,0.56,\"\"\n"
+    "2.5,0.1,invalid,,,\"bad, \"\"very\"\"\nbad\"\n"
+    "2.5,0.2,apex,0.32,0.57,\"\"\n"
+    "3,0.1,apex,0.33,0.58,\"\"\n"
+    "3,0.2,apex,0.34,0.59,\"\"\n";
+
+TEST_F(PlotTest, SweepHeatMapSkipsEmptyCells) {
+  const fs::path dir = fresh_dir("sweep2");
+  write_bytes(dir / "sweep.csv", kSweepCsv);
+  SweepFigure f;
+  f.csv = dir / "sweep.csv";
+  f.keys = {"energise.pitch_rates.0", "squat.duration"};
+  f.key_units = {"rad/s", "s"};
+  f.metric = "foot_rise";
+  f.metric_unit = "m";
+  f.png = dir / "foot_rise.png";
+  render_sweep_figure(f, capturing_gnuplot(dir));
+  expect_valid_figure(f.png);
+  // x: the second key, y: the first; the invalid point is not a number; rows per first key.
+  EXPECT_EQ(read_bytes(dir / "work" / "sweep.dat"),
+            "0.1 2 0.29\n0.2 2 0.3\n\n0.1 2.5 nan\n0.2 2.5 0.32\n\n0.1 3 0.33\n0.2 3 0.34\n");
+  const std::string gp = read_bytes(dir / "figures.gp");
+  EXPECT_NE(gp.find("set xlabel 'squat.duration (s)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel 'energise.pitch_rates.0 (rad/s)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set cblabel 'foot_rise (m)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'#440154'"), std::string::npos) << "viridis";
+  // No temporaries are left beside the figure.
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(PlotTest, SweepLinePlotOfOneKey) {
+  const fs::path dir = fresh_dir("sweep1");
+  write_bytes(dir / "sweep.csv", kSweepCsv);  // the second key's column is simply not used
+  SweepFigure f;
+  f.csv = dir / "sweep.csv";
+  f.keys = {"energise.pitch_rates.0"};
+  f.key_units = {"rad/s"};
+  f.metric = "apex_time";
+  f.metric_unit = "s";
+  f.png = dir / "apex_time.png";
+  render_sweep_figure(f, capturing_gnuplot(dir));
+  expect_valid_figure(f.png);
+  EXPECT_EQ(read_bytes(dir / "work" / "sweep.dat"),
+            "2 0.55\n2 0.56\n2.5 nan\n2.5 0.57\n3 0.58\n3 0.59\n");
+  const std::string gp = read_bytes(dir / "figures.gp");
+  EXPECT_NE(gp.find("set xlabel 'energise.pitch_rates.0 (rad/s)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel 'apex_time (s)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("with linespoints"), std::string::npos) << gp;
+
+  // A column that is not there is an error, and nothing is written.
+  f.metric = "no_such_column";
+  f.png = dir / "no_such_column.png";
+  EXPECT_THROW(render_sweep_figure(f), PlotError);
+  EXPECT_FALSE(fs::exists(f.png));
 }
 
 }  // namespace

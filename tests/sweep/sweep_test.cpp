@@ -266,3 +266,61 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   EXPECT_FALSE(fs::exists(out2));
   fs::remove_all(dir);
 }
+
+namespace {
+
+/// Runs `saltus sweep FILE ARGS --out OUT` quietly; returns its exit status.
+int run_sweep_cli(const fs::path& file, const std::string& args, const fs::path& out) {
+  const std::string cmd = std::string("'") + SALTUS_CLI + "' sweep '" + file.string() + "' " +
+                          args + " --out '" + out.string() + "' --threads 2 >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+bool is_png(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::string head(8, '\0');
+  in.read(head.data(), 8);
+  return in && head == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+}  // namespace
+
+TEST(SweepCsv, HeaderIsTheKeysStatusMetricsAndMessage) {
+  const auto dir = temp_dir("header");
+  saltus::SweepResult r;
+  r.keys = {"squat.duration"};
+  write_sweep_csv(dir / "sweep.csv", r);
+  std::string expected = "squat.duration,status,";
+  for (const auto& m : saltus::sweep_metrics()) expected += std::string(m.name) + ",";
+  EXPECT_EQ(lines_of(dir / "sweep.csv").at(0), expected + "message");
+  EXPECT_NE(saltus::find_sweep_metric("foot_rise"), nullptr);
+  EXPECT_EQ(saltus::find_sweep_metric("status"), nullptr);
+  EXPECT_EQ(saltus::find_sweep_metric("message"), nullptr);
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, OneKeyGetsALinePlot) {
+  const auto dir = temp_dir("line");
+  const auto file = fast_scenario(dir);
+  ASSERT_EQ(run_sweep_cli(file, "--vary energise.pitch_rates.0=2.0:3.0:3", dir / "out"), 0);
+  EXPECT_TRUE(is_png(dir / "out" / "foot_rise.png"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCli, MetricNamesTheFigure) {
+  const auto dir = temp_dir("metric");
+  const auto file = fast_scenario(dir);
+  const std::string vary =
+      "--vary energise.pitch_rates.0=2.0:3.0:2 --vary squat.duration=0.1:0.14:2";
+  ASSERT_EQ(run_sweep_cli(file, vary + " --metric apex_time", dir / "out"), 0);
+  EXPECT_TRUE(is_png(dir / "out" / "apex_time.png"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "foot_rise.png"));
+  // Not a numeric column, or no column at all: a usage error before anything runs.
+  for (const char* bad : {"status", "message", "squat.duration", "no_such_metric"}) {
+    EXPECT_EQ(run_sweep_cli(file, vary + " --metric " + bad, dir / bad), 2) << bad;
+    EXPECT_FALSE(fs::exists(dir / bad)) << bad;
+  }
+  EXPECT_EQ(run_sweep_cli(file, vary + " --metric", dir / "none"), 2);
+  fs::remove_all(dir);
+}

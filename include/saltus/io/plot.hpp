@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace saltus {
@@ -47,5 +48,23 @@ inline constexpr const char* kFiguresDirName = "figures";
 /// run_dir/figures stays untouched; the run's data files are never modified.
 std::vector<std::filesystem::path> render_figures(const std::filesystem::path& run_dir,
                                                   const PlotOptions& options = {});
+
+/// A figure of a sweep over one or two keys, drawn from its sweep.csv (write_sweep_csv()).
+struct SweepFigure {
+  std::filesystem::path csv;           ///< sweep.csv
+  std::vector<std::string> keys;       ///< the varied keys: 1 (a line plot) or 2 (a heat map)
+  std::vector<std::string> key_units;  ///< per key; "" for none
+  std::string metric;                  ///< a numeric column of the CSV
+  std::string metric_unit;             ///< "" for none
+  std::filesystem::path png;           ///< the figure to write
+};
+
+/// Renders figure.png: for one key the metric against it (a line with points), for two a heat
+/// map of the metric (x: the second key, y: the first) in the viridis palette. The axes say
+/// their units. A cell that is empty or not a number (a point without the metric: invalid,
+/// failed) is left out: a gap in the line, a blank cell in the map. Throws PlotError if gnuplot
+/// is missing or fails, the CSV cannot be read or lacks a column, or there are not 1 or 2 keys.
+/// Atomic: a temporary next to figure.png, then renamed.
+void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options = {});
 
 }  // namespace saltus

@@ -84,10 +84,23 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
                       int threads = 0,
                       std::function<void(std::size_t done, std::size_t total)> progress = {});
 
-/// Writes the rows as CSV: the varied keys, status, liftoff_time, apex_time, foot_rise,
-/// com_apex, peak_contact_force_x, peak_contact_force_z, message (RFC 4180 quoted). Numbers with
-/// 10 significant digits; absent times are empty. Atomic: a temporary next to `path`, then
-/// rename. Throws std::runtime_error on an I/O error (the temporary is removed).
+/// A numeric column of sweep.csv.
+struct SweepMetric {
+  const char* name;
+  const char* unit;  ///< "" for a number without unit
+};
+
+/// The numeric columns of sweep.csv after the varied keys and status, in order: the one list of
+/// them, which the CSV's header and `saltus sweep --metric` read.
+const std::vector<SweepMetric>& sweep_metrics();
+
+/// The metric called `name`, or nullptr.
+const SweepMetric* find_sweep_metric(const std::string& name);
+
+/// Writes the rows as CSV: the varied keys, status, the sweep_metrics() (liftoff_time,
+/// apex_time, foot_rise, com_apex, peak_contact_force_x, peak_contact_force_z), message (RFC 4180
+/// quoted). Numbers with 10 significant digits; absent times are empty. Atomic: a temporary next to
+/// `path`, then rename. Throws std::runtime_error on an I/O error (the temporary is removed).
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result);
 
 }  // namespace saltus
