@@ -636,14 +636,15 @@ class ScriptBuilder {
          << ", graph 1 fc rgb '#f2e8d5' fs solid 1.0 noborder behind\n";
     }
     // Names of events closer than 7% of the axis to the previous one go to the right of its
-    // line, below the frame's top, so that they do not overlap.
+    // line, below the frame's top, on an opaque box, so that they do not overlap.
+    s_ << "set style textbox opaque noborder\n";
     double previous = -1e300;
     for (const Event& e : events_) {
       const bool crowded = e.t - previous < 0.07 * tmax_;
       s_ << "set arrow from first " << num(e.t) << ", graph 0 to first " << num(e.t)
          << ", graph 1 nohead dt 2 lw 1 lc rgb '#555555' back\n"
          << "set label " << dq(e.name) << " at first " << num(e.t)
-         << (crowded ? ", graph 1 left offset character 0.4,-0.7"
+         << (crowded ? ", graph 1 left offset character 0.4,-0.7 boxed"
                      : ", graph 1 center offset character 0,0.6")
          << " font ',9' tc rgb '#444444' front\n";
       if (!crowded) previous = e.t;
