@@ -1287,6 +1287,9 @@ void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options) 
       figure.key_units.size() != figure.keys.size())
     throw PlotError("a sweep figure needs one or two keys, each with its unit");
   const std::vector<std::vector<double>> cols = sweep_columns(figure);
+  if (std::none_of(cols.back().begin(), cols.back().end(),
+                   [](double v) { return std::isfinite(v); }))
+    throw PlotError(figure.csv.string() + ": no point has a value of " + figure.metric);
 
   const std::string tag = std::to_string(::getpid());
   const fs::path work = fs::temp_directory_path() /

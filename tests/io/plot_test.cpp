@@ -526,7 +526,11 @@ TEST_F(PlotTest, SweepLinePlotOfOneKey) {
   EXPECT_NE(gp.find("set ylabel 'apex_time (s)'"), std::string::npos) << gp;
   EXPECT_NE(gp.find("with linespoints"), std::string::npos) << gp;
 
-  // A column that is not there is an error, and nothing is written.
+  // A column without a value is an error, as is one that is not there; nothing is written.
+  f.metric = "status";
+  f.png = dir / "status.png";
+  EXPECT_THROW(render_sweep_figure(f), PlotError);
+  EXPECT_FALSE(fs::exists(f.png));
   f.metric = "no_such_column";
   f.png = dir / "no_such_column.png";
   EXPECT_THROW(render_sweep_figure(f), PlotError);

@@ -62,8 +62,9 @@ struct SweepFigure {
 /// Renders figure.png: for one key the metric against it (a line with points), for two a heat
 /// map of the metric (x: the second key, y: the first) in the viridis palette. The axes say
 /// their units. A cell that is empty or not a number (a point without the metric: invalid,
-/// failed) is left out: a gap in the line, a blank cell in the map. Throws PlotError if gnuplot
-/// is missing or fails, the CSV cannot be read or lacks a column, or there are not 1 or 2 keys.
+/// failed) is left out: a gap in the line, a grey cell in the map. Throws PlotError if gnuplot
+/// is missing or fails, the CSV cannot be read or lacks a column, no point has the metric, or
+/// there are not 1 or 2 keys.
 /// Atomic: a temporary next to figure.png, then renamed.
 void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options = {});
 
