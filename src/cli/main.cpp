@@ -34,9 +34,11 @@ constexpr Command kCommands[] = {
     {"plot", "plot DIR", "render the figures of a run written by `saltus run`",
      saltus::cli::plot_command},
     {"sweep",
-     "sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]",
+     "sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]\n"
+     "       [--metric NAME]",
      "run a grid of scenarios (KEY a dotted YAML path, e.g. energise.pitch_rates.0);\n"
-     "write DIR/sweep.csv (and DIR/foot_rise.png for two keys)",
+     "write DIR/sweep.csv, and for one or two keys DIR/NAME.png, a line plot or a heat\n"
+     "map of that numeric column of sweep.csv (default foot_rise)",
      saltus::cli::sweep_command},
 };
 

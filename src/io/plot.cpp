@@ -23,6 +23,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <utility>
 
 extern char** environ;
@@ -190,6 +191,8 @@ class SummaryReader {
         numbers_[key] = std::nullopt;
       } else if (c == '-' || (c >= '0' && c <= '9')) {
         numbers_[key] = number();
+      } else if (c == '[') {
+        if (auto list = string_list()) string_lists_[key] = std::move(*list);
       } else {
         skip_value(0);
       }
@@ -211,6 +214,11 @@ class SummaryReader {
   std::string text(const std::string& key) const {
     const auto it = strings_.find(key);
     return it == strings_.end() ? std::string() : it->second;
+  }
+  /// The member's strings if it is an array of strings; empty otherwise.
+  std::vector<std::string> texts(const std::string& key) const {
+    const auto it = string_lists_.find(key);
+    return it == string_lists_.end() ? std::vector<std::string>() : it->second;
   }
 
  private:
@@ -278,6 +286,35 @@ class SummaryReader {
     i_ += static_cast<std::size_t>(r.ptr - first);
     return v;
   }
+  /// An array; its strings, or nullopt if an element is not a string.
+  std::optional<std::vector<std::string>> string_list() {
+    expect('[');
+    std::vector<std::string> out;
+    bool strings = true;
+    ws();
+    if (peek() == ']') {
+      ++i_;
+      return out;
+    }
+    while (true) {
+      ws();
+      if (peek() == '"') {
+        out.push_back(string());
+      } else {
+        skip_value(1);
+        strings = false;
+      }
+      ws();
+      if (peek() == ',') {
+        ++i_;
+        continue;
+      }
+      expect(']');
+      break;
+    }
+    if (!strings) return std::nullopt;
+    return out;
+  }
   void skip_value(int depth) {
     if (depth > 64) fail("nested too deeply");
     ws();
@@ -324,6 +361,7 @@ class SummaryReader {
   std::size_t i_ = 0;
   std::map<std::string, std::optional<double>> numbers_;
   std::map<std::string, std::string> strings_;
+  std::map<std::string, std::vector<std::string>> string_lists_;
 };
 
 // ---------------------------------------------------------------------------
@@ -357,6 +395,16 @@ std::string dq(const std::string& s) {
   return out + "\"";
 }
 
+/// Text shown literally in a dq() string: enhanced text's control characters escaped.
+std::string literal_text(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::strchr("^_@&~{}", c) != nullptr) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string num(double v, int precision = 10) {
   std::ostringstream s;
   s.imbue(std::locale::classic());
@@ -375,9 +423,27 @@ std::string fixed(double v, int decimals) {
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                 "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
+/// Relative rounding of the numbers in trajectory.csv (10 significant digits).
+constexpr double kCsvResolution = 1e-9;
+
+/// The GIF: each frame shows for kGifDelay hundredths of a second, and the frames are
+/// kGifFrameStep of simulated time apart (or more, see frame_step()): 4x slower than real time.
+constexpr int kGifDelay = 4;
+constexpr double kGifFrameStep = 0.01;
+
+/// The four bodies, foot to trunk.
+const char* const kBodies[4] = {"foot", "leg", "thigh", "trunk"};
+
 struct Event {
   std::string name;
   double t;
+};
+
+/// What summary.json says about a run, for the figures.
+struct RunInfo {
+  std::string title;
+  std::vector<Event> events;
+  std::vector<std::string> pair_names;  ///< in the order of u_pitch_1..P; may be empty
 };
 
 struct KeyFrame {
@@ -498,14 +564,16 @@ struct Points {
 
 class ScriptBuilder {
  public:
-  ScriptBuilder(const Trajectory& tr, std::vector<Event> events, std::string run_title,
-                fs::path work, fs::path out)
+  ScriptBuilder(const Trajectory& tr, RunInfo info, fs::path work, fs::path out)
       : tr_(tr),
-        events_(std::move(events)),
-        title_(std::move(run_title)),
+        events_(std::move(info.events)),
+        title_(std::move(info.title)),
+        pair_names_(std::move(info.pair_names)),
         work_(std::move(work)),
         out_(std::move(out)),
         t_(tr.get("t")) {
+    std::stable_sort(events_.begin(), events_.end(),
+                     [](const Event& a, const Event& b) { return a.t < b.t; });
     tmax_ = *std::max_element(t_.begin(), t_.end());
     if (!(tmax_ > 0)) tmax_ = 1;
   }
@@ -518,12 +586,14 @@ class ScriptBuilder {
     pitch("pitch_angles.png", "pitch_", "Pitch angles (relative to the vertical)",
           "pitch angle (rad)");
     pitch("pitch_rates.png", "pitch_rate_", "Pitch angular velocities", "pitch rate (rad/s)");
+    const bool spatial = out_of_plane();
+    if (spatial) roll_yaw();
     cog();
     energy();
     joint_torques();
     const Points pts = points();
     stick_strip(pts, false);
-    if (out_of_plane()) stick_strip(pts, true);
+    if (spatial) stick_strip(pts, true);
     animation(pts);
     write_string_file(work_ / "figures.gp", s_.str());
     return files_;
@@ -558,11 +628,26 @@ class ScriptBuilder {
     s_ << "set xrange [0:" << num(tmax_) << "]\n"
        << "set xlabel 't (s)'\n"
           "unset arrow\nunset label\n";
+    // A pulse's span is shaded; each event is a thin dashed line named above the frame.
+    s_ << "unset object\n";
+    const auto te = event("energise"), tp = event("pulse end");
+    if (te && tp && *tp > *te) {
+      s_ << "set object rect from first " << num(*te) << ", graph 0 to first " << num(*tp)
+         << ", graph 1 fc rgb '#f2e8d5' fs solid 1.0 noborder behind\n";
+    }
+    // Names of events closer than 7% of the axis to the previous one go to the right of its
+    // line, below the frame's top, on an opaque box, so that they do not overlap.
+    s_ << "set style textbox opaque noborder\n";
+    double previous = -1e300;
     for (const Event& e : events_) {
+      const bool crowded = e.t - previous < 0.07 * tmax_;
       s_ << "set arrow from first " << num(e.t) << ", graph 0 to first " << num(e.t)
          << ", graph 1 nohead dt 2 lw 1 lc rgb '#555555' back\n"
          << "set label " << dq(e.name) << " at first " << num(e.t)
-         << ", graph 1 center offset character 0,0.6 font ',9' tc rgb '#444444' front\n";
+         << (crowded ? ", graph 1 left offset character 0.4,-0.7 boxed"
+                     : ", graph 1 center offset character 0,0.6")
+         << " font ',9' tc rgb '#444444' front\n";
+      if (!crowded) previous = e.t;
     }
     s_ << "set title offset character 0,0.9\n";
   }
@@ -598,6 +683,12 @@ class ScriptBuilder {
     for (const char* j : {"toes", "ankle", "knee", "hip"}) {
       d_.add(std::string("joint_torque_") + j, tr_.get(std::string("joint_torque_") + j));
     }
+    for (const char* prefix : {"roll_", "yaw_"}) {
+      for (int i = 1; i <= 4; ++i) {
+        const std::string n = prefix + std::to_string(i);
+        if (tr_.has(n)) d_.add(n, tr_.get(n));
+      }
+    }
     while (tr_.has("u_pitch_" + std::to_string(pairs_ + 1))) {
       ++pairs_;
       d_.add("u_pitch_" + std::to_string(pairs_), tr_.get("u_pitch_" + std::to_string(pairs_)));
@@ -609,7 +700,8 @@ class ScriptBuilder {
     for (std::size_t r = 0; r < e.size(); ++r) {
       bal[r] = e[r] - w[r];
       drift[r] = bal[r] - (e[0] - w[0]);
-      max_drift_ = std::max(max_drift_, std::abs(drift[r]));
+      min_drift_ = std::min(min_drift_, drift[r]);
+      max_drift_ = std::max(max_drift_, drift[r]);
       energy_scale_ = std::max({energy_scale_, std::abs(e[r]), std::abs(w[r])});
     }
     d_.add("balance", bal);
@@ -628,15 +720,31 @@ class ScriptBuilder {
 
   void pitch(const std::string& file, const std::string& prefix, const std::string& what,
              const std::string& ylabel) {
-    static const char* const bodies[4] = {"foot", "leg", "thigh", "trunk"};
     begin(file, 1100, 800);
     multiplot(2, 2, what + " — " + title_);
     time_axis();
     for (int i = 0; i < 4; ++i) {
-      s_ << "set title " << dq(std::string(bodies[i]) + " (body " + std::to_string(i + 1) + ")")
+      s_ << "set title " << dq(std::string(kBodies[i]) + " (body " + std::to_string(i + 1) + ")")
          << "\nset ylabel " << dq(ylabel) << "\nunset key\nplot " << series() << ' '
          << using_t(prefix + std::to_string(i + 1)) << " with lines lw 1.5 lc rgb '" << kColours[i]
          << "' notitle\n";
+    }
+    end();
+  }
+
+  /// Roll and yaw of the four bodies (drawn only for a run with out-of-plane motion).
+  void roll_yaw() {
+    begin("roll_yaw.png", 1000, 860);
+    multiplot(2, 1, "Roll and yaw angles — " + title_, 0.86);
+    time_axis();
+    for (const auto& [prefix, title, ylabel] : {std::tuple{"roll_", "Roll (about x)", "roll (rad)"},
+                                                std::tuple{"yaw_", "Yaw (about z)", "yaw (rad)"}}) {
+      std::vector<std::pair<std::string, std::string>> curves;
+      for (int i = 1; i <= 4; ++i) {
+        const std::string n = prefix + std::to_string(i);
+        if (tr_.has(n)) curves.emplace_back(n, kBodies[i - 1]);
+      }
+      panel(title, ylabel, curves);
     }
     end();
   }
@@ -663,28 +771,39 @@ class ScriptBuilder {
            {"energy", "total"},
            {"work", "muscle work"},
            {"balance", "total − work"}});
-    // Drift panel: never zoom in below 0.1% of the energies (rounding noise would look like a
-    // violation).
-    const double span = std::max(max_drift_ * 1.2, 1e-3 * std::max(energy_scale_, 1.0));
-    s_ << "set yrange [" << num(-span) << ":" << num(span) << "]\n";
+    // Drift panel: the axis spans the drift itself, but not less than the energies' rounding
+    // in trajectory.csv (10 significant digits), so that rounding noise shows as such.
+    const double resolution = kCsvResolution * std::max(energy_scale_, 1.0);
+    double lo = min_drift_, hi = max_drift_;
+    const double pad = std::max(0.1 * (hi - lo), 0.5 * resolution);
+    lo -= pad;
+    hi += pad;
+    s_ << "set yrange [" << num(lo) << ":" << num(hi) << "]\n"
+       << "set format y '% h'\n";
     panel("Energy balance: (total − work) − its value at t = 0;  max |drift| = " +
-              num(max_drift_, 3) + " J",
+              num(std::max(std::abs(min_drift_), std::abs(max_drift_)), 3) + " J",
           "drift (J)", {{"drift", "(total − work) drift"}}, false);
     end();
   }
 
   void joint_torques() {
-    begin("joint_torques.png", 1000, 860);
-    multiplot(2, 1, "Torques — " + title_, 0.86);
+    begin("joint_torques.png", 1100, 860);
+    multiplot(2, 1, "Torques — " + title_, 0.72);
     time_axis();
-    panel("Joint torques (pitch)", "torque (N m)",
-          {{"joint_torque_toes", "toes"},
-           {"joint_torque_ankle", "ankle"},
-           {"joint_torque_knee", "knee"},
-           {"joint_torque_hip", "hip"}});
+    // What a positive torque does (README, Conventions).
+    panel("Joint torques (pitch), u = E_4^{-1} N", "torque (N m)",
+          {{"joint_torque_toes", "toes (+: heel up)"},
+           {"joint_torque_ankle", "ankle (+: dorsiflexes)"},
+           {"joint_torque_knee", "knee (+: extends)"},
+           {"joint_torque_hip", "hip (+: flexes)"}});
     std::vector<std::pair<std::string, std::string>> pairs;
-    for (int k = 1; k <= pairs_; ++k)
-      pairs.emplace_back("u_pitch_" + std::to_string(k), "pair " + std::to_string(k));
+    for (int k = 1; k <= pairs_; ++k) {
+      const auto name = static_cast<std::size_t>(k - 1) < pair_names_.size()
+                            ? literal_text(pair_names_[static_cast<std::size_t>(k - 1)])
+                            : std::string();
+      pairs.emplace_back("u_pitch_" + std::to_string(k),
+                         std::to_string(k) + (name.empty() ? "" : " " + name));
+    }
     if (pairs.empty()) {
       s_ << "set title 'Muscle pair torques (none in this run)'\nunset key\nplot 1/0 notitle\n";
     } else {
@@ -864,18 +983,38 @@ class ScriptBuilder {
     end();
   }
 
+  /// Simulated time between GIF frames: kGifFrameStep, or the largest gap between samples if
+  /// that is longer (so that no two frames show the same sample).
+  double frame_step() const {
+    double gap = 0;
+    for (std::size_t r = 1; r < t_.size(); ++r) gap = std::max(gap, t_[r] - t_[r - 1]);
+    return std::max(kGifFrameStep, gap);
+  }
+
+  /// The GIF's frames: the sample nearest to each time t_0 + k step, through the last sample.
+  std::vector<std::size_t> frame_rows(double step) const {
+    const double t0 = t_.front();
+    const auto frames = static_cast<std::size_t>(std::lround((t_.back() - t0) / step)) + 1;
+    std::vector<std::size_t> rows(frames);
+    for (std::size_t k = 0; k < frames; ++k) rows[k] = row_at(t0 + static_cast<double>(k) * step);
+    return rows;
+  }
+
+  /// "4x slower than real time", "2x faster than real time" or "real time".
+  static std::string slowdown_text(double slowdown) {
+    const auto factor = [](double f) {
+      return std::abs(f - std::round(f)) < 0.05 ? fixed(f, 0) : fixed(f, 1);
+    };
+    if (std::abs(slowdown - 1) < 0.05) return "real time";
+    if (slowdown > 1) return factor(slowdown) + "x slower than real time";
+    return factor(1 / slowdown) + "x faster than real time";
+  }
+
   void animation(const Points& p) {
     const std::vector<double>& cx = tr_.get("com_x");
-    // Frames every ~10 ms, plus the last sample.
-    std::vector<std::size_t> rows;
-    double next = t_.front();
-    for (std::size_t r = 0; r < t_.size(); ++r) {
-      if (t_[r] >= next - 1e-9) {
-        rows.push_back(r);
-        next = t_[r] + 0.01;
-      }
-    }
-    if (rows.back() != t_.size() - 1) rows.push_back(t_.size() - 1);
+    const double step = frame_step();
+    const std::vector<std::size_t> rows = frame_rows(step);
+    const double slowdown = kGifDelay / 100.0 / step;
 
     double xlo = 1e300, xhi = -1e300, zhi = 0;
     for (std::size_t r = 0; r < t_.size(); ++r) {
@@ -909,8 +1048,8 @@ class ScriptBuilder {
         std::clamp(static_cast<int>(std::lround(ph * (xhi - xlo) / (ztop + 0.1))) + 160, 400, 1200);
     files_.push_back("jump.gif");
     s_ << "\n# ---- jump.gif ----\nreset\n"
-       << "set terminal gif animate delay 4 loop 0 optimize size " << pw << "," << ph
-       << " enhanced font 'DejaVu Sans,10'\n"
+       << "set terminal gif animate delay " << kGifDelay << " loop 0 optimize size " << pw << ","
+       << ph << " enhanced font 'DejaVu Sans,10'\n"
        << "set output " << gq(out_ / "jump.gif") << "\n";
     stick_styles();
     s_ << "set size ratio -1\n"
@@ -919,7 +1058,9 @@ class ScriptBuilder {
        << "set xlabel 'x (m)'\nset ylabel 'z (m)'\n"
           "set grid lc rgb '#dddddd'\n"
           "set key top left font ',9' samplen 1.5\n"
-          "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb '#7f6a4f' back\n";
+          "set arrow from graph 0, first 0 to graph 1, first 0 nohead lw 2 lc rgb '#7f6a4f' back\n"
+       << "set label " << dq(slowdown_text(slowdown))
+       << " at graph 0.98, graph 0.96 right font ',10' tc rgb '#444444' front\n";
     const std::string path = series() + " every ::0::";
     const std::string cols =
         " using " + std::to_string(d_.col("com_x")) + ":" + std::to_string(d_.col("com_z"));
@@ -941,40 +1082,46 @@ class ScriptBuilder {
   const Trajectory& tr_;
   std::vector<Event> events_;
   std::string title_;
+  std::vector<std::string> pair_names_;
   fs::path work_, out_;
   const std::vector<double>& t_;
   double tmax_ = 1;
   DataFile d_;
   int pairs_ = 0;
-  double max_drift_ = 0, energy_scale_ = 0;
+  double min_drift_ = 0, max_drift_ = 0, energy_scale_ = 0;
   std::ostringstream s_;
   std::vector<std::string> files_;
 };
 
-/// Event times from summary.json, or from the phase column without one.
-std::vector<Event> read_events(const fs::path& dir, const Trajectory& tr, std::string& title) {
-  std::vector<Event> events;
+/// The title, event times and pair names from summary.json; without one, the directory's name
+/// and the events of the phase column.
+RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
+  RunInfo info;
   const fs::path summary = dir / "summary.json";
   std::error_code ec;
   if (fs::exists(summary, ec)) {
     const SummaryReader s(read_text_file(summary), summary.string());
-    if (const auto t = s.number("energise_time")) events.push_back({"energise", *t});
-    if (const auto t = s.number("liftoff_time")) events.push_back({"lift-off", *t});
-    if (const auto t = s.number("apex_time")) events.push_back({"apex", *t});
+    if (const auto t = s.number("energise_time")) info.events.push_back({"energise", *t});
+    if (const auto t = s.number("pulse_end_time")) info.events.push_back({"pulse end", *t});
+    if (const auto t = s.number("liftoff_time")) info.events.push_back({"lift-off", *t});
+    if (const auto t = s.number("apex_time")) info.events.push_back({"apex", *t});
     const std::string name = s.text("scenario");
     const std::string status = s.text("status");
-    title = (name.empty() ? dir.filename().string() : name) +
-            (status.empty() ? "" : " (" + status + ")");
-    return events;
+    info.title = (name.empty() ? dir.filename().string() : name) +
+                 (status.empty() ? "" : " (" + status + ")");
+    info.pair_names = s.texts("pair_names");
+    return info;
   }
-  title = dir.filename().string();
+  info.title = dir.filename().string();
   const std::vector<std::string>& phase = tr.phase();
   const std::vector<double>& t = tr.get("t");
   for (std::size_t r = 1; r < phase.size(); ++r) {
-    if (phase[r] != phase[r - 1] && phase[r] == "liftoff") events.push_back({"energise", t[r]});
-    if (phase[r] != phase[r - 1] && phase[r] == "airborne") events.push_back({"lift-off", t[r]});
+    if (phase[r] != phase[r - 1] && phase[r] == "liftoff")
+      info.events.push_back({"energise", t[r]});
+    if (phase[r] != phase[r - 1] && phase[r] == "airborne")
+      info.events.push_back({"lift-off", t[r]});
   }
-  return events;
+  return info;
 }
 
 void check_outputs(const fs::path& dir, const std::vector<std::string>& files) {
@@ -989,7 +1136,187 @@ void check_outputs(const fs::path& dir, const std::vector<std::string>& files) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Sweep figures
+// ---------------------------------------------------------------------------
+
+/// The viridis palette, sampled at 0, 0.1, ..., 1.
+constexpr const char* kViridis =
+    "set palette defined (0 '#440154', 1 '#482475', 2 '#414487', 3 '#355f8d', 4 '#2a788e', "
+    "5 '#21918c', 6 '#22a884', 7 '#44bf70', 8 '#7ad151', 9 '#bddf26', 10 '#fde725')\n";
+
+/// An RFC 4180 CSV file as rows of cells (quoted cells unquoted; a quoted cell may hold commas,
+/// quotes and line breaks).
+std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
+  const std::string text = read_text_file(file);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = any = true;
+    } else if (c == ',') {
+      row.push_back(std::move(cell));
+      cell.clear();
+      any = true;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      if (any || !cell.empty()) row.push_back(std::move(cell));
+      if (!row.empty()) rows.push_back(std::move(row));
+      row.clear();
+      cell.clear();
+      any = false;
+    } else {
+      cell += c;
+      any = true;
+    }
+  }
+  if (quoted) throw PlotError(file.string() + ": unterminated quoted cell");
+  if (any || !cell.empty()) row.push_back(std::move(cell));
+  if (!row.empty()) rows.push_back(std::move(row));
+  return rows;
+}
+
+/// The cell as a finite number, or NaN (empty, text, non-finite).
+double cell_number(const std::string& cell) {
+  double v = 0;
+  const char* first = cell.data();
+  const char* last = cell.data() + cell.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, v);
+  return (first != last && r.ec == std::errc() && r.ptr == last && std::isfinite(v)) ? v
+                                                                                     : std::nan("");
+}
+
+/// "name (unit)", or the name alone.
+std::string with_unit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " (" + unit + ")";
+}
+
+/// The columns of the figure's keys then its metric, as numbers (NaN where a cell is empty).
+std::vector<std::vector<double>> sweep_columns(const SweepFigure& f) {
+  const auto rows = read_csv(f.csv);
+  if (rows.empty()) throw PlotError(f.csv.string() + ": empty file (no header)");
+  std::vector<std::string> names = f.keys;
+  names.push_back(f.metric);
+  std::vector<std::vector<double>> cols;
+  for (const std::string& name : names) {
+    const auto at = std::find(rows[0].begin(), rows[0].end(), name);
+    if (at == rows[0].end()) throw PlotError(f.csv.string() + ": no column '" + name + "'");
+    const auto k = static_cast<std::size_t>(at - rows[0].begin());
+    std::vector<double> col;
+    for (std::size_t r = 1; r < rows.size(); ++r)
+      col.push_back(k < rows[r].size() ? cell_number(rows[r][k]) : std::nan(""));
+    cols.push_back(std::move(col));
+  }
+  return cols;
+}
+
+/// The data file and the script of a sweep figure, writing `output`.
+void sweep_script(const SweepFigure& f, const std::vector<std::vector<double>>& cols,
+                  const fs::path& data, const fs::path& script, const fs::path& output) {
+  std::ostringstream d;
+  d.imbue(std::locale::classic());
+  d << std::setprecision(10);
+  const std::size_t n = cols[0].size();
+  for (std::size_t r = 0; r < n; ++r) {
+    // Two keys: x is the second key, y the first; a blank line after each value of the first.
+    if (f.keys.size() == 2) {
+      if (r > 0 && cols[0][r] != cols[0][r - 1]) d << '\n';
+      d << cols[1][r] << ' ' << cols[0][r] << ' ' << cols[2][r] << '\n';
+    } else {
+      d << cols[0][r] << ' ' << cols[1][r] << '\n';
+    }
+  }
+  write_string_file(data, d.str());
+
+  const std::string metric = with_unit(f.metric, f.metric_unit);
+  std::ostringstream g;
+  g << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\n"
+    << "set output " << gq(output) << "\n"
+    << "set grid lc rgb '#dddddd'\n";
+  if (f.keys.size() == 1) {
+    g << "set title " << gq(metric + " against " + f.keys[0]) << "\n"
+      << "set xlabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set ylabel " << gq(metric) << "\n"
+      << "plot " << gq(data) << " using 1:2 with linespoints lw 1.5 pt 7 ps 0.8 lc rgb '"
+      << kColours[0] << "' notitle\n";
+  } else {
+    const bool grid = n > 1 && cols[0].front() != cols[0].back() && cols[1][0] != cols[1][1];
+    // Points without a value show the grey background.
+    const bool gaps =
+        std::any_of(cols[2].begin(), cols[2].end(), [](double v) { return std::isnan(v); });
+    g << "set title "
+      << gq(metric + " over " + f.keys[0] + " and " + f.keys[1] +
+            (gaps ? "  (grey: no value)" : ""))
+      << "\n"
+      << "set object 1 rect from graph 0, graph 0 to graph 1, graph 1 behind fc rgb '#c8c8c8' "
+         "fs solid noborder\n"
+      << "set xlabel " << gq(with_unit(f.keys[1], f.key_units[1])) << "\n"
+      << "set ylabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set cblabel " << gq(metric) << "\n"
+      << kViridis << "set autoscale fix\n";
+    // An image needs a grid of at least 2 x 2; a single row or column is a pm3d map.
+    if (grid)
+      g << "plot " << gq(data) << " using 1:2:3 with image notitle\n";
+    else
+      g << "set view map\nsplot " << gq(data) << " using 1:2:3 with pm3d notitle\n";
+  }
+  g << "set output\n";
+  write_string_file(script, g.str());
+}
+
 }  // namespace
+
+void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options) {
+  const fs::path gnuplot = find_gnuplot(options.gnuplot);
+  if (figure.keys.empty() || figure.keys.size() > 2 ||
+      figure.key_units.size() != figure.keys.size())
+    throw PlotError("a sweep figure needs one or two keys, each with its unit");
+  const std::vector<std::vector<double>> cols = sweep_columns(figure);
+  if (std::none_of(cols.back().begin(), cols.back().end(),
+                   [](double v) { return std::isfinite(v); }))
+    throw PlotError(figure.csv.string() + ": no point has a value of " + figure.metric);
+
+  const std::string tag = std::to_string(::getpid());
+  const fs::path work = fs::temp_directory_path() /
+                        ("saltus-plot-" + tag + "-" + std::to_string(work_counter.fetch_add(1)));
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  fs::create_directories(work, ec);
+  if (ec) throw PlotError("cannot create '" + work.string() + "': " + ec.message());
+  TreeGuard work_guard(work);
+  fs::path tmp = figure.png;
+  tmp += ".tmp-" + tag;
+  sweep_script(figure, cols, work / "sweep.dat", work / "sweep.gp", tmp);
+  try {
+    run_gnuplot(gnuplot, work / "sweep.gp", work);
+    check_outputs(tmp.parent_path(), {tmp.filename().string()});
+  } catch (const PlotError&) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, figure.png, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw PlotError("cannot rename '" + tmp.string() + "' to '" + figure.png.string() +
+                    "': " + ec.message());
+  }
+}
 
 std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions& options) {
   const fs::path gnuplot = find_gnuplot(options.gnuplot);
@@ -1001,8 +1328,7 @@ std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions&
                     "' does not exist (write it with `saltus run ... --out DIR`)");
   }
   const Trajectory tr(csv);
-  std::string title;
-  const std::vector<Event> events = read_events(run_dir, tr, title);
+  RunInfo info = read_run_info(run_dir, tr);
 
   const std::string tag = std::to_string(::getpid());
   const fs::path work = fs::temp_directory_path() /
@@ -1018,7 +1344,7 @@ std::vector<fs::path> render_figures(const fs::path& run_dir, const PlotOptions&
   if (ec) throw PlotError("cannot create '" + staging.string() + "': " + ec.message());
   TreeGuard staging_guard(staging);
 
-  ScriptBuilder builder(tr, events, title, work, staging);
+  ScriptBuilder builder(tr, std::move(info), work, staging);
   const std::vector<std::string> files = builder.build();
   run_gnuplot(gnuplot, work / "figures.gp", work);
   check_outputs(staging, files);

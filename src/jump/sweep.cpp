@@ -452,6 +452,14 @@ std::vector<std::string> sweep_csv_header(const std::vector<std::string>& keys) 
   return h;
 }
 
+std::span<const SweepMetric> sweep_metrics() { return kSweepColumns; }
+
+const SweepMetric* find_sweep_metric(const std::string& name) {
+  for (const SweepMetric& m : kSweepColumns)
+    if (name == m.name) return &m;
+  return nullptr;
+}
+
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result) {
   std::ostringstream os;
   const auto header = sweep_csv_header(result.keys);

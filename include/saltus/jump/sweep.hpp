@@ -14,6 +14,7 @@
 #include <functional>
 #include <optional>
 #include <stdexcept>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -76,27 +77,29 @@ struct SweepRow {
   bool operator==(const SweepRow&) const = default;
 };
 
-/// A numeric column of sweep.csv: its name and the row's value.
+/// A numeric column of sweep.csv: its name, its unit ("" for a number without one) and the
+/// row's value.
 struct SweepColumn {
-  std::string_view name;
+  const char* name;
+  const char* unit;
   std::optional<double> SweepRow::*value;
 };
 
 /// The numeric columns of sweep.csv, in order: after the varied keys and `status`, before
 /// `message`. The one list of the columns' names, for the writer and for readers.
 inline constexpr SweepColumn kSweepColumns[] = {
-    {"liftoff_time", &SweepRow::liftoff_time},
-    {"apex_time", &SweepRow::apex_time},
-    {"foot_rise", &SweepRow::foot_rise},
-    {"com_apex", &SweepRow::com_apex},
-    {"peak_contact_force_x", &SweepRow::peak_contact_force_x},
-    {"peak_contact_force_z", &SweepRow::peak_contact_force_z},
-    {"flight_time", &SweepRow::flight_time},
-    {"takeoff_rise", &SweepRow::takeoff_rise},
-    {"jump_height", &SweepRow::jump_height},
-    {"takeoff_velocity_z", &SweepRow::takeoff_velocity_z},
-    {"friction_max_ratio", &SweepRow::friction_max_ratio},
-    {"impulse_energy", &SweepRow::impulse_energy},
+    {"liftoff_time", "s", &SweepRow::liftoff_time},
+    {"apex_time", "s", &SweepRow::apex_time},
+    {"foot_rise", "m", &SweepRow::foot_rise},
+    {"com_apex", "m", &SweepRow::com_apex},
+    {"peak_contact_force_x", "N", &SweepRow::peak_contact_force_x},
+    {"peak_contact_force_z", "N", &SweepRow::peak_contact_force_z},
+    {"flight_time", "s", &SweepRow::flight_time},
+    {"takeoff_rise", "m", &SweepRow::takeoff_rise},
+    {"jump_height", "m", &SweepRow::jump_height},
+    {"takeoff_velocity_z", "m/s", &SweepRow::takeoff_velocity_z},
+    {"friction_max_ratio", "", &SweepRow::friction_max_ratio},
+    {"impulse_energy", "J", &SweepRow::impulse_energy},
 };
 
 /// The header of sweep.csv: the varied keys, status, the kSweepColumns names, message.
@@ -137,6 +140,15 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
 
 /// Writes the rows as CSV (header sweep_csv_header(); message RFC 4180 quoted). Numbers with 10
 /// significant digits (0, never -0); absent values are empty. Atomic: a temporary next to
+/// A numeric column of sweep.csv (`saltus sweep --metric` takes any of them).
+using SweepMetric = SweepColumn;
+
+/// The numeric columns, kSweepColumns, as a range.
+std::span<const SweepMetric> sweep_metrics();
+
+/// The metric called `name`, or nullptr.
+const SweepMetric* find_sweep_metric(const std::string& name);
+
 /// `path`, then rename. Throws std::runtime_error on an I/O error (the temporary is removed).
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result);
 
