@@ -16,7 +16,8 @@
 namespace {
 
 void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod method, bool kept) {
-  saltus::Scenario sc = pulse ? saltus::paper_pulse_scenario() : saltus::paper_impulse_scenario();
+  // A jump that lifts off and flies to the end time; the paper's pulse ends in contact.
+  saltus::Scenario sc = pulse ? saltus::paper_pulse_scenario() : saltus::impulse_flight_scenario();
   sc.stop.time = 0.75;
   const double rtol = state.range(0) == 6 ? 1e-6 : state.range(0) == 8 ? 1e-8 : 1e-10;
   sc.integrator.rtol = rtol;

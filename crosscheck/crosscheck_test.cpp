@@ -260,8 +260,9 @@ TEST(Crosscheck, PaperImpulseThroughLiftoff) {
   sc.integrator.rtol = 1e-12;
   sc.integrator.atol = 1e-14;
   const JumpResult first = simulate(sc);
-  ASSERT_TRUE(first.summary.liftoff_time.has_value()) << first.summary.message;
-  const double t_lo = *first.summary.liftoff_time;
+  // The push-off ends where Gamma_z reaches zero; the paper's toe cannot lift off there.
+  ASSERT_EQ(first.summary.status, Status::contact_inconsistent) << first.summary.message;
+  const double t_lo = first.summary.final_time;
   sc.stop.time = t_lo;
   const JumpResult r = simulate(sc);
   ASSERT_NE(r.summary.status, Status::error) << r.summary.message;

@@ -16,10 +16,11 @@ namespace saltus::crosscheck {
 constexpr double kSegmentEnd = 0.61;  ///< s after the impulse (0.75 s on the paper's time axis)
 
 /// The segment in saltus at rtol (atol rtol / 100), with output step `output_step`:
-/// paper_impulse_scenario() with squat.duration = 0 (the impulse at t = 0; the squat is an exact
-/// equilibrium, so nothing else changes) and stop.time = kSegmentEnd.
+/// impulse_flight_scenario() (the paper's impulse with pitch rates that lift off) with
+/// squat.duration = 0 (the impulse at t = 0; the squat is an exact equilibrium, so nothing else
+/// changes) and stop.time = kSegmentEnd.
 inline Scenario segment_scenario(double rtol, double output_step) {
-  Scenario sc = paper_impulse_scenario();
+  Scenario sc = impulse_flight_scenario();
   sc.model = hemami_wyman_2012_physical();
   sc.squat.duration = 0.0;
   sc.stop.time = kSegmentEnd;

@@ -61,7 +61,14 @@ std::string write_file(const fs::path& p, const std::string& text) {
 }
 
 TEST(Cli, RunWritesTrajectoryAndSummary) {
-  for (const char* name : {"paper-impulse.yaml", "paper-pulse.yaml"}) {
+  // A jump that flies to the end time, and the paper's, which ends where the contact force
+  // reaches zero (about 0.26 s).
+  const struct {
+    const char* name;
+    const char* status;
+    int rows;
+  } cases[] = {{"impulse-flight.yaml", "end", 750}, {"paper-pulse.yaml", "contact_inconsistent", 260}};
+  for (const auto& [name, status, min_rows] : cases) {
     const fs::path out = fresh_dir(name);
     const auto r = saltus("run " + scenario(name) + " --out " + shell_quoted(out.string()));
     EXPECT_EQ(r.status, 0) << r.text;
@@ -75,7 +82,7 @@ TEST(Cli, RunWritesTrajectoryAndSummary) {
       EXPECT_NE(header.find(col), std::string::npos) << col;
     int rows = 0;
     for (std::string line; std::getline(csv, line);) ++rows;
-    EXPECT_GT(rows, 750);
+    EXPECT_GT(rows, min_rows);
     std::ifstream js(out / "summary.json");
     std::stringstream ss;
     ss << js.rdbuf();
@@ -83,7 +90,8 @@ TEST(Cli, RunWritesTrajectoryAndSummary) {
                             "\"com_apex\"", "\"com_takeoff_velocity\"", "\"peak_contact_force\"",
                             "\"final_time\"", "\"steps\"", "\"rhs_evals\""})
       EXPECT_NE(ss.str().find(key), std::string::npos) << key;
-    EXPECT_NE(ss.str().find("\"status\": \"end\""), std::string::npos) << ss.str().substr(0, 200);
+    EXPECT_NE(ss.str().find(std::string("\"status\": \"") + status + "\""), std::string::npos)
+        << ss.str().substr(0, 200);
     fs::remove_all(out);
   }
 }
@@ -152,7 +160,9 @@ TEST(Cli, EventScenariosEndWithTheirStatus) {
   const std::pair<const char*, const char*> cases[] = {{"tests/apex.yaml", "apex"},
                                                        {"tests/slip.yaml", "slip"},
                                                        {"tests/fall.yaml", "fall"},
-                                                       {"tests/no-liftoff.yaml", "no_liftoff"}};
+                                                       {"tests/no-liftoff.yaml", "no_liftoff"},
+                                                       {"tests/touchdown.yaml", "touchdown"},
+                                                       {"paper-impulse.yaml", "contact_inconsistent"}};
   for (const auto& [file, status] : cases) {
     const fs::path out = fresh_dir("event");
     const auto r = saltus("run " + scenario(file) + " --out " + shell_quoted(out.string()));

@@ -32,11 +32,12 @@ fs::path temp_dir(const std::string& tag) {
   return d;
 }
 
-/// A fast scenario file: the paper's impulse jump at a loose tolerance, stopping at the apex.
+/// A fast scenario file: the impulse jump of scenarios/impulse-flight.yaml at a loose tolerance,
+/// stopping at the apex.
 fs::path fast_scenario(const fs::path& dir) {
   const fs::path p = dir / "fast.yaml";
   std::ofstream(p) << "name: fast\n"
-                      "energise: {type: impulse, pitch_rates: [2.70, -2.70, 3.6, -2.70]}\n"
+                      "energise: {type: impulse, pitch_rates: [4.0, 0.0, 6.0, -2.70]}\n"
                       "stop: {at: apex, time: 0.75}\n"
                       "integrator: {method: bdf, rtol: 1.0e-6, atol: 1.0e-8, output_step: 0.005}\n";
   return p;
@@ -129,8 +130,8 @@ TEST(SweepGrid, MissingMapKeyIsCreatedBadPathsAreErrors) {
 TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
   const auto dir = temp_dir("threads");
   const auto file = fast_scenario(dir).string();
-  const std::vector<SweepAxis> axes{{"energise.pitch_rates.0", 2.0, 3.0, 3},
-                                    {"energise.pitch_rates.2", 3.0, 4.0, 2}};
+  const std::vector<SweepAxis> axes{{"energise.pitch_rates.0", 3.5, 4.5, 3},
+                                    {"energise.pitch_rates.2", 5.5, 6.5, 2}};
   std::size_t calls = 0, last = 0;
   const auto r1 = saltus::run_sweep(file, axes, 1, [&](std::size_t done, std::size_t total) {
     ++calls;
@@ -160,9 +161,9 @@ TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
     EXPECT_EQ(a, b) << k;
     EXPECT_EQ(a.status, "apex") << a.message;
   }
-  EXPECT_EQ(r1.rows[0].values, (std::vector<double>{2.0, 3.0}));
-  EXPECT_EQ(r1.rows[1].values, (std::vector<double>{2.0, 4.0}));
-  EXPECT_EQ(r1.rows[5].values, (std::vector<double>{3.0, 4.0}));
+  EXPECT_EQ(r1.rows[0].values, (std::vector<double>{3.5, 5.5}));
+  EXPECT_EQ(r1.rows[1].values, (std::vector<double>{3.5, 6.5}));
+  EXPECT_EQ(r1.rows[5].values, (std::vector<double>{4.5, 6.5}));
   // A larger first pitch rate makes a higher jump here.
   EXPECT_GT(r1.rows[4].foot_rise, r1.rows[0].foot_rise);
   fs::remove_all(dir);
@@ -225,7 +226,7 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
   const auto file = fast_scenario(dir);
   const auto out = dir / "out";
   const std::string cmd = std::string("'") + SALTUS_CLI + "' sweep '" + file.string() +
-                          "' --vary energise.pitch_rates.0=2.0:3.0:3 --vary squat.duration=0.1:"
+                          "' --vary energise.pitch_rates.0=3.5:4.5:3 --vary squat.duration=0.1:"
                           "0.14:2 --out '" +
                           out.string() + "' --threads 2 > '" + (dir / "stdout").string() +
                           "' 2> '" + (dir / "stderr").string() + "'";
@@ -238,8 +239,8 @@ TEST(SweepCli, WritesCsvWithOneRowPerPoint) {
             "energise.pitch_rates.0,squat.duration,status,liftoff_time,apex_time,foot_rise,"
             "com_apex,peak_contact_force_x,peak_contact_force_z,flight_time,takeoff_rise,"
             "jump_height,takeoff_velocity_z,friction_max_ratio,impulse_energy,message");
-  EXPECT_EQ(lines[1].rfind("2,0.1,apex,", 0), 0u) << lines[1];
-  EXPECT_EQ(lines[6].rfind("3,0.14,apex,", 0), 0u) << lines[6];
+  EXPECT_EQ(lines[1].rfind("3.5,0.1,apex,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[6].rfind("4.5,0.14,apex,", 0), 0u) << lines[6];
   std::ifstream so(dir / "stdout");
   std::stringstream ss;
   ss << so.rdbuf();
