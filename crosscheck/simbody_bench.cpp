@@ -1,10 +1,11 @@
 // saltus vs Simbody on the impulse jump segment of impulse_flight_scenario() (the paper's impulse
 // with pitch rates that lift off; physical model): from the post-impulse state through lift-off
-// (toe pinned until Gamma_z falls to zero) and the flight to 0.75 s (0.61 s after the impulse), at several accuracies each. Error of a run = max over the output times of
-// the CoG position difference (every body and the whole body) against a saltus reference at
-// rtol 1e-13. Time = median of 5 runs, the runs of all settings of both engines interleaved:
-// round k runs each setting twice, in alternating order, and times the second run (the first
-// brings its code and data into the caches). Prints a table and the time ratio at equal error.
+// (toe pinned until Gamma_z falls to zero) and the flight to 0.75 s (0.61 s after the impulse), at
+// several accuracies each. Error of a run = max over the output times of the CoG position
+// difference (every body and the whole body) against a saltus reference at rtol 1e-13. Time =
+// median of 5 runs, the runs of all settings of both engines interleaved: round k runs each setting
+// twice, in alternating order, and times the second run (the first brings its code and data into
+// the caches). Prints a table and the time ratio at equal error.
 //
 // saltus runs the segment on one saltus::Simulator into one saltus::JumpResult (as Simbody runs
 // on one chain, reset per run, into one grid) with segment_scenario() (segment.hpp). Simbody starts

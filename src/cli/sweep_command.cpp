@@ -70,10 +70,8 @@ const SweepMetric& metric_named(const std::string& name) {
 }  // namespace
 
 int sweep_command(const std::vector<std::string>& args) {
-  const Args a = parse_args(args, {{"--vary", true},
-                                   {"--out", true},
-                                   {"--threads", true},
-                                   {"--metric", true}});
+  const Args a = parse_args(
+      args, {{"--vary", true}, {"--out", true}, {"--threads", true}, {"--metric", true}});
   if (a.positional.empty()) throw UsageError("missing SCENARIO.yaml");
   if (a.positional.size() > 1) throw UsageError("one scenario file only");
   const std::string& file = a.positional.front();

@@ -46,11 +46,15 @@ std::vector<std::string> run_plausibility_warnings(const Scenario& sc, const Sum
       sc.energise.type == EnergiseType::pulse_link || sc.energise.type == EnergiseType::pulse_joint;
   std::optional<double> pulse_end = s.pulse_end_time;
   if (pulse && !pulse_end && s.energise_time) pulse_end = *s.energise_time + sc.energise.width;
-  if (pulse_end && s.liftoff_time && *pulse_end > *s.liftoff_time) {
+  // The push-off ends at lift-off, or where Gamma_z reaches zero without one.
+  std::optional<double> contact_end = s.liftoff_time;
+  if (s.status == Status::contact_inconsistent) contact_end = s.final_time;
+  if (pulse_end && contact_end && *pulse_end > *contact_end) {
     std::snprintf(buf, sizeof buf,
-                  "energise.width: the pulse (%g s) is still on at lift-off (t = %.4f s; it ends "
+                  "energise.width: the pulse (%g s) is still on at %s (t = %.4f s; it ends "
                   "at %.4f s): it is longer than the push-off",
-                  sc.energise.width, *s.liftoff_time, *pulse_end);
+                  sc.energise.width, s.liftoff_time ? "lift-off" : "the end of the contact",
+                  *contact_end, *pulse_end);
     w.emplace_back(buf);
   }
   if (s.com_apex > kPlausibleComApexMax) {

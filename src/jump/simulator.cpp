@@ -357,7 +357,7 @@ class JumpRun {
   Probe last_probe_;      ///< at the last CVODE return (or the phase's start)
   Probe step_end_probe_;  ///< root_cb's at the last step's end
   bool step_end_valid_ = false;
-  int touchdown_point_ = -1;            ///< the chain point of a touchdown root
+  int touchdown_point_ = -1;  ///< the chain point of a touchdown root
   /// Added to each point's height in its touchdown root: kOnGround for a point that started the
   /// phase on the ground and has not yet risen above kOnGround, else 0.
   std::array<double, kN + 1> ground_margin_{};
@@ -953,8 +953,11 @@ Event JumpRun::advance(double t_target) {
       if (found[kRootFallCoG] || found[kRootFallTrunk]) return Event::fall;
       const int first_point = contact() ? 1 : 0;
       const int point_roots = contact() ? kRootContactPoints : kRootFlightPoints;
+      // A point reaching the ground from above; a root where it is rising is the integration's
+      // error about a point that has just left the ground, not an arrival.
       for (int k = first_point; k <= kN; ++k)
-        if (found[point_roots + k - first_point]) {
+        if (found[point_roots + k - first_point] &&
+            chain_point_velocity(model_, data_, k).z() < 0) {
           report_touchdown(k, t);
           return Event::touchdown;
         }

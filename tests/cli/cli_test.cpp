@@ -67,7 +67,8 @@ TEST(Cli, RunWritesTrajectoryAndSummary) {
     const char* name;
     const char* status;
     int rows;
-  } cases[] = {{"impulse-flight.yaml", "end", 750}, {"paper-pulse.yaml", "contact_inconsistent", 260}};
+  } cases[] = {{"impulse-flight.yaml", "end", 750},
+               {"paper-pulse.yaml", "contact_inconsistent", 260}};
   for (const auto& [name, status, min_rows] : cases) {
     const fs::path out = fresh_dir(name);
     const auto r = saltus("run " + scenario(name) + " --out " + shell_quoted(out.string()));
@@ -157,12 +158,10 @@ TEST(Cli, DescribePrintsTheModelAndTheGains) {
 }
 
 TEST(Cli, EventScenariosEndWithTheirStatus) {
-  const std::pair<const char*, const char*> cases[] = {{"tests/apex.yaml", "apex"},
-                                                       {"tests/slip.yaml", "slip"},
-                                                       {"tests/fall.yaml", "fall"},
-                                                       {"tests/no-liftoff.yaml", "no_liftoff"},
-                                                       {"tests/touchdown.yaml", "touchdown"},
-                                                       {"paper-impulse.yaml", "contact_inconsistent"}};
+  const std::pair<const char*, const char*> cases[] = {
+      {"tests/apex.yaml", "apex"},           {"tests/slip.yaml", "slip"},
+      {"tests/fall.yaml", "fall"},           {"tests/no-liftoff.yaml", "no_liftoff"},
+      {"tests/touchdown.yaml", "touchdown"}, {"paper-impulse.yaml", "contact_inconsistent"}};
   for (const auto& [file, status] : cases) {
     const fs::path out = fresh_dir("event");
     const auto r = saltus("run " + scenario(file) + " --out " + shell_quoted(out.string()));
@@ -229,14 +228,15 @@ TEST(Cli, RunWarnsAboutAPulseStillOnAtLiftOff) {
   const fs::path dir = fresh_dir("long-pulse");
   fs::create_directories(dir);
   const std::string file = write_file(dir / "long.yaml",
-                                      "energise: {type: pulse, torques: [1200, -1680, 1500, -920], "
+                                      "energise: {type: pulse, torques: [1500, -700, 2000, -800], "
                                       "width: 0.3}\nstop: {at: apex, time: 0.75}\n");
   const auto r = saltus("run " + file + " --out " + shell_quoted((dir / "out").string()));
   EXPECT_EQ(r.status, 0) << r.text;
-  EXPECT_NE(r.text.find("warning: energise.width: the pulse (0.3 s) is still on at lift-off"),
+  EXPECT_NE(r.text.find("warning: energise.width: the pulse (0.3 s) is still on at the end of the "
+                        "contact"),
             std::string::npos)
       << r.text;
-  EXPECT_NE(file_text(dir / "out" / "summary.json").find("is still on at lift-off"),
+  EXPECT_NE(file_text(dir / "out" / "summary.json").find("is still on at the end of the contact"),
             std::string::npos);
   fs::remove_all(dir);
 }

@@ -366,7 +366,7 @@ TEST_F(PlotTest, AnimationSaysHowMuchSlowerThanRealTime) {
   // Each frame's delay over the simulated time between frames is the factor the frames print.
   for (const double output_step : {0.001, 0.02}) {
     const fs::path dir = fresh_dir("gif" + std::to_string(output_step));
-    Scenario s = paper_impulse_scenario();
+    Scenario s = impulse_flight_scenario();
     s.stop.time = 0.4;
     s.integrator.output_step = output_step;
     write_run_outputs(dir, simulate(s), s);

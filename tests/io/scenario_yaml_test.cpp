@@ -822,7 +822,8 @@ TEST(ResolvedScenario, EveryKeyIsWrittenAsTheReaderReadsIt) {
         "1.0471975511965976]\n",
         "  omega: [[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]]\n", "  type: pulse\n",
         "  torques: [1200, -1680, 1500, -920]\n", "  width: 0.05\n",
-        "    names: [\"toes\", \"ankle\", \"knee\", \"hip\", \"foot_thigh\", \"leg_trunk\"]\n",
+        "    names: [\"toes\", \"ankle\", \"knee\", \"hip\", \"gastrocnemius\", "
+        "\"rectus_femoris_hamstrings\"]\n",
         "friction: {}\n", "  rtol: 3e-11\n", "  max_steps: 100000\n", "  max_step: 0\n"})
     EXPECT_TRUE(contains(yaml, line)) << line << "\n" << yaml;
   EXPECT_TRUE(contains(yaml,
@@ -960,6 +961,7 @@ TEST(Plausibility, AfterARunThePulseOnAtLiftOffAndAHighApex) {
   EXPECT_TRUE(contains(w[0], "CoG apex 5.500 m is above 5 m")) << w[0];
   // an impulse run has no pulse
   EXPECT_TRUE(saltus::run_plausibility_warnings(saltus::paper_impulse_scenario(), {}).empty());
+}
 
 // The units of the numbers a scenario gives, by their diagnostics' keys (the sweep's axis labels).
 TEST(ScenarioUnits, ByDottedKey) {

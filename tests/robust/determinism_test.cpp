@@ -130,19 +130,19 @@ TEST_P(Determinism, OutputsAreByteIdentical) {
   // Two separate runs (not one result written twice), into two directories.
   write_run_outputs(root / "a", simulate(sc), sc);
   write_run_outputs(root / "b", simulate(sc), sc);
-  for (const char* f : {kTrajectoryFileName, kSummaryFileName}) {
+  for (const char* f : {kTrajectoryFileName, kSummaryFileName, kScenarioFileName}) {
     const std::string x = read_bytes(root / "a" / f), y = read_bytes(root / "b" / f);
     EXPECT_GT(x.size(), 100u) << f;
     EXPECT_TRUE(x == y) << f << " differs between the two runs";
   }
-  // The directories hold exactly the two files (no temporaries left behind).
+  // The directories hold exactly the three files (no temporaries left behind).
   for (const char* d : {"a", "b"}) {
     int n = 0;
     for (const auto& e : fs::directory_iterator(root / d)) {
       (void)e;
       ++n;
     }
-    EXPECT_EQ(n, 2) << d;
+    EXPECT_EQ(n, 3) << d;
   }
   fs::remove_all(root);
 }

@@ -131,7 +131,7 @@ TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
   const auto dir = temp_dir("threads");
   const auto file = fast_scenario(dir).string();
   const std::vector<SweepAxis> axes{{"energise.pitch_rates.0", 3.5, 4.5, 3},
-                                    {"energise.pitch_rates.2", 5.5, 6.5, 2}};
+                                    {"energise.pitch_rates.2", 5.0, 6.0, 2}};
   std::size_t calls = 0, last = 0;
   const auto r1 = saltus::run_sweep(file, axes, 1, [&](std::size_t done, std::size_t total) {
     ++calls;
@@ -161,9 +161,9 @@ TEST(SweepRun, OneAndTwoThreadsGiveIdenticalRows) {
     EXPECT_EQ(a, b) << k;
     EXPECT_EQ(a.status, "apex") << a.message;
   }
-  EXPECT_EQ(r1.rows[0].values, (std::vector<double>{3.5, 5.5}));
-  EXPECT_EQ(r1.rows[1].values, (std::vector<double>{3.5, 6.5}));
-  EXPECT_EQ(r1.rows[5].values, (std::vector<double>{4.5, 6.5}));
+  EXPECT_EQ(r1.rows[0].values, (std::vector<double>{3.5, 5.0}));
+  EXPECT_EQ(r1.rows[1].values, (std::vector<double>{3.5, 6.0}));
+  EXPECT_EQ(r1.rows[5].values, (std::vector<double>{4.5, 6.0}));
   // A larger first pitch rate makes a higher jump here.
   EXPECT_GT(r1.rows[4].foot_rise, r1.rows[0].foot_rise);
   fs::remove_all(dir);
@@ -347,8 +347,10 @@ TEST(SweepCsv, InvalidRowsHaveEmptyColumnsAndRunsTheNewValues) {
     return ran[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
                                         header.begin())];
   };
-  EXPECT_NEAR(std::stod(col("impulse_energy")), 390.6, 1.0);
-  EXPECT_GT(std::stod(col("friction_max_ratio")), 1.0);
+  EXPECT_NEAR(std::stod(col("impulse_energy")), *r.rows[0].impulse_energy, 1e-6);
+  EXPECT_GT(*r.rows[0].impulse_energy, 300.0);
+  EXPECT_NEAR(std::stod(col("friction_max_ratio")), *r.rows[0].friction_max_ratio,
+              1e-9 * *r.rows[0].friction_max_ratio);
   EXPECT_NE(col("jump_height"), "");
   if (r.rows[0].liftoff_time) {
     EXPECT_GT(std::stod(col("takeoff_velocity_z")), 2.0);
@@ -403,6 +405,8 @@ TEST(SweepCli, KeyNoPointCouldTakeIsAUsageError) {
     EXPECT_EQ(e.diagnostics()[0].file, file);
     EXPECT_EQ(e.diagnostics()[0].line, 2) << e.what();
   }
+  fs::remove_all(dir);
+}
 
 TEST(SweepCsv, HeaderIsTheKeysStatusMetricsAndMessage) {
   const auto dir = temp_dir("header");

@@ -34,8 +34,9 @@ struct ImpulseEstimate {
 /// nothing for a pulse or no energising. The model must be valid (saltus::validate()).
 std::optional<ImpulseEstimate> estimate_impulse(const Scenario& scenario);
 
-/// The warnings of a finished run: the pulse still on at lift-off (the pulse is longer than the
-/// push-off), a CoG apex above kPlausibleComApexMax.
+/// The warnings of a finished run: the pulse still on at lift-off, or where Gamma_z reaches zero
+/// in a contact that cannot lift off (the pulse is longer than the push-off), a CoG apex above
+/// kPlausibleComApexMax.
 std::vector<std::string> run_plausibility_warnings(const Scenario& scenario, const Summary& s);
 
 }  // namespace saltus
