@@ -38,7 +38,7 @@ saltus::ModelTpl<double, N> chain_model() {
 template <int N, bool kLibrary>
 void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
   const auto model = chain_model<N>();
-  saltus::DataTpl<double, N> data(model);
+  saltus::DataTpl<double, N> data;
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> ang(-1.0, 1.0), rate(-3.0, 3.0);
   saltus::VectorU<double, N> U, W;
@@ -68,7 +68,7 @@ void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
 /// once.
 void BM_Controller(benchmark::State& state) {
   const auto model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const saltus::Muscles muscles = saltus::paper_muscles();
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> ang(-1.0, 1.0), rate(-3.0, 3.0);

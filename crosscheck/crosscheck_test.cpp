@@ -45,7 +45,7 @@ struct MaxDiff {
 /// Compares saltus's state (U, W), with its Gamma_1, against Simbody's current state.
 void compare(const Model& model, const SimbodyChain& chain, const Vec15& U, const Vec15& W,
              const Eigen::Vector3d& gamma_saltus, MaxDiff& md, const std::string& where) {
-  Data d(model);
+  Data d;
   forward_kinematics(model, d, U, W);
   for (int i = 0; i < 4; ++i) {
     const double e_cog = rel_diff(chain.body_cog(i), d.X[i]);
@@ -70,7 +70,7 @@ void compare(const Model& model, const SimbodyChain& chain, const Vec15& U, cons
 class SaltusRk4 {
  public:
   SaltusRk4(const Model& m, Contact c, const ControllerCommand* cmd = nullptr)
-      : model_(m), data_(m), contact_(c) {
+      : model_(m), contact_(c) {
     if (cmd) plan_.emplace(paper_muscles(), *cmd);
   }
   void step(Vec15& U, Vec15& W, double h) {
@@ -170,7 +170,7 @@ TEST(Crosscheck, StateRoundTrip) {
     EXPECT_LE(eu, 1e-12) << (U2 - U).transpose();
     EXPECT_LE(ew, 1e-12) << (W2 - W).transpose();
     // Simbody's joints put every body where saltus's chain kinematics does.
-    Data d(model);
+    Data d;
     forward_kinematics(model, d, U, W);
     for (int i = 0; i < 4; ++i) {
       EXPECT_LE((chain.body_cog(i) - d.X[i]).norm(), 1e-12);
@@ -205,7 +205,7 @@ TEST(Crosscheck, StaticContactForceSign) {
   // ... the accelerations vanish in Simbody too ...
   EXPECT_LE(chain.max_abs_udot(), 1e-9);
   // ... and the torques the custom force applies are saltus's.
-  Data d(model);
+  Data d;
   ControllerOutput out;
   closed_loop_dynamics(model, d, sc.control.muscles, U, W, cmd, Contact::pinned, out);
   EXPECT_LE((chain.applied_link_torques() - out.N).norm(), 1e-12 * out.N.norm());

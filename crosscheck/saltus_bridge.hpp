@@ -26,7 +26,7 @@ inline ChainParams chain_params(const Model& m) {
 /// built once.
 inline TorqueFn controller_fn(const Model& model, const Muscles& muscles,
                               const ControllerCommand& cmd) {
-  auto data = std::make_shared<Data>(model);
+  auto data = std::make_shared<Data>();
   auto out = std::make_shared<ControllerOutput>();
   auto plan = std::make_shared<const ControllerPlan>(muscles, cmd);
   return [model, plan, data, out](const Vec15& U, const Vec15& W, Torques& N) {

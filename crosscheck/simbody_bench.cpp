@@ -69,7 +69,7 @@ std::vector<Cogs> saltus_grid(const Model& model, const JumpResult& r) {
   const int n = static_cast<int>(std::lround(kEnd / kOut));
   std::vector<Cogs> out(n + 1);
   std::vector<bool> seen(n + 1, false);
-  Data d(model);
+  Data d;
   for (const Sample& s : r.trajectory) {
     const long k = std::lround(s.t / kOut);
     if (k < 0 || k > n || std::abs(s.t - k * kOut) > 1e-12 || seen[k]) continue;

@@ -6,7 +6,7 @@
 
 int main() {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const auto U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
   const saltus::VectorU<double, 4> W_minus = saltus::VectorU<double, 4>::Zero();
 

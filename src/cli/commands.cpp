@@ -184,7 +184,7 @@ int describe_command(const std::vector<std::string>& args) {
 
   const Eigen::Matrix<double, 3, 4> theta = sc->squat.angles();
   const auto U = pinned_posture<4>(m, theta);
-  Data data(m);
+  Data data;
   forward_kinematics(m, data, U, VectorU<double, 4>::Zero());
   std::printf("\nsquat (held %.3f s), angles rad [roll, pitch, yaw]:\n", sc->squat.duration);
   const char* point_names[5] = {"toe", "ankle", "knee", "hip", "head"};

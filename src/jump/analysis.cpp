@@ -31,7 +31,7 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
   constexpr int kN = 4;
   using Vec15 = VectorU<double, kN>;
   const Model& model = sc.model;
-  Data data(model);
+  Data data;
   ControllerOutput ctl;
   const ControllerPlan plan(sc.control.muscles, phase_command(sc, Phase::squat));
   const Vec15 U0 = pinned_posture<kN>(model, sc.squat.angles());

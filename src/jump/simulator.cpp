@@ -162,7 +162,7 @@ class JumpRun {
   /// keeping its trajectory's storage.
   JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
           JumpResult& result)
-      : sc_(sc), opts_(opts), model_(sc.model), data_(model_), ws_(ws), result_(result) {
+      : sc_(sc), opts_(opts), model_(sc.model), ws_(ws), result_(result) {
     std::vector<std::string> warnings = validate(sc_);
     clear_keeping_storage(result_);
     result_.warnings = std::move(warnings);

@@ -9,7 +9,7 @@ int main() {
               saltus::version_string());
   // The paper's Case 2 impulse from the squat: pitch rates [2.70, -2.70, 3.6, -2.70] rad/s.
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const auto U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
   Eigen::Matrix<double, 12, 1> omega = Eigen::Matrix<double, 12, 1>::Zero();
   omega(1) = 2.70;
@@ -24,7 +24,7 @@ int main() {
   const saltus::VectorU<double, 4> W = impulse.W_plus;
   const Eigen::Matrix<double, 15, 1> expected =
       saltus::forward_dynamics(model, data, U, W, N, saltus::Contact::pinned);
-  saltus::Data data2(model);
+  saltus::Data data2;
   const auto& got =
       saltus::forward_dynamics_compiled(model, data2, U, W, N, saltus::Contact::pinned);
   const double err = (got - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();

@@ -115,7 +115,7 @@ double max_rel_diff(const Torques& a, const Torques& b) {
 
 TEST(ControllerPlan, MatchesThePairByPairFormula) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   for (const Muscles& muscles : {saltus::paper_muscles(), general_muscles()})
     for (int variant = 0; variant < 8; ++variant) {
       const ControllerCommand cmd =

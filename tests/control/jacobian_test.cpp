@@ -30,7 +30,7 @@ constexpr double kValueTol = 1e-12;  // relative to the largest entry
 /// first, then dy/dt = [configuration_rates; closed_loop_dynamics].
 State rhs(const saltus::Model& model, const saltus::Muscles& muscles, const State& y,
           const saltus::ControllerCommand& cmd, Contact contact) {
-  saltus::Data data(model);
+  saltus::Data data;
   saltus::ControllerOutput out;
   Vec U = y.head<D>(), W = y.tail<D>();
   if (contact == Contact::pinned) saltus::pin_toe(model, U, W);
@@ -195,7 +195,7 @@ TEST(ClosedLoopJacobian, ZeroPairTorqueKeepsItsDerivative) {
   saltus::ControllerCommand cmd = feedback_command();
   cmd.desired(saltus::kPitch, 0) = U(3 + saltus::kPitch);
   W(3 + saltus::kPitch) = 0.0;
-  saltus::Data data(model);
+  saltus::Data data;
   saltus::ControllerOutput out;
   Vec Up = U, Wp = W;
   saltus::pin_toe(model, Up, Wp);
@@ -306,12 +306,12 @@ void check_double(const Vec& U0, const Vec& W0, const saltus::ControllerCommand&
   const saltus::Muscles muscles = saltus::paper_muscles();
   Vec U = U0, W = W0;
   if (contact == Contact::pinned) saltus::pin_toe(model, U, W);
-  saltus::Data data(model);
+  saltus::Data data;
   saltus::ControllerOutput out;
   const Vec Wdot = saltus::closed_loop_dynamics(model, data, muscles, U, W, cmd, contact, out);
   const Eigen::Vector3d G1 = data.Gamma1;
 
-  saltus::Data rd(model);
+  saltus::Data rd;
   saltus::forward_kinematics(model, rd, U, W);
   const Reference ref = reference_controller(model, rd, muscles, U, W, cmd);
   const Vec Wref = saltus::forward_dynamics(model, rd, U, W, ref.torques, contact);

@@ -112,7 +112,7 @@ double run_all(const saltus::ModelTpl<double, M>& model, saltus::DataTpl<double,
 
 TEST(Allocation, CoreAlgorithmsAllocateNothing) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   Vec U = saltus_test::general_U4(), W = saltus_test::general_W4();
   Torques Ni;
   Ni << 3.1, -7.4, 12.0, -0.6, 1.9, 4.4, -2.2, 0.5, -8.8, 6.3, -1.7, 2.5;
@@ -131,7 +131,7 @@ TEST(Allocation, CoreAlgorithmsAllocateNothing) {
 TEST(Allocation, EightBodyChainAllocatesNothing) {
   constexpr int M = 8;
   const auto model = saltus_test::make_chain<M>(5);
-  saltus::DataTpl<double, M> data(model);
+  saltus::DataTpl<double, M> data;
   saltus_test::StateGen gen(61);
   auto U = gen.U<M>();
   auto W = gen.W<M>();

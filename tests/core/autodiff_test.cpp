@@ -28,7 +28,7 @@ struct Result {
 Result with_autodiff(const saltus::Model& model, const Vec& U, const Vec& W, const Torques& Ni,
                      saltus::Contact contact) {
   const saltus::ModelTpl<AD, N> mad = model.cast<AD>();
-  saltus::DataTpl<AD, N> data(mad);
+  saltus::DataTpl<AD, N> data;
   VecAD Ua, Wa;
   for (int k = 0; k < D; ++k) {
     Ua(k) = AD(U(k), 2 * D, k);
@@ -54,7 +54,7 @@ Result with_autodiff(const saltus::Model& model, const Vec& U, const Vec& W, con
 
 Result with_fd(const saltus::Model& model, const Vec& U, const Vec& W, const Torques& Ni,
                saltus::Contact contact) {
-  saltus::Data data(model);
+  saltus::Data data;
   Result r;
   r.Wdot = saltus::forward_dynamics(model, data, U, W, Ni, contact);
   r.Gamma1 = data.Gamma1;
@@ -141,7 +141,7 @@ TEST(AutoDiff, FlightDerivativesMatchFiniteDifferences) {
 TEST(AutoDiff, ImpulseAndQuantitiesInstantiate) {
   const saltus::Model model = saltus::hemami_wyman_2012();
   const auto mad = model.cast<AD>();
-  saltus::DataTpl<AD, N> data(mad);
+  saltus::DataTpl<AD, N> data;
   const Vec U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
   VecAD Ua = U.cast<AD>(), Wa = VecAD::Zero();
   Eigen::Matrix<AD, 12, 1> omega;  // 12 body rates; one derivative: the foot pitch rate
@@ -151,7 +151,7 @@ TEST(AutoDiff, ImpulseAndQuantitiesInstantiate) {
   omega(1).derivatives()(0) = 1.0;
   const auto c2 = saltus::impulse_from_rates(mad, data, Ua, Wa, omega);
   // Gamma_d is linear in the rates: its derivative along the foot rate is Gamma_d(e_foot)
-  saltus::Data dd(model);
+  saltus::Data dd;
   Eigen::Matrix<double, 12, 1> e = Eigen::Matrix<double, 12, 1>::Zero();
   e(1) = 1.0;
   const auto unit = saltus::impulse_from_rates(model, dd, U, Vec::Zero(), e);

@@ -30,7 +30,7 @@ TYPED_TEST(Chain, ModelIsValidAndDistinct) {
 TYPED_TEST(Chain, MassMatrixEqualsDenseHaTransposeJHa) {
   constexpr int N = TypeParam::value;
   const auto model = saltus_test::make_chain<N>(100 + N);
-  saltus::DataTpl<double, N> data(model);
+  saltus::DataTpl<double, N> data;
   Eigen::Matrix<double, 6 * N, 1> jd;
   for (int i = 0; i < N; ++i) {
     jd.template segment<3>(3 * i).setConstant(model.bodies[i].mass);
@@ -64,7 +64,7 @@ TYPED_TEST(Chain, MassMatrixEqualsDenseHaTransposeJHa) {
 TYPED_TEST(Chain, FreeBodyEquationsHold) {
   constexpr int N = TypeParam::value;
   const auto model = saltus_test::make_chain<N>(100 + N);
-  saltus::DataTpl<double, N> data(model);
+  saltus::DataTpl<double, N> data;
   saltus_test::StateGen gen(300 + N);
   std::array<double, 2> worst{0, 0};
   for (saltus::Contact contact : {saltus::Contact::pinned, saltus::Contact::flight}) {
@@ -94,7 +94,7 @@ TYPED_TEST(Chain, EnergyIsConservedInContact) {
   constexpr int N = TypeParam::value;
   using Vec = saltus_test::VecU<N>;
   const auto model = saltus_test::make_chain<N>(100 + N);
-  saltus::DataTpl<double, N> data(model);
+  saltus::DataTpl<double, N> data;
   saltus_test::StateGen gen(400 + N);
   Vec U = gen.template U<N>();
   Vec W = gen.template W<N>(1.0);

@@ -26,7 +26,7 @@ static_assert(saltus::kCompiledChain<4> && !saltus::kCompiledChain<5>);
 TYPED_TEST(Compiled, EqualsTheTemplateToRounding) {
   constexpr int N = TypeParam::value;
   const auto model = saltus_test::make_chain<N>(300 + N);
-  saltus::DataTpl<double, N> ref(model), data(model);
+  saltus::DataTpl<double, N> ref, data;
   saltus_test::StateGen gen(400 + N);
   for (const saltus::Contact contact : {saltus::Contact::pinned, saltus::Contact::flight}) {
     for (int k = 0; k < 4; ++k) {

@@ -39,7 +39,7 @@ std::vector<Case> pinned_cases() {
 }
 
 TEST(ContactDynamics, ToeAccelerationIsZero) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   double worst_fd = 0;
   for (const Case& c : pinned_cases()) {
     ASSERT_LT(saltus_test::ref_pose<N>(kModel, c.U).toe.norm(), 1e-15);
@@ -73,7 +73,7 @@ TEST(ContactDynamics, ToeAccelerationIsZero) {
 
 // The 18 x 18 system [M, -Hd; Hd', 0][Wdot; Gamma_1] = [rhs; He], solved densely here.
 TEST(ContactDynamics, MatchesTheDenseSaddlePointSystem) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   for (const Case& c : pinned_cases()) {
     const Vec Wdot =
         saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
@@ -92,7 +92,7 @@ TEST(ContactDynamics, MatchesTheDenseSaddlePointSystem) {
 }
 
 TEST(ContactDynamics, FreeBodyEquationsHoldWithTheJointForces) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   std::array<double, 2> worst{0, 0};
   for (const Case& c : pinned_cases()) {
     saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::pinned);
@@ -116,7 +116,7 @@ TEST(ContactDynamics, FreeBodyEquationsHoldWithTheJointForces) {
 // equations (Gamma_1 = weight up, Gamma_{i+1} = Gamma_i + m_i g): nothing moves and the contact
 // force is the weight.
 TEST(ContactDynamics, HeldPostureCarriesTheWeight) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   saltus_test::StateGen gen(29);
   std::vector<Vec> postures = {saltus_test::general_U4(), saltus::pinned_pitch_posture<4>(
                                                               kModel, saltus::paper_squat_pitch())};
@@ -146,7 +146,7 @@ TEST(ContactDynamics, HeldPostureCarriesTheWeight) {
 }
 
 TEST(FlightDynamics, NoContactForceAndTheCoGFalls) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   saltus_test::StateGen gen(31);
   std::vector<Case> cs = pinned_cases();
   for (int k = 0; k < 4; ++k)

@@ -24,7 +24,7 @@ struct RunStats {
 
 RunStats integrate(const saltus::Model& model, Vec U, Vec W, bool repin, double T = 0.5,
                    double dt = 1e-4) {
-  saltus::Data data(model);
+  saltus::Data data;
   saltus::pin_toe(model, U, W);
   const Vec U0 = U;
   auto accel = [&](const Vec& u, const Vec& w) {

@@ -37,7 +37,7 @@ Totals ref_totals(const saltus::Model& model, const Vec& U, const Vec& W) {
 }
 
 void run_flight(const saltus::Model& model, Vec U, Vec W, const char* label) {
-  saltus::Data data(model);
+  saltus::Data data;
   const double m = model.total_mass();
   const Vector3d g = model.gravity;
   auto accel = [&](const Vec& u, const Vec& w) {
@@ -105,7 +105,7 @@ TEST(Flight, RandomState) {
 // Sagittal symmetry: from a pure pitch state roll and yaw stay zero (contact and flight).
 TEST(Flight, PurePitchStaysPlanar) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   for (saltus::Contact contact : {saltus::Contact::pinned, saltus::Contact::flight}) {
     Vec U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
     Vec W = Vec::Zero();

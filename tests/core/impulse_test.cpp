@@ -43,7 +43,7 @@ Eigen::Matrix<double, 12, 1> general_omega_plus() {
 TEST(Impulse, Case2ThenCase1RecoversTheVelocitiesIn3D) {
   for (const saltus::Model& model :
        {saltus::hemami_wyman_2012(), saltus::hemami_wyman_2012_physical()}) {
-    saltus::Data data(model);
+    saltus::Data data;
     Vec U = saltus_test::general_U4(), W_minus = saltus_test::general_W4();
     saltus::pin_toe(model, U, W_minus);
     for (const Vec& Wm : {Vec(Vec::Zero()), W_minus}) {
@@ -75,7 +75,7 @@ TEST(Impulse, Case2ThenCase1RecoversTheVelocitiesIn3D) {
 
 TEST(Impulse, Case1ThenCase2RecoversTheTorques) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   saltus_test::StateGen gen(47);
   for (int k = 0; k < 6; ++k) {
     const Vec U = gen.U<N>();
@@ -101,7 +101,7 @@ TEST(Impulse, Case1ThenCase2RecoversTheTorques) {
 // The paper's Case 2 from the exact squat: pitch rates [2.70, -2.70, 3.6, -2.70] rad/s.
 TEST(Impulse, PaperCase2Numbers) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const Vec U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
   Eigen::Matrix<double, 12, 1> omega = Eigen::Matrix<double, 12, 1>::Zero();
   const double rates[4] = {2.70, -2.70, 3.6, -2.70};

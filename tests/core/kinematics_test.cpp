@@ -55,7 +55,7 @@ Free free_velocity_fd(const Vec& U, const Vec& dU) {
 }
 
 TEST(Kinematics, ForwardKinematicsMatchesEq8) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, data, c.U, c.W);
     const auto p = ref_pose<N>(kModel, c.U);
@@ -84,7 +84,7 @@ TEST(Kinematics, ForwardKinematicsMatchesEq8) {
 // position_kinematics fills what it says exactly as forward_kinematics does, and leaves the Ha
 // blocks and Hb alone.
 TEST(Kinematics, PositionKinematicsIsForwardKinematicsWithoutHa) {
-  saltus::Data full(kModel), part(kModel);
+  saltus::Data full, part;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, full, c.U, c.W);
     for (int i = 0; i < N; ++i) {
@@ -111,7 +111,7 @@ TEST(Kinematics, PositionKinematicsIsForwardKinematicsWithoutHa) {
 // Ha W = d/dt (free-body coordinates) along dU = configuration_rates(U, W), for general W and
 // for every unit W (the whole Jacobian).
 TEST(Kinematics, HaIsTheDerivativeOfTheFreeBodyPositions) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   double worst = 0;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, data, c.U, c.W);
@@ -135,7 +135,7 @@ TEST(Kinematics, HaIsTheDerivativeOfTheFreeBodyPositions) {
 // Free-body accelerations = Ha dW/dt + Hb: second central differences of the positions along the
 // trajectory U(t) integrated with W(t) = W + t Wdot.
 TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   saltus_test::StateGen gen(5);
   double worst = 0;
   int idx = 0;
@@ -165,7 +165,7 @@ TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
 
 // Hd' W is the toe velocity (FD of the reference toe position) and toe_velocity() agrees.
 TEST(Kinematics, HdTransposeIsTheToeVelocity) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   double worst = 0;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, data, c.U, c.W);
@@ -191,7 +191,7 @@ TEST(Kinematics, HdTransposeIsTheToeVelocity) {
 
 // d/dt (Hd' W) = Hd' Wdot - He, so Hd' Wdot = He is zero toe acceleration.
 TEST(Kinematics, HeMakesTheToeAccelerationZero) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   saltus_test::StateGen gen(9);
   double worst = 0;
   for (const Case& c : cases()) {
@@ -255,7 +255,7 @@ TEST(Kinematics, PinToePutsTheToeAtTheOriginAtRest) {
 namespace {
 
 TEST(Kinematics, ConfigurationRatesFromTheStoredSinesAndCosines) {
-  saltus::Data data(kModel);
+  saltus::Data data;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, data, c.U, c.W);
     const Vec from_angles = saltus::configuration_rates<double, N>(c.U, c.W);

@@ -44,7 +44,7 @@ std::vector<Case> cases() {
 TEST(MassMatrix, EqualsDenseHaTransposeJHa) {
   for (const saltus::Model& model :
        {saltus::hemami_wyman_2012(), saltus::hemami_wyman_2012_physical()}) {
-    saltus::Data data(model);
+    saltus::Data data;
     const Dense6N J = J_matrix(model);
     for (const Case& c : cases()) {
       saltus::forward_kinematics(model, data, c.U, c.W);
@@ -64,7 +64,7 @@ TEST(MassMatrix, EqualsDenseHaTransposeJHa) {
 
 TEST(MassMatrix, HalfWTransposeMWIsTheKineticEnergy) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(model, data, c.U, c.W);
     const auto& M = saltus::mass_matrix(model, data);
@@ -86,7 +86,7 @@ TEST(MassMatrix, HalfWTransposeMWIsTheKineticEnergy) {
 // rhs = Ha'(f + N + G) - Ha' J Hb with f_i = -Omega_i x J_i Omega_i and G_i = m_i g.
 TEST(MassMatrix, GeneralizedForcesEqualTheDenseProjection) {
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const Dense6N J = J_matrix(model);
   for (const Case& c : cases()) {
     saltus::forward_kinematics(model, data, c.U, c.W);

@@ -140,7 +140,7 @@ TEST(Model, PaperSquatPosture) {
   EXPECT_DOUBLE_EQ(p(3), std::numbers::pi / 3.0);
   const saltus::Model m = saltus::hemami_wyman_2012();
   const auto U = saltus::pinned_pitch_posture<4>(m, p);
-  saltus::Data data(m);
+  saltus::Data data;
   saltus::forward_kinematics(m, data, U, saltus_test::VecU<4>::Zero());
   EXPECT_EIGEN_NEAR(data.X[0], Vector3d(-0.1386, 0, 0.0574), 1e-4);
   EXPECT_EIGEN_NEAR(saltus::center_of_mass(m, data), Vector3d(-0.0837, 0, 0.7174), 1e-4);

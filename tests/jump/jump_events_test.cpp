@@ -53,7 +53,7 @@ TEST(JumpEvents, FallWhenTheCoGDropsBelowTheBound) {
   const auto r = simulate(sc);
   EXPECT_EQ(r.summary.status, Status::fall) << r.summary.message;
   const auto& last = r.trajectory.back();
-  Data data(sc.model);
+  Data data;
   forward_kinematics(sc.model, data, last.U, last.W);
   const double trunk_z = data.X[3].z();
   const bool com = std::abs(last.com.z() - sc.fall.com_below) < 1e-6;

@@ -93,7 +93,7 @@ TEST(JumpInvariants, InternalFlightTorquesConserveAngularMomentum) {
   sc.model = hemami_wyman_2012_physical();
   const auto r = simulate(sc);
   ASSERT_TRUE(r.summary.liftoff_time);
-  Data data(sc.model);
+  Data data;
   std::optional<Eigen::Vector3d> h0;
   int airborne = 0;
   for (const auto& s : r.trajectory) {
@@ -148,7 +148,7 @@ TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
   EXPECT_LE((before.U - after.U).cwiseAbs().maxCoeff(), 1e-14) << before.U - after.U;
   EXPECT_LE((before.W - after.W).cwiseAbs().maxCoeff(), 1e-13) << before.W - after.W;
   const Model model = paper_impulse_scenario().model;
-  Data data(model);
+  Data data;
   const Eigen::Vector3d g = model.gravity;
   double worst_x = 0, worst_v = 0;
   for (std::size_t k = k0; k < r.trajectory.size(); ++k) {

@@ -19,7 +19,7 @@ struct DriftReport {
 /// ones, X_{i+1} = X_i + A_i s_i - A_{i+1} r_{i+1}. Returns the largest deviations.
 DriftReport check_chain(const Scenario& sc, const JumpResult& r) {
   DriftReport d;
-  Data data(sc.model);
+  Data data;
   const auto& b = sc.model.bodies;
   for (const auto& s : r.trajectory) {
     d.toe = std::max(d.toe, s.points[0].norm());

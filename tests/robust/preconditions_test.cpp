@@ -24,7 +24,7 @@ std::string message_of(F&& f) {
 
 TEST(Preconditions, CoreRejectsWrongSizesWithAMessage) {
   const Model model = hemami_wyman_2012();
-  Data data(model);
+  Data data;
   const Eigen::VectorXd U = Eigen::VectorXd::Zero(14), W = Eigen::VectorXd::Zero(15);
   const LinkTorques<double, 4> N = LinkTorques<double, 4>::Zero();
   const std::string m =

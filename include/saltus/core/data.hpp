@@ -1,6 +1,6 @@
 #pragma once
-/// DataTpl: every buffer the rigid-body algorithms write. One Data per thread; built from a model
-/// once, then reused without allocation.
+/// DataTpl: every buffer the rigid-body algorithms write, for any model of N bodies. One Data per
+/// thread; built once, then reused without allocation.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -244,7 +244,7 @@ struct DataTpl {
   using MatrixW = Eigen::Matrix<Scalar, kDof, kDof>;
   using VectorW = Eigen::Matrix<Scalar, kDof, 1>;
 
-  explicit DataTpl(const ModelTpl<Scalar, N>& /*model*/ = {}) {
+  DataTpl() {
     M.setZero();
     M_reduced.setZero();
     rhs.setZero();

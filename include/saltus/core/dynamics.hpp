@@ -14,16 +14,6 @@ namespace saltus {
 /// Whether the toe is held at the origin.
 enum class Contact { pinned, flight };
 
-namespace detail {
-/// |v|^2 I - v v' (= v~' v~).
-template <typename Scalar>
-EIGEN_STRONG_INLINE Matrix3<Scalar> skew_gram(const Vector3<Scalar>& v) {
-  Matrix3<Scalar> g = -v * v.transpose();
-  g.diagonal().array() += v.squaredNorm();
-  return g;
-}
-}  // namespace detail
-
 /// M = Ha' J Ha, from the blocks of Ha (needs forward_kinematics).
 /// Blocks: M_00 = m I, M_0j = mu_j P_j + m_j Q_j, M_jj = J_j + mu_j P_j'P_j + m_j Q_j'Q_j and
 /// M_jk = P_j' M_0k for j < k, where mu_j is the mass above body j. Since A_j is a rotation,

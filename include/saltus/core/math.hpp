@@ -1,5 +1,5 @@
 #pragma once
-/// Small 3-D helpers shared by the rigid-body core: skew matrices and elementary rotations.
+/// Small 3-D helpers shared by the rigid-body core: skew matrices, sines and cosines.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -93,48 +93,6 @@ EIGEN_STRONG_INLINE void set_mul_skew(Dst& m, const DA& A, const S& v0, const S&
     m(r, 1) = v0 * A(r, 2) - v2 * A(r, 0);
     m(r, 2) = v1 * A(r, 0) - v0 * A(r, 1);
   }
-}
-
-/// A * v~.
-template <typename DA, typename DV>
-EIGEN_STRONG_INLINE Matrix3<typename DA::Scalar> mul_skew(const Eigen::MatrixBase<DA>& A,
-                                                          const Eigen::MatrixBase<DV>& v) {
-  Matrix3<typename DA::Scalar> m;
-  set_mul_skew(m, A, v(0), v(1), v(2));
-  return m;
-}
-
-/// Rotation about x by angle a (body -> inertial).
-template <typename Scalar>
-Matrix3<Scalar> rot_x(const Scalar& a) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(a), s = sin(a);
-  Matrix3<Scalar> m;
-  m << Scalar(1), Scalar(0), Scalar(0), Scalar(0), c, -s, Scalar(0), s, c;
-  return m;
-}
-
-/// Rotation about y by angle a: [[c,0,s],[0,1,0],[-s,0,c]].
-template <typename Scalar>
-Matrix3<Scalar> rot_y(const Scalar& a) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(a), s = sin(a);
-  Matrix3<Scalar> m;
-  m << c, Scalar(0), s, Scalar(0), Scalar(1), Scalar(0), -s, Scalar(0), c;
-  return m;
-}
-
-/// Rotation about z by angle a.
-template <typename Scalar>
-Matrix3<Scalar> rot_z(const Scalar& a) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(a), s = sin(a);
-  Matrix3<Scalar> m;
-  m << c, -s, Scalar(0), s, c, Scalar(0), Scalar(0), Scalar(0), Scalar(1);
-  return m;
 }
 
 }  // namespace saltus
