@@ -4,8 +4,7 @@
 /// `SALTUS_DISPATCH` before a function definition compiles it twice, for x86-64-v3 (AVX2 and
 /// FMA) and for the build's own target, and the loader picks the first of the two the CPU
 /// supports when the program starts (GCC's target_clones, through an IFUNC). There is no
-/// x86-64-v4 (AVX-512) clone: a native build, AVX-512 throughout, runs the paper's jump only
-/// about 7 % faster than the v3 code.
+/// x86-64-v4 (AVX-512) clone: docs/performance.md (the whole paper jump) gives the reason.
 /// Each clone is flattened: everything it calls whose body is visible (the dynamics templates,
 /// Eigen) is inlined into it and so compiled for that instruction set, while the functions
 /// outside stay as the build made them. No layout changes: Eigen's alignment and packet types

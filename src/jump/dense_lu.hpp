@@ -2,9 +2,8 @@
 /// CVODE's Newton matrix M = I - gamma J at a compile-time size, in SUNDIALS' dense storage: a
 /// direct linear solver by partial-pivoting LU with fixed-size loops, and the matrix operations
 /// CVODE calls at every setup (copy, M = c M + I, clone) in Eigen. No allocation after
-/// construction. These take the place of SUNLinSol_Dense and the dense
-/// SUNMatrix's generic element loops, which cost more than the right-hand side on the jump's
-/// 34-state system.
+/// construction. These take the place of SUNLinSol_Dense and the dense SUNMatrix's generic
+/// element loops.
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_linearsolver.h>
@@ -26,9 +25,8 @@
 namespace saltus::detail {
 
 /// LU factorisation with partial pivoting, P A = L U, of a fixed-size n x n column-major matrix,
-/// in place. The elimination steps are unrolled so that every block has a compile-time size:
-/// at the Newton systems' sizes Eigen's PartialPivLU goes through dynamic-size blocked kernels
-/// that cost several times the arithmetic.
+/// in place. The elimination steps are unrolled so that every block has a compile-time size
+/// (at the Newton systems' sizes Eigen's PartialPivLU goes through dynamic-size blocked kernels).
 template <int n>
 struct FixedLu {
   Eigen::Matrix<double, n, n> lu;    ///< L (unit, below the diagonal) and U

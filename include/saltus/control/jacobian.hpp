@@ -95,8 +95,8 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N
   closed_loop_jacobian(ws, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, J);
 }
 
-/// The same with a workspace made for this call (one heap allocation of about 230 kB for
-/// N = 4); callers that evaluate often keep a ClosedLoopJacobianWorkspace instead.
+/// The same with a workspace made for this call (one heap allocation); callers that evaluate
+/// often keep a ClosedLoopJacobianWorkspace instead.
 template <int N>
 void closed_loop_jacobian(const ModelTpl<double, N>& model, const MusclesTpl<N>& muscles,
                           const VectorU<double, N>& U, const VectorU<double, N>& W,

@@ -29,9 +29,8 @@ namespace detail {
 /// |x| <= kSinCosBatchLimit) and sine and cosine on [-pi/4, pi/4] come from fdlibm's kernel
 /// polynomials, so both are within about one ulp of the correctly rounded values. If any |x|
 /// exceeds the limit or is not finite, every value comes from std::sin and std::cos instead.
-/// The kinematics take every double angle's sine and cosine from it: it is faster than the C
-/// library's sincos in the plain x86-64 (SSE2) build too, and vectorises where the compiler
-/// targets AVX2.
+/// The kinematics take every double angle's sine and cosine from it, in every build; the loop
+/// vectorises where the compiler targets AVX2.
 inline constexpr double kSinCosBatchLimit = 1e5;
 
 template <int n>

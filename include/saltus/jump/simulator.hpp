@@ -38,8 +38,8 @@ struct SimulateOptions {
 /// memories, the Newton matrix and its solver are made once, at construction and at their first
 /// use, and each run sets them up again with its own scenario's settings. A run's result is
 /// simulate()'s for the same scenario and options, bit for bit, whatever ran before it. For
-/// parameter studies and optimisation loops, which run many jumps on a thread: the set-up is
-/// about 2 % of a jump at rtol 1e-8. Not thread-safe; one Simulator per thread.
+/// parameter studies and optimisation loops, which run many jumps on a thread. Not thread-safe;
+/// one Simulator per thread.
 class Simulator {
  public:
   Simulator();
@@ -51,10 +51,9 @@ class Simulator {
   JumpResult simulate(const Scenario& scenario, const SimulateOptions& options = {});
   /// The same run into `result`, which it overwrites entirely, except that the trajectory's
   /// storage is reused: its samples are replaced and its capacity kept. A series of runs into
-  /// one result then writes each trajectory into memory it already has. (A 0.75 s jump sampled
-  /// every millisecond is about 0.6 MB, which the allocator may give back to the system after a
-  /// run and the next run take back a page at a time; in a virtual machine that can cost more
-  /// than the jump.) If the scenario is invalid it throws before touching `result`; if the run
+  /// one result then writes each trajectory into memory it already has, which the allocator
+  /// could otherwise give back to the system after a run and the next run take back a page at
+  /// a time. If the scenario is invalid it throws before touching `result`; if the run
   /// throws, `result` is left empty.
   void simulate(const Scenario& scenario, const SimulateOptions& options, JumpResult& result);
 
