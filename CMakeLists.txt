@@ -12,6 +12,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS Debug Release RelWithDebInfo MinSizeRel)
 endif()
 
+option(BUILD_SHARED_LIBS "Build libsaltus as a shared library (default: static)" OFF)
 option(SALTUS_BUILD_TESTS "Build the tests" ON)
 option(SALTUS_BUILD_EXAMPLES "Build the examples" ON)
 option(SALTUS_BUILD_BENCHMARKS "Build the benchmarks (needs bench/CMakeLists.txt)" OFF)
@@ -121,23 +122,40 @@ endif()
 # ---------------------------------------------------------------------------
 # Install + package config
 # ---------------------------------------------------------------------------
+# Two export sets, so that a consumer of the header-only core needs Eigen alone
+# (cmake/saltusConfig.cmake.in): saltusCoreTargets (saltus::core) and saltusTargets
+# (saltus::saltus). Install components: `library` (headers, library, package files) and `cli`.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/saltus
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        COMPONENT library
         FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.ipp")
 install(FILES ${PROJECT_BINARY_DIR}/include/saltus/version.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/saltus)
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/saltus
+        COMPONENT library)
 
-install(TARGETS saltus_core saltus
+install(TARGETS saltus_core EXPORT saltusCoreTargets COMPONENT library)
+install(TARGETS saltus
         EXPORT saltusTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS saltus_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT library
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT library
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT library)
+# A shared libsaltus: the installed command finds it relative to itself.
+get_target_property(SALTUS_LIBRARY_TYPE saltus TYPE)
+if(SALTUS_LIBRARY_TYPE STREQUAL "SHARED_LIBRARY")
+  file(RELATIVE_PATH _saltus_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(saltus_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${_saltus_bin_to_lib}")
+endif()
+install(TARGETS saltus_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
 
 set(SALTUS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/saltus)
+install(EXPORT saltusCoreTargets
+        NAMESPACE saltus::
+        DESTINATION ${SALTUS_INSTALL_CMAKEDIR}
+        COMPONENT library)
 install(EXPORT saltusTargets
         NAMESPACE saltus::
-        DESTINATION ${SALTUS_INSTALL_CMAKEDIR})
+        DESTINATION ${SALTUS_INSTALL_CMAKEDIR}
+        COMPONENT library)
 
 configure_package_config_file(
   ${PROJECT_SOURCE_DIR}/cmake/saltusConfig.cmake.in
@@ -149,4 +167,5 @@ write_basic_package_version_file(
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/saltusConfig.cmake
               ${PROJECT_BINARY_DIR}/saltusConfigVersion.cmake
-        DESTINATION ${SALTUS_INSTALL_CMAKEDIR})
+        DESTINATION ${SALTUS_INSTALL_CMAKEDIR}
+        COMPONENT library)

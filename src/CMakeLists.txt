@@ -11,11 +11,14 @@ set(SALTUS_SOURCES
   jump/analysis.cpp
 )
 
-add_library(saltus STATIC ${SALTUS_SOURCES})
+# Static unless BUILD_SHARED_LIBS is on.
+add_library(saltus ${SALTUS_SOURCES})
 add_library(saltus::saltus ALIAS saltus)
 set_target_properties(saltus PROPERTIES
   POSITION_INDEPENDENT_CODE ON
-  EXPORT_NAME saltus)
+  EXPORT_NAME saltus
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(saltus
   PUBLIC
     saltus_core
@@ -23,8 +26,10 @@ target_link_libraries(saltus
     SUNDIALS::nvecserial
     SUNDIALS::sunmatrixdense
   PRIVATE
-    ${SALTUS_YAML_TARGET}
-    $<BUILD_INTERFACE:saltus_warnings>)
+    ${SALTUS_YAML_TARGET})
+# The warning flags as compile options: linked, even as $<BUILD_INTERFACE:saltus_warnings>, the
+# target would leave an empty $<LINK_ONLY:> in the static library's exported link interface.
+target_compile_options(saltus PRIVATE $<TARGET_PROPERTY:saltus_warnings,INTERFACE_COMPILE_OPTIONS>)
 # The hot paths' runtime dispatch (src/dispatch.hpp) is pointless when everything is
 # compiled for this machine's CPU. The tests that include the internal headers see the same
 # setting.

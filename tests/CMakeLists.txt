@@ -7,9 +7,10 @@ saltus_add_test(NAME version_test SOURCES version_test.cpp LABELS unit)
 target_compile_definitions(version_test PRIVATE
   SALTUS_EXPECTED_VERSION="${PROJECT_VERSION}")
 
-# Install the (already built) tree into a prefix inside the build dir and build a downstream
-# project against it with find_package(saltus). Runs `cmake --install`, so the whole tree must
-# be built first (`cmake --build build` before `ctest`).
+# Install the (already built) tree into a prefix inside the build dir and build downstream
+# projects against it with find_package(saltus): one on saltus::saltus, one on saltus::core alone
+# with SUNDIALS and yaml-cpp hidden (tests/consumer/run_consumer.cmake). Runs `cmake --install`,
+# so the whole tree must be built first (`cmake --build build` before `ctest`).
 set(SALTUS_CONSUMER_PREFIX ${PROJECT_BINARY_DIR}/consumer-test/prefix)
 set(SALTUS_CONSUMER_BUILD ${PROJECT_BINARY_DIR}/consumer-test/build)
 add_test(NAME install_consumer
@@ -22,9 +23,28 @@ add_test(NAME install_consumer
     -DBUILD_TYPE=$<CONFIG>
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DSALTUS_SANITIZE=${SALTUS_SANITIZE}
+    -DLIBRARY_TYPE=$<TARGET_PROPERTY:saltus,TYPE>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
+# The library alone (no tests, examples or command) built shared in a tree of its own from these
+# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers.
+add_test(NAME install_consumer_shared
+  COMMAND ${CMAKE_COMMAND}
+    -DSHARED_FROM=${PROJECT_SOURCE_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DSALTUS_WERROR=${SALTUS_WERROR}
+    -DSALTUS_NATIVE=${SALTUS_NATIVE}
+    -DSALTUS_RUNTIME_DISPATCH=${SALTUS_RUNTIME_DISPATCH}
+    -DSALTUS_BUILD_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/saltus
+    -DSALTUS_PREFIX=${PROJECT_BINARY_DIR}/consumer-test-shared/prefix
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCONSUMER_BINARY_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/build
+    -DEXPECTED_VERSION=${PROJECT_VERSION}
+    -DBUILD_TYPE=$<CONFIG>
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(install_consumer_shared PROPERTIES LABELS install TIMEOUT 900)
 
 # --- core tests ---------------------------------------------------------------
 # One saltus_add_test() per test executable (sources in tests/core/, helpers in test_util.hpp).
