@@ -6,8 +6,10 @@
 # after it, its printed output. A block that includes a header of the compiled library
 # (saltus/jump/, saltus/io/) links saltus::saltus; any other, saltus::core alone, as the README
 # says the header-only core needs nothing else. The blocks are read when CMake configures, and
-# editing the file configures again.
+# editing the file configures again. The examples join their labels' tests_<label> targets
+# (cmake/SaltusTesting.cmake).
 include_guard(GLOBAL)
+include(${CMAKE_CURRENT_LIST_DIR}/SaltusTesting.cmake)
 
 # Sets <out> to the text of variable <var> up to the next closing fence line and removes both
 # from <var>; <what> names the block for the error when there is no closing fence.
@@ -65,6 +67,7 @@ function(saltus_readme_examples)
     set_tests_properties(${name} PROPERTIES TIMEOUT 120)
     if(ARG_LABELS)
       set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+      saltus_label_targets(${ARG_LABELS} TARGETS ${name})
     endif()
   endwhile()
   if(count EQUAL 0)

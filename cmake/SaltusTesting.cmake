@@ -2,7 +2,25 @@
 #
 # Builds one GoogleTest executable <name> (linked to GTest::gtest_main, saltus::saltus and the
 # warning flags) and registers it as a single ctest test called <name>. TIMEOUT defaults to 300 s.
+#
+# saltus_label_targets(<label>... TARGETS <target>...)
+#
+# Adds the targets to `tests_<label>`, one build target per label that builds what its tests
+# run (`cmake --build build --target tests_unit`, then `ctest -L unit`). saltus_add_test adds
+# its executable to its labels' targets; a test added otherwise adds its targets itself.
 include_guard(GLOBAL)
+
+function(saltus_label_targets)
+  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "" "TARGETS")
+  foreach(label IN LISTS ARG_UNPARSED_ARGUMENTS)
+    if(NOT TARGET tests_${label})
+      add_custom_target(tests_${label})
+    endif()
+    if(ARG_TARGETS)
+      add_dependencies(tests_${label} ${ARG_TARGETS})
+    endif()
+  endforeach()
+endfunction()
 
 function(saltus_add_test)
   cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME;TIMEOUT" "SOURCES;LABELS")
@@ -26,5 +44,6 @@ function(saltus_add_test)
   set_tests_properties(${ARG_NAME} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}")
+    saltus_label_targets(${ARG_LABELS} TARGETS ${ARG_NAME})
   endif()
 endfunction()

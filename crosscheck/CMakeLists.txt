@@ -53,4 +53,5 @@ if(SALTUS_BUILD_TESTS)
     LABELS crosscheck TIMEOUT 600
     PASS_REGULAR_EXPRESSION "CVODE A/BDF +1e-08.*RK Merson +1e-08.*CPodes BDF +1e-08.*Simbody/saltus"
     FAIL_REGULAR_EXPRESSION " failed|simbody_bench:|simbody_worker:")
+  saltus_label_targets(crosscheck TARGETS simbody_bench)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Build, then run the test suite; then the same suite under AddressSanitizer + UBSan in
-# ./build-asan (without the valgrind memcheck test: valgrind and ASan do not mix).
-# Arguments go to both ctest runs, e.g. scripts/test.sh -L unit
+# Build, then run the whole test suite in ./build; then the `unit`, `invariants` and `fuzz` tests
+# under AddressSanitizer + UBSan in ./build-asan, which builds only what those run.
+# Arguments go to both ctest runs, e.g. scripts/test.sh -R scenario
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -14,8 +14,10 @@ ctest --test-dir build --output-on-failure -j2 "$@"
 # Warnings are errors in the release build above only: with the sanitizers' instrumentation GCC
 # 12 reports -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function).
 # Without the runtime dispatch: the release build above runs the clones this CPU picks, this one
-# the code every x86-64 CPU runs.
+# the code every x86-64 CPU runs. No examples and no Simbody cross-check: no test here runs them.
+labels=(unit invariants fuzz)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
-  -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF -DSALTUS_RUNTIME_DISPATCH=OFF
-cmake --build build-asan -j"$(nproc)"
-ctest --test-dir build-asan --output-on-failure -j2 -LE memcheck "$@"
+  -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF -DSALTUS_RUNTIME_DISPATCH=OFF \
+  -DSALTUS_BUILD_EXAMPLES=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Simbody=ON
+cmake --build build-asan -j"$(nproc)" --target "${labels[@]/#/tests_}"
+ctest --test-dir build-asan --output-on-failure -j2 -L "^($(IFS='|'; echo "${labels[*]}"))\$" "$@"

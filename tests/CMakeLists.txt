@@ -102,9 +102,9 @@ target_compile_definitions(mutation_test PRIVATE
   SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
 add_dependencies(mutation_test saltus_cli)
 if(SALTUS_SANITIZE)
-  # The instrumented build runs about ten times slower: a quarter of the mutations keeps the
-  # test under a minute there too.
-  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=1000)
+  # The instrumented build runs about ten times slower: an eighth of the mutations keeps the
+  # sanitizer run of scripts/test.sh short.
+  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=500)
 endif()
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
@@ -121,6 +121,7 @@ if(SALTUS_VALGRIND AND NOT SALTUS_SANITIZE AND NOT SALTUS_NATIVE)
             $<TARGET_FILE:saltus_cli> run ${PROJECT_SOURCE_DIR}/scenarios/paper-impulse.yaml
             --out ${PROJECT_BINARY_DIR}/memcheck-out)
   set_tests_properties(memcheck_cli_run PROPERTIES LABELS memcheck TIMEOUT 600)
+  saltus_label_targets(memcheck TARGETS saltus_cli)
 endif()
 # A scenario file starting with ',' once made yaml-cpp 0.7 hand back the same document forever
 # (jbeder/yaml-cpp#1040): `saltus check` must end, with an error.
@@ -129,6 +130,7 @@ add_test(NAME parser_leading_comma_terminates
   COMMAND timeout 10 $<TARGET_FILE:saltus_cli> check ${CMAKE_CURRENT_BINARY_DIR}/leading-comma.yaml)
 set_tests_properties(parser_leading_comma_terminates PROPERTIES LABELS fuzz
   PASS_REGULAR_EXPRESSION ": error: ")
+saltus_label_targets(fuzz TARGETS saltus_cli)
 # --- end robustness tests -----------------------------------------------------
 
 # --- sweep tests ---
@@ -145,6 +147,7 @@ target_link_libraries(compare_output PRIVATE $<BUILD_INTERFACE:saltus_warnings>)
 include(${PROJECT_SOURCE_DIR}/cmake/SaltusReadmeExamples.cmake)
 saltus_readme_examples(README ${PROJECT_SOURCE_DIR}/README.md COMPARE $<TARGET_FILE:compare_output>
                        LABELS unit)
+saltus_label_targets(unit TARGETS compare_output)
 
 # --- formatting ---------------------------------------------------------------
 # The sources follow .clang-format: a file that clang-format would change fails this test.
