@@ -7,9 +7,10 @@ saltus_add_test(NAME version_test SOURCES version_test.cpp LABELS unit)
 target_compile_definitions(version_test PRIVATE
   SALTUS_EXPECTED_VERSION="${PROJECT_VERSION}")
 
-# Install the (already built) tree into a prefix inside the build dir and build a downstream
-# project against it with find_package(saltus). Runs `cmake --install`, so the whole tree must
-# be built first (`cmake --build build` before `ctest`).
+# Install the (already built) tree into a prefix inside the build dir and build downstream
+# projects against it with find_package(saltus): one on saltus::saltus, one on saltus::core alone
+# with SUNDIALS and yaml-cpp hidden (tests/consumer/run_consumer.cmake). Runs `cmake --install`,
+# so the whole tree must be built first (`cmake --build build` before `ctest`).
 set(SALTUS_CONSUMER_PREFIX ${PROJECT_BINARY_DIR}/consumer-test/prefix)
 set(SALTUS_CONSUMER_BUILD ${PROJECT_BINARY_DIR}/consumer-test/build)
 add_test(NAME install_consumer
@@ -22,9 +23,28 @@ add_test(NAME install_consumer
     -DBUILD_TYPE=$<CONFIG>
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DSALTUS_SANITIZE=${SALTUS_SANITIZE}
+    -DLIBRARY_TYPE=$<TARGET_PROPERTY:saltus,TYPE>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
+# The library alone (no tests, examples or command) built shared in a tree of its own from these
+# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers.
+add_test(NAME install_consumer_shared
+  COMMAND ${CMAKE_COMMAND}
+    -DSHARED_FROM=${PROJECT_SOURCE_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DSALTUS_WERROR=${SALTUS_WERROR}
+    -DSALTUS_NATIVE=${SALTUS_NATIVE}
+    -DSALTUS_RUNTIME_DISPATCH=${SALTUS_RUNTIME_DISPATCH}
+    -DSALTUS_BUILD_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/saltus
+    -DSALTUS_PREFIX=${PROJECT_BINARY_DIR}/consumer-test-shared/prefix
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCONSUMER_BINARY_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/build
+    -DEXPECTED_VERSION=${PROJECT_VERSION}
+    -DBUILD_TYPE=$<CONFIG>
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(install_consumer_shared PROPERTIES LABELS install TIMEOUT 900)
 
 # --- core tests ---------------------------------------------------------------
 # One saltus_add_test() per test executable (sources in tests/core/, helpers in test_util.hpp).
@@ -85,9 +105,9 @@ target_compile_definitions(mutation_test PRIVATE
   SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
 add_dependencies(mutation_test saltus_cli)
 if(SALTUS_SANITIZE)
-  # The instrumented build runs about ten times slower: a quarter of the mutations keeps the
-  # test under a minute there too.
-  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=1000)
+  # The instrumented build runs about ten times slower: an eighth of the mutations keeps the
+  # sanitizer run of scripts/test.sh short.
+  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=500)
 endif()
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
@@ -104,6 +124,7 @@ if(SALTUS_VALGRIND AND NOT SALTUS_SANITIZE AND NOT SALTUS_NATIVE)
             $<TARGET_FILE:saltus_cli> run ${PROJECT_SOURCE_DIR}/scenarios/paper-impulse.yaml
             --out ${PROJECT_BINARY_DIR}/memcheck-out)
   set_tests_properties(memcheck_cli_run PROPERTIES LABELS memcheck TIMEOUT 600)
+  saltus_label_targets(memcheck TARGETS saltus_cli)
 endif()
 # A scenario file starting with ',' once made yaml-cpp 0.7 hand back the same document forever
 # (jbeder/yaml-cpp#1040): `saltus check` must end, with an error.
@@ -112,6 +133,7 @@ add_test(NAME parser_leading_comma_terminates
   COMMAND timeout 10 $<TARGET_FILE:saltus_cli> check ${CMAKE_CURRENT_BINARY_DIR}/leading-comma.yaml)
 set_tests_properties(parser_leading_comma_terminates PROPERTIES LABELS fuzz
   PASS_REGULAR_EXPRESSION ": error: ")
+saltus_label_targets(fuzz TARGETS saltus_cli)
 # --- end robustness tests -----------------------------------------------------
 
 # --- sweep tests ---
@@ -128,6 +150,7 @@ target_link_libraries(compare_output PRIVATE $<BUILD_INTERFACE:saltus_warnings>)
 include(${PROJECT_SOURCE_DIR}/cmake/SaltusReadmeExamples.cmake)
 saltus_readme_examples(README ${PROJECT_SOURCE_DIR}/README.md COMPARE $<TARGET_FILE:compare_output>
                        LABELS unit)
+saltus_label_targets(unit TARGETS compare_output)
 
 # --- formatting ---------------------------------------------------------------
 # The sources follow .clang-format: a file that clang-format would change fails this test.

@@ -32,7 +32,7 @@ std::string squat_below_ground(const Scenario& sc) {
   // A point exactly on the ground (the toe) is not below it; allow for rounding.
   constexpr double kTolerance = 1e-12;
   const Model& model = sc.model;
-  Data data(model);
+  Data data;
   const VectorU<double, kN> U = pinned_posture<kN>(model, sc.squat.angles());
   position_kinematics(model, data, U, VectorU<double, kN>::Zero());
   std::string below;
@@ -50,7 +50,7 @@ std::string squat_below_ground(const Scenario& sc) {
 
 double standing_com_height(const Model& model) {
   constexpr int kN = 4;
-  Data data(model);
+  Data data;
   position_kinematics(model, data, standing_posture<kN>(model), VectorU<double, kN>::Zero());
   return center_of_mass(model, data).z();
 }
@@ -59,7 +59,7 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
   constexpr int kN = 4;
   using Vec15 = VectorU<double, kN>;
   const Model& model = sc.model;
-  Data data(model);
+  Data data;
   ControllerOutput ctl;
   const ControllerPlan plan(sc.control.muscles, phase_command(sc, Phase::squat));
   const Vec15 U0 = pinned_posture<kN>(model, sc.squat.angles());

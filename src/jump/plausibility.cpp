@@ -12,7 +12,7 @@ std::optional<ImpulseEstimate> estimate_impulse(const Scenario& sc) {
   if (type != EnergiseType::impulse_rates && type != EnergiseType::impulse_torques)
     return std::nullopt;
   const Model& m = sc.model;
-  Data data(m);
+  Data data;
   const auto U = pinned_posture<4>(m, sc.squat.angles());
   const VectorU<double, 4> W = VectorU<double, 4>::Zero();
 

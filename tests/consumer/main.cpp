@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <saltus/core.hpp>
 #include <saltus/core/compiled.hpp>
+#include <saltus/jump/simulator.hpp>
 #include <saltus/version.hpp>
 
 int main() {
@@ -9,7 +10,7 @@ int main() {
               saltus::version_string());
   // The paper's Case 2 impulse from the squat: pitch rates [2.70, -2.70, 3.6, -2.70] rad/s.
   const saltus::Model model = saltus::hemami_wyman_2012();
-  saltus::Data data(model);
+  saltus::Data data;
   const auto U = saltus::pinned_pitch_posture<4>(model, saltus::paper_squat_pitch());
   Eigen::Matrix<double, 12, 1> omega = Eigen::Matrix<double, 12, 1>::Zero();
   omega(1) = 2.70;
@@ -24,11 +25,16 @@ int main() {
   const saltus::VectorU<double, 4> W = impulse.W_plus;
   const Eigen::Matrix<double, 15, 1> expected =
       saltus::forward_dynamics(model, data, U, W, N, saltus::Contact::pinned);
-  saltus::Data data2(model);
+  saltus::Data data2;
   const auto& got =
       saltus::forward_dynamics_compiled(model, data2, U, W, N, saltus::Contact::pinned);
   const double err = (got - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();
   std::printf("saltus consumer: compiled forward dynamics within %.1e of the template\n", err);
   if (!(err < 1e-12)) return 1;
-  return 0;
+  // The paper's impulse jump to its apex, through the library's CVODE callbacks.
+  saltus::Scenario sc = saltus::paper_impulse_scenario();
+  sc.stop.at = saltus::StopAt::apex;
+  const saltus::Summary s = saltus::simulate(sc, {.trajectory = false}).summary;
+  std::printf("saltus consumer: paper impulse jump: %s\n", saltus::to_string(s.status));
+  return s.status == saltus::Status::apex ? 0 : 1;
 }

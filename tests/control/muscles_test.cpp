@@ -33,7 +33,7 @@ Eigen::Vector4d pitch_response(const saltus::Model& model, const Eigen::Vector4d
   const Vec15 W = Vec15::Zero();
   Torques N = Torques::Zero();
   N.row(kPitch) = m.E[kPitch].col(k).transpose();
-  saltus::Data data(model);
+  saltus::Data data;
   const Vec15 with = saltus::forward_dynamics(model, data, U, W, N, saltus::Contact::pinned);
   const Vec15 without =
       saltus::forward_dynamics(model, data, U, W, Torques::Zero(), saltus::Contact::pinned);

@@ -15,7 +15,7 @@ using test::lowest_point;
 /// The toe's vertical acceleration with the toe free, at a sample's state, under the airborne
 /// controller of the scenario (computed here from the core, apart from the simulator).
 double free_toe_acceleration_z(const Scenario& sc, const Sample& s) {
-  Data data(sc.model);
+  Data data;
   ControllerOutput out;
   closed_loop_dynamics(sc.model, data, sc.control.muscles, s.U, s.W,
                        phase_command(sc, Phase::airborne), Contact::flight, out);
@@ -39,7 +39,7 @@ TEST(Ground, TouchdownEndsTheFlightWhereAPointReachesTheGround) {
   const Sample& last = r.trajectory.back();
   EXPECT_EQ(last.phase, Phase::airborne);
   EXPECT_TRUE(s.touchdown->U.isApprox(last.U, 1e-12));
-  Data data(sc.model);
+  Data data;
   forward_kinematics(sc.model, data, last.U, last.W);
   EXPECT_TRUE(toe_velocity(sc.model, data).isApprox(s.touchdown->velocity, 1e-9));
   EXPECT_NEAR(*s.flight_time, s.touchdown->time - *s.liftoff_time, 1e-12);
@@ -131,7 +131,7 @@ TEST(Ground, ABodyAlreadyBelowAFallBoundFallsAtOnce) {
 
 TEST(Ground, StandingPostureHasTheFootFlat) {
   const Model model = hemami_wyman_2012();
-  Data data(model);
+  Data data;
   const auto U = standing_posture<4>(model);
   position_kinematics(model, data, U, VectorU<double, 4>::Zero());
   EXPECT_NEAR(chain_point(model, data, 0).z(), 0.0, 1e-15);
