@@ -31,10 +31,10 @@ int main() {
   const double err = (got - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();
   std::printf("saltus consumer: compiled forward dynamics within %.1e of the template\n", err);
   if (!(err < 1e-12)) return 1;
-  // The paper's impulse jump to its apex, through the library's CVODE callbacks.
-  saltus::Scenario sc = saltus::paper_impulse_scenario();
+  // An impulse jump to its apex, through the library's CVODE callbacks.
+  saltus::Scenario sc = saltus::impulse_flight_scenario();
   sc.stop.at = saltus::StopAt::apex;
   const saltus::Summary s = saltus::simulate(sc, {.trajectory = false}).summary;
-  std::printf("saltus consumer: paper impulse jump: %s\n", saltus::to_string(s.status));
+  std::printf("saltus consumer: impulse jump: %s\n", saltus::to_string(s.status));
   return s.status == saltus::Status::apex ? 0 : 1;
 }
