@@ -1107,12 +1107,13 @@ RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
     if (const auto t = s.number("apex_time")) info.events.push_back({"apex", *t});
     const std::string name = s.text("scenario");
     const std::string status = s.text("status");
-    info.title = (name.empty() ? dir.filename().string() : name) +
-                 (status.empty() ? "" : " (" + status + ")");
+    // Names and statuses (contact_inconsistent) shown as written, not as enhanced text.
+    info.title = literal_text((name.empty() ? dir.filename().string() : name) +
+                              (status.empty() ? "" : " (" + status + ")"));
     info.pair_names = s.texts("pair_names");
     return info;
   }
-  info.title = dir.filename().string();
+  info.title = literal_text(dir.filename().string());
   const std::vector<std::string>& phase = tr.phase();
   const std::vector<double>& t = tr.get("t");
   for (std::size_t r = 1; r < phase.size(); ++r) {

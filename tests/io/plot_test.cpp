@@ -416,6 +416,16 @@ TEST_F(PlotTest, DriftAxisFitsTheDrift) {
   }
 }
 
+TEST_F(PlotTest, TitlesShowNamesAndStatusesAsWritten) {
+  const fs::path dir = copy_run("title");
+  write_bytes(dir / kSummaryFileName,
+              "{\"status\": \"contact_inconsistent\", \"scenario\": \"my_run\", "
+              "\"energise_time\": 0.14}\n");
+  render_figures(dir, capturing_gnuplot(dir));
+  const std::string gp = script_of(dir, "contact_forces.png");
+  EXPECT_NE(gp.find("my\\\\_run (contact\\\\_inconsistent)"), std::string::npos) << gp;
+}
+
 TEST_F(PlotTest, PulseEdgesAreMarked) {
   const fs::path dir = copy_run("pulse");
   // A pulse edge is sampled twice, like a phase boundary.
