@@ -418,7 +418,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     const Status st = r.summary.status;
     cs.statuses[to_string(st)]++;
     EXPECT_TRUE(st == Status::apex || st == Status::end || st == Status::slip ||
-                st == Status::fall || st == Status::no_liftoff || st == Status::error)
+                st == Status::fall || st == Status::no_liftoff || st == Status::touchdown ||
+                st == Status::contact_inconsistent || st == Status::error)
         << label << ": status " << static_cast<int>(st);
     EXPECT_FALSE(r.trajectory.empty()) << label;
     bool finite = true;
