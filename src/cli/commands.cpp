@@ -246,12 +246,12 @@ int describe_command(const std::vector<std::string>& args) {
   Data data;
   forward_kinematics(m, data, U, VectorU<double, 4>::Zero());
   std::printf("\nsquat (held %.3f s), angles rad [roll, pitch, yaw]:\n", sc->squat.duration);
-  const char* point_names[5] = {"toe", "ankle", "knee", "hip", "head"};
   for (int i = 0; i < 4; ++i)
     std::printf("  %-6s angles %-28s CoG %s m\n", m.bodies[i].name.c_str(),
                 vec(theta.col(i)).c_str(), vec(data.X[i]).c_str());
   for (int k = 0; k <= 4; ++k)
-    std::printf("  %-6s at %s m\n", point_names[k], vec(chain_point(m, data, k)).c_str());
+    std::printf("  %-6s at %s m\n", kPointNames[static_cast<std::size_t>(k)],
+                vec(chain_point(m, data, k)).c_str());
   std::printf("  whole-body CoG %s m\n", vec(center_of_mass(m, data)).c_str());
 
   const auto& ms = sc->control.muscles;

@@ -133,10 +133,9 @@ std::vector<Column> numeric_columns(int pairs) {
     add(std::string("external_torque_") + xyz[a],
         [a](const Sample& s) { return s.external_torque(a); });
   }
-  const char* const points[5] = {"toe", "ankle", "knee", "hip", "head"};
-  for (int p = 0; p < 5; ++p) {
+  for (int p = 0; p < static_cast<int>(kPointNames.size()); ++p) {
     for (int a = 0; a < 3; ++a) {
-      add(std::string(points[p]) + "_" + xyz[a],
+      add(std::string(kPointNames[static_cast<std::size_t>(p)]) + "_" + xyz[a],
           [p, a](const Sample& s) { return s.points[static_cast<std::size_t>(p)](a); });
     }
   }

@@ -26,6 +26,8 @@
 #include <tuple>
 #include <utility>
 
+#include "saltus/jump/result.hpp"
+
 extern char** environ;
 
 namespace saltus {
@@ -815,10 +817,9 @@ class ScriptBuilder {
   // -- stick figures ---------------------------------------------------------
 
   Points points() const {
-    static const char* const names[5] = {"toe", "ankle", "knee", "hip", "head"};
     Points p;
     for (int k = 0; k < 5; ++k) {
-      const std::string n = names[k];
+      const std::string n = kPointNames[static_cast<std::size_t>(k)];
       p.x[k] = &tr_.get(n + "_x");
       p.z[k] = &tr_.get(n + "_z");
       if (tr_.has(n + "_y")) p.y[k] = &tr_.get(n + "_y");
