@@ -15,11 +15,11 @@ namespace {
 
 /// A chain of N bodies: the paper's four for N = 4, otherwise generic links of similar size.
 template <int N>
-saltus::ModelTpl<double, N> chain_model() {
+saltus::Model chain_model() {
   if constexpr (N == 4) {
     return saltus::hemami_wyman_2012();
   } else {
-    saltus::ModelTpl<double, N> m;
+    saltus::Model m = saltus::make_chain_model(N);
     for (int i = 0; i < N; ++i) {
       auto& b = m.bodies[i];
       b.name = "body" + std::to_string(i + 1);

@@ -58,6 +58,7 @@ saltus_add_test(NAME energy_contact_test SOURCES core/energy_contact_test.cpp LA
 saltus_add_test(NAME flight_test SOURCES core/flight_test.cpp LABELS invariants)
 saltus_add_test(NAME impulse_test SOURCES core/impulse_test.cpp LABELS invariants)
 saltus_add_test(NAME chain_test SOURCES core/chain_test.cpp LABELS invariants)
+saltus_add_test(NAME tree_test SOURCES core/tree_test.cpp LABELS invariants)
 saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants)
 saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp LABELS invariants)
 saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)

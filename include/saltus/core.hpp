@@ -1,6 +1,8 @@
 #pragma once
-/// The rigid-body core of saltus: model, data, kinematics, dynamics, impulses, quantities.
+/// The rigid-body core of saltus: model, topology, data, kinematics, dynamics, impulses,
+/// quantities. (saltus/core/reference.hpp holds the plain dense versions, for tests.)
 
+#include "saltus/core/anthropometry.hpp"
 #include "saltus/core/attitude.hpp"
 #include "saltus/core/data.hpp"
 #include "saltus/core/dynamics.hpp"
@@ -8,5 +10,7 @@
 #include "saltus/core/kinematics.hpp"
 #include "saltus/core/math.hpp"
 #include "saltus/core/model.hpp"
+#include "saltus/core/points.hpp"
 #include "saltus/core/quantities.hpp"
 #include "saltus/core/squat.hpp"
+#include "saltus/core/topology.hpp"

@@ -11,7 +11,7 @@ namespace {
 template <int N>
 struct CompiledDynamics {
   SALTUS_DISPATCH static const typename DataTpl<double, N>::VectorW& run(
-      const ModelTpl<double, N>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
+      const ModelTpl<double>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
       const VectorU<double, N>& W, const LinkTorques<double, N>& Ni, Contact contact) {
     return forward_dynamics(model, data, U, W, Ni, contact);
   }
@@ -22,14 +22,14 @@ struct CompiledDynamics {
 template <int N>
 requires kCompiledChain<N>
 const typename DataTpl<double, N>::VectorW& forward_dynamics_compiled(
-    const ModelTpl<double, N>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
+    const ModelTpl<double>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
     const VectorU<double, N>& W, const LinkTorques<double, N>& Ni, Contact contact) {
   return CompiledDynamics<N>::run(model, data, U, W, Ni, contact);
 }
 
 #define SALTUS_INSTANTIATE(N)                                                     \
   template const DataTpl<double, N>::VectorW& forward_dynamics_compiled<N>(       \
-      const ModelTpl<double, N>&, DataTpl<double, N>&, const VectorU<double, N>&, \
+      const ModelTpl<double>&, DataTpl<double, N>&, const VectorU<double, N>&, \
       const VectorU<double, N>&, const LinkTorques<double, N>&, Contact);
 SALTUS_INSTANTIATE(2)
 SALTUS_INSTANTIATE(3)

@@ -290,7 +290,7 @@ Reference reference_controller(const saltus::Model& model, const saltus::Data& d
   if (cmd.gravity_compensation && !cmd.internal_only) {
     Eigen::Matrix<double, 6 * N, 1> G = Eigen::Matrix<double, 6 * N, 1>::Zero();
     for (int i = 0; i < N; ++i) G.segment<3>(3 * i) = model.bodies[i].mass * model.gravity;
-    Vec t = -saltus::Ha_matrix(data).transpose() * G;
+    Vec t = -saltus::Ha_matrix(model, data).transpose() * G;
     if (cmd.nc_pinned) t -= saltus::Hd_matrix(model, data) * (-model.total_mass() * model.gravity);
     for (int j = 0; j < N; ++j) ref.Nc.col(j) = t.segment<3>(3 + 3 * j);
   }

@@ -82,7 +82,7 @@ TEST(Allocation, DetectorSeesAllocations) {
 }
 
 template <int M>
-double run_all(const saltus::ModelTpl<double, M>& model, saltus::DataTpl<double, M>& data,
+double run_all(const saltus::Model& model, saltus::DataTpl<double, M>& data,
                saltus::VectorU<double, M>& U, saltus::VectorU<double, M>& W,
                const saltus::LinkTorques<double, M>& Ni,
                const Eigen::Matrix<double, 3 * M, 1>& omega_plus) {

@@ -27,7 +27,7 @@ struct Result {
 
 Result with_autodiff(const saltus::Model& model, const Vec& U, const Vec& W, const Torques& Ni,
                      saltus::Contact contact) {
-  const saltus::ModelTpl<AD, N> mad = model.cast<AD>();
+  const saltus::ModelTpl<AD> mad = model.cast<AD>();
   saltus::DataTpl<AD, N> data;
   VecAD Ua, Wa;
   for (int k = 0; k < D; ++k) {

@@ -42,7 +42,7 @@ TYPED_TEST(Chain, MassMatrixEqualsDenseHaTransposeJHa) {
     const auto U = gen.template U<N>();
     const auto W = gen.template W<N>();
     saltus::forward_kinematics(model, data, U, W);
-    const auto Ha = saltus::Ha_matrix(data);
+    const auto Ha = saltus::Ha_matrix(model, data);
     const Eigen::Matrix<double, 3 + 3 * N, 3 + 3 * N> dense = Ha.transpose() * J * Ha;
     const auto& M = saltus::mass_matrix(model, data);
     EXPECT_EIGEN_NEAR(M, dense, 1e-12);

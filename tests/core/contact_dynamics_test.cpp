@@ -105,7 +105,7 @@ TEST(ContactDynamics, FreeBodyEquationsHoldWithTheJointForces) {
     worst = {std::max(worst[0], r[0]), std::max(worst[1], r[1])};
     // data.accel holds the CoG accelerations
     const Eigen::Matrix<double, 6 * N, 1> acc =
-        saltus::Ha_matrix(data) * data.Wdot + saltus::Hb_vector(data);
+        saltus::Ha_matrix(kModel, data) * data.Wdot + saltus::Hb_vector(data);
     for (int i = 0; i < N; ++i) EXPECT_EIGEN_NEAR(data.accel[i], acc.segment<3>(3 * i), 1e-12);
   }
   std::printf("contact: max free-body residual %.3g N (translation), %.3g N m (rotation)\n",
@@ -156,7 +156,7 @@ TEST(FlightDynamics, NoContactForceAndTheCoGFalls) {
     saltus::forward_dynamics(kModel, data, c.U, c.W, c.Ni, saltus::Contact::flight);
     EXPECT_EIGEN_NEAR(data.Gamma1, Vector3d::Zero(), 0.0);
     const Eigen::Matrix<double, 6 * N, 1> acc =
-        saltus::Ha_matrix(data) * data.Wdot + saltus::Hb_vector(data);
+        saltus::Ha_matrix(kModel, data) * data.Wdot + saltus::Hb_vector(data);
     Vector3d com_acc = Vector3d::Zero();
     for (int i = 0; i < N; ++i) com_acc += kModel.bodies[i].mass * acc.segment<3>(3 * i);
     com_acc /= 70.0;

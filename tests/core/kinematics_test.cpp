@@ -115,7 +115,7 @@ TEST(Kinematics, HaIsTheDerivativeOfTheFreeBodyPositions) {
   double worst = 0;
   for (const Case& c : cases()) {
     saltus::forward_kinematics(kModel, data, c.U, c.W);
-    const auto Ha = saltus::Ha_matrix(data);
+    const auto Ha = saltus::Ha_matrix(kModel, data);
     std::vector<Vec> Ws = {c.W};
     for (int k = 0; k < 3 + 3 * N; ++k) Ws.push_back(Vec::Unit(k));
     for (const Vec& W : Ws) {
@@ -143,7 +143,7 @@ TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
     const Vec Wdot = idx++ == 0 ? saltus_test::general_Wdot4() : gen.W<N>(4.0);
     for (const Vec& Wd : {Wdot, Vec(Vec::Zero())}) {
       saltus::forward_kinematics(kModel, data, c.U, c.W);
-      const Free acc = saltus::Ha_matrix(data) * Wd + saltus::Hb_vector(data);
+      const Free acc = saltus::Ha_matrix(kModel, data) * Wd + saltus::Hb_vector(data);
       const Eigen::Matrix<double, 3 * N, 1> fd = saltus_test::fd2(
           [&](double t) {
             const Vec Ut = saltus_test::integrate_prescribed<N>(c.U, c.W, Wd, t);
@@ -156,7 +156,7 @@ TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
       EXPECT_EIGEN_NEAR(acc.tail<3 * N>(), Wd.tail<3 * N>(), 1e-15);
       for (int i = 0; i < N; ++i)
         EXPECT_EIGEN_NEAR(data.Hb[i],
-                          acc.segment<3>(3 * i) - (saltus::Ha_matrix(data) * Wd).segment<3>(3 * i),
+                          acc.segment<3>(3 * i) - (saltus::Ha_matrix(kModel, data) * Wd).segment<3>(3 * i),
                           1e-12);
     }
   }

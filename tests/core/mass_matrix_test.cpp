@@ -48,7 +48,7 @@ TEST(MassMatrix, EqualsDenseHaTransposeJHa) {
     const Dense6N J = J_matrix(model);
     for (const Case& c : cases()) {
       saltus::forward_kinematics(model, data, c.U, c.W);
-      const auto Ha = saltus::Ha_matrix(data);
+      const auto Ha = saltus::Ha_matrix(model, data);
       const Eigen::Matrix<double, 15, 15> dense = Ha.transpose() * J * Ha;
       const auto& M = saltus::mass_matrix(model, data);
       EXPECT_EIGEN_NEAR(M, dense, 1e-12) << c.name;
@@ -90,7 +90,7 @@ TEST(MassMatrix, GeneralizedForcesEqualTheDenseProjection) {
   const Dense6N J = J_matrix(model);
   for (const Case& c : cases()) {
     saltus::forward_kinematics(model, data, c.U, c.W);
-    const auto Ha = saltus::Ha_matrix(data);
+    const auto Ha = saltus::Ha_matrix(model, data);
     Eigen::Matrix<double, 6 * N, 1> fNG = Eigen::Matrix<double, 6 * N, 1>::Zero();
     for (int i = 0; i < N; ++i) {
       const auto& b = model.bodies[i];

@@ -46,7 +46,8 @@ TEST(Model, Table1) {
   EXPECT_EQ(m.gravity, Vector3d(0, 0, -9.81));
   EXPECT_DOUBLE_EQ(m.total_mass(), 70.0);
   EXPECT_NEAR(m.weight(), 686.7, 1e-12);
-  EXPECT_EQ(saltus::Model::kDof, 15);
+  EXPECT_EQ(m.dof(), 15);
+  EXPECT_EQ(m.size(), 4);
 
   // the physical variant differs only in leg I_zz and trunk I_xx; I_yy (pitch) untouched
   const saltus::Model p = saltus::hemami_wyman_2012_physical();

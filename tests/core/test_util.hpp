@@ -142,12 +142,12 @@ class StateGen {
 
 /// An N-body chain with distinct, physical (triangle inequality holds) parameters.
 template <int N>
-saltus::ModelTpl<double, N> make_chain(unsigned seed = 7u) {
+saltus::Model make_chain(unsigned seed = 7u) {
   std::mt19937_64 rng(seed);
   auto u = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
-  saltus::ModelTpl<double, N> m;
+  saltus::Model m = saltus::make_chain_model(N);
   for (int i = 0; i < N; ++i) {
     auto& b = m.bodies[i];
     b.name = "link" + std::to_string(i + 1);
@@ -159,6 +159,36 @@ saltus::ModelTpl<double, N> make_chain(unsigned seed = 7u) {
     b.s = Eigen::Vector3d(u(-0.02, 0.02), u(-0.02, 0.02), u(0.08, 0.3));
   }
   return m;
+}
+
+/// An N-body tree from make_chain's bodies: body i's parent is drawn from the bodies before it
+/// (fixed seed; body 2's parent is the root), and every second joint sits at a point `at` of its
+/// own on the parent instead of the parent's s.
+template <int N>
+saltus::Model make_tree(unsigned seed = 11u) {
+  saltus::Model m = make_chain<N>(seed);
+  std::mt19937_64 rng(seed + 1);
+  for (int i = 1; i < N; ++i) {
+    auto& b = m.bodies[i];
+    b.parent = i == 1 ? 0 : std::uniform_int_distribution<int>(0, i - 1)(rng);
+    if (i % 2 == 0)
+      b.at = Eigen::Vector3d(std::uniform_real_distribution<double>(-0.1, 0.1)(rng),
+                             std::uniform_real_distribution<double>(-0.1, 0.1)(rng),
+                             std::uniform_real_distribution<double>(-0.2, 0.2)(rng));
+  }
+  return m;
+}
+
+/// The trees every invariant test runs on: a chain, the paper's body with arms and a 12-body
+/// tree (their sizes are the template arguments of the typed tests).
+template <int N>
+saltus::Model test_model() {
+  if constexpr (N == 6)
+    return saltus::hemami_wyman_2012_arms();
+  else if constexpr (N == 12)
+    return make_tree<12>();
+  else
+    return make_chain<N>();
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -198,21 +228,23 @@ struct RefPose {
   }
 };
 
-/// Eq. 8: X_{i+1} = X_i + A_i s_i - A_{i+1} r_{i+1}.
+/// Eq. 8 on the tree: X_c = X_p + A_p at_c - A_c r_c for every body c with parent p.
 template <int N>
-RefPose<N> ref_pose(const saltus::ModelTpl<double, N>& model, const VecU<N>& U) {
+RefPose<N> ref_pose(const saltus::Model& model, const VecU<N>& U) {
   RefPose<N> p;
   for (int i = 0; i < N; ++i) p.A[i] = ref_attitude(U.template segment<3>(3 + 3 * i));
   p.X[0] = U.template head<3>();
-  for (int i = 0; i + 1 < N; ++i)
-    p.X[i + 1] = p.X[i] + p.A[i] * model.bodies[i].s - p.A[i + 1] * model.bodies[i + 1].r;
+  for (int c = 1; c < N; ++c) {
+    const int q = model.bodies[c].parent;
+    p.X[c] = p.X[q] + p.A[q] * model.joint_on_parent(c) - p.A[c] * model.bodies[c].r;
+  }
   p.toe = p.X[0] + p.A[0] * model.bodies[0].r;
   return p;
 }
 
 /// Whole-body CoG from the reference pose.
 template <int N>
-Eigen::Vector3d ref_com(const saltus::ModelTpl<double, N>& model, const RefPose<N>& p) {
+Eigen::Vector3d ref_com(const saltus::Model& model, const RefPose<N>& p) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   double m = 0;
   for (int i = 0; i < N; ++i) {
@@ -285,27 +317,27 @@ VecU<N> integrate_prescribed(const VecU<N>& U0, const VecU<N>& W0, const VecU<N>
   return U;
 }
 
-/// CoG velocities by differentiating eq. 8 by hand: V_{i+1} = V_i + A_i (w_i x s_i)
-/// - A_{i+1} (w_{i+1} x r_{i+1}).
+/// CoG velocities by differentiating eq. 8 by hand: V_c = V_p + A_p (w_p x at_c)
+/// - A_c (w_c x r_c).
 template <int N>
-std::array<Eigen::Vector3d, N> ref_velocities(const saltus::ModelTpl<double, N>& model,
-                                              const RefPose<N>& p, const VecU<N>& W) {
+std::array<Eigen::Vector3d, N> ref_velocities(const saltus::Model& model, const RefPose<N>& p,
+                                              const VecU<N>& W) {
   std::array<Eigen::Vector3d, N> V;
   V[0] = W.template head<3>();
-  for (int i = 0; i + 1 < N; ++i) {
-    const Eigen::Vector3d wi = W.template segment<3>(3 + 3 * i);
-    const Eigen::Vector3d wn = W.template segment<3>(6 + 3 * i);
-    V[i + 1] =
-        V[i] + p.A[i] * wi.cross(model.bodies[i].s) - p.A[i + 1] * wn.cross(model.bodies[i + 1].r);
+  for (int c = 1; c < N; ++c) {
+    const int q = model.bodies[c].parent;
+    const Eigen::Vector3d wq = W.template segment<3>(3 + 3 * q);
+    const Eigen::Vector3d wc = W.template segment<3>(3 + 3 * c);
+    V[c] = V[q] + p.A[q] * wq.cross(model.joint_on_parent(c)) - p.A[c] * wc.cross(model.bodies[c].r);
   }
   return V;
 }
 
 /// Total energy (kinetic + potential, zero at z = 0) from the reference kinematics.
 template <int N>
-double ref_energy(const saltus::ModelTpl<double, N>& model, const VecU<N>& U, const VecU<N>& W) {
-  const RefPose<N> p = ref_pose(model, U);
-  const auto V = ref_velocities(model, p, W);
+double ref_energy(const saltus::Model& model, const VecU<N>& U, const VecU<N>& W) {
+  const RefPose<N> p = ref_pose<N>(model, U);
+  const auto V = ref_velocities<N>(model, p, W);
   double e = 0;
   for (int i = 0; i < N; ++i) {
     const auto& b = model.bodies[i];
@@ -318,7 +350,7 @@ double ref_energy(const saltus::ModelTpl<double, N>& model, const VecU<N>& U, co
 
 /// Toe velocity by hand: V_1 + A_1 (w_1 x r_1).
 template <int N>
-Eigen::Vector3d ref_toe_velocity(const saltus::ModelTpl<double, N>& model, const VecU<N>& U,
+Eigen::Vector3d ref_toe_velocity(const saltus::Model& model, const VecU<N>& U,
                                  const VecU<N>& W) {
   const Eigen::Vector3d w1 = W.template segment<3>(3);
   return W.template head<3>() +
@@ -326,31 +358,37 @@ Eigen::Vector3d ref_toe_velocity(const saltus::ModelTpl<double, N>& model, const
 }
 
 /// Residuals of the 6N free-body equations (eqs. 4-7) with the joint forces of saltus:
-///   m_i a_i - (m_i g + Gamma_i - Gamma_{i+1})                                  (translation)
-///   J_i dw_i + w_i x J_i w_i - (N_i + r~_i A_i' Gamma_i - s~_i A_i' Gamma_{i+1})  (rotation)
-/// with Gamma_{N+1} = 0, a_i = (Ha Wdot + Hb)_i and dw_i from Wdot. Needs forward_dynamics and
-/// joint_forces on data. Returns [max translational residual (N), max rotational residual (N m)].
+///   m_i a_i - (m_i g + Gamma_i - sum_c Gamma_c)                                       (translation)
+///   J_i dw_i + w_i x J_i w_i - (N_i + r~_i A_i' Gamma_i - sum_c at~_c A_i' Gamma_c)     (rotation)
+/// over the children c of i, with a_i = (Ha Wdot + Hb)_i and dw_i from Wdot. Needs
+/// forward_dynamics and joint_forces on data. Returns [max translational residual (N), max
+/// rotational residual (N m)].
 template <int N, typename DN>
-std::array<double, 2> free_body_residuals(const saltus::ModelTpl<double, N>& model,
+std::array<double, 2> free_body_residuals(const saltus::Model& model,
                                           const saltus::DataTpl<double, N>& data,
                                           const Eigen::MatrixBase<DN>& Ni) {
   const Eigen::Matrix<double, 6 * N, 1> acc =
-      saltus::Ha_matrix(data) * data.Wdot + saltus::Hb_vector(data);
+      saltus::Ha_matrix(model, data) * data.Wdot + saltus::Hb_vector(data);
   std::array<double, 2> worst{0, 0};
   for (int i = 0; i < N; ++i) {
     const auto& b = model.bodies[i];
-    const Eigen::Vector3d Gi = data.Gamma[i];
-    const Eigen::Vector3d Gn =
-        i + 1 < N ? Eigen::Vector3d(data.Gamma[i + 1]) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d a = acc.template segment<3>(3 * i);
-    const Eigen::Vector3d tr = b.mass * a - (b.mass * model.gravity + Gi - Gn);
     const Eigen::Matrix3d A = data.A[i];
+    const Eigen::Vector3d Gi = data.Gamma[i];
+    Eigen::Vector3d out_force = Eigen::Vector3d::Zero(), out_torque = Eigen::Vector3d::Zero();
+    for (int c = i + 1; c < N; ++c) {
+      if (model.bodies[c].parent != i) continue;
+      const Eigen::Vector3d Gc = data.Gamma[c];
+      out_force += Gc;
+      out_torque += model.joint_on_parent(c).cross(A.transpose() * Gc);
+    }
+    const Eigen::Vector3d a = acc.template segment<3>(3 * i);
+    const Eigen::Vector3d tr = b.mass * a - (b.mass * model.gravity + Gi - out_force);
     const Eigen::Vector3d w = data.omega[i];
     const Eigen::Vector3d dw = data.Wdot.template segment<3>(3 + 3 * i);
     const Eigen::Vector3d Jw = b.inertia.cwiseProduct(w);
-    const Eigen::Vector3d rot = b.inertia.cwiseProduct(dw) + w.cross(Jw) -
-                                (Eigen::Vector3d(Ni.col(i)) + b.r.cross(A.transpose() * Gi) -
-                                 b.s.cross(A.transpose() * Gn));
+    const Eigen::Vector3d rot =
+        b.inertia.cwiseProduct(dw) + w.cross(Jw) -
+        (Eigen::Vector3d(Ni.col(i)) + b.r.cross(A.transpose() * Gi) - out_torque);
     worst[0] = std::max(worst[0], tr.cwiseAbs().maxCoeff());
     worst[1] = std::max(worst[1], rot.cwiseAbs().maxCoeff());
   }

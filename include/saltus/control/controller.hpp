@@ -50,12 +50,16 @@ struct ControllerOutputTpl {
 using ControllerOutput = ControllerOutputTpl<double>;
 
 /// Nc = -(Ha'G)_rot, and with pinned also -(Hd Gamma_s)_rot with Gamma_s = -m g (the toe carries
-/// the weight). Needs forward_kinematics.
+/// the weight). With W_c the weight of the subtree rooted at c, (Ha'G)_j = sum_c P_c' W_c +
+/// Q_j' G_j over the children c of j (generalized_forces without the velocity terms). Needs
+/// forward_kinematics.
 template <typename MScalar, typename Scalar, int N>
-LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<MScalar, N>& model,
+LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<MScalar>& model,
                                                     const DataTpl<Scalar, N>& data, bool pinned) {
   LinkTorques<Scalar, N> Nc;
-  Vector3<MScalar> above = Vector3<MScalar>::Zero();  // the weight above body j: the model's
+  std::array<Vector3<MScalar>, N> weight;  // of each subtree: the model's
+  for (int j = 0; j < N; ++j) weight[j] = model.bodies[j].mass * model.gravity;
+  accumulate_subtrees(model, weight);
   // B' v for a state-dependent B and a constant v, coefficient by coefficient.
   const auto tmul = [](const Matrix3<Scalar>& B, const Vector3<MScalar>& v) {
     Vector3<Scalar> out;
@@ -63,15 +67,15 @@ LinkTorques<Scalar, N> gravity_compensation_torques(const ModelTpl<MScalar, N>& 
     return out;
   };
   for (int j = N - 1; j >= 0; --j) {
-    const Vector3<MScalar> Gj = model.bodies[j].mass * model.gravity;
-    Vector3<Scalar> n = tmul(data.P[j], above);
-    if (j > 0) n += tmul(data.Q[j], Gj);
+    Vector3<Scalar> n = Vector3<Scalar>::Zero();
+    for (int c = j + 1; c < N; ++c)
+      if (model.bodies[c].parent == j) n += tmul(data.P[c], weight[c]);
+    if (j > 0) n += tmul(data.Q[j], Vector3<MScalar>(model.bodies[j].mass * model.gravity));
     Nc.col(j) = -n;
-    above += Gj;
   }
   if (pinned) {
-    // + r~_1 A_1' (weight): r_1 x (A_1' above)
-    const Vector3<Scalar> a = tmul(data.A[0], above);
+    // + r~_1 A_1' (weight): r_1 x (A_1' W)
+    const Vector3<Scalar> a = tmul(data.A[0], weight[0]);
     const Vector3<MScalar>& r = model.bodies[0].r;
     Nc(0, 0) += r(1) * a(2) - r(2) * a(1);
     Nc(1, 0) += r(2) * a(0) - r(0) * a(2);
@@ -162,7 +166,7 @@ using ControllerPlan = ControllerPlanTpl<4>;
 
 /// Evaluates the controller of plan at (U, W), whose kinematics data holds.
 template <typename MScalar, typename Scalar, int N>
-void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
+void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
                         const ControllerPlanTpl<N>& plan, const VectorU<Scalar, N>& U,
                         const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar>& out) {
   static_assert(N == 4, "ControllerCommand and ControllerOutput are laid out for four bodies");
@@ -205,7 +209,7 @@ void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar,
 /// Evaluates the controller at (U, W), whose kinematics data holds, building the command's
 /// plan for this call; callers that evaluate one command often keep a ControllerPlanTpl.
 template <typename MScalar, typename Scalar, int N>
-void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data,
+void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
                         const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
                         const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
                         ControllerOutputTpl<Scalar>& out) {
@@ -216,7 +220,7 @@ void controller_torques(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar,
 /// pinned or free). Returns data.Wdot; Gamma_1 is in data.Gamma1, the torques in out.
 template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
-    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const ControllerPlanTpl<N>& plan,
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const ControllerPlanTpl<N>& plan,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, Contact contact,
     ControllerOutputTpl<Scalar>& out) {
   forward_kinematics(model, data, U, W);
@@ -227,7 +231,7 @@ const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
 /// The same, building the command's plan for this call.
 template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
-    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
     Contact contact, ControllerOutputTpl<Scalar>& out) {
   return closed_loop_dynamics(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, out);

@@ -36,12 +36,12 @@ struct ClosedLoopJacobianWorkspace {
   using AD = Eigen::AutoDiffScalar<Gradient>;
   using StateVector = Eigen::Matrix<double, kStates, 1>;
 
-  explicit ClosedLoopJacobianWorkspace(const ModelTpl<double, N>& m) : model(m) {}
+  explicit ClosedLoopJacobianWorkspace(const ModelTpl<double>& m) : model(m) {}
 
   /// Replaces the model (the parameters are constants of the pass, kept in double).
-  void set_model(const ModelTpl<double, N>& m) { model = m; }
+  void set_model(const ModelTpl<double>& m) { model = m; }
 
-  ModelTpl<double, N> model;
+  ModelTpl<double> model;
   /// After a call, data and out hold the AD evaluation at the (pinned) state, values and
   /// gradients along (Theta, Omega): e.g. data.Gamma1 for dGamma_1, out.N for the link torques'.
   DataTpl<AD, N> data;
@@ -98,7 +98,7 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N
 /// The same with a workspace made for this call (one heap allocation); callers that evaluate
 /// often keep a ClosedLoopJacobianWorkspace instead.
 template <int N>
-void closed_loop_jacobian(const ModelTpl<double, N>& model, const MusclesTpl<N>& muscles,
+void closed_loop_jacobian(const ModelTpl<double>& model, const MusclesTpl<N>& muscles,
                           const VectorU<double, N>& U, const VectorU<double, N>& W,
                           const ControllerCommand& cmd, Contact contact, ClosedLoopJacobian<N>& J) {
   const auto ws = std::make_unique<ClosedLoopJacobianWorkspace<N>>(model);

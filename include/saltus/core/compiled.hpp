@@ -24,7 +24,7 @@ inline constexpr bool kCompiledChain = N == 2 || N == 3 || N == 4 || N == 6 || N
 template <int N>
 requires kCompiledChain<N>
 const typename DataTpl<double, N>::VectorW& forward_dynamics_compiled(
-    const ModelTpl<double, N>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
+    const ModelTpl<double>& model, DataTpl<double, N>& data, const VectorU<double, N>& U,
     const VectorU<double, N>& W, const LinkTorques<double, N>& Ni, Contact contact);
 
 }  // namespace saltus

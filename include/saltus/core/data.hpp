@@ -1,5 +1,6 @@
 #pragma once
-/// DataTpl: every buffer the rigid-body algorithms write, for any model of N bodies. One Data per
+/// DataTpl: every buffer the rigid-body algorithms write, for any model of N bodies (chain or
+/// tree). One Data per
 /// thread; built once, then reused without allocation.
 
 #include <Eigen/Cholesky>
@@ -259,8 +260,10 @@ struct DataTpl {
   std::array<Vector3<Scalar>, N> X;       ///< CoG positions X_i, m
   std::array<Vector3<Scalar>, N> V;       ///< CoG velocities V_i, m/s
   std::array<Vector3<Scalar>, N> omega;   ///< Omega_i, body-i coordinates, rad/s
-  /// Blocks of Ha: V_i = V_1 + sum_{j<i} P_j Omega_j + Q_i Omega_i, with
-  /// P_j = -A_j l~_j (l_1 = s_1, l_j = s_j - r_j) and Q_i = A_i r~_i (Q_1 = 0).
+  /// Blocks of Ha: V_i = V_1 + sum_c P_c Omega_p(c) + Q_i Omega_i over the bodies c on the path
+  /// from the root to i, with P_c = -A_p l~_c (p the parent of c, l_c = at_c - r_p, and
+  /// l_c = at_c on the root) and Q_i = A_i r~_i (P_1 = Q_1 = 0). For a chain, P_{i+1} is the
+  /// paper's -A_i l~_i.
   std::array<Matrix3<Scalar>, N> P;
   std::array<Matrix3<Scalar>, N> Q;
   std::array<Vector3<Scalar>, N> Hb;  ///< Hb_i: centripetal part of dV_i/dt, m/s^2
@@ -277,7 +280,8 @@ struct DataTpl {
   detail::ChainLLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
   VectorW Wdot;            ///< dW/dt
   Vector3<Scalar> Gamma1;  ///< Gamma_1: force of the ground on the toe, inertial, N
-  /// Gamma_i, i = 1..N: force body i-1 exerts on body i at r_i (Gamma[0] = Gamma_1), inertial, N.
+  /// Gamma_i, i = 1..N: force the parent exerts on body i at r_i (Gamma[0] = Gamma_1, the
+  /// ground's), inertial, N.
   std::array<Vector3<Scalar>, N> Gamma;
   std::array<Vector3<Scalar>, N> accel;  ///< CoG accelerations dV_i/dt (joint_forces), m/s^2
 };

@@ -1,87 +1,112 @@
 #pragma once
-/// Forward dynamics of the chain in reduced coordinates (eq. 15):
+/// Forward dynamics of the tree in reduced coordinates (eq. 15):
 ///   M dW/dt = Ha'(f + N + G) - Ha' J Hb + Hd Gamma_1,   M = Ha' J Ha,
 /// with the toe either pinned at the origin (contact: Hd' dW/dt = He solved alongside, eqs. 17-18)
-/// or free (flight: Gamma_1 = 0). The sums over Ha's blocks use the chain structure, so no
-/// 24 x 15 product is formed.
+/// or free (flight: Gamma_1 = 0). The sums over Ha's blocks follow the tree (topology.hpp), so no
+/// 6N x (3 + 3N) product is formed; reference.hpp forms them, for the tests.
 
 #include <type_traits>
 
 #include "saltus/core/kinematics.hpp"
+#include "saltus/core/topology.hpp"
 
 namespace saltus {
 
 /// Whether the toe is held at the origin.
 enum class Contact { pinned, flight };
 
-/// M = Ha' J Ha, from the blocks of Ha (needs forward_kinematics).
-/// Blocks: M_00 = m I, M_0j = mu_j P_j + m_j Q_j, M_jj = J_j + mu_j P_j'P_j + m_j Q_j'Q_j and
-/// M_jk = P_j' M_0k for j < k, where mu_j is the mass above body j. Since A_j is a rotation,
-/// P_j'P_j = l~_j' l~_j and Q_j'Q_j = r~_j' r~_j do not depend on the state.
+/// M = Ha' J Ha, from the blocks of Ha (needs forward_kinematics). With mu_c the mass of the
+/// subtree rooted at body c and the sums over the children c of body j:
+///   M_00 = m I,   M_0j = sum_c mu_c P_c + m_j Q_j,
+///   M_jj = J_j + sum_c mu_c P_c'P_c + m_j Q_j'Q_j,
+///   M_ij = P_c' M_0j for i a strict ancestor of j (c the child of i toward j), 0 otherwise.
+/// Since A_j is a rotation, P_c'P_c = l~_c' l~_c and Q_j'Q_j = r~_j' r~_j do not depend on the
+/// state. For a chain these are the paper's blocks, with mu_j P_j the mass above body j.
 template <typename MScalar, typename Scalar, int N>
-const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar, N>& model,
+const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar>& model,
                                                         DataTpl<Scalar, N>& data) {
+  detail::require_bodies(model, N, "mass_matrix");
   // Coefficient by coefficient: the 3 x 3 blocks are too small for packet arithmetic to pay.
   auto& M = data.M;
-  MScalar mu(0);  // mass above body j
+  const std::array<MScalar, N> mu = subtree_masses<N>(model);
   detail::unroll<0, N>([&](auto R) {
     constexpr int j = N - 1 - decltype(R)::value;
     constexpr int o = 3 + 3 * j;
     const auto& b = model.bodies[j];
-    const Vector3<MScalar> l = detail::link_vector(model, j);
-    const Matrix3<Scalar>& P = data.P[j];
     const Matrix3<Scalar>& Q = data.Q[j];
-    // M_jj = J_j + mu (|l|^2 I - l l') + m_j (|r|^2 I - r r'), symmetric: the model's alone
-    MScalar diag = mu * l.squaredNorm();
+    // M_jj = J_j + sum_c mu_c (|l_c|^2 I - l_c l_c') + m_j (|r|^2 I - r r'), symmetric: the
+    // model's alone
+    MScalar diag(0), v[3][3] = {};
+    for (int c = j + 1; c < N; ++c) {
+      if (model.bodies[c].parent != j) continue;
+      const Vector3<MScalar> l = model.lever(c);
+      diag += mu[c] * l.squaredNorm();
+      for (int q = 0; q < 3; ++q)
+        for (int r = q; r < 3; ++r) v[r][q] -= mu[c] * l(r) * l(q);
+    }
     if constexpr (j > 0) diag += b.mass * b.r.squaredNorm();
-    for (int c = 0; c < 3; ++c)
-      for (int r = c; r < 3; ++r) {
-        MScalar v = -mu * l(r) * l(c);
-        if constexpr (j > 0) v -= b.mass * b.r(r) * b.r(c);
-        if (r == c) v += diag + b.inertia(r);
-        M(o + r, o + c) = Scalar(v);
-        M(o + c, o + r) = Scalar(v);
+    for (int q = 0; q < 3; ++q)
+      for (int r = q; r < 3; ++r) {
+        MScalar e = v[r][q];
+        if constexpr (j > 0) e -= b.mass * b.r(r) * b.r(q);
+        if (r == q) e += diag + b.inertia(r);
+        M(o + r, o + q) = Scalar(e);
+        M(o + q, o + r) = Scalar(e);
       }
-    // M_0j = mu P_j + m_j Q_j and its transpose
-    for (int c = 0; c < 3; ++c)
+    // M_0j = sum_c mu_c P_c + m_j Q_j and its transpose
+    for (int q = 0; q < 3; ++q)
       for (int r = 0; r < 3; ++r) {
-        Scalar v = mu * P(r, c);
-        if constexpr (j > 0) v += b.mass * Q(r, c);
-        M(r, o + c) = v;
-        M(o + c, r) = v;
+        Scalar e(0);
+        for (int c = j + 1; c < N; ++c)
+          if (model.bodies[c].parent == j) e += mu[c] * data.P[c](r, q);
+        if constexpr (j > 0) e += b.mass * Q(r, q);
+        M(r, o + q) = e;
+        M(o + q, r) = e;
       }
-    // M_ij = P_i' M_0j above the diagonal, and its transpose below
+    // M_ij = P_c' M_0j for the strict ancestors i of j above the diagonal, zero for the other
+    // bodies before j, and the transposes below
+    const std::array<int, N> toward = path_children<N>(model, j);
     detail::unroll<0, j>([&](auto I) {
       constexpr int i = decltype(I)::value;
       constexpr int oi = 3 + 3 * i;
-      const Matrix3<Scalar>& Pi = data.P[i];
-      for (int c = 0; c < 3; ++c)
+      if (toward[i] < 0) {
+        for (int q = 0; q < 3; ++q)
+          for (int r = 0; r < 3; ++r) {
+            M(oi + r, o + q) = Scalar(0);
+            M(o + q, oi + r) = Scalar(0);
+          }
+        return;
+      }
+      const Matrix3<Scalar>& Pc = data.P[toward[i]];
+      for (int q = 0; q < 3; ++q)
         for (int r = 0; r < 3; ++r) {
-          const Scalar v = Pi(0, r) * M(0, o + c) + Pi(1, r) * M(1, o + c) + Pi(2, r) * M(2, o + c);
-          M(oi + r, o + c) = v;
-          M(o + c, oi + r) = v;
+          const Scalar e = Pc(0, r) * M(0, o + q) + Pc(1, r) * M(1, o + q) + Pc(2, r) * M(2, o + q);
+          M(oi + r, o + q) = e;
+          M(o + q, oi + r) = e;
         }
     });
-    mu += b.mass;
   });
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) M(r, c) = r == c ? Scalar(mu) : Scalar(0);
+  for (int q = 0; q < 3; ++q)
+    for (int r = 0; r < 3; ++r) M(r, q) = r == q ? Scalar(mu[0]) : Scalar(0);
   return M;
 }
 
 /// rhs = Ha'(f + N + G) - Ha' J Hb, with f_i = -Omega_i x J_i Omega_i, G_i = m_i g, and N_i the
-/// link torques (body-i coordinates). Needs forward_kinematics.
+/// link torques (body-i coordinates): with F_i = G_i - m_i Hb_i and S_c the sum of F over the
+/// subtree rooted at c,
+///   rhs_0 = S_1,   rhs_j = f_j + N_j + sum_c P_c' S_c + Q_j' F_j   (c the children of j).
+/// Needs forward_kinematics.
 template <typename MScalar, typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MScalar, N>& model,
+const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MScalar>& model,
                                                                DataTpl<Scalar, N>& data,
                                                                const Eigen::MatrixBase<DN>& Ni) {
+  detail::require_bodies(model, N, "generalized_forces");
   detail::require_size(Ni, 3, N, "generalized_forces", "the link torques N_i");
   // Coefficient by coefficient: the 3-vectors are too small for packet arithmetic to pay.
-  Scalar above[3] = {Scalar(0), Scalar(0), Scalar(0)};  // sum of F_i over the bodies above j
+  Scalar sub[N][3];  // S_j, leaves to root
   detail::unroll<0, N>([&](auto R) {
     constexpr int j = N - 1 - decltype(R)::value;
     const auto& b = model.bodies[j];
-    const Matrix3<Scalar>& P = data.P[j];
     const Matrix3<Scalar>& Q = data.Q[j];
     for (int k = 0; k < 3; ++k) data.F[j](k) = b.mass * (model.gravity(k) - data.Hb[j](k));
     const Vector3<Scalar>& w = data.omega[j];
@@ -90,14 +115,22 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MS
                          Jw0 * w(1) - Jw1 * w(0)};  // -Omega x J Omega
     for (int k = 0; k < 3; ++k) {
       Scalar v = f[k] + Ni(k, j);
-      v += P(0, k) * above[0] + P(1, k) * above[1] + P(2, k) * above[2];
+      for (int c = j + 1; c < N; ++c) {
+        if (model.bodies[c].parent != j) continue;
+        const Matrix3<Scalar>& P = data.P[c];
+        v += P(0, k) * sub[c][0] + P(1, k) * sub[c][1] + P(2, k) * sub[c][2];
+      }
       if constexpr (j > 0)
         v += Q(0, k) * data.F[j](0) + Q(1, k) * data.F[j](1) + Q(2, k) * data.F[j](2);
       data.rhs(3 + 3 * j + k) = v;
     }
-    for (int k = 0; k < 3; ++k) above[k] += data.F[j](k);
+    for (int k = 0; k < 3; ++k) {
+      sub[j][k] = data.F[j](k);
+      for (int c = j + 1; c < N; ++c)
+        if (model.bodies[c].parent == j) sub[j][k] = sub[c][k] + sub[j][k];
+    }
   });
-  for (int k = 0; k < 3; ++k) data.rhs(k) = above[k];
+  for (int k = 0; k < 3; ++k) data.rhs(k) = sub[0][k];
   return data.rhs;
 }
 
@@ -115,7 +148,7 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MS
 /// T' M T differs from M_ww only in its first block column (and row), so only the lower triangle
 /// of the reduced matrix is built, and a fixed-size Cholesky factorisation solves it.
 template <typename MScalar, typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScalar, N>& model,
+const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScalar>& model,
                                                            DataTpl<Scalar, N>& data,
                                                            const Eigen::MatrixBase<DN>& Ni,
                                                            Contact contact) {
@@ -187,27 +220,37 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScala
 /// frames): forward_kinematics followed by solve_dynamics. Returns data.Wdot.
 template <typename MScalar, typename Scalar, int N, typename DU, typename DW, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& forward_dynamics(
-    const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
     const Eigen::MatrixBase<DW>& W, const Eigen::MatrixBase<DN>& Ni, Contact contact) {
   forward_kinematics(model, data, U, W);
   return solve_dynamics(model, data, Ni, contact);
 }
 
 /// Internal joint forces Gamma_2..Gamma_N and the CoG accelerations, from the free-body
-/// translational equations m_i dV_i/dt = G_i + Gamma_i - Gamma_{i+1}. Needs forward_dynamics.
+/// translational equations m_i dV_i/dt = G_i + Gamma_i - sum_c Gamma_c (c the children of i):
+/// leaves to root, Gamma_i = sum of m_k (dV_k/dt - g) over the subtree rooted at i. Gamma[0] is
+/// the contact force Gamma_1 that the dynamics solved for. Needs forward_dynamics.
 template <typename Scalar, int N>
-void joint_forces(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data) {
-  const Vector3<Scalar> a1 = data.Wdot.template head<3>();
-  Vector3<Scalar> chain = a1;  // dV_1/dt + sum_{j<i} P_j dOmega_j/dt
-  data.Gamma[0] = data.Gamma1;
+void joint_forces(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data) {
+  detail::require_bodies(model, N, "joint_forces");
+  // dV_i/dt = dV_1/dt + sum_c P_c dOmega_p(c)/dt + Q_i dOmega_i/dt + Hb_i, root to leaves
+  std::array<Vector3<Scalar>, N> base;  // the sum without the body's own Q_i and Hb_i terms
+  base[0] = data.Wdot.template head<3>();
   for (int i = 0; i < N; ++i) {
     const auto wd = data.Wdot.template segment<3>(3 + 3 * i);
-    data.accel[i] = chain + data.Hb[i];
+    if (i > 0) {
+      const int p = model.bodies[i].parent;
+      base[i] = base[p] + data.P[i] * data.Wdot.template segment<3>(3 + 3 * p);
+    }
+    data.accel[i] = base[i] + data.Hb[i];
     if (i > 0) data.accel[i].noalias() += data.Q[i] * wd;
-    chain.noalias() += data.P[i] * wd;
-    if (i + 1 < N)
-      data.Gamma[i + 1] = data.Gamma[i] + model.bodies[i].mass * (model.gravity - data.accel[i]);
   }
+  std::array<Vector3<Scalar>, N> load;
+  for (int i = 0; i < N; ++i)
+    load[i] = model.bodies[i].mass * (data.accel[i] - model.gravity);
+  accumulate_subtrees(model, load);
+  data.Gamma[0] = data.Gamma1;
+  for (int i = 1; i < N; ++i) data.Gamma[i] = load[i];
 }
 
 }  // namespace saltus

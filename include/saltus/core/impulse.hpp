@@ -18,7 +18,7 @@ struct ImpulseTpl {
 
 namespace detail {
 template <typename Scalar, int N, typename DU, typename DW>
-void prepare_impulse(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data,
+void prepare_impulse(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data,
                      const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W_minus) {
   forward_kinematics(model, data, U, W_minus);
   mass_matrix(model, data);
@@ -29,7 +29,7 @@ void prepare_impulse(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data,
 /// Case 1: given the impulsive link torques Nd, the velocity jump dW and Gamma_d.
 /// W_minus need not satisfy the pin: W_plus always does.
 template <typename Scalar, int N, typename DU, typename DW, typename DN>
-ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar, N>& model,
+ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar>& model,
                                            DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
                                            const Eigen::MatrixBase<DW>& W_minus,
                                            const Eigen::MatrixBase<DN>& Nd) {
@@ -52,7 +52,7 @@ ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar, N>& model,
 /// Case 2: given the body angular velocities after the impulse (Omega_plus, 3N, body frames), the
 /// toe's pin fixes V_1; returns Gamma_d and the impulsive link torques Nd that produce them.
 template <typename Scalar, int N, typename DU, typename DW, typename DO>
-ImpulseTpl<Scalar, N> impulse_from_rates(const ModelTpl<Scalar, N>& model, DataTpl<Scalar, N>& data,
+ImpulseTpl<Scalar, N> impulse_from_rates(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data,
                                          const Eigen::MatrixBase<DU>& U,
                                          const Eigen::MatrixBase<DW>& W_minus,
                                          const Eigen::MatrixBase<DO>& Omega_plus) {

@@ -1,7 +1,7 @@
 #pragma once
-/// Kinematics of the chain: the projection of eq. 8 from the 15 coordinates U to the 24 free-body
-/// coordinates, its velocity operator Ha (eq. 14), the centripetal terms Hb, and the contact
-/// operators Hd (eq. 16) and He (eq. 18).
+/// Kinematics of the tree: the projection of eq. 8 from the 3 + 3N coordinates U to the 6N
+/// free-body coordinates, its velocity operator Ha (eq. 14), the centripetal terms Hb, and the
+/// contact operators Hd (eq. 16) and He (eq. 18).
 
 #include <stdexcept>
 #include <string>
@@ -25,39 +25,43 @@ void require_size(const Eigen::MatrixBase<D>& v, Eigen::Index rows, Eigen::Index
                                 std::to_string(v.rows()) + " x " + std::to_string(v.cols()) + ")");
 }
 
-/// l_j: vector from the reference point of body j's velocity to its upper joint (body frame).
-template <typename Scalar, int N>
-Vector3<Scalar> link_vector(const ModelTpl<Scalar, N>& model, int j) {
-  return j == 0 ? Vector3<Scalar>(model.bodies[0].s)
-                : Vector3<Scalar>(model.bodies[j].s - model.bodies[j].r);
+/// A model of N bodies, for the data of N bodies.
+template <typename Scalar>
+void require_bodies(const ModelTpl<Scalar>& model, int n, const char* function) {
+  if (model.size() != n)
+    throw std::invalid_argument(std::string(function) + ": the model has " +
+                                std::to_string(model.size()) + " bodies, the data " +
+                                std::to_string(n));
 }
 }  // namespace detail
 
 namespace detail {
-/// forward_kinematics, or with kHa = false only what positions and velocities need.
+/// forward_kinematics, or with kHa = false only what positions and velocities need. Root to
+/// leaves: body i's joint point, its velocity and centripetal acceleration come from its parent p,
+///   x_joint = X_p + A_p at_i,  X_i = x_joint - A_i r_i  (eq. 8 for a chain),
+/// and the same differentiated once (V_i) and for the velocity-squared terms (Hb_i).
 template <bool kHa, typename MScalar, typename Scalar, int N, typename DU, typename DW>
-void chain_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
-                      const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
+void tree_kinematics(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
+                     const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
   static_assert(DU::RowsAtCompileTime == Eigen::Dynamic || DU::RowsAtCompileTime == 3 + 3 * N,
                 "U has 3 + 3N entries");
   static_assert(DW::RowsAtCompileTime == Eigen::Dynamic || DW::RowsAtCompileTime == 3 + 3 * N,
                 "W has 3 + 3N entries");
-  require_size(U, 3 + 3 * N, 1, kHa ? "forward_kinematics" : "position_kinematics", "U");
-  require_size(W, 3 + 3 * N, 1, kHa ? "forward_kinematics" : "position_kinematics", "W");
+  const char* function = kHa ? "forward_kinematics" : "position_kinematics";
+  require_bodies(model, N, function);
+  require_size(U, 3 + 3 * N, 1, function, "U");
+  require_size(W, 3 + 3 * N, 1, function, "W");
   // Written coefficient by coefficient: the 3-vectors and 3 x 3 blocks are too small for
   // packet arithmetic to pay.
-  // Running sums along the chain: position, velocity and centripetal acceleration of the upper
-  // joint of body i-1.
-  Scalar xj[3], vj[3], aj[3];
   for (int k = 0; k < 3; ++k) {
-    xj[k] = U(k);
-    vj[k] = W(k);
-    aj[k] = Scalar(0);
-    data.X[0](k) = xj[k];
-    data.V[0](k) = vj[k];
+    data.X[0](k) = U(k);
+    data.V[0](k) = W(k);
     if constexpr (kHa) data.Hb[0](k) = Scalar(0);
   }
-  if constexpr (kHa) data.Q[0].setZero();
+  if constexpr (kHa) {
+    data.Q[0].setZero();
+    data.P[0].setZero();
+  }
   // The sines and cosines of all 3N angles, for double in one batch.
   if constexpr (std::is_same_v<Scalar, double>) {
     double theta[3 * N], sv[3 * N], cv[3 * N];
@@ -75,40 +79,46 @@ void chain_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& dat
     data.omega[i](0) = w0;
     data.omega[i](1) = w1;
     data.omega[i](2) = w2;
-    // A v and w x v, coefficient by coefficient
-    const auto Av = [&A](int k, const Scalar& v0, const Scalar& v1, const Scalar& v2) -> Scalar {
-      return A(k, 0) * v0 + A(k, 1) * v1 + A(k, 2) * v2;
-    };
-    const Vector3<MScalar>& s = model.bodies[i].s;
-    const MScalar s0 = s(0), s1 = s(1), s2 = s(2);
     if constexpr (i > 0) {
+      // A v, coefficient by coefficient
+      const auto Av = [](const Matrix3<Scalar>& R, int k, const auto& v0, const auto& v1,
+                         const auto& v2) -> Scalar {
+        return R(k, 0) * v0 + R(k, 1) * v1 + R(k, 2) * v2;
+      };
+      const int p = model.bodies[i].parent;
+      const Matrix3<Scalar>& Ap = data.A[p];
+      const Vector3<Scalar>& wp = data.omega[p];
+      // The joint on the parent: x_joint = X_p + A_p at, its velocity and centripetal part.
+      const Vector3<MScalar>& at = model.joint_on_parent(i);
+      const MScalar t0 = at(0), t1 = at(1), t2 = at(2);
+      const Scalar wt0 = wp(1) * t2 - wp(2) * t1, wt1 = wp(2) * t0 - wp(0) * t2,
+                   wt2 = wp(0) * t1 - wp(1) * t0;
+      Scalar xj[3], vj[3];
+      for (int k = 0; k < 3; ++k) {
+        xj[k] = data.X[p](k) + Av(Ap, k, t0, t1, t2);
+        vj[k] = data.V[p](k) + Av(Ap, k, wt0, wt1, wt2);
+      }
+      // Body i from its joint point r_i.
       const Vector3<MScalar>& r = model.bodies[i].r;
       const MScalar r0 = r(0), r1 = r(1), r2 = r(2);
-      if constexpr (kHa) {
-        set_mul_skew(data.Q[i], A, r0, r1, r2);
-        set_mul_skew(data.P[i], A, MScalar(r0 - s0), MScalar(r1 - s1), MScalar(r2 - s2));  // -A l~
-      }
       const Scalar wr0 = w1 * r2 - w2 * r1, wr1 = w2 * r0 - w0 * r2, wr2 = w0 * r1 - w1 * r0;
       for (int k = 0; k < 3; ++k) {
-        data.X[i](k) = xj[k] - Av(k, r0, r1, r2);
-        data.V[i](k) = vj[k] - Av(k, wr0, wr1, wr2);
+        data.X[i](k) = xj[k] - Av(A, k, r0, r1, r2);
+        data.V[i](k) = vj[k] - Av(A, k, wr0, wr1, wr2);
       }
       if constexpr (kHa) {
+        // Ha's blocks: Q_i = A_i r~_i, P_i = -A_p l~_i (l_i = at_i - r_p, or at_i on the root).
+        const Vector3<MScalar> l = model.lever(i);
+        set_mul_skew(data.Q[i], A, r0, r1, r2);
+        set_mul_skew(data.P[i], Ap, MScalar(-l(0)), MScalar(-l(1)), MScalar(-l(2)));
+        const Scalar b0 = wp(1) * wt2 - wp(2) * wt1, b1 = wp(2) * wt0 - wp(0) * wt2,
+                     b2 = wp(0) * wt1 - wp(1) * wt0;
         const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;
-        for (int k = 0; k < 3; ++k) data.Hb[i](k) = aj[k] - Av(k, a0, a1, a2);
+        for (int k = 0; k < 3; ++k) {
+          const Scalar aj = data.Hb[p](k) + Av(Ap, k, b0, b1, b2);
+          data.Hb[i](k) = aj - Av(A, k, a0, a1, a2);
+        }
       }
-    } else if constexpr (kHa) {
-      set_mul_skew(data.P[0], A, MScalar(-s0), MScalar(-s1), MScalar(-s2));  // -A l~ with l = s
-    }
-    // Upper joint of body i: X_i + A_i s_i.
-    const Scalar ws0 = w1 * s2 - w2 * s1, ws1 = w2 * s0 - w0 * s2, ws2 = w0 * s1 - w1 * s0;
-    for (int k = 0; k < 3; ++k) {
-      xj[k] = data.X[i](k) + Av(k, s0, s1, s2);
-      vj[k] = data.V[i](k) + Av(k, ws0, ws1, ws2);
-    }
-    if constexpr (kHa) {
-      const Scalar b0 = w1 * ws2 - w2 * ws1, b1 = w2 * ws0 - w0 * ws2, b2 = w0 * ws1 - w1 * ws0;
-      for (int k = 0; k < 3; ++k) aj[k] = data.Hb[i](k) + Av(k, b0, b1, b2);
     }
   });
 }
@@ -118,17 +128,17 @@ void chain_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& dat
 /// scalar MScalar may differ from the state's Scalar: a double model with an AD state keeps the
 /// constants out of the derivative arithmetic.
 template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
-void forward_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
+void forward_kinematics(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
                         const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
-  detail::chain_kinematics<true>(model, data, U, W);
+  detail::tree_kinematics<true>(model, data, U, W);
 }
 
 /// Fills A_i, X_i, V_i, Omega_i (and the angles' sines and cosines) for the state (U, W), but
 /// not P, Q and Hb: what positions, velocities, momenta and energies need, not the dynamics.
 template <typename MScalar, typename Scalar, int N, typename DU, typename DW>
-void position_kinematics(const ModelTpl<MScalar, N>& model, DataTpl<Scalar, N>& data,
+void position_kinematics(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
                          const Eigen::MatrixBase<DU>& U, const Eigen::MatrixBase<DW>& W) {
-  detail::chain_kinematics<false>(model, data, U, W);
+  detail::tree_kinematics<false>(model, data, U, W);
 }
 
 /// dU/dt = [V_1; B(Theta_i) Omega_i].
@@ -161,24 +171,23 @@ VectorU<Scalar, N> configuration_rates(const DataTpl<Scalar, N>& data,
 
 /// Toe position X_1 + A_1 r_1 (inertial, m).
 template <typename Scalar, int N>
-Vector3<Scalar> toe_position(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> toe_position(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   return data.X[0] + data.A[0] * model.bodies[0].r;
 }
 
 /// Toe velocity Hd' W (inertial, m/s).
 template <typename Scalar, int N>
-Vector3<Scalar> toe_velocity(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> toe_velocity(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   return data.V[0] + data.A[0] * data.omega[0].cross(model.bodies[0].r);
 }
 
 /// Overwrites X_1 and V_1 so that the toe is at the origin and at rest (the contact constraint,
 /// eq. 1, and its derivative).
-template <typename MScalar, int N, typename DU, typename DW>
-void pin_toe(const ModelTpl<MScalar, N>& model, Eigen::MatrixBase<DU>& U,
-             Eigen::MatrixBase<DW>& W) {
+template <typename MScalar, typename DU, typename DW>
+void pin_toe(const ModelTpl<MScalar>& model, Eigen::MatrixBase<DU>& U, Eigen::MatrixBase<DW>& W) {
   using Scalar = typename DU::Scalar;
-  detail::require_size(U, 3 + 3 * N, 1, "pin_toe", "U");
-  detail::require_size(W, 3 + 3 * N, 1, "pin_toe", "W");
+  detail::require_size(U, model.dof(), 1, "pin_toe", "U");
+  detail::require_size(W, model.dof(), 1, "pin_toe", "W");
   const Matrix3<Scalar> A1 = attitude_matrix(U.template segment<3>(3));
   const Vector3<Scalar> r1 = model.bodies[0].r.template cast<Scalar>();
   const Vector3<Scalar> w1 = W.template segment<3>(3);
@@ -186,15 +195,18 @@ void pin_toe(const ModelTpl<MScalar, N>& model, Eigen::MatrixBase<DU>& U,
   W.template head<3>() = -A1 * w1.cross(r1);
 }
 
-/// Ha (eq. 14) as a dense 6N x (3+3N) matrix: [V_1..V_N; Omega_1..Omega_N] = Ha W.
-/// For inspection and tests; the algorithms use the blocks P, Q directly.
+/// Ha (eq. 14) as a dense 6N x (3+3N) matrix: [V_1..V_N; Omega_1..Omega_N] = Ha W, with
+/// V_i = V_1 + sum_c P_c Omega_parent(c) + Q_i Omega_i over the bodies c on the path from the root
+/// to i. For inspection and tests; the algorithms use the blocks P, Q directly.
 template <typename Scalar, int N>
-Eigen::Matrix<Scalar, 6 * N, 3 + 3 * N> Ha_matrix(const DataTpl<Scalar, N>& data) {
+Eigen::Matrix<Scalar, 6 * N, 3 + 3 * N> Ha_matrix(const ModelTpl<double>& model,
+                                                  const DataTpl<Scalar, N>& data) {
   Eigen::Matrix<Scalar, 6 * N, 3 + 3 * N> Ha;
   Ha.setZero();
   for (int i = 0; i < N; ++i) {
     Ha.template block<3, 3>(3 * i, 0).setIdentity();
-    for (int j = 0; j < i; ++j) Ha.template block<3, 3>(3 * i, 3 + 3 * j) = data.P[j];
+    for (int c = i; c > 0; c = model.bodies[c].parent)
+      Ha.template block<3, 3>(3 * i, 3 + 3 * model.bodies[c].parent) = data.P[c];
     if (i > 0) Ha.template block<3, 3>(3 * i, 3 + 3 * i) = data.Q[i];
     Ha.template block<3, 3>(3 * N + 3 * i, 3 + 3 * i).setIdentity();
   }
@@ -213,7 +225,7 @@ Eigen::Matrix<Scalar, 6 * N, 1> Hb_vector(const DataTpl<Scalar, N>& data) {
 /// Hd (eq. 16): the (3+3N) x 3 coefficient of Gamma_1, [I3; r~_1 A_1'; 0 ...].
 /// Its transpose maps W to the toe velocity.
 template <typename Scalar, int N>
-Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd_matrix(const ModelTpl<Scalar, N>& model,
+Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd_matrix(const ModelTpl<Scalar>& model,
                                               const DataTpl<Scalar, N>& data) {
   Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd;
   Hd.setZero();
@@ -224,37 +236,41 @@ Eigen::Matrix<Scalar, 3 + 3 * N, 3> Hd_matrix(const ModelTpl<Scalar, N>& model,
 
 /// He (eq. 18): Hd' dW/dt = He keeps the toe's acceleration zero, He = -A_1 Omega~_1^2 r_1.
 template <typename MScalar, typename Scalar, int N>
-Vector3<Scalar> He_vector(const ModelTpl<MScalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> He_vector(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data) {
   const Vector3<Scalar>& w = data.omega[0];
   const Vector3<Scalar> r1 = model.bodies[0].r.template cast<Scalar>();
   return -data.A[0] * w.cross(w.cross(r1));
 }
 
-/// Position of a point on the chain: k = 0 the toe (r_1), k = 1..N-1 the joint between bodies k
-/// and k+1 (ankle, knee, hip for N = 4), k = N the top of the last body (s_N).
+/// Position of point k of the bodies' joints: k = 0 the toe (r_1), k = 1..N-1 the joint of body
+/// k+1 to its parent (ankle, knee, hip for the paper's body), k = N the top of the last body
+/// (s_N). Joints are computed on the parent, X_p + A_p at.
 template <typename Scalar, int N>
-Vector3<Scalar> chain_point(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data,
-                            int k) {
+Vector3<Scalar> chain_point(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data, int k) {
   if (k < 0 || k > N) throw std::out_of_range("chain_point: k must be in [0, N]");
   if (k == 0) return toe_position(model, data);
-  return data.X[k - 1] + data.A[k - 1] * model.bodies[k - 1].s;
+  if (k == N) return data.X[N - 1] + data.A[N - 1] * model.bodies[N - 1].s;
+  const int p = model.bodies[k].parent;
+  return data.X[p] + data.A[p] * model.joint_on_parent(k);
 }
 
 /// Velocity of chain_point k (inertial, m/s): V_b + A_b (Omega_b x p_b) for the point p_b on
-/// body b (the toe r_1 on body 1, joint k and the head s_k on body k).
+/// body b.
 template <typename Scalar, int N>
-Vector3<Scalar> chain_point_velocity(const ModelTpl<Scalar, N>& model,
+Vector3<Scalar> chain_point_velocity(const ModelTpl<Scalar>& model,
                                      const DataTpl<Scalar, N>& data, int k) {
   if (k < 0 || k > N) throw std::out_of_range("chain_point_velocity: k must be in [0, N]");
-  const int b = k == 0 ? 0 : k - 1;
-  const Vector3<Scalar>& p = k == 0 ? model.bodies[0].r : model.bodies[b].s;
+  const int b = k == 0 ? 0 : k == N ? N - 1 : model.bodies[k].parent;
+  const Vector3<Scalar>& p = k == 0   ? model.bodies[0].r
+                             : k == N ? model.bodies[N - 1].s
+                                      : model.joint_on_parent(k);
   return data.V[b] + data.A[b] * data.omega[b].cross(p);
 }
 
 /// Toe acceleration (inertial, m/s^2) for the accelerations data.Wdot (solve_dynamics):
 /// dV_1/dt + A_1 (dOmega_1/dt x r_1 + Omega_1 x (Omega_1 x r_1)); zero when the toe is pinned.
 template <typename Scalar, int N>
-Vector3<Scalar> toe_acceleration(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> toe_acceleration(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   const Vector3<Scalar>& w = data.omega[0];
   const Vector3<Scalar>& r1 = model.bodies[0].r;
   const Vector3<Scalar> dw = data.Wdot.template segment<3>(3);

@@ -7,7 +7,7 @@ namespace saltus {
 
 /// Whole-body CoG, inertial, m.
 template <typename Scalar, int N>
-Vector3<Scalar> center_of_mass(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> center_of_mass(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   Vector3<Scalar> c = Vector3<Scalar>::Zero();
   for (int i = 0; i < N; ++i) c += model.bodies[i].mass * data.X[i];
   return c / model.total_mass();
@@ -15,7 +15,7 @@ Vector3<Scalar> center_of_mass(const ModelTpl<Scalar, N>& model, const DataTpl<S
 
 /// Total linear momentum sum m_i V_i, inertial, N s.
 template <typename Scalar, int N>
-Vector3<Scalar> linear_momentum(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> linear_momentum(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   Vector3<Scalar> p = Vector3<Scalar>::Zero();
   for (int i = 0; i < N; ++i) p += model.bodies[i].mass * data.V[i];
   return p;
@@ -23,13 +23,13 @@ Vector3<Scalar> linear_momentum(const ModelTpl<Scalar, N>& model, const DataTpl<
 
 /// Velocity of the whole-body CoG, inertial, m/s.
 template <typename Scalar, int N>
-Vector3<Scalar> com_velocity(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Vector3<Scalar> com_velocity(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   return linear_momentum(model, data) / model.total_mass();
 }
 
 /// Total angular momentum about the inertial point c, inertial, N m s.
 template <typename Scalar, int N>
-Vector3<Scalar> angular_momentum(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data,
+Vector3<Scalar> angular_momentum(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data,
                                  const Vector3<Scalar>& c) {
   Vector3<Scalar> h = Vector3<Scalar>::Zero();
   for (int i = 0; i < N; ++i) {
@@ -42,7 +42,7 @@ Vector3<Scalar> angular_momentum(const ModelTpl<Scalar, N>& model, const DataTpl
 
 /// Kinetic energy, J.
 template <typename Scalar, int N>
-Scalar kinetic_energy(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Scalar kinetic_energy(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   Scalar t(0);
   for (int i = 0; i < N; ++i) {
     const auto& b = model.bodies[i];
@@ -54,7 +54,7 @@ Scalar kinetic_energy(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>
 
 /// Potential energy of gravity, -sum m_i g . X_i (zero at the ground for g along -z), J.
 template <typename Scalar, int N>
-Scalar potential_energy(const ModelTpl<Scalar, N>& model, const DataTpl<Scalar, N>& data) {
+Scalar potential_energy(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data) {
   Scalar v(0);
   for (int i = 0; i < N; ++i) v -= model.bodies[i].mass * model.gravity.dot(data.X[i]);
   return v;

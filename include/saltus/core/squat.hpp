@@ -16,7 +16,7 @@ inline Eigen::Vector4d paper_squat_pitch() {
 /// A state at rest with the given Theta_i (3 x N, columns [roll, pitch, yaw]) and the toe pinned
 /// at the origin. Returns U; W is zero.
 template <int N>
-VectorU<double, N> pinned_posture(const ModelTpl<double, N>& model,
+VectorU<double, N> pinned_posture(const ModelTpl<double>& model,
                                   const Eigen::Matrix<double, 3, N>& theta) {
   VectorU<double, N> U = VectorU<double, N>::Zero(), W = VectorU<double, N>::Zero();
   for (int i = 0; i < N; ++i) U.template segment<3>(3 + 3 * i) = theta.col(i);
@@ -26,7 +26,7 @@ VectorU<double, N> pinned_posture(const ModelTpl<double, N>& model,
 
 /// A state at rest in a pure-pitch posture with the toe pinned at the origin.
 template <int N>
-VectorU<double, N> pinned_pitch_posture(const ModelTpl<double, N>& model,
+VectorU<double, N> pinned_pitch_posture(const ModelTpl<double>& model,
                                         const Eigen::Matrix<double, N, 1>& pitch) {
   Eigen::Matrix<double, 3, N> theta = Eigen::Matrix<double, 3, N>::Zero();
   theta.row(kPitch) = pitch.transpose();
@@ -37,7 +37,7 @@ VectorU<double, N> pinned_pitch_posture(const ModelTpl<double, N>& model,
 /// with the ankle behind the toe, every other body upright, the toe pinned at the origin. The
 /// reference posture of a jump height. Returns U; W is zero.
 template <int N>
-VectorU<double, N> standing_posture(const ModelTpl<double, N>& model) {
+VectorU<double, N> standing_posture(const ModelTpl<double>& model) {
   using std::atan2;
   constexpr double pi = std::numbers::pi;
   // A pitch p maps the foot's toe-to-ankle vector d (body frame) to
