@@ -27,8 +27,8 @@ const typename DataTpl<double, N>::VectorW& forward_dynamics_compiled(
   return CompiledDynamics<N>::run(model, data, U, W, Ni, contact);
 }
 
-#define SALTUS_INSTANTIATE(N)                                                     \
-  template const DataTpl<double, N>::VectorW& forward_dynamics_compiled<N>(       \
+#define SALTUS_INSTANTIATE(N)                                                  \
+  template const DataTpl<double, N>::VectorW& forward_dynamics_compiled<N>(    \
       const ModelTpl<double>&, DataTpl<double, N>&, const VectorU<double, N>&, \
       const VectorU<double, N>&, const LinkTorques<double, N>&, Contact);
 SALTUS_INSTANTIATE(2)

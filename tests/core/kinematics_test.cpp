@@ -155,9 +155,10 @@ TEST(Kinematics, HbIsTheCentripetalPartOfTheAcceleration) {
       // rotational rows: dOmega/dt = Wdot, nothing centripetal
       EXPECT_EIGEN_NEAR(acc.tail<3 * N>(), Wd.tail<3 * N>(), 1e-15);
       for (int i = 0; i < N; ++i)
-        EXPECT_EIGEN_NEAR(data.Hb[i],
-                          acc.segment<3>(3 * i) - (saltus::Ha_matrix(kModel, data) * Wd).segment<3>(3 * i),
-                          1e-12);
+        EXPECT_EIGEN_NEAR(
+            data.Hb[i],
+            acc.segment<3>(3 * i) - (saltus::Ha_matrix(kModel, data) * Wd).segment<3>(3 * i),
+            1e-12);
     }
   }
   std::printf("Hb: max |Ha Wdot + Hb - FD2| = %.3g\n", worst);

@@ -328,7 +328,8 @@ std::array<Eigen::Vector3d, N> ref_velocities(const saltus::Model& model, const 
     const int q = model.bodies[c].parent;
     const Eigen::Vector3d wq = W.template segment<3>(3 + 3 * q);
     const Eigen::Vector3d wc = W.template segment<3>(3 + 3 * c);
-    V[c] = V[q] + p.A[q] * wq.cross(model.joint_on_parent(c)) - p.A[c] * wc.cross(model.bodies[c].r);
+    V[c] =
+        V[q] + p.A[q] * wq.cross(model.joint_on_parent(c)) - p.A[c] * wc.cross(model.bodies[c].r);
   }
   return V;
 }
@@ -350,16 +351,15 @@ double ref_energy(const saltus::Model& model, const VecU<N>& U, const VecU<N>& W
 
 /// Toe velocity by hand: V_1 + A_1 (w_1 x r_1).
 template <int N>
-Eigen::Vector3d ref_toe_velocity(const saltus::Model& model, const VecU<N>& U,
-                                 const VecU<N>& W) {
+Eigen::Vector3d ref_toe_velocity(const saltus::Model& model, const VecU<N>& U, const VecU<N>& W) {
   const Eigen::Vector3d w1 = W.template segment<3>(3);
   return W.template head<3>() +
          ref_attitude(U.template segment<3>(3)) * w1.cross(model.bodies[0].r);
 }
 
 /// Residuals of the 6N free-body equations (eqs. 4-7) with the joint forces of saltus:
-///   m_i a_i - (m_i g + Gamma_i - sum_c Gamma_c)                                       (translation)
-///   J_i dw_i + w_i x J_i w_i - (N_i + r~_i A_i' Gamma_i - sum_c at~_c A_i' Gamma_c)     (rotation)
+///   m_i a_i - (m_i g + Gamma_i - sum_c Gamma_c) (translation) J_i dw_i + w_i x J_i w_i - (N_i +
+///   r~_i A_i' Gamma_i - sum_c at~_c A_i' Gamma_c)     (rotation)
 /// over the children c of i, with a_i = (Ha Wdot + Hb)_i and dw_i from Wdot. Needs
 /// forward_dynamics and joint_forces on data. Returns [max translational residual (N), max
 /// rotational residual (N m)].

@@ -139,10 +139,10 @@ TYPED_TEST(Tree, PassiveFlightConservesEnergyAndMomenta) {
   auto totals = [&](const Vec& u, const Vec& w) {
     saltus::position_kinematics(s.model, data, u, w);
     const Vector3d c = saltus::center_of_mass(s.model, data);
-    return std::make_tuple(saltus::kinetic_energy(s.model, data) +
-                               saltus::potential_energy(s.model, data),
-                           Vector3d(saltus::linear_momentum(s.model, data)),
-                           Vector3d(saltus::angular_momentum(s.model, data, c)));
+    return std::make_tuple(
+        saltus::kinetic_energy(s.model, data) + saltus::potential_energy(s.model, data),
+        Vector3d(saltus::linear_momentum(s.model, data)),
+        Vector3d(saltus::angular_momentum(s.model, data, c)));
   };
   const auto [E0, p0, h0] = totals(U, W);
   const double m = s.model.total_mass(), dt = 2e-4;
@@ -154,9 +154,10 @@ TYPED_TEST(Tree, PassiveFlightConservesEnergyAndMomenta) {
     ep = std::max(ep, (p - (p0 + m * s.model.gravity * k * dt)).norm() / p0.norm());
     eh = std::max(eh, (h - h0).norm() / h0.norm());
   }
-  std::printf("N = %d: 0.2 s passive flight, energy rel %.2g, momentum rel %.2g, "
-              "angular momentum rel %.2g\n",
-              N, eE, ep, eh);
+  std::printf(
+      "N = %d: 0.2 s passive flight, energy rel %.2g, momentum rel %.2g, "
+      "angular momentum rel %.2g\n",
+      N, eE, ep, eh);
   EXPECT_GT(h0.norm(), 0.1);
   EXPECT_LT(eE, 1e-8);
   EXPECT_LT(ep, 1e-10);
@@ -193,7 +194,8 @@ TYPED_TEST(Tree, ImpulseCase2ThenCase1RecoversTheVelocities) {
   saltus::DataTpl<double, N> data;
   Vec U = s.gen.template U<N>(), Wm = s.gen.template W<N>(1.0);
   saltus::pin_toe(s.model, U, Wm);
-  const Eigen::Matrix<double, 3 * N, 1> omega_plus = s.gen.template W<N>(3.0).template tail<3 * N>();
+  const Eigen::Matrix<double, 3 * N, 1> omega_plus =
+      s.gen.template W<N>(3.0).template tail<3 * N>();
   const auto c2 = saltus::impulse_from_rates(s.model, data, U, Wm, omega_plus);
   const auto c1 = saltus::impulse_from_torques(s.model, data, U, Wm, c2.Nd);
   EXPECT_EIGEN_NEAR(c1.W_plus, c2.W_plus, 1e-10);
@@ -276,10 +278,10 @@ TEST(TreeModel, BadTopologiesAreRejected) {
   EXPECT_THROW(saltus::validate(saltus::make_chain_model(1)), saltus::ModelError);
   EXPECT_THROW(saltus::validate(saltus::make_chain_model(13)), saltus::ModelError);
   saltus::DataTpl<double, 5> data;
-  EXPECT_THROW(saltus::forward_kinematics(saltus_test::make_chain<4>(), data,
-                                          saltus_test::VecU<5>::Zero(),
-                                          saltus_test::VecU<5>::Zero()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      saltus::forward_kinematics(saltus_test::make_chain<4>(), data, saltus_test::VecU<5>::Zero(),
+                                 saltus_test::VecU<5>::Zero()),
+      std::invalid_argument);
 }
 
 TEST(TreeModel, PointsAreNamedFromTheModel) {
@@ -352,8 +354,10 @@ TEST(Anthropometry, ScalingScalesMassLengthsAndInertias) {
   }
   // A scaled body standing: every point at kl times its height.
   saltus::Data a, b;
-  saltus::position_kinematics(m, a, saltus::standing_posture<4>(m), saltus::VectorU<double, 4>::Zero());
-  saltus::position_kinematics(s, b, saltus::standing_posture<4>(s), saltus::VectorU<double, 4>::Zero());
+  saltus::position_kinematics(m, a, saltus::standing_posture<4>(m),
+                              saltus::VectorU<double, 4>::Zero());
+  saltus::position_kinematics(s, b, saltus::standing_posture<4>(s),
+                              saltus::VectorU<double, 4>::Zero());
   EXPECT_NEAR(saltus::center_of_mass(s, b).z(), kl * saltus::center_of_mass(m, a).z(), 1e-14);
   EXPECT_THROW(saltus::scaled<4>(m, -1, 1.8), saltus::ModelError);
   EXPECT_THROW(saltus::scaled<4>(m, 80, 0), saltus::ModelError);

@@ -63,7 +63,7 @@ inline Model hemami_wyman_2012_arms() {
     b.joint = joint;
     b.parent = m.size() - 1;
     const double L = f.length * H;
-    b.mass = 2 * f.mass * mass;  // both sides
+    b.mass = 2 * f.mass * mass;                       // both sides
     b.r = Vector3<double>(0, 0, f.com_proximal * L);  // the proximal joint above the CoG
     b.s = Vector3<double>(0, 0, -(1 - f.com_proximal) * L);
     const double It = b.mass * f.gyration * L * f.gyration * L;

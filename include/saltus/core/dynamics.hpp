@@ -36,7 +36,9 @@ const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar>&
     const Matrix3<Scalar>& Q = data.Q[j];
     // M_jj = J_j + sum_c mu_c (|l_c|^2 I - l_c l_c') + m_j (|r|^2 I - r r'), symmetric: the
     // model's alone
-    MScalar diag(0), v[3][3] = {};
+    MScalar diag(0), v[3][3];
+    for (auto& row : v)
+      for (auto& e : row) e = MScalar(0);
     for (int c = j + 1; c < N; ++c) {
       if (model.bodies[c].parent != j) continue;
       const Vector3<MScalar> l = model.lever(c);
@@ -246,8 +248,7 @@ void joint_forces(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data) {
     if (i > 0) data.accel[i].noalias() += data.Q[i] * wd;
   }
   std::array<Vector3<Scalar>, N> load;
-  for (int i = 0; i < N; ++i)
-    load[i] = model.bodies[i].mass * (data.accel[i] - model.gravity);
+  for (int i = 0; i < N; ++i) load[i] = model.bodies[i].mass * (data.accel[i] - model.gravity);
   accumulate_subtrees(model, load);
   data.Gamma[0] = data.Gamma1;
   for (int i = 1; i < N; ++i) data.Gamma[i] = load[i];

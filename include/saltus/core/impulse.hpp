@@ -29,8 +29,8 @@ void prepare_impulse(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data,
 /// Case 1: given the impulsive link torques Nd, the velocity jump dW and Gamma_d.
 /// W_minus need not satisfy the pin: W_plus always does.
 template <typename Scalar, int N, typename DU, typename DW, typename DN>
-ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar>& model,
-                                           DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DU>& U,
+ImpulseTpl<Scalar, N> impulse_from_torques(const ModelTpl<Scalar>& model, DataTpl<Scalar, N>& data,
+                                           const Eigen::MatrixBase<DU>& U,
                                            const Eigen::MatrixBase<DW>& W_minus,
                                            const Eigen::MatrixBase<DN>& Nd) {
   detail::require_size(Nd, 3, N, "impulse_from_torques", "Nd");

@@ -257,8 +257,8 @@ Vector3<Scalar> chain_point(const ModelTpl<Scalar>& model, const DataTpl<Scalar,
 /// Velocity of chain_point k (inertial, m/s): V_b + A_b (Omega_b x p_b) for the point p_b on
 /// body b.
 template <typename Scalar, int N>
-Vector3<Scalar> chain_point_velocity(const ModelTpl<Scalar>& model,
-                                     const DataTpl<Scalar, N>& data, int k) {
+Vector3<Scalar> chain_point_velocity(const ModelTpl<Scalar>& model, const DataTpl<Scalar, N>& data,
+                                     int k) {
   if (k < 0 || k > N) throw std::out_of_range("chain_point_velocity: k must be in [0, N]");
   const int b = k == 0 ? 0 : k == N ? N - 1 : model.bodies[k].parent;
   const Vector3<Scalar>& p = k == 0   ? model.bodies[0].r

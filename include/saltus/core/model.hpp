@@ -61,7 +61,8 @@ struct BodyTpl {
     b.inertia = inertia.template cast<NewScalar>();
     b.r = r.template cast<NewScalar>();
     b.s = s.template cast<NewScalar>();
-    for (const auto& p : points) b.points.push_back({p.name, p.position.template cast<NewScalar>()});
+    for (const auto& p : points)
+      b.points.push_back({p.name, p.position.template cast<NewScalar>()});
     return b;
   }
 };
@@ -162,8 +163,8 @@ inline std::vector<std::string> validate(const Model& model) {
     const auto& b = model.bodies[i];
     if (i == 0 && b.parent != -1) fail(i, "the root (the body on the ground) has no parent");
     if (i > 0 && (b.parent < 0 || b.parent >= i))
-      fail(i, "its parent must be a body listed before it (got index " +
-                  std::to_string(b.parent) + ")");
+      fail(i, "its parent must be a body listed before it (got index " + std::to_string(b.parent) +
+                  ")");
     for (int j = 0; j < i; ++j)
       if (!b.name.empty() && model.bodies[j].name == b.name)
         fail(i, "the name is already used by body " + std::to_string(j + 1));
@@ -184,8 +185,8 @@ inline std::vector<std::string> validate(const Model& model) {
       const double other = I((k + 1) % 3) + I((k + 2) % 3);
       if (I(k) > other * (1.0 + 1e-12)) {
         std::ostringstream os;
-        os << label(i) << ": principal moments break the triangle inequality (I_" << "xyz"[k]
-           << "=" << I(k) << " > " << other << "); no real body has them";
+        os << label(i) << ": principal moments break the triangle inequality (I_"
+           << "xyz"[k] << "=" << I(k) << " > " << other << "); no real body has them";
         warnings.push_back(os.str());
         break;
       }

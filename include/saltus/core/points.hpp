@@ -39,11 +39,11 @@ inline std::vector<BodyPoint> body_points(const Model& model) {
   for (int i = 0; i < model.size(); ++i) {
     const auto& b = model.bodies[i];
     for (const auto& p : b.points)
-      if (!(i == 0 && p.name == contact)) out.push_back({p.name, BodyPoint::Kind::named, i, p.position});
+      if (!(i == 0 && p.name == contact))
+        out.push_back({p.name, BodyPoint::Kind::named, i, p.position});
     bool leaf = true;
     for (int c = i + 1; c < model.size(); ++c) leaf = leaf && model.bodies[c].parent != i;
-    if (leaf && b.points.empty())
-      out.push_back({b.name + "_tip", BodyPoint::Kind::named, i, b.s});
+    if (leaf && b.points.empty()) out.push_back({b.name + "_tip", BodyPoint::Kind::named, i, b.s});
   }
   return out;
 }
