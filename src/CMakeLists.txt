@@ -4,6 +4,7 @@ set(SALTUS_SOURCES
   core/compiled.cpp
   io/scenario_yaml.cpp
   io/resolved_scenario.cpp
+  io/columns.cpp
   io/output.cpp
   io/plot.cpp
   jump/result.cpp

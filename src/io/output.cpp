@@ -3,10 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
-#include <functional>
 #include <iomanip>
 #include <locale>
 #include <ostream>
@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "resolved_scenario.hpp"
+#include "saltus/io/columns.hpp"
 #include "saltus/io/plot.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/version.hpp"
@@ -68,83 +69,83 @@ std::string format_time(double t) {
 }
 
 // ---------------------------------------------------------------------------
-// Trajectory columns: one list of (name, getter) so header, rows and checks cannot disagree.
+// Trajectory columns: the names and order of saltus/io/columns.hpp, each read from a Sample.
 // ---------------------------------------------------------------------------
 
-struct Column {
-  std::string name;
-  std::function<double(const Sample&)> get;
-};
-
-/// Every numeric column after "t" and "phase".
-std::vector<Column> numeric_columns(int pairs) {
+/// The layout of a trajectory with `pairs` pitch pairs.
+std::vector<TrajectoryColumn> layout_for(int pairs) {
   if (pairs < 0 || pairs > kMaxPairs) {
     throw std::invalid_argument("trajectory_columns: pairs must be in [0, " +
                                 std::to_string(kMaxPairs) + "], got " + std::to_string(pairs));
   }
-  std::vector<Column> c;
-  c.reserve(66 + static_cast<std::size_t>(pairs));
-  const char* const xyz[3] = {"x", "y", "z"};
-  const auto add = [&c](std::string name, std::function<double(const Sample&)> get) {
-    c.push_back({std::move(name), std::move(get)});
-  };
-  const auto body = [](const char* prefix, int i) {
-    return std::string(prefix) + "_" + std::to_string(i + 1);
-  };
+  return trajectory_layout(chain_shape(pairs));
+}
 
-  for (int a = 0; a < 3; ++a)
-    add(std::string("foot_") + xyz[a], [a](const Sample& s) { return s.U(a); });
-  for (int a = 0; a < 3; ++a)
-    add(std::string("com_") + xyz[a], [a](const Sample& s) { return s.com(a); });
-  for (int a = 0; a < 3; ++a) {
-    add(std::string("com_v") + xyz[a], [a](const Sample& s) { return s.com_v(a); });
+/// The number column c holds in sample s (the phase column holds none).
+double value(const Sample& s, const TrajectoryColumn& c) {
+  const int i = c.index, a = c.axis;
+  switch (c.quantity) {
+    case Quantity::time:
+      return s.t;
+    case Quantity::phase:
+      break;
+    case Quantity::foot:
+      return s.U(a);
+    case Quantity::com:
+      return s.com(a);
+    case Quantity::com_velocity:
+      return s.com_v(a);
+    case Quantity::pitch:
+      return s.U(3 + 3 * i + 1);
+    case Quantity::pitch_rate:
+      return s.W(3 + 3 * i + 1);
+    case Quantity::roll:
+      return s.U(3 + 3 * i);
+    case Quantity::yaw:
+      return s.U(3 + 3 * i + 2);
+    case Quantity::roll_rate:
+      return s.W(3 + 3 * i);
+    case Quantity::yaw_rate:
+      return s.W(3 + 3 * i + 2);
+    case Quantity::gamma:
+      return s.gamma1(a);
+    case Quantity::kinetic:
+      return s.kinetic;
+    case Quantity::potential:
+      return s.potential;
+    case Quantity::energy:
+      return s.kinetic + s.potential;
+    case Quantity::work:
+      return s.work;
+    case Quantity::u_pitch:
+      return s.u_pitch(i);
+    case Quantity::joint_torque:
+      return s.joint_torque_pitch(i);
+    case Quantity::n_pitch:
+      return s.link_torque(1, i);
+    case Quantity::external_torque:
+      return s.external_torque(a);
+    case Quantity::point:
+      return s.points[static_cast<std::size_t>(i)](a);
   }
-  for (int i = 0; i < 4; ++i)
-    add(body("pitch", i), [i](const Sample& s) { return s.U(3 + 3 * i + 1); });
-  for (int i = 0; i < 4; ++i) {
-    add(body("pitch_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i + 1); });
-  }
-  for (int i = 0; i < 4; ++i) add(body("roll", i), [i](const Sample& s) { return s.U(3 + 3 * i); });
-  for (int i = 0; i < 4; ++i)
-    add(body("yaw", i), [i](const Sample& s) { return s.U(3 + 3 * i + 2); });
-  for (int i = 0; i < 4; ++i)
-    add(body("roll_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i); });
-  for (int i = 0; i < 4; ++i) {
-    add(body("yaw_rate", i), [i](const Sample& s) { return s.W(3 + 3 * i + 2); });
-  }
-  for (int a = 0; a < 3; ++a) {
-    add(std::string("gamma_") + xyz[a], [a](const Sample& s) { return s.gamma1(a); });
-  }
-  add("kinetic", [](const Sample& s) { return s.kinetic; });
-  add("potential", [](const Sample& s) { return s.potential; });
-  add("energy", [](const Sample& s) { return s.kinetic + s.potential; });
-  add("work", [](const Sample& s) { return s.work; });
-  for (int k = 0; k < pairs; ++k)
-    add(body("u_pitch", k), [k](const Sample& s) { return s.u_pitch(k); });
-  const char* const joints[4] = {"toes", "ankle", "knee", "hip"};
-  for (int i = 0; i < 4; ++i) {
-    add(std::string("joint_torque_") + joints[i],
-        [i](const Sample& s) { return s.joint_torque_pitch(i); });
-  }
-  for (int i = 0; i < 4; ++i) {
-    add(body("n_pitch", i), [i](const Sample& s) { return s.link_torque(1, i); });
-  }
-  for (int a = 0; a < 3; ++a) {
-    add(std::string("external_torque_") + xyz[a],
-        [a](const Sample& s) { return s.external_torque(a); });
-  }
-  for (int p = 0; p < static_cast<int>(kPointNames.size()); ++p) {
-    for (int a = 0; a < 3; ++a) {
-      add(std::string(kPointNames[static_cast<std::size_t>(p)]) + "_" + xyz[a],
-          [p, a](const Sample& s) { return s.points[static_cast<std::size_t>(p)](a); });
-    }
-  }
-  return c;
+  throw std::logic_error("trajectory: column '" + c.name + "' holds no number");
+}
+
+/// The numeric columns: all but t and phase.
+std::vector<TrajectoryColumn> numeric_columns(std::vector<TrajectoryColumn> layout) {
+  layout.erase(std::remove_if(layout.begin(), layout.end(),
+                              [](const TrajectoryColumn& c) {
+                                return c.quantity == Quantity::time ||
+                                       c.quantity == Quantity::phase;
+                              }),
+               layout.end());
+  return layout;
 }
 
 /// Throws OutputError unless every sample has `pairs` pitch pair torques and every number that
 /// would be written is finite.
-void check_trajectory(const JumpResult& result, int pairs, const std::vector<Column>& cols) {
+void check_trajectory(const JumpResult& result, int pairs,
+                      const std::vector<TrajectoryColumn>& cols) {
   for (std::size_t r = 0; r < result.trajectory.size(); ++r) {
     const Sample& s = result.trajectory[r];
     if (!std::isfinite(s.t)) {
@@ -156,8 +157,8 @@ void check_trajectory(const JumpResult& result, int pairs, const std::vector<Col
                         std::to_string(s.u_pitch.size()) + " pitch pair torques, expected " +
                         std::to_string(pairs) + " (the muscles' pairs)");
     }
-    for (const Column& c : cols) {
-      const double v = c.get(s);
+    for (const TrajectoryColumn& c : cols) {
+      const double v = value(s, c);
       if (!std::isfinite(v)) {
         throw OutputError("trajectory: non-finite value " + format_time(v) + " in column '" +
                           c.name + "' at t = " + format_time(s.t) + " (sample " +
@@ -569,23 +570,24 @@ std::atomic<unsigned long> temp_counter{0};
 // ---------------------------------------------------------------------------
 
 std::vector<std::string> trajectory_columns(int pairs) {
-  std::vector<std::string> names{"t", "phase"};
-  for (Column& c : numeric_columns(pairs)) names.push_back(std::move(c.name));
+  std::vector<std::string> names;
+  for (TrajectoryColumn& c : layout_for(pairs)) names.push_back(std::move(c.name));
   return names;
 }
 
 void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles) {
   const int pairs = muscles.pairs();
-  const std::vector<Column> cols = numeric_columns(pairs);
+  const std::vector<TrajectoryColumn> layout = layout_for(pairs);
+  const std::vector<TrajectoryColumn> cols = numeric_columns(layout);
   check_trajectory(result, pairs, cols);
 
   const StreamFormat format(os, 10);
-  os << "t,phase";
-  for (const Column& c : cols) os << ',' << c.name;
+  for (std::size_t k = 0; k < layout.size(); ++k) os << (k ? "," : "") << layout[k].name;
   os << '\n';
   for (const Sample& s : result.trajectory) {
     os << s.t << ',' << to_string(s.phase);
-    for (const Column& c : cols) os << ',' << c.get(s) + 0.0;  // + 0.0: -0 is written 0
+    for (const TrajectoryColumn& c : cols)
+      os << ',' << value(s, c) + 0.0;  // + 0.0: -0 is written 0
     os << '\n';
   }
 }

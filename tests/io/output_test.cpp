@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "saltus/io/columns.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/version.hpp"
 
@@ -287,6 +288,94 @@ TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
   EXPECT_EQ(trajectory_columns(kMaxPairs).size(), 68u + kMaxPairs);
   EXPECT_THROW(trajectory_columns(-1), std::invalid_argument);
   EXPECT_THROW(trajectory_columns(kMaxPairs + 1), std::invalid_argument);
+}
+
+TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
+  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1};
+  std::vector<std::string> names;
+  for (const TrajectoryColumn& c : trajectory_layout(shape)) names.push_back(c.name);
+  const std::vector<std::string> expected = {"t",
+                                             "phase",
+                                             "foot_x",
+                                             "foot_y",
+                                             "foot_z",
+                                             "com_x",
+                                             "com_y",
+                                             "com_z",
+                                             "com_vx",
+                                             "com_vy",
+                                             "com_vz",
+                                             "pitch_1",
+                                             "pitch_2",
+                                             "pitch_rate_1",
+                                             "pitch_rate_2",
+                                             "roll_1",
+                                             "roll_2",
+                                             "yaw_1",
+                                             "yaw_2",
+                                             "roll_rate_1",
+                                             "roll_rate_2",
+                                             "yaw_rate_1",
+                                             "yaw_rate_2",
+                                             "gamma_x",
+                                             "gamma_y",
+                                             "gamma_z",
+                                             "kinetic",
+                                             "potential",
+                                             "energy",
+                                             "work",
+                                             "u_pitch_1",
+                                             "joint_torque_ankle",
+                                             "joint_torque_hip",
+                                             "n_pitch_1",
+                                             "n_pitch_2",
+                                             "external_torque_x",
+                                             "external_torque_y",
+                                             "external_torque_z",
+                                             "toe_x",
+                                             "toe_y",
+                                             "toe_z",
+                                             "head_x",
+                                             "head_y",
+                                             "head_z",
+                                             "hand_x",
+                                             "hand_y",
+                                             "hand_z"};
+  EXPECT_EQ(names, expected);
+
+  // Each column says what it holds; the single-column names agree with the layout.
+  const std::vector<TrajectoryColumn> layout = trajectory_layout(chain_shape(kPairs));
+  EXPECT_EQ(layout.size(), kColumns);
+  for (const TrajectoryColumn& c : layout) {
+    std::string name;
+    switch (column_kind(c.quantity)) {
+      case ColumnKind::scalar:
+        name = scalar_column(c.quantity);
+        break;
+      case ColumnKind::vector:
+        name = axis_column(c.quantity, c.axis);
+        break;
+      case ColumnKind::per_body:
+        name = body_column(c.quantity, c.index);
+        break;
+      case ColumnKind::per_pair:
+        name = pair_column(c.index);
+        break;
+      case ColumnKind::per_joint:
+        name = joint_column(kJointNames[static_cast<std::size_t>(c.index)]);
+        break;
+      case ColumnKind::per_point:
+        name = point_column(kPointNames[static_cast<std::size_t>(c.index)], c.axis);
+        break;
+    }
+    EXPECT_EQ(name, c.name);
+  }
+  EXPECT_EQ(body_columns(Quantity::yaw_rate, 3),
+            (std::vector<std::string>{"yaw_rate_1", "yaw_rate_2", "yaw_rate_3"}));
+  EXPECT_THROW(body_column(Quantity::gamma, 0), std::invalid_argument);
+  EXPECT_THROW(axis_column(Quantity::pitch, 0), std::invalid_argument);
+  EXPECT_THROW(axis_column(Quantity::com, 3), std::invalid_argument);
+  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0}), std::invalid_argument);
 }
 
 TEST(TrajectoryCsv, HeaderRowsAndValuesRoundTrip) {

@@ -31,7 +31,8 @@ inline constexpr const char* kScenarioFileName = "scenario.yaml";
 /// roll_rate_1..4, yaw_rate_1..4, gamma_x..z, kinetic, potential, energy, work,
 /// u_pitch_1..u_pitch_<pairs>, joint_torque_toes, joint_torque_ankle, joint_torque_knee,
 /// joint_torque_hip, n_pitch_1..4, external_torque_x..z, toe_x..z, ankle_x..z, knee_x..z,
-/// hip_x..z, head_x..z.
+/// hip_x..z, head_x..z: the names of trajectory_layout(chain_shape(pairs)) (saltus/io/columns.hpp).
+/// std::invalid_argument unless pairs is in [0, kMaxPairs].
 std::vector<std::string> trajectory_columns(int pairs);
 
 /// One header row, then one row per Sample. Numbers with 10 significant digits (0, never -0;

@@ -34,6 +34,9 @@ const char* to_string(Status s);
 /// (chain_point k = 0..4).
 inline constexpr std::array<const char*, 5> kPointNames = {"toe", "ankle", "knee", "hip", "head"};
 
+/// The joints whose pitch torques Sample::joint_torque_pitch holds, toe to hip.
+inline constexpr std::array<const char*, 4> kJointNames = {"toes", "ankle", "knee", "hip"};
+
 /// One output sample (every output step and every event).
 struct Sample {
   double t = 0;
@@ -45,7 +48,7 @@ struct Sample {
   double work = 0;                    ///< work done by the actuators since t = 0 (impulses too), J
   Eigen::Matrix<double, 3, 4> link_torque;                            ///< N_i, body frames, N m
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> u_pitch;  ///< pair torques, pitch, N m
-  Eigen::Vector4d joint_torque_pitch;     ///< toes, ankle, knee, hip: u = E4^-1 N (pitch), N m
+  Eigen::Vector4d joint_torque_pitch;     ///< kJointNames: u = E4^-1 N (pitch), N m
   Eigen::Vector3d external_torque;        ///< net actuator torque from outside the body, N m
   std::array<Eigen::Vector3d, 5> points;  ///< toe, ankle, knee, hip, head (top of trunk), m
 };

@@ -1,0 +1,88 @@
+#pragma once
+/// The columns of trajectory.csv: their names and their order, generated from the model (its
+/// number of bodies, its joints and its named points) and the number of muscle pairs. The
+/// trajectory writer (write_trajectory_csv()) and the figures (render_figures()) both ask these
+/// functions for the names they write and read.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace saltus {
+
+/// What a trajectory column holds, in the order of the columns.
+enum class Quantity {
+  time,             ///< t, s
+  phase,            ///< phase (its name)
+  foot,             ///< foot_x..z: the foot's CoG, m
+  com,              ///< com_x..z: the whole body's CoG, m
+  com_velocity,     ///< com_vx..vz, m/s
+  pitch,            ///< pitch_1..N, rad
+  pitch_rate,       ///< pitch_rate_1..N, rad/s
+  roll,             ///< roll_1..N, rad
+  yaw,              ///< yaw_1..N, rad
+  roll_rate,        ///< roll_rate_1..N, rad/s
+  yaw_rate,         ///< yaw_rate_1..N, rad/s
+  gamma,            ///< gamma_x..z: the ground's force on the toe, N
+  kinetic,          ///< J
+  potential,        ///< J
+  energy,           ///< kinetic + potential, J
+  work,             ///< the actuators' work since t = 0, J
+  u_pitch,          ///< u_pitch_1..P: the muscle pairs' pitch torques, N m
+  joint_torque,     ///< joint_torque_<joint>: pitch joint torques, N m
+  n_pitch,          ///< n_pitch_1..N: pitch link torques, N m
+  external_torque,  ///< external_torque_x..z, N m
+  point,            ///< <point>_x..z: the named points' positions, m
+};
+
+/// How many columns a quantity has, and what numbers them.
+enum class ColumnKind {
+  scalar,     ///< one column
+  vector,     ///< x, y, z
+  per_body,   ///< one a body, 1..N
+  per_pair,   ///< one a muscle pair, 1..P
+  per_joint,  ///< one a joint, by its name
+  per_point,  ///< x, y, z for every named point
+};
+ColumnKind column_kind(Quantity q);
+
+/// What the columns depend on: the model's bodies, joints and named points, and the pairs.
+struct TrajectoryShape {
+  int bodies = 0;                   ///< N
+  std::vector<std::string> joints;  ///< in column order
+  std::vector<std::string> points;  ///< in column order
+  int pairs = 0;                    ///< P
+};
+
+/// The shape of a JumpResult's trajectory (Sample): the chain's four bodies, its joints
+/// (kJointNames) and its points (kPointNames), with `pairs` muscle pairs.
+TrajectoryShape chain_shape(int pairs);
+
+/// One column: what it holds, which body, pair, joint or point (from 0) and which axis (x, y, z
+/// = 0, 1, 2), and its name.
+struct TrajectoryColumn {
+  Quantity quantity = Quantity::time;
+  int index = 0;
+  int axis = 0;
+  std::string name;
+};
+
+/// Every column of a trajectory of this shape, in order: t, phase, foot_x..z, com_x..z,
+/// com_vx..vz, pitch_1..N, pitch_rate_1..N, roll_1..N, yaw_1..N, roll_rate_1..N, yaw_rate_1..N,
+/// gamma_x..z, kinetic, potential, energy, work, u_pitch_1..P, joint_torque_<joint> per joint,
+/// n_pitch_1..N, external_torque_x..z, then <point>_x, _y, _z per point.
+/// std::invalid_argument for a negative count.
+std::vector<TrajectoryColumn> trajectory_layout(const TrajectoryShape& shape);
+
+/// The names of single columns; std::invalid_argument if the quantity is not of that kind.
+std::string scalar_column(Quantity q);                       ///< "t", "energy"
+std::string axis_column(Quantity q, int axis);               ///< "foot_x", "com_vz"
+std::string body_column(Quantity q, int body);               ///< body from 0: "pitch_1"
+std::string pair_column(int pair);                           ///< pair from 0: "u_pitch_1"
+std::string joint_column(std::string_view joint);            ///< "joint_torque_knee"
+std::string point_column(std::string_view point, int axis);  ///< "toe_x"
+
+/// body_column(q, 0..bodies-1).
+std::vector<std::string> body_columns(Quantity q, int bodies);
+
+}  // namespace saltus

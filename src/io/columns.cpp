@@ -1,0 +1,150 @@
+// The names and order of trajectory.csv's columns (see saltus/io/columns.hpp).
+#include "saltus/io/columns.hpp"
+
+#include <iterator>
+#include <stdexcept>
+
+#include "saltus/jump/result.hpp"
+
+namespace saltus {
+
+namespace {
+
+/// What a quantity's names are made of: a stem, and how the columns are numbered.
+struct QuantityInfo {
+  const char* stem;
+  ColumnKind kind;
+};
+
+/// Indexed by Quantity. Vector stems carry their separator ("com_v" + "x" is "com_vx").
+constexpr QuantityInfo kQuantities[] = {
+    {"t", ColumnKind::scalar},
+    {"phase", ColumnKind::scalar},
+    {"foot_", ColumnKind::vector},
+    {"com_", ColumnKind::vector},
+    {"com_v", ColumnKind::vector},
+    {"pitch", ColumnKind::per_body},
+    {"pitch_rate", ColumnKind::per_body},
+    {"roll", ColumnKind::per_body},
+    {"yaw", ColumnKind::per_body},
+    {"roll_rate", ColumnKind::per_body},
+    {"yaw_rate", ColumnKind::per_body},
+    {"gamma_", ColumnKind::vector},
+    {"kinetic", ColumnKind::scalar},
+    {"potential", ColumnKind::scalar},
+    {"energy", ColumnKind::scalar},
+    {"work", ColumnKind::scalar},
+    {"u_pitch", ColumnKind::per_pair},
+    {"joint_torque_", ColumnKind::per_joint},
+    {"n_pitch", ColumnKind::per_body},
+    {"external_torque_", ColumnKind::vector},
+    {"", ColumnKind::per_point},
+};
+constexpr int kQuantityCount = static_cast<int>(std::size(kQuantities));
+static_assert(static_cast<int>(Quantity::point) + 1 == kQuantityCount,
+              "kQuantities lists every Quantity");
+
+const char* const kAxes[3] = {"x", "y", "z"};
+
+const QuantityInfo& info(Quantity q) { return kQuantities[static_cast<int>(q)]; }
+
+/// The quantity's stem, or std::invalid_argument if it is not of kind `kind`.
+std::string stem(Quantity q, ColumnKind kind, const char* what) {
+  if (info(q).kind != kind) {
+    throw std::invalid_argument(std::string(what) + ": quantity '" + info(q).stem +
+                                "' is not of this kind");
+  }
+  return info(q).stem;
+}
+
+const char* axis_name(int axis) {
+  if (axis < 0 || axis > 2) throw std::invalid_argument("axis must be 0, 1 or 2");
+  return kAxes[axis];
+}
+
+/// stem_<k + 1>
+std::string numbered(std::string stem, int k) {
+  if (k < 0) throw std::invalid_argument(stem + ": negative index " + std::to_string(k));
+  return stem.append("_").append(std::to_string(k + 1));
+}
+
+}  // namespace
+
+ColumnKind column_kind(Quantity q) { return info(q).kind; }
+
+TrajectoryShape chain_shape(int pairs) {
+  TrajectoryShape shape;
+  shape.bodies = decltype(Sample::link_torque)::ColsAtCompileTime;
+  shape.joints.assign(kJointNames.begin(), kJointNames.end());
+  shape.points.assign(kPointNames.begin(), kPointNames.end());
+  shape.pairs = pairs;
+  return shape;
+}
+
+std::string scalar_column(Quantity q) { return stem(q, ColumnKind::scalar, "scalar_column"); }
+
+std::string axis_column(Quantity q, int axis) {
+  return stem(q, ColumnKind::vector, "axis_column") + axis_name(axis);
+}
+
+std::string body_column(Quantity q, int body) {
+  return numbered(stem(q, ColumnKind::per_body, "body_column"), body);
+}
+
+std::string pair_column(int pair) { return numbered(info(Quantity::u_pitch).stem, pair); }
+
+std::string joint_column(std::string_view joint) {
+  return info(Quantity::joint_torque).stem + std::string(joint);
+}
+
+std::string point_column(std::string_view point, int axis) {
+  return std::string(point) + "_" + axis_name(axis);
+}
+
+std::vector<std::string> body_columns(Quantity q, int bodies) {
+  std::vector<std::string> names;
+  for (int i = 0; i < bodies; ++i) names.push_back(body_column(q, i));
+  return names;
+}
+
+std::vector<TrajectoryColumn> trajectory_layout(const TrajectoryShape& shape) {
+  if (shape.bodies < 0 || shape.pairs < 0) {
+    throw std::invalid_argument("trajectory_layout: negative count of bodies (" +
+                                std::to_string(shape.bodies) + ") or pairs (" +
+                                std::to_string(shape.pairs) + ")");
+  }
+  std::vector<TrajectoryColumn> c;
+  const auto add = [&c](Quantity q, int index, int axis, std::string name) {
+    c.push_back({q, index, axis, std::move(name)});
+  };
+  // Every quantity in turn, each numbered by its kind.
+  for (int k = 0; k < kQuantityCount; ++k) {
+    const auto q = static_cast<Quantity>(k);
+    switch (column_kind(q)) {
+      case ColumnKind::scalar:
+        add(q, 0, 0, scalar_column(q));
+        break;
+      case ColumnKind::vector:
+        for (int a = 0; a < 3; ++a) add(q, 0, a, axis_column(q, a));
+        break;
+      case ColumnKind::per_body:
+        for (int i = 0; i < shape.bodies; ++i) add(q, i, 0, body_column(q, i));
+        break;
+      case ColumnKind::per_pair:
+        for (int i = 0; i < shape.pairs; ++i) add(q, i, 0, pair_column(i));
+        break;
+      case ColumnKind::per_joint:
+        for (std::size_t i = 0; i < shape.joints.size(); ++i)
+          add(q, static_cast<int>(i), 0, joint_column(shape.joints[i]));
+        break;
+      case ColumnKind::per_point:
+        for (std::size_t i = 0; i < shape.points.size(); ++i)
+          for (int a = 0; a < 3; ++a)
+            add(q, static_cast<int>(i), a, point_column(shape.points[i], a));
+        break;
+    }
+  }
+  return c;
+}
+
+}  // namespace saltus
