@@ -6,7 +6,10 @@ set(SALTUS_SOURCES
   io/resolved_scenario.cpp
   io/columns.cpp
   io/output.cpp
-  io/plot.cpp
+  io/gnuplot.cpp
+  io/output_readers.cpp
+  io/run_figures.cpp
+  io/sweep_figure.cpp
   jump/result.cpp
   jump/simulator.cpp
   jump/sweep.cpp
