@@ -90,8 +90,7 @@ class Table {
 /// The summary of a run, optionally beside the values the paper reports (sections 4.1, 4.2).
 void print_summary(const Scenario& sc, const JumpResult& r, bool paper) {
   const auto& s = r.summary;
-  const bool impulse = sc.energise.type == EnergiseType::impulse_rates ||
-                       sc.energise.type == EnergiseType::impulse_torques;
+  const bool impulse = is_impulse(sc.energise.type);
   Table t;
   auto row = [&](const std::string& what, const std::string& value, const char* impulse_value = "",
                  const char* pulse_value = "") {

@@ -9,8 +9,7 @@ namespace saltus {
 
 std::optional<ImpulseEstimate> estimate_impulse(const Scenario& sc) {
   const auto type = sc.energise.type;
-  if (type != EnergiseType::impulse_rates && type != EnergiseType::impulse_torques)
-    return std::nullopt;
+  if (!is_impulse(type)) return std::nullopt;
   const Model& m = sc.model;
   Data data;
   const auto U = pinned_posture<4>(m, sc.squat.angles());
@@ -42,8 +41,7 @@ std::optional<ImpulseEstimate> estimate_impulse(const Scenario& sc) {
 std::vector<std::string> run_plausibility_warnings(const Scenario& sc, const Summary& s) {
   std::vector<std::string> w;
   char buf[256];
-  const bool pulse =
-      sc.energise.type == EnergiseType::pulse_link || sc.energise.type == EnergiseType::pulse_joint;
+  const bool pulse = is_pulse(sc.energise.type);
   std::optional<double> pulse_end = s.pulse_end_time;
   if (pulse && !pulse_end && s.energise_time) pulse_end = *s.energise_time + sc.energise.width;
   // The push-off ends at lift-off, or where Gamma_z reaches zero without one.

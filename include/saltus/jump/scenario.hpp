@@ -34,6 +34,15 @@ enum class EnergiseType {
   pulse_joint,      ///< constant pitch joint torques (pairs 1..N) over a width, N m
 };
 
+/// Whether the energising is an impulse at the squat's end (the rates change at once).
+constexpr bool is_impulse(EnergiseType type) {
+  return type == EnergiseType::impulse_rates || type == EnergiseType::impulse_torques;
+}
+/// Whether the energising is a pulse of constant torques over energise.width.
+constexpr bool is_pulse(EnergiseType type) {
+  return type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
+}
+
 enum class StopAt { apex, end };
 
 /// CVODE's linear multistep method.
