@@ -7,7 +7,12 @@ set(SALTUS_SOURCES
   io/output.cpp
   io/plot.cpp
   jump/result.cpp
+  jump/cvode_session.cpp
+  jump/jump_callbacks.cpp
+  jump/jump_phases.cpp
+  jump/jump_sampling.cpp
   jump/simulator.cpp
+  jump/validate.cpp
   jump/sweep.cpp
   jump/analysis.cpp
   jump/plausibility.cpp

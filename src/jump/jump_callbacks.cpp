@@ -1,0 +1,120 @@
+// The CVODE callbacks of a jump run: the right-hand side, the root functions (the phase's event
+// table, jump_events.hpp), the exact Jacobian and the error handler. The first three are
+// compiled for two instruction sets (src/dispatch.hpp).
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+
+#include "../dispatch.hpp"
+#include "jump_run.hpp"
+
+namespace saltus::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Right-hand side: [U; W]' from the dynamics, the CoG's parabola in the air, the power, and
+// Gamma_1 + m g in contact
+// ---------------------------------------------------------------------------------------------
+
+SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  double* dv = N_VGetArrayPointer(ydot);
+  if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
+  const Vec15 &U = run->U_, &W = run->W_;
+  put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
+  if (!run->contact())  // the CoG: d/dt (c, v_c) = (v_c, g)
+    for (int k = 0; k < 3; ++k) {
+      dv[kX1 + k] = yv[kV1 + k];
+      dv[kV1 + k] = run->model_.gravity(k);
+    }
+  double power = 0;
+  for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
+  dv[kWork] = power;
+  const Eigen::Vector3d net =
+      run->contact()
+          ? Eigen::Vector3d(run->data_.Gamma1 + run->model_.total_mass() * run->model_.gravity)
+          : Eigen::Vector3d::Zero();
+  Eigen::Map<Eigen::Vector3d>(dv + kImpulse) = net;
+  return std::isfinite(power) && U.allFinite() ? 0 : 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Roots: the phase's event table at the evaluated state
+// ---------------------------------------------------------------------------------------------
+
+SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  bool step_end = true;
+  if (run->contact()) {
+    // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
+    // search) from the dynamics, so that a root is where the dynamics' force crosses.
+    step_end = run->contact_step_end(t, yv);
+    if (!step_end && !run->evaluate(yv)) return 1;
+  } else {
+    run->flight_positions(yv);  // in the air every root function needs only these
+    double tn = 0;
+    step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
+  }
+  const Eigen::Vector3d com = center_of_mass(run->model_, run->data_);
+  // CVODE evaluates the roots first at every step's end: keep what the extrema need there.
+  run->step_end_valid_ = step_end;
+  if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
+  const RootInputs in{run->sc_, run->model_, run->data_, com, run->weight_, run->ground_margin_};
+  if (run->contact())
+    evaluate_roots<kContactEvents>(in, g);
+  else
+    evaluate_roots<kFlightEvents>(in, g);
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Jacobian
+// ---------------------------------------------------------------------------------------------
+
+/// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
+/// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
+/// from the same pass (nothing depends on the integrals, so their columns are zero).
+SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
+                                    void* self, N_Vector, N_Vector, N_Vector) {
+  auto* run = static_cast<JumpRun*>(self);
+  const double* yv = N_VGetArrayPointer(y);
+  Vec15 U, W;
+  get_state(yv, U, W);
+  auto& ws = *run->jws_;
+  const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
+  closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_);
+  Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
+  Jm.setZero();
+  for (int c = 0; c < 2 * kDof; ++c)
+    for (int r = 0; r < 2 * kDof; ++r)
+      Jm(state_index(r), state_index(c)) = run->jac_closed_loop_(r, c);
+  // In the air the X_1 and V_1 slots hold the CoG: d/dt (c, v_c) = (v_c, g), whose Jacobian rows
+  // are [0 I] (as for X_1) and zero; nothing depends on c or v_c (their columns are zero).
+  if (contact == Contact::flight) Jm.block<3, kStates>(kV1, 0).setZero();
+  // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
+  using Grad = ClosedLoopJacobianWorkspace<kN>::Gradient;
+  constexpr int V = 3 * kN;
+  auto put_row = [&](int row, const Grad& g) {
+    Jm.block<1, V>(row, kAngles) = g.head<V>().transpose();
+    Jm.block<1, V>(row, kRates) = g.tail<V>().transpose();
+  };
+  // The power as rhs_cb computes it, in the AD scalar.
+  ClosedLoopJacobianWorkspace<kN>::AD power(0.0, Grad::Zero());
+  for (int i = 0; i < kN; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+  put_row(kWork, power.derivatives());
+  if (contact == Contact::pinned)
+    for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
+  return ws.f.allFinite() && Jm.allFinite() ? 0 : 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors: CVODE's message, for the run's status
+// ---------------------------------------------------------------------------------------------
+
+void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
+  auto* run = static_cast<JumpRun*>(self);
+  run->cvode_message_ = std::string(fn) + ": " + msg;
+}
+
+}  // namespace saltus::detail

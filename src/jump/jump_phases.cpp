@@ -1,0 +1,474 @@
+// The phase machine of a jump: squat (toe pinned, held) -> energise (impulse or pulse) ->
+// push-off (toe pinned until Gamma_z = 0) -> flight, each phase integrated up to the first of
+// its events (jump_events.hpp) and CVODE restarted at every phase boundary and pulse edge.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "jump_run.hpp"
+#include "saltus/jump/analysis.hpp"
+
+namespace saltus::detail {
+namespace {
+
+constexpr auto kContactDirections = root_directions(kContactEvents);
+constexpr auto kFlightDirections = root_directions(kFlightEvents);
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Set-up
+// ---------------------------------------------------------------------------------------------
+
+JumpRun::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+                 JumpResult& result)
+    : sc_(sc), opts_(opts), model_(sc.model), ws_(ws), result_(result) {
+  std::vector<std::string> warnings = validate(sc_);
+  clear_keeping_storage(result_);
+  result_.warnings = std::move(warnings);
+  for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
+  weight_ = model_.weight();
+}
+
+void JumpRun::clear_keeping_storage(JumpResult& r) {
+  std::vector<Sample> trajectory = std::move(r.trajectory);
+  trajectory.clear();
+  r = JumpResult{};
+  r.trajectory = std::move(trajectory);
+}
+
+std::string JumpRun::where(double t) const {
+  std::ostringstream os;
+  os << "at t = " << t << " s in phase " << to_string(phase_);
+  return os.str();
+}
+
+ControllerCommand JumpRun::command(Phase p, double t) const {
+  const auto& c = sc_.control;
+  ControllerCommand cmd = phase_command(sc_, p);
+  const auto type = sc_.energise.type;
+  if (is_pulse(type) && energised_ && t < t_pulse_end_) {
+    const int P = c.muscles.pairs();
+    cmd.feedforward = PairTorques::Zero(3, P);
+    const Eigen::Vector4d u = type == EnergiseType::pulse_joint
+                                  ? Eigen::Vector4d(sc_.energise.values)
+                                  : Eigen::Vector4d(E4inv_[kPitch] * sc_.energise.values);
+    cmd.feedforward.row(kPitch).head<kN>() = u.transpose();
+  }
+  return cmd;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The state across a phase boundary: in contact X_1 and V_1 follow from the pin, in the air
+// their slots hold the CoG
+// ---------------------------------------------------------------------------------------------
+
+void JumpRun::read_state(const double* y, Vec15& U, Vec15& W) {
+  if (contact()) {
+    get_state(y, U, W);
+    return;
+  }
+  flight_positions(y);
+  U = U_;
+  W = W_;
+}
+
+void JumpRun::write_state(const Vec15& U, const Vec15& W, double* y) {
+  put_state(U, W, y);
+  if (contact()) return;
+  position_kinematics(model_, data_, U, W);
+  Eigen::Map<Eigen::Vector3d>(y + kX1) = center_of_mass(model_, data_);
+  Eigen::Map<Eigen::Vector3d>(y + kV1) = com_velocity(model_, data_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// CVODE: this run's memories, their restarts and statistics
+// ---------------------------------------------------------------------------------------------
+
+void JumpRun::init_cvode() {
+  y_ = ws_.y;
+  dky_ = ws_.dky;
+  N_VConst(0.0, y_);  // every run starts its integrals (work, contact impulse) at zero
+  if (sc_.integrator.jacobian == JacobianKind::exact) {
+    if (ws_.jws)
+      ws_.jws->set_model(model_);
+    else
+      ws_.jws = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
+    jws_ = ws_.jws.get();
+  }
+  const IntegratorMethod m = sc_.integrator.method;
+  ground_mem_ = cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
+  // The air's memory is set up at the first lift-off.
+  air_mem_ = m == IntegratorMethod::adams_bdf ? nullptr : ground_mem_;
+  mem_ = ground_mem_;
+}
+
+void* JumpRun::cvode(int lmm) {
+  // Without a Jacobian function CVODE's difference quotients.
+  return prepare_memory(ws_, lmm, sc_.integrator, {this, rhs_cb, err_cb, jws_ ? jac_cb : nullptr});
+}
+
+void JumpRun::collect_stats() {
+  const PhaseStats s = phase_stats(mem_);
+  result_.summary.phase_stats[static_cast<int>(phase_)] += s;
+  result_.summary.stats += s;
+}
+
+/// The right-hand side changes at every phase boundary and pulse edge, so the integrator never
+/// steps across one.
+void JumpRun::enter_phase(Phase p, double t) {
+  if (phase_ != p || t > 0) collect_stats();
+  // In contact X_1 and V_1 follow from the pin; make the stored state say so before and after.
+  double* y = N_VGetArrayPointer(y_);
+  Vec15 U, W;
+  read_state(y, U, W);
+  if (contact()) pin_toe(model_, U, W);
+  phase_ = p;
+  if (contact()) pin_toe(model_, U, W);
+  write_state(U, W, y);
+  plan_.build(sc_.control.muscles, command(t));
+  if (!contact() && !air_mem_) air_mem_ = cvode(CV_BDF);
+  mem_ = contact() ? ground_mem_ : air_mem_;
+  const std::span<const int> directions = contact() ? std::span<const int>(kContactDirections)
+                                                    : std::span<const int>(kFlightDirections);
+  const int flag = restart(mem_, t, y_, root_cb, directions);
+  if (flag != CV_SUCCESS) {
+    fail(flag, t);
+    return;
+  }
+  // The extrema's first point of the phase: the state it starts from; and the points that start
+  // it on the ground.
+  if (!evaluate(y)) return;
+  last_probe_ = probe_evaluated(t);
+  for (int k = 0; k <= kN; ++k)
+    ground_margin_[k] = std::abs(last_probe_.point_z[k]) <= kOnGround ? kOnGround : 0.0;
+}
+
+void JumpRun::fail(int flag, double t) {
+  auto& s = result_.summary;
+  s.status = Status::error;
+  std::ostringstream os;
+  os << "CVODE " << flag_name(flag) << " " << where(t);
+  if (!cvode_message_.empty()) os << " (" << cvode_message_ << ")";
+  s.message = os.str();
+  stop_requested_ = true;
+}
+
+void JumpRun::fail_nonfinite(double t) {
+  auto& s = result_.summary;
+  s.status = Status::error;
+  s.message = "the state or the dynamics became non-finite (NaN or Inf) " + where(t);
+  stop_requested_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Energising at the squat's end: an impulse changes the rates at once, a pulse starts
+// ---------------------------------------------------------------------------------------------
+
+void JumpRun::energise(double t) {
+  energised_ = true;
+  auto& s = result_.summary;
+  s.energise_time = t;
+  double* y = N_VGetArrayPointer(y_);
+  Vec15 U, W;
+  get_state(y, U, W);
+  const auto type = sc_.energise.type;
+  if (is_impulse(type)) {
+    forward_kinematics(model_, data_, U, W);
+    const double ke_minus = kinetic_energy(model_, data_);
+    ImpulseTpl<double, kN> imp;
+    if (type == EnergiseType::impulse_rates) {
+      Eigen::Matrix<double, 12, 1> omega = W.tail<12>();
+      for (int i = 0; i < kN; ++i) omega(3 * i + kPitch) = sc_.energise.values(i);
+      imp = impulse_from_rates(model_, data_, U, Vec15(W), omega);
+    } else {
+      LinkTorques<double, kN> Nd = LinkTorques<double, kN>::Zero();
+      Nd.row(kPitch) = sc_.energise.values.transpose();
+      imp = impulse_from_torques(model_, data_, U, Vec15(W), Nd);
+    }
+    W = imp.W_plus;
+    put_state(U, W, y);
+    forward_kinematics(model_, data_, U, W);
+    ImpulseReport rep;
+    rep.gamma_d = imp.Gamma_d;
+    rep.nd_pitch = imp.Nd.row(kPitch).transpose();
+    rep.v1 = W.head<3>();
+    for (int i = 0; i < kN; ++i) rep.pitch_rates(i) = W(3 + 3 * i + kPitch);
+    rep.energy = kinetic_energy(model_, data_) - ke_minus;
+    y[kWork] += rep.energy;  // the impulsive torques do this work
+    Eigen::Map<Eigen::Vector3d>(y + kImpulse) += imp.Gamma_d;
+    s.impulse = rep;
+  } else if (is_pulse(type)) {
+    t_pulse_end_ = t + sc_.energise.width;
+    s.pulse_end_time = t_pulse_end_;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integration of a segment, and what its events do
+// ---------------------------------------------------------------------------------------------
+
+/// Integrates the current phase up to t_target (a CVODE stop time). With a trajectory CVODE
+/// takes one step a call and the output grid's samples come from each step's polynomial, so
+/// that the grid's times are neither CVODE returns nor root checks.
+Event JumpRun::advance(double t_target) {
+  auto& s = result_.summary;
+  int flag = CVodeSetStopTime(mem_, t_target);
+  if (flag != CV_SUCCESS) {
+    fail(flag, t_target);
+    return Event::failed;
+  }
+  double t = s.final_time;  // the integrator's: every return ends in a sample at its time
+  while (true) {
+    if (t < t_target) {
+      cvode_message_.clear();
+      const double t_before = t;
+      flag = CVode(mem_, t_target, y_, &t, CV_ONE_STEP);
+      if (flag < 0) {
+        fail(flag, t);
+        return Event::failed;
+      }
+      if (!track_step(t_before, t)) {
+        fail_nonfinite(t);
+        return Event::failed;
+      }
+    } else {
+      flag = CV_TSTOP_RETURN;
+    }
+    if (flag == CV_ROOT_RETURN) {
+      int found[kMaxRoots] = {};
+      flag = CVodeGetRootInfo(mem_, found);
+      if (flag != CV_SUCCESS) {
+        fail(flag, t);
+        return Event::failed;
+      }
+      if (!record_grid(t, /*through=*/false) || !record(t)) return Event::failed;
+      if (const std::optional<Event> ev = on_roots(found, t)) return *ev;
+      continue;
+    }
+    const bool reached = flag == CV_TSTOP_RETURN || t >= t_target;
+    if (!record_grid(t, /*through=*/!reached)) return Event::failed;
+    if (reached) return record_once(t) ? Event::reached : Event::failed;
+    // One step a call: CVODE's step limit (per call) is the run's, per phase.
+    long steps = 0;
+    if (CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS && steps >= sc_.integrator.max_steps) {
+      cvode_message_ = std::to_string(steps) + " steps taken in the phase (integrator.max_steps)";
+      fail(CV_TOO_MUCH_WORK, t);
+      return Event::failed;
+    }
+  }
+}
+
+std::optional<Event> JumpRun::on_roots(const int* found, double t) {
+  const std::span<const EventEntry> table = contact() ? std::span<const EventEntry>(kContactEvents)
+                                                      : std::span<const EventEntry>(kFlightEvents);
+  for (int o = 0; o <= static_cast<int>(Outcome::none); ++o)
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (found[i] && table[i].outcome == static_cast<Outcome>(o))
+        if (const std::optional<Event> ev = on_root(table[i], t)) return ev;
+  return std::nullopt;
+}
+
+std::optional<Event> JumpRun::on_root(const EventEntry& entry, double t) {
+  auto& s = result_.summary;
+  switch (entry.outcome) {
+    case Outcome::singular:
+      return Event::singular;
+    case Outcome::fall:
+      return Event::fall;
+    case Outcome::touchdown:
+      // A point reaching the ground from above; a root where it is rising is the integration's
+      // error about a point that has just left the ground, not an arrival.
+      if (chain_point_velocity(model_, data_, entry.point).z() < 0) {
+        report_touchdown(entry.point, t);
+        return Event::touchdown;
+      }
+      return std::nullopt;
+    case Outcome::release:
+      return release(t);
+    case Outcome::friction:
+      if (sc_.friction.mu) return Event::slip;
+      if (!s.friction_ratio_above_1_time && in_friction_window(data_.Gamma1.z(), weight_))
+        s.friction_ratio_above_1_time = t;
+      return std::nullopt;
+    case Outcome::apex:
+      if (!s.apex_time) s.apex_time = t;
+      if (sc_.stop.at == StopAt::apex) return Event::apex;
+      return std::nullopt;
+    case Outcome::none:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+Event JumpRun::start_segment(double t, bool new_sample) {
+  if (stop_requested_) return Event::failed;
+  if (!(new_sample ? record(t) : record_once(t))) return Event::failed;
+  if (last_com_z_ < sc_.fall.com_below || data_.X[kN - 1].z() < sc_.fall.trunk_below)
+    return Event::fall;
+  if (!contact()) return Event::reached;
+  const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
+  if (gz <= 0.0) return release(t);
+  if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
+  return Event::reached;
+}
+
+Event JumpRun::release(double t) {
+  // The contact state at t, then the same state with the toe free under the airborne command.
+  Vec15 U, W;
+  get_state(N_VGetArrayPointer(y_), U, W);
+  pin_toe(model_, U, W);
+  forward_kinematics(model_, data_, U, W);
+  const Eigen::Vector3d gamma = data_.Gamma1;
+  const ControllerPlan air(sc_.control.muscles, command(Phase::airborne, t));
+  ControllerOutput out;
+  closed_loop_dynamics(model_, data_, air, U, W, Contact::flight, out);
+  const double toe_az = toe_acceleration(model_, data_).z();
+  if (toe_az >= 0.0) return Event::liftoff;
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers,
+                " with %.1f N of horizontal force still on the pinned toe; freed, the toe would "
+                "accelerate into the ground at %.1f m/s^2",
+                gamma.head<2>().norm(), -toe_az);
+  std::ostringstream os;
+  os << "the vertical contact force reached zero " << where(t) << numbers
+     << ", so it cannot lift off: it must slide, which the pinned toe cannot (friction.mu ends "
+        "the contact where the toe would start to slide)";
+  inconsistency_ = os.str();
+  return Event::inconsistent;
+}
+
+void JumpRun::report_touchdown(int k, double t) {
+  touchdown_point_ = k;
+  TouchdownReport td;
+  td.time = t;
+  td.point = kPointNames[k];
+  td.position = chain_point(model_, data_, k);
+  td.velocity = chain_point_velocity(model_, data_, k);
+  td.U = U_;
+  td.W = W_;
+  result_.summary.touchdown = td;
+}
+
+void JumpRun::close_momentum_balance() {
+  auto& s = result_.summary;
+  s.contact_impulse_z = N_VGetArrayPointer(y_)[kImpulse + 2];
+  s.momentum_gain_z = model_.total_mass() * last_com_v_.z() - pz0_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The run: the phases in order, and the summary of how it ended
+// ---------------------------------------------------------------------------------------------
+
+void JumpRun::run() {
+  init_cvode();
+  if (opts_.trajectory) {
+    const double samples = sc_.stop.time / sc_.integrator.output_step + 16;
+    result_.trajectory.reserve(static_cast<std::size_t>(std::min(samples, 65536.0)));
+  }
+  auto& s = result_.summary;
+  // Initial state: the squat posture with the toe pinned.
+  double* y = N_VGetArrayPointer(y_);
+  {
+    Vec15 U = pinned_posture<kN>(model_, sc_.squat.angles()), W = Vec15::Zero();
+    for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
+    pin_toe(model_, U, W);
+    put_state(U, W, y);
+    foot_z0_ = U(2);
+  }
+  const double t_end = sc_.stop.time;
+  t_energise_ = std::min(sc_.squat.duration, t_end);
+  phase_ = Phase::squat;
+  enter_phase(Phase::squat, 0.0);
+  next_output_ = 1;
+
+  // The squat, then the energising at its end.
+  Event ev = start_segment(0.0, false);
+  if (ev == Event::reached && t_energise_ > 0) ev = advance(t_energise_);
+  double t = s.final_time;
+  if (ev == Event::reached && t < t_end) {
+    energise(t);
+    enter_phase(Phase::liftoff, t);
+    ev = start_segment(t, false);
+  }
+  // Each phase up to its end event, with pulse edges as stop times: the integrator restarts
+  // across the discontinuity, and the edge is sampled on both sides.
+  auto integrate_phase = [&] {
+    while (ev == Event::reached && t < t_end && !stop_requested_) {
+      const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
+      ev = advance(edge);
+      t = s.final_time;
+      if (ev == Event::reached && t < t_end) {
+        enter_phase(phase_, t);
+        ev = start_segment(t, /*new_sample=*/true);
+      }
+    }
+  };
+  integrate_phase();
+  close_momentum_balance();
+  if (ev == Event::liftoff) {
+    t = s.final_time;
+    s.liftoff_time = t;
+    s.com_takeoff_velocity = last_com_v_;
+    com_liftoff_z_ = last_com_z_;
+    enter_phase(Phase::airborne, t);
+    ev = start_segment(t, false);
+    integrate_phase();
+  }
+  collect_stats();
+  finish(ev);
+}
+
+void JumpRun::finish(Event ev) {
+  auto& s = result_.summary;
+  if (s.liftoff_time) {
+    s.flight_time = (s.touchdown ? s.touchdown->time : s.final_time) - *s.liftoff_time;
+    if (com_apex_air_) s.takeoff_rise = *com_apex_air_ - com_liftoff_z_;
+  }
+  s.jump_height = s.com_apex - standing_com_height(model_);
+  if (s.status == Status::error) return;
+  switch (ev) {
+    case Event::apex:
+      s.status = Status::apex;
+      s.message = "apex reached " + where(s.final_time);
+      break;
+    case Event::slip:
+      s.status = Status::slip;
+      s.message = "the contact force left the friction cone " + where(s.final_time);
+      break;
+    case Event::fall:
+      s.status = Status::fall;
+      s.message = "the body fell below the bound " + where(s.final_time);
+      break;
+    case Event::touchdown:
+      s.status = Status::touchdown;
+      s.message = std::string("the ") + kPointNames[touchdown_point_] + " reached the ground " +
+                  where(s.final_time);
+      break;
+    case Event::inconsistent:
+      s.status = Status::contact_inconsistent;
+      s.message = inconsistency_;
+      break;
+    case Event::singular:
+      s.status = Status::error;
+      s.message =
+          "a body's roll came within |cos roll| < 0.01 of +-pi/2, the singularity of "
+          "the angle convention, " +
+          where(s.final_time);
+      break;
+    default:
+      if (phase_ == Phase::airborne) {
+        s.status = Status::end;
+        s.message = "end time reached in the air";
+      } else {
+        s.status = Status::no_liftoff;
+        s.message = "end time reached without lift-off";
+      }
+  }
+}
+
+}  // namespace saltus::detail

@@ -1,0 +1,292 @@
+#pragma once
+// One jump run (JumpRun): its state, the declarations of the phase machine
+// (jump_phases.cpp), the CVODE callbacks (jump_callbacks.cpp) and the sampling and extrema
+// (jump_sampling.cpp), and the evaluation of the dynamics at a CVODE state, inline below: the
+// flattened callbacks and record() compile it into their own instruction-set clones
+// (src/dispatch.hpp), which they can only do with its body in sight. Not installed.
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "cvode_session.hpp"
+#include "cvode_state.hpp"
+#include "jump_events.hpp"
+#include "saltus/control/controller.hpp"
+#include "saltus/control/jacobian.hpp"
+#include "saltus/core.hpp"
+#include "saltus/jump/result.hpp"
+#include "saltus/jump/scenario.hpp"
+#include "saltus/jump/simulator.hpp"
+
+namespace saltus::detail {
+
+/// What ended an integration segment.
+enum class Event {
+  reached,
+  liftoff,
+  apex,
+  slip,
+  fall,
+  touchdown,
+  inconsistent,  ///< Gamma_z = 0, but the freed toe would accelerate into the ground
+  singular,
+  failed
+};
+
+/// What the summary's extrema are taken of, at one point of the computed solution: the CoG and
+/// foot heights with their rates, and in contact Gamma_1 with its rate along the step's
+/// polynomial (when the polynomial's order gives one).
+struct Probe {
+  double t = 0;
+  double com_z = 0, com_vz = 0, foot_z = 0, foot_vz = 0;
+  std::array<double, kN + 1> point_z{};  ///< heights of the chain points, toe to head
+  bool contact = false, has_rate = false;
+  Eigen::Vector3d gamma = Eigen::Vector3d::Zero(), gamma_rate = Eigen::Vector3d::Zero();
+};
+
+class JumpRun {
+ public:
+  /// Validates the scenario (which may throw), then clears `result` for the run to fill,
+  /// keeping its trajectory's storage.
+  JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+          JumpResult& result);
+
+  JumpRun(const JumpRun&) = delete;
+  JumpRun& operator=(const JumpRun&) = delete;
+
+  /// Runs the jump into the result.
+  void run();
+
+  /// Empties r as a default JumpResult, but keeps its trajectory's capacity.
+  static void clear_keeping_storage(JumpResult& r);
+
+  // CVODE callbacks (jump_callbacks.cpp).
+  static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
+  static int root_cb(double t, N_Vector y, double* g, void* self);
+  static int jac_cb(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector, N_Vector,
+                    N_Vector);
+  static void err_cb(int code, const char* module, const char* fn, char* msg, void* self);
+
+ private:
+  // --- evaluation (inline, below) ---
+  bool contact() const { return phase_ != Phase::airborne; }
+  /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
+  /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
+  /// sample records no acceleration, and Gamma_1 is zero there): data_.Wdot is then stale.
+  bool evaluate(const double* y, bool accelerations = true);
+  /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
+  /// moved there, from the CoG in y and data_ evaluated at X_1 = V_1 = 0.
+  void place_at_com(const double* y);
+  /// In the air: U_, W_ and data_'s attitudes, positions and velocities at y, without the
+  /// dynamics.
+  void flight_positions(const double* y);
+  /// In contact, at the end t_n of CVODE's last step (or its initial time): U_, W_ (X_1 and V_1
+  /// from the pin) and data_'s attitudes, positions and velocities at y, and data_.Gamma1 from
+  /// the step's polynomial: its derivative of the contact impulse, whose rate is Gamma_1 + m g.
+  /// There the polynomial satisfies the ODE, so that derivative is f(t_n, y_n) to the
+  /// corrector's convergence, without the dynamics. False, before any work, at any other t (a
+  /// root search inside the step, an output time), where the dynamics give Gamma_1.
+  bool contact_step_end(double t, const double* y);
+  /// The probe of the evaluated state (data_, U_, W_) at t, with Gamma_1 as data_ holds it.
+  Probe probe_evaluated(double t) const;
+
+  // --- the phase machine (jump_phases.cpp) ---
+  /// U and W from the CVODE state of the current phase, and back (in the air through the CoG;
+  /// both use data_).
+  void read_state(const double* y, Vec15& U, Vec15& W);
+  void write_state(const Vec15& U, const Vec15& W, double* y);
+  /// The controller command of phase p for the segment starting at t (the pulse if it is on).
+  ControllerCommand command(Phase p, double t) const;
+  ControllerCommand command(double t) const { return command(phase_, t); }
+  void init_cvode();
+  /// The workspace's CVODE memory of method lmm (made at its first use) with this run's
+  /// settings; the phases (re)start it.
+  void* cvode(int lmm);
+  /// (Re)starts CVODE at t from the current y_ in phase p, with the phase's event table.
+  void enter_phase(Phase p, double t);
+  void collect_stats();
+  Event advance(double t_target);
+  /// What the roots found at t do (`found` as CVodeGetRootInfo gives it, in the order of the
+  /// phase's table): the outcomes in Outcome's order, each found entry's in table order, until
+  /// one ends the segment. Nothing if none does.
+  std::optional<Event> on_roots(const int* found, double t);
+  /// What one found entry does at t (Outcome); nothing if the segment goes on.
+  std::optional<Event> on_root(const EventEntry& entry, double t);
+  /// The checks at the start of a phase or segment at t, on the sample recorded there (a new one
+  /// if `new_sample`, as on both sides of a pulse edge): a body already below a fall bound falls;
+  /// in contact, a vertical force <= 0 is a lift-off (release()) and a force outside the cone a
+  /// slip.
+  Event start_segment(double t, bool new_sample);
+  /// At Gamma_z = 0 in contact, time t: lift-off if the toe, freed, would not accelerate into the
+  /// ground (the free dynamics under the airborne command); otherwise no consistent contact state.
+  Event release(double t);
+  /// The summary's touchdown report for chain point k at t, from the evaluated state.
+  void report_touchdown(int k, double t);
+  /// The summary's status, message and derived figures (flight time, jump height) for the
+  /// event that ended the run.
+  void finish(Event ev);
+  /// The vertical momentum balance over the contact, which ends at the last sample.
+  void close_momentum_balance();
+  void energise(double t);
+  void fail_nonfinite(double t);
+  void fail(int flag, double t);
+  std::string where(double t) const;
+
+  // --- sampling and extrema (jump_sampling.cpp) ---
+  /// Appends the sample at t of state y (by default the integrator's, y_); false (and status
+  /// error) if the state is not finite.
+  bool record(double t, const double* y = nullptr);
+  /// With a trajectory: records the output grid's samples up to t (up to but not at t unless
+  /// `through`), from the last step's polynomial, which covers them (CVODE steps one at a time
+  /// and returns at each step's end or root). False if a sample fails.
+  bool record_grid(double t, bool through);
+  /// record(t) unless the last sample already is (t, phase); evaluates the state either way.
+  bool record_once(double t);
+  /// Whether the last sample is at t in the current phase.
+  bool recorded_at(double t) const { return recorded_ && last_t_ == t && last_phase_ == phase_; }
+  /// The probe at t in the last step, from its polynomial: the state, and in contact Gamma_1 and
+  /// its rate from the polynomial's derivatives of the contact impulse. False if CVODE fails.
+  bool probe_polynomial(double t, Probe& p);
+  /// In contact: p's Gamma_1 and its rate at t from the step's polynomial.
+  bool polynomial_force(double t, Probe& p);
+  /// Updates the summary's extrema over the last CVODE return, from t0 (the one before) to t1:
+  /// the values at t1, and each maximum inside (t0, t1) located on the step's polynomial where
+  /// the quantity's rate changes sign from + to -. So the extrema are those of the computed
+  /// solution, whatever the output grid, and never past the event that ends a run.
+  bool track_step(double t0, double t1);
+  /// Updates the summary's extrema with one point: foot rise, CoG apex (and in the air its
+  /// apex), and in contact the peak contact force and friction ratio. Inline, so that the
+  /// flattened record() can compile it into its clones (an external function of a
+  /// position-independent library is not inlined).
+  inline void track(const Probe& p);
+
+  const Scenario& sc_;
+  const SimulateOptions opts_;
+  Model model_;
+  Data data_;
+  ControllerOutput ctl_;
+  /// The controller of the current segment's command: constant between phase changes and pulse
+  /// edges, which are CVODE stop times, so a step ending on an edge still sees the segment's own
+  /// command.
+  ControllerPlan plan_;
+  Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
+  std::array<Eigen::Matrix4d, 3> E4inv_;
+  Simulator::Workspace& ws_;
+  /// The exact Jacobian's AD workspace (the workspace's; null unless integrator.jacobian =
+  /// exact) and result.
+  ClosedLoopJacobianWorkspace<kN>* jws_ = nullptr;
+  ClosedLoopJacobian<kN> jac_closed_loop_;
+  double weight_ = 0;
+
+  Phase phase_ = Phase::squat;
+  double t_energise_ = 0, t_pulse_end_ = -1;
+  bool energised_ = false;
+  bool stop_requested_ = false;
+  std::string cvode_message_;
+  Probe last_probe_;      ///< at the last CVODE return (or the phase's start)
+  Probe step_end_probe_;  ///< root_cb's at the last step's end
+  bool step_end_valid_ = false;
+  int touchdown_point_ = -1;  ///< the chain point of a touchdown root
+  /// Added to each point's height in its touchdown root: kOnGround for a point that started the
+  /// phase on the ground and has not yet risen above kOnGround, else 0.
+  std::array<double, kN + 1> ground_margin_{};
+  double com_liftoff_z_ = 0;            ///< CoG height at lift-off, m
+  std::optional<double> com_apex_air_;  ///< highest CoG in the air, m
+  std::string inconsistency_;           ///< release()'s sentence when the toe cannot lift off
+
+  // The workspace's (see Simulator::Workspace).
+  void* ground_mem_ = nullptr;  ///< CVODE in contact (the squat and the push-off)
+  void* air_mem_ = nullptr;     ///< CVODE in the air: ground_mem_ unless the method is adams_bdf
+  void* mem_ = nullptr;         ///< the phase's: ground_mem_ or air_mem_
+  N_Vector y_ = nullptr;
+  N_Vector dky_ = nullptr;  ///< the last step's derivative (contact_step_end)
+  long next_output_ = 0;
+
+  JumpResult& result_;
+  double foot_z0_ = 0, pz0_ = 0;
+  bool tracked_ = false;   ///< whether track() ran yet
+  bool recorded_ = false;  ///< whether record() ran yet; then the last record's time and phase:
+  double last_t_ = 0;
+  Phase last_phase_ = Phase::squat;
+  Eigen::Vector3d last_com_v_ = Eigen::Vector3d::Zero();
+  double last_com_z_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation at a CVODE state
+// ---------------------------------------------------------------------------------------------
+
+inline bool JumpRun::evaluate(const double* y, bool accelerations) {
+  get_state(y, U_, W_);
+  if (contact()) {
+    pin_toe(model_, U_, W_);
+    closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::pinned, ctl_);
+  } else {
+    // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
+    // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
+    U_.head<3>().setZero();
+    W_.head<3>().setZero();
+    if (accelerations) {
+      closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
+    } else {
+      forward_kinematics(model_, data_, U_, W_);
+      controller_torques(model_, data_, plan_, U_, W_, ctl_);
+      data_.Gamma1.setZero();
+    }
+    place_at_com(y);
+    if (!accelerations) return ctl_.N.allFinite();
+  }
+  return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
+}
+
+inline void JumpRun::place_at_com(const double* y) {
+  const Eigen::Vector3d x1 =
+      Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
+  const Eigen::Vector3d v1 =
+      Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+  U_.head<3>() = x1;
+  W_.head<3>() = v1;
+  for (int i = 0; i < kN; ++i) {
+    data_.X[i] += x1;
+    data_.V[i] += v1;
+  }
+}
+
+inline void JumpRun::flight_positions(const double* y) {
+  get_state(y, U_, W_);
+  U_.head<3>().setZero();
+  W_.head<3>().setZero();
+  position_kinematics(model_, data_, U_, W_);
+  place_at_com(y);
+}
+
+inline bool JumpRun::contact_step_end(double t, const double* y) {
+  double tn = 0;
+  if (CVodeGetCurrentTime(mem_, &tn) != CV_SUCCESS || t != tn) return false;
+  get_state(y, U_, W_);
+  pin_toe(model_, U_, W_);
+  position_kinematics(model_, data_, U_, W_);
+  if (CVodeGetDky(mem_, t, 1, dky_) != CV_SUCCESS) return false;
+  data_.Gamma1 = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse) -
+                 model_.total_mass() * model_.gravity;
+  return data_.Gamma1.allFinite();
+}
+
+inline Probe JumpRun::probe_evaluated(double t) const {
+  Probe p;
+  p.t = t;
+  p.com_z = center_of_mass(model_, data_).z();
+  p.com_vz = com_velocity(model_, data_).z();
+  p.foot_z = U_(2);
+  p.foot_vz = W_(2);
+  for (int k = 0; k <= kN; ++k) p.point_z[k] = chain_point(model_, data_, k).z();
+  p.contact = contact();
+  p.gamma = data_.Gamma1;
+  return p;
+}
+
+}  // namespace saltus::detail

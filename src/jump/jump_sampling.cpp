@@ -1,0 +1,223 @@
+// The samples and the summary's extrema of a jump run: the trajectory's samples (at events and
+// on the output grid, from the steps' polynomials), and the extrema of the computed solution
+// over each step, located on its polynomial.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "../dispatch.hpp"
+#include "jump_run.hpp"
+
+namespace saltus::detail {
+namespace {
+
+/// The zero of f in (a, b), where f(a) > 0 > f(b), by the Illinois method; f is a function of
+/// time. Returns the last point evaluated.
+template <typename F>
+double locate_zero(double a, double fa, double b, double fb, F&& f) {
+  double c = b;
+  int side = 0;
+  for (int it = 0; it < 60 && b - a > 1e-14 * std::max(1.0, std::abs(b)); ++it) {
+    c = (fa * b - fb * a) / (fa - fb);
+    const double fc = f(c);
+    if (fc == 0.0) break;
+    if ((fc > 0) == (fb > 0)) {
+      b = c;
+      fb = fc;
+      if (side == -1) fa /= 2;
+      side = -1;
+    } else {
+      a = c;
+      fa = fc;
+      if (side == 1) fb /= 2;
+      side = 1;
+    }
+  }
+  return c;
+}
+
+/// |Gamma_h| / Gamma_z and its rate along the polynomial.
+std::pair<double, double> friction_ratio(const Probe& p) {
+  const double gh = p.gamma.head<2>().norm(), gz = p.gamma.z();
+  const double gh_rate = gh > 0 ? p.gamma.head<2>().dot(p.gamma_rate.head<2>()) / gh : 0.0;
+  return {gh / gz, (gh_rate * gz - gh * p.gamma_rate.z()) / (gz * gz)};
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Probes: the state and Gamma_1 on the last step's polynomial
+// ---------------------------------------------------------------------------------------------
+
+bool JumpRun::probe_polynomial(double t, Probe& p) {
+  if (CVodeGetDky(mem_, t, 0, ws_.sample) != CV_SUCCESS) return false;
+  const double* y = N_VGetArrayPointer(ws_.sample);
+  if (contact()) {
+    get_state(y, U_, W_);
+    pin_toe(model_, U_, W_);
+    position_kinematics(model_, data_, U_, W_);
+  } else {
+    flight_positions(y);
+  }
+  p = probe_evaluated(t);
+  return !contact() || polynomial_force(t, p);
+}
+
+bool JumpRun::polynomial_force(double t, Probe& p) {
+  // Gamma_1 and its rate: the polynomial's first and second derivatives of the contact impulse,
+  // whose rate is Gamma_1 + m g. The second needs a polynomial of order 2 or more.
+  if (CVodeGetDky(mem_, t, 1, dky_) != CV_SUCCESS) return false;
+  p.gamma = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse) -
+            model_.total_mass() * model_.gravity;
+  int order = 0;
+  p.has_rate = CVodeGetLastOrder(mem_, &order) == CV_SUCCESS && order >= 2 &&
+               CVodeGetDky(mem_, t, 2, dky_) == CV_SUCCESS;
+  if (p.has_rate)
+    p.gamma_rate = Eigen::Map<const Eigen::Vector3d>(N_VGetArrayPointer(dky_) + kImpulse);
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extrema
+// ---------------------------------------------------------------------------------------------
+
+bool JumpRun::track_step(double t0, double t1) {
+  // The end: root_cb's probe when the return is the step's end, else from the polynomial.
+  Probe end;
+  if (step_end_valid_ && step_end_probe_.t == t1) {
+    end = step_end_probe_;
+    if (contact() && !polynomial_force(t1, end)) return false;
+  } else if (!probe_polynomial(t1, end)) {
+    return false;
+  }
+  // In contact, Gamma_1 and its rate at t0 along this step's polynomial.
+  Probe start = last_probe_;
+  if (contact() && !polynomial_force(t0, start)) return false;
+  track(end);
+  for (int k = 0; k <= kN; ++k)
+    if (end.point_z[k] > kOnGround) ground_margin_[k] = 0;
+  // Each quantity's maximum inside the step, where its rate turns from + to -.
+  using Rate = double (*)(const Probe&);
+  std::array<Rate, 6> rates{};
+  int n_rates = 0;
+  rates[n_rates++] = [](const Probe& p) { return p.com_vz; };
+  rates[n_rates++] = [](const Probe& p) { return p.foot_vz; };
+  if (contact() && start.has_rate && end.has_rate) {
+    rates[n_rates++] = [](const Probe& p) {
+      return p.gamma.x() < 0 ? -p.gamma_rate.x() : p.gamma_rate.x();
+    };
+    rates[n_rates++] = [](const Probe& p) {
+      return p.gamma.y() < 0 ? -p.gamma_rate.y() : p.gamma_rate.y();
+    };
+    rates[n_rates++] = [](const Probe& p) { return p.gamma_rate.z(); };
+    if (in_friction_window(start.gamma.z(), weight_) && in_friction_window(end.gamma.z(), weight_))
+      rates[n_rates++] = [](const Probe& p) { return friction_ratio(p).second; };
+  }
+  bool ok = true;
+  for (int i = 0; i < n_rates; ++i) {
+    const Rate rate = rates[i];
+    const double r0 = rate(start), r1 = rate(end);
+    if (!(r0 > 0 && r1 < 0)) continue;
+    auto rate_at = [&](double t) {
+      Probe p;
+      ok = ok && probe_polynomial(t, p);
+      if (!ok) return 0.0;
+      track(p);
+      return rate(p);
+    };
+    locate_zero(t0, r0, t1, r1, rate_at);
+  }
+  last_probe_ = end;
+  return ok;
+}
+
+inline void JumpRun::track(const Probe& p) {
+  auto& s = result_.summary;
+  s.foot_rise = std::max(s.foot_rise, p.foot_z - foot_z0_);
+  s.com_apex = tracked_ ? std::max(s.com_apex, p.com_z) : p.com_z;
+  tracked_ = true;
+  if (!p.contact) {
+    com_apex_air_ = com_apex_air_ ? std::max(*com_apex_air_, p.com_z) : p.com_z;
+    return;
+  }
+  s.peak_contact_force = s.peak_contact_force.cwiseMax(p.gamma.cwiseAbs());
+  if (!in_friction_window(p.gamma.z(), weight_)) return;
+  const double ratio = p.gamma.head<2>().norm() / p.gamma.z();
+  s.max_friction_ratio = std::max(s.max_friction_ratio, ratio);
+  if (ratio > 1 && !s.friction_ratio_above_1_time) s.friction_ratio_above_1_time = p.t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Samples
+// ---------------------------------------------------------------------------------------------
+
+SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
+  // An event's sample (the integrator's state) counts in the extrema; a grid sample, between
+  // the steps' ends, does not: track_step() takes the maxima inside the steps.
+  const bool event = !y;
+  if (!y) y = N_VGetArrayPointer(y_);
+  if (!evaluate(y, /*accelerations=*/false) ||
+      !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
+    fail_nonfinite(t);
+    return false;
+  }
+  const Eigen::Vector3d com = center_of_mass(model_, data_), com_v = com_velocity(model_, data_);
+  if (!recorded_) pz0_ = linear_momentum(model_, data_).z();
+  recorded_ = true;
+  last_t_ = t;
+  last_phase_ = phase_;
+  last_com_v_ = com_v;
+  last_com_z_ = com.z();
+  if (event) track(probe_evaluated(t));
+  result_.summary.final_time = t;
+  if (!opts_.trajectory) return true;
+
+  Sample smp;
+  smp.t = t;
+  smp.phase = phase_;
+  smp.U = U_;
+  smp.W = W_;
+  smp.gamma1 = data_.Gamma1;
+  smp.com = com;
+  smp.com_v = com_v;
+  smp.kinetic = kinetic_energy(model_, data_);
+  smp.potential = potential_energy(model_, data_);
+  smp.work = y[kWork];
+  smp.link_torque = ctl_.N;
+  // Nc is not a pair torque: attribute its pitch part to the single-joint pairs.
+  smp.u_pitch = ctl_.u.row(kPitch).transpose();
+  const Eigen::Vector4d nc_pairs = E4inv_[kPitch] * ctl_.Nc.row(kPitch).transpose();
+  smp.u_pitch.head<kN>() += nc_pairs;
+  smp.joint_torque_pitch = E4inv_[kPitch] * ctl_.N.row(kPitch).transpose();
+  smp.external_torque = ctl_.external_torque;
+  for (int k = 0; k <= kN; ++k) smp.points[k] = chain_point(model_, data_, k);
+  result_.trajectory.push_back(std::move(smp));
+  return true;
+}
+
+bool JumpRun::record_grid(double t, bool through) {
+  if (!opts_.trajectory) return true;
+  const double h = sc_.integrator.output_step;
+  while (true) {
+    const double tg = static_cast<double>(next_output_) * h;
+    if (tg > t || (tg == t && !through)) {
+      if (tg == t) ++next_output_;  // the caller records t
+      return true;
+    }
+    ++next_output_;
+    if (recorded_at(tg)) continue;
+    const int flag = CVodeGetDky(mem_, tg, 0, ws_.sample);
+    if (flag != CV_SUCCESS) {
+      fail(flag, tg);
+      return false;
+    }
+    if (!record(tg, N_VGetArrayPointer(ws_.sample))) return false;
+  }
+}
+
+bool JumpRun::record_once(double t) {
+  if (!recorded_at(t)) return record(t);
+  return evaluate(N_VGetArrayPointer(y_));
+}
+
+}  // namespace saltus::detail
