@@ -138,24 +138,26 @@ inline constexpr EventEntry kFallCoG{"fall_com", -1, com_above_bound, Outcome::f
 inline constexpr EventEntry kFallTrunk{"fall_trunk", -1, trunk_above_bound, Outcome::fall};
 inline constexpr EventEntry kSingular{"singular", -1, regularity, Outcome::singular};
 
-/// With the toe pinned (the squat and the push-off): the points above the toe reaching the
-/// ground.
-inline constexpr auto kContactEvents = join(
-    std::array<EventEntry, 6>{
-        kFallCoG,
-        kFallTrunk,
-        kSingular,
-        EventEntry{"liftoff", -1, vertical_force, Outcome::release},
-        EventEntry{"friction", -1, inside_friction_cone, Outcome::friction},
-        EventEntry{"friction_window", -1, above_friction_window, Outcome::none},
-    },
-    touchdown_entries<1, kN>());
+/// With the toe pinned (the squat and the push-off); the touchdowns of the points above the toe.
+inline constexpr auto kContactEvents =
+    join(std::to_array<EventEntry>({
+             kFallCoG,
+             kFallTrunk,
+             kSingular,
+             {"liftoff", -1, vertical_force, Outcome::release},
+             {"friction", -1, inside_friction_cone, Outcome::friction},
+             {"friction_window", -1, above_friction_window, Outcome::none},
+         }),
+         touchdown_entries<1, kN>());
 
-/// In the air: every point reaching the ground, the toe included.
-inline constexpr auto kFlightEvents =
-    join(std::array<EventEntry, 4>{kFallCoG, kFallTrunk, kSingular,
-                                   EventEntry{"apex", -1, com_rising, Outcome::apex}},
-         touchdown_entries<0, kN>());
+/// In the air; the touchdowns of every point, the toe included.
+inline constexpr auto kFlightEvents = join(std::to_array<EventEntry>({
+                                               kFallCoG,
+                                               kFallTrunk,
+                                               kSingular,
+                                               {"apex", -1, com_rising, Outcome::apex},
+                                           }),
+                                           touchdown_entries<0, kN>());
 
 constexpr std::size_t kMaxRoots = std::max(kContactEvents.size(), kFlightEvents.size());
 
