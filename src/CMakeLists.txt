@@ -11,6 +11,7 @@ set(SALTUS_SOURCES
   jump/jump_callbacks.cpp
   jump/jump_phases.cpp
   jump/jump_sampling.cpp
+  jump/scenario_rules.cpp
   jump/simulator.cpp
   jump/validate.cpp
   jump/sweep.cpp

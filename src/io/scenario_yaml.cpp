@@ -21,6 +21,7 @@
 #include <string_view>
 #include <utility>
 
+#include "../jump/scenario_rules.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "scenario_keys.hpp"
@@ -113,26 +114,6 @@ class Sink {
 // Formatting helpers
 // ---------------------------------------------------------------------------------------------
 
-/// %g without the "e+0" noise: 1e8, 1e-14, 0.25, 100000.
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  std::string s = buf;
-  const auto e = s.find('e');
-  if (e != std::string::npos) {
-    std::string mant = s.substr(0, e);
-    std::string exp = s.substr(e + 1);
-    bool neg = false;
-    if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
-      neg = exp[0] == '-';
-      exp.erase(0, 1);
-    }
-    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
-    s = mant + "e" + (neg ? "-" : "") + exp;
-  }
-  return s;
-}
-
 std::string clip(const std::string& s) {
   constexpr std::size_t kMax = 40;
   if (s.size() <= kMax) return s;
@@ -178,47 +159,19 @@ std::string join_list(std::span<const std::string_view> names) {
 // Numbers and ranges
 // ---------------------------------------------------------------------------------------------
 
-struct Range {
-  std::optional<double> lo, hi;
-  bool lo_open = false, hi_open = false;
-  bool absolute = false;  ///< the bound hi applies to |value|
+// The bounds and their text are the scenario rules' (src/jump/scenario_rules.hpp).
+using detail::abs_le;
+using detail::abs_lt;
+using detail::any;
+using detail::at_least;
+using detail::closed;
+using detail::fmt;
+using detail::number_text;
+using detail::open_closed;
+using detail::Range;
 
-  bool contains(double v) const {
-    const double x = absolute ? std::abs(v) : v;
-    if (lo && (lo_open ? !(x > *lo) : !(x >= *lo))) return false;
-    if (hi && (hi_open ? !(x < *hi) : !(x <= *hi))) return false;
-    return true;
-  }
-  std::string text() const {
-    const std::string var = absolute ? "with |value| " : "";
-    std::string s;
-    if (lo) s += var + (lo_open ? "> " : ">= ") + fmt(*lo);
-    if (hi) {
-      if (!s.empty()) s += " and ";
-      s += (s.empty() ? var : std::string()) + (hi_open ? "< " : "<= ") + fmt(*hi);
-    }
-    return s;
-  }
-};
-
-Range any() { return {}; }
-Range closed(double lo, double hi) { return {lo, hi, false, false, false}; }
-Range open_closed(double lo, double hi) { return {lo, hi, true, false, false}; }
-Range at_least(double lo) { return {lo, std::nullopt, false, false, false}; }
-Range abs_le(double hi) { return {std::nullopt, hi, false, false, true}; }
-Range abs_lt(double hi) { return {std::nullopt, hi, false, true, true}; }
-
-std::string number_rule(const Range& r, const std::string& unit) {
-  const std::string cond = r.text();
-  std::string s = "a number";
-  if (!cond.empty()) {
-    s += " " + cond;
-    if (!unit.empty()) s += " " + unit;
-  } else if (!unit.empty()) {
-    s += " in " + unit;
-  }
-  return s;
-}
+/// The scenario rule of key.
+const detail::NumberRule& rule(std::string_view key) { return detail::number_rule(key); }
 
 enum class NumStatus { ok, not_a_number, not_finite };
 
@@ -558,20 +511,32 @@ class Reader {
   }
 
   bool number(const Field& f, const Range& r, const std::string& unit, double& out) {
+    return number(f, r, unit, number_text(r, unit), false, out);
+  }
+
+  /// A number by the scenario rule of `key` (src/jump/scenario_rules.hpp).
+  bool number(const Field& f, std::string_view key, double& out) {
+    const detail::NumberRule& r = rule(key);
+    return number(f, r.range, std::string(r.unit), r.text(), r.integer, out);
+  }
+
+  /// A number in r (with `integer` a whole one); `what` is what the messages say it must be.
+  bool number(const Field& f, const Range& r, const std::string& unit, const std::string& what,
+              bool integer, double& out) {
     sink_.unit(f.path, unit);
     double v = 0;
     switch (parse_number(f.node, v)) {
       case NumStatus::not_a_number:
-        shape_err(f, "must be " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
+        shape_err(f, "must be " + what + " (got " + describe(f.node) + ")");
         return false;
       case NumStatus::not_finite:
-        err(f, "must be finite: " + number_rule(r, unit) + " (got " + describe(f.node) + ")");
+        err(f, "must be finite: " + what + " (got " + describe(f.node) + ")");
         return false;
       case NumStatus::ok:
         break;
     }
-    if (!r.contains(v)) {
-      err(f, "must be " + number_rule(r, unit) + " (got " + clip(f.node.Scalar()) + ")");
+    if (!r.contains(v) || (integer && v != std::floor(v))) {
+      err(f, "must be " + what + " (got " + clip(f.node.Scalar()) + ")");
       return false;
     }
     out = v;
@@ -597,11 +562,11 @@ class Reader {
         return false;
       }
       if (!std::isfinite(e.value)) {
-        err(f, "must be finite: " + number_rule(r, "rad") + " (got " + clip(f.node.Scalar()) + ")");
+        err(f, "must be finite: " + number_text(r, "rad") + " (got " + clip(f.node.Scalar()) + ")");
         return false;
       }
       if (!r.contains(e.value)) {
-        err(f, "must be " + number_rule(r, "rad") + " (got " + clip(f.node.Scalar()) + " = " +
+        err(f, "must be " + number_text(r, "rad") + " (got " + clip(f.node.Scalar()) + " = " +
                    fmt(e.value) + ")");
         return false;
       }
@@ -764,7 +729,7 @@ void Reader::read_squat(const Field& f, SquatSpec& squat) {
       }
     }
   }
-  if (auto* x = get(fs, "duration")) number(*x, closed(0, 100), "s", squat.duration);
+  if (auto* x = get(fs, "duration")) number(*x, "squat.duration", squat.duration);
 }
 
 void Reader::read_energise(const Field& f, EnergiseSpec& e) {
@@ -825,7 +790,7 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
         vec4(*joint, values, "N m", e.values, ", pitch joint torques, pairs 1..4");
       }
       e.width = 0.05;
-      if (width) number(*width, open_closed(0, 10), "s", e.width);
+      if (width) number(*width, "energise.width", e.width);
       break;
   }
 }
@@ -971,11 +936,12 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
   const Fields fs = fields(f, kControlKeys);
   if (auto* x = get(fs, "gravity_compensation"))
     choice<GravityCompensation>(*x, kGravityCompensations, c.gravity_compensation);
-  if (auto* x = get(fs, "gain_scale_squat")) number(*x, closed(0, 100), "", c.gain_scale_squat);
+  if (auto* x = get(fs, "gain_scale_squat"))
+    number(*x, "control.gain_scale_squat", c.gain_scale_squat);
   if (auto* x = get(fs, "gain_scale_after_squat"))
-    number(*x, closed(0, 100), "", c.gain_scale_after_squat);
+    number(*x, "control.gain_scale_after_squat", c.gain_scale_after_squat);
   if (auto* x = get(fs, "velocity_gain_ratio"))
-    number(*x, closed(0, 100), "s", c.velocity_gain_ratio);
+    number(*x, "control.velocity_gain_ratio", c.velocity_gain_ratio);
   if (auto* x = get(fs, "flight")) choice<FlightControl>(*x, kFlightControls, c.flight);
   if (auto* x = get(fs, "desired_after_squat")) {
     const Fields ds = fields(*x, kAxisKeys);
@@ -992,19 +958,14 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
 void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
   if (auto* x = get(fs, "method")) choice<IntegratorMethod>(*x, kIntegratorMethods, integ.method);
   if (auto* x = get(fs, "jacobian")) choice<JacobianKind>(*x, kJacobianKinds, integ.jacobian);
-  if (auto* x = get(fs, "rtol")) number(*x, closed(1e-14, 1e-2), "", integ.rtol);
-  if (auto* x = get(fs, "atol")) number(*x, closed(1e-16, 1), "", integ.atol);
-  if (auto* x = get(fs, "output_step")) number(*x, open_closed(0, 1), "s", integ.output_step);
+  if (auto* x = get(fs, "rtol")) number(*x, "integrator.rtol", integ.rtol);
+  if (auto* x = get(fs, "atol")) number(*x, "integrator.atol", integ.atol);
+  if (auto* x = get(fs, "output_step")) number(*x, "integrator.output_step", integ.output_step);
   if (auto* x = get(fs, "max_steps")) {
     double v = 0;
-    if (number(*x, closed(10, 1e8), "", v)) {
-      if (v != std::floor(v))
-        err(*x, "must be an integer >= 10 and <= 1e8 (got " + clip(x->node.Scalar()) + ")");
-      else
-        integ.max_steps = static_cast<long>(v);
-    }
+    if (number(*x, "integrator.max_steps", v)) integ.max_steps = static_cast<long>(v);
   }
-  if (auto* x = get(fs, "max_step")) number(*x, at_least(0), "s (0 = no limit)", integ.max_step);
+  if (auto* x = get(fs, "max_step")) number(*x, "integrator.max_step", integ.max_step);
 }
 
 void Reader::read(const YAML::Node& root, Scenario& s) {
@@ -1058,7 +1019,7 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     const Fields ff = fields(*x, kFrictionKeys);
     if (auto* mu = get(ff, "mu")) {
       double v = 0;
-      if (number(*mu, open_closed(0, 100), "", v)) s.friction.mu = v;
+      if (number(*mu, "friction.mu", v)) s.friction.mu = v;
     }
   }
   if (auto* x = get(fs, "fall")) {
@@ -1072,7 +1033,7 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     stop_fields = fields(*x, kStopKeys);
     if (auto* y = get(stop_fields, "at")) choice<StopAt>(*y, kStopAts, s.stop.at);
     if ((stop_time = get(stop_fields, "time")))
-      if (!number(*stop_time, open_closed(0, 1000), "s", s.stop.time)) stop_time = nullptr;
+      if (!number(*stop_time, "stop.time", s.stop.time)) stop_time = nullptr;
   }
   const Field* integrator = get(fs, "integrator");
   Fields integ_fields;

@@ -1,4 +1,5 @@
-// saltus::validate(Scenario): what simulate() needs of a scenario built in code.
+// saltus::validate(Scenario): what simulate() needs of a scenario built in code. The numbers'
+// bounds are the scenario rules the YAML reader also applies (scenario_rules.hpp).
 #include <Eigen/LU>
 #include <cmath>
 #include <string>
@@ -6,6 +7,7 @@
 #include "jump_events.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
+#include "scenario_rules.hpp"
 
 namespace saltus {
 namespace {
@@ -19,28 +21,37 @@ void require(bool ok, const char* key, const char* rule) {
   if (!ok) throw ScenarioValueError(std::string(key) + ": " + rule);
 }
 
+/// v by the scenario rule of `key`, with the YAML reader's message.
+void require_rule(std::string_view key, double v) {
+  const detail::NumberRule& rule = detail::number_rule(key);
+  if (detail::satisfies(rule, v)) return;
+  const std::string must = std::isfinite(v) ? "must be " : "must be finite: ";
+  throw ScenarioValueError(std::string(key) + ": " + must + rule.text() + " (got " +
+                           detail::fmt(v) + ")");
+}
+
 }  // namespace
 
 std::vector<std::string> validate(const Scenario& sc) {
   std::vector<std::string> warnings = validate(sc.model);
+  // The squat.
   require_finite(sc.squat.pitch, "squat.pitch");
   require_finite(sc.squat.roll, "squat.roll");
   require_finite(sc.squat.yaw, "squat.yaw");
   require_finite(sc.squat.omega, "squat.omega");
   require((sc.squat.roll.array().cos().abs() > detail::kMinRegularity).all(), "squat.roll",
           "must keep |roll| away from pi/2 (the angle convention's singularity)");
-  require(sc.squat.duration >= 0 && std::isfinite(sc.squat.duration), "squat.duration",
-          "must be finite and >= 0 s");
+  require_rule("squat.duration", sc.squat.duration);
   const std::string below = squat_below_ground(sc);
   require(below.empty(), "squat", below.c_str());
+  // The energising.
   require_finite(sc.energise.values, "energise.values");
-  require(
-      !is_pulse(sc.energise.type) || (sc.energise.width > 0 && std::isfinite(sc.energise.width)),
-      "energise.width", "must be finite and > 0 s for a pulse");
+  if (is_pulse(sc.energise.type)) require_rule("energise.width", sc.energise.width);
+  // The controller.
   const auto& c = sc.control;
-  for (double v : {c.velocity_gain_ratio, c.gain_scale_squat, c.gain_scale_after_squat})
-    require(v >= 0 && std::isfinite(v), "control",
-            "gain scales and velocity_gain_ratio must be finite and >= 0");
+  require_rule("control.gain_scale_squat", c.gain_scale_squat);
+  require_rule("control.gain_scale_after_squat", c.gain_scale_after_squat);
+  require_rule("control.velocity_gain_ratio", c.velocity_gain_ratio);
   require_finite(c.desired_after_squat, "control.desired_after_squat");
   const auto& ms = c.muscles;
   for (int a = 0; a < 3; ++a) {
@@ -54,21 +65,20 @@ std::vector<std::string> validate(const Scenario& sc) {
     require(Eigen::FullPivLU<Eigen::Matrix4d>(ms.single_joint_block(a)).isInvertible(),
             "control.muscles.E", "its first four columns (single-joint pairs) must be invertible");
   }
-  require(!sc.friction.mu || (*sc.friction.mu > 0 && std::isfinite(*sc.friction.mu)), "friction.mu",
-          "must be finite and > 0");
+  // The contact, the fall bounds and the end.
+  if (sc.friction.mu) require_rule("friction.mu", *sc.friction.mu);
   require(std::isfinite(sc.fall.com_below) && std::isfinite(sc.fall.trunk_below), "fall",
           "bounds must be finite");
-  require(sc.stop.time > 0 && std::isfinite(sc.stop.time), "stop.time", "must be finite and > 0 s");
+  require_rule("stop.time", sc.stop.time);
+  // The integrator.
   const auto& in = sc.integrator;
-  require(in.rtol > 0 && in.rtol <= 1e-2, "integrator.rtol", "must be in (0, 1e-2]");
-  require(in.atol > 0 && in.atol <= 1, "integrator.atol", "must be in (0, 1]");
-  require(in.output_step > 0 && in.output_step <= 1, "integrator.output_step",
-          "must be in (0, 1] s");
+  require_rule("integrator.rtol", in.rtol);
+  require_rule("integrator.atol", in.atol);
+  require_rule("integrator.output_step", in.output_step);
   require(sc.stop.time / in.output_step <= 1e6, "integrator.output_step",
           "must give at most 1e6 output samples (stop.time / output_step)");
-  require(in.max_steps > 0, "integrator.max_steps", "must be > 0");
-  require(in.max_step >= 0 && std::isfinite(in.max_step), "integrator.max_step",
-          "must be finite and >= 0 s");
+  require_rule("integrator.max_steps", static_cast<double>(in.max_steps));
+  require_rule("integrator.max_step", in.max_step);
   return warnings;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "saltus/jump/plausibility.hpp"
+#include "saltus/jump/simulator.hpp"
 
 namespace {
 
@@ -406,8 +407,7 @@ TEST(ScenarioYaml, RangesAndUnits) {
   expect_single_error("integrator: {atol: 0}\n", "integrator.atol", 1, ">= 1e-16 and <= 1");
   expect_single_error("integrator: {output_step: 2}\n", "integrator.output_step", 1,
                       "> 0 and <= 1 s");
-  expect_single_error("integrator: {max_steps: 5}\n", "integrator.max_steps", 1,
-                      ">= 10 and <= 1e8");
+  expect_single_error("integrator: {max_steps: 0}\n", "integrator.max_steps", 1, ">= 1 and <= 1e8");
   expect_single_error("integrator: {max_steps: 100.5}\n", "integrator.max_steps", 1,
                       "must be an integer");
   expect_single_error("integrator: {max_step: -1}\n", "integrator.max_step", 1, ">= 0 s");
@@ -423,6 +423,65 @@ TEST(ScenarioYaml, RangesAndUnits) {
   Scenario s;
   EXPECT_TRUE(errors_of(check("integrator: {max_steps: 1e6}\n", &s)).empty());
   EXPECT_EQ(s.integrator.max_steps, 1000000);
+}
+
+// A number out of its range reads as the same error from a file as from saltus::validate() of
+// the scenario built in code: the two apply one rule.
+TEST(ScenarioYaml, TheReaderAndValidateApplyOneRule) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+    void (*edit)(Scenario&);
+  };
+  const Case cases[] = {
+      {"integrator: {rtol: 1e-15}\n", "integrator.rtol",
+       [](Scenario& s) { s.integrator.rtol = 1e-15; }},
+      {"integrator: {rtol: 0.02}\n", "integrator.rtol",
+       [](Scenario& s) { s.integrator.rtol = 0.02; }},
+      {"integrator: {atol: 2}\n", "integrator.atol", [](Scenario& s) { s.integrator.atol = 2; }},
+      {"integrator: {max_steps: 0}\n", "integrator.max_steps",
+       [](Scenario& s) { s.integrator.max_steps = 0; }},
+      {"integrator: {max_step: -1}\n", "integrator.max_step",
+       [](Scenario& s) { s.integrator.max_step = -1; }},
+      {"integrator: {output_step: 2}\n", "integrator.output_step",
+       [](Scenario& s) { s.integrator.output_step = 2; }},
+      {"stop: {time: 1001}\n", "stop.time", [](Scenario& s) { s.stop.time = 1001; }},
+      {"squat: {duration: 101}\n", "squat.duration", [](Scenario& s) { s.squat.duration = 101; }},
+      {"control: {gain_scale_squat: 101}\n", "control.gain_scale_squat",
+       [](Scenario& s) { s.control.gain_scale_squat = 101; }},
+      {"control: {gain_scale_after_squat: -1}\n", "control.gain_scale_after_squat",
+       [](Scenario& s) { s.control.gain_scale_after_squat = -1; }},
+      {"control: {velocity_gain_ratio: 101}\n", "control.velocity_gain_ratio",
+       [](Scenario& s) { s.control.velocity_gain_ratio = 101; }},
+      {"friction: {mu: 0}\n", "friction.mu", [](Scenario& s) { s.friction.mu = 0.0; }},
+      {"energise: {type: pulse, torques: [1, 2, 3, 4], width: 11}\n", "energise.width",
+       [](Scenario& s) {
+         s.energise.type = saltus::EnergiseType::pulse_link;
+         s.energise.width = 11;
+       }},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    const auto d = check(c.yaml);
+    const auto e = errors_of(d);
+    ASSERT_EQ(e.size(), 1u) << dump(d);
+    EXPECT_EQ(e[0].key, c.key);
+    Scenario sc;
+    c.edit(sc);
+    std::string thrown;
+    try {
+      saltus::validate(sc);
+    } catch (const saltus::ScenarioValueError& x) {
+      thrown = x.what();
+    }
+    EXPECT_EQ(thrown, std::string(c.key) + ": " + e[0].message);
+  }
+  // The bounds themselves are in range for both.
+  Scenario s;
+  ASSERT_TRUE(errors_of(check("integrator: {rtol: 1e-14, max_steps: 1}\n", &s)).empty());
+  EXPECT_EQ(s.integrator.rtol, 1e-14);
+  EXPECT_EQ(s.integrator.max_steps, 1);
+  EXPECT_NO_THROW(saltus::validate(s));
 }
 
 TEST(ScenarioYaml, Choices) {

@@ -37,7 +37,10 @@
 ///   integrator: {method: bdf|adams|adams_bdf, rtol: 3e-11, atol: 3e-13, output_step: 0.001,
 ///                max_steps: 100000, max_step: 0}
 ///     # rtol [1e-14, 1e-2], atol [1e-16, 1], output_step s (0, 1], max_steps an integer in
-///     # [10, 1e8], max_step s >= 0 (0 = no limit)
+///     # [1, 1e8], max_step s >= 0 (0 = no limit)
+///   # The bounds of the single numbers (squat.duration, energise.width, the control's scales and
+///   # ratio, friction.mu, stop.time, the integrator's) are saltus::validate()'s too: one rule
+///   # each, for a file and for a scenario built in code.
 ///
 /// Numbers must be plain YAML scalars: quoted numbers ("1.5") are strings and a type error;
 /// .nan / .inf are errors ("must be finite"). Angles in rad (squat pitch, roll, yaw and

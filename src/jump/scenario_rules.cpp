@@ -1,0 +1,82 @@
+// The scenario's numeric rules (scenario_rules.hpp): looking one up, checking a value and the
+// text of its message.
+#include "scenario_rules.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace saltus::detail {
+
+bool Range::contains(double v) const {
+  const double x = absolute ? std::abs(v) : v;
+  if (lo && (lo_open ? !(x > *lo) : !(x >= *lo))) return false;
+  if (hi && (hi_open ? !(x < *hi) : !(x <= *hi))) return false;
+  return true;
+}
+
+std::string Range::text() const {
+  const std::string var = absolute ? "with |value| " : "";
+  std::string s;
+  if (lo) s += var + (lo_open ? "> " : ">= ") + fmt(*lo);
+  if (hi) {
+    if (!s.empty()) s += " and ";
+    s += (s.empty() ? var : std::string()) + (hi_open ? "< " : "<= ") + fmt(*hi);
+  }
+  return s;
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  std::string s = buf;
+  const auto e = s.find('e');
+  if (e != std::string::npos) {
+    std::string mant = s.substr(0, e);
+    std::string exp = s.substr(e + 1);
+    bool neg = false;
+    if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) {
+      neg = exp[0] == '-';
+      exp.erase(0, 1);
+    }
+    while (exp.size() > 1 && exp[0] == '0') exp.erase(0, 1);
+    s = mant + "e" + (neg ? "-" : "") + exp;
+  }
+  return s;
+}
+
+namespace {
+
+std::string value_text(const char* what, const Range& r, std::string_view unit) {
+  const std::string cond = r.text();
+  std::string s = what;
+  if (!cond.empty()) {
+    s.append(" ").append(cond);
+    if (!unit.empty()) s.append(" ").append(unit);
+  } else if (!unit.empty()) {
+    s.append(" in ").append(unit);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string number_text(const Range& r, std::string_view unit) {
+  return value_text("a number", r, unit);
+}
+
+std::string NumberRule::text() const {
+  return value_text(integer ? "an integer" : "a number", range, unit);
+}
+
+const NumberRule& number_rule(std::string_view key) {
+  for (const NumberRule& r : kNumberRules)
+    if (r.key == key) return r;
+  throw std::logic_error("no scenario rule for " + std::string(key));
+}
+
+bool satisfies(const NumberRule& rule, double v) {
+  return std::isfinite(v) && rule.range.contains(v) && (!rule.integer || v == std::floor(v));
+}
+
+}  // namespace saltus::detail
