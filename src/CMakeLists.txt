@@ -11,7 +11,13 @@ set(SALTUS_SOURCES
   io/run_figures.cpp
   io/sweep_figure.cpp
   jump/result.cpp
+  jump/cvode_session.cpp
+  jump/jump_callbacks.cpp
+  jump/jump_phases.cpp
+  jump/jump_sampling.cpp
+  jump/scenario_rules.cpp
   jump/simulator.cpp
+  jump/validate.cpp
   jump/sweep.cpp
   jump/analysis.cpp
   jump/plausibility.cpp
