@@ -32,12 +32,21 @@ saltus::Model chain_model() {
   }
 }
 
+/// A tree of N bodies with chain_model's bodies: body i's parent is body (i - 1) / 2 (a binary
+/// tree), joined at the parent's s.
+template <int N>
+saltus::Model tree_model() {
+  saltus::Model m = chain_model<N>();
+  for (int i = 1; i < N; ++i) m.bodies[i].parent = (i - 1) / 2;
+  return m;
+}
+
 /// forward_dynamics compiled here (the templates, for this build's target) or the library's
 /// compiled copy (saltus/core/compiled.hpp: with runtime dispatch, the x86-64-v3 code on a CPU
 /// that has it).
 template <int N, bool kLibrary>
-void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact) {
-  const auto model = chain_model<N>();
+void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact,
+                        const saltus::Model& model) {
   saltus::DataTpl<double, N> data;
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> ang(-1.0, 1.0), rate(-3.0, 3.0);
@@ -95,11 +104,19 @@ void register_n() {
   const std::string n = std::to_string(N);
   for (const auto& [name, contact] : {std::pair{"pinned", saltus::Contact::pinned},
                                       std::pair{"flight", saltus::Contact::flight}}) {
-    benchmark::RegisterBenchmark(("ForwardDynamics/" + std::string(name) + "/N:" + n).c_str(),
-                                 BM_ForwardDynamics<N, false>, contact);
-    benchmark::RegisterBenchmark(
-        ("ForwardDynamicsCompiled/" + std::string(name) + "/N:" + n).c_str(),
-        BM_ForwardDynamics<N, true>, contact);
+    const std::string mode(name);
+    benchmark::RegisterBenchmark(("ForwardDynamics/" + mode + "/N:" + n).c_str(),
+                                 BM_ForwardDynamics<N, false>, contact, chain_model<N>());
+    if constexpr (saltus::kCompiledChain<N>)
+      benchmark::RegisterBenchmark(("ForwardDynamicsCompiled/" + mode + "/N:" + n).c_str(),
+                                   BM_ForwardDynamics<N, true>, contact, chain_model<N>());
+    if constexpr (N >= 3)
+      benchmark::RegisterBenchmark(("ForwardDynamicsTree/" + mode + "/N:" + n).c_str(),
+                                   BM_ForwardDynamics<N, false>, contact, tree_model<N>());
+    if constexpr (N == 6)
+      benchmark::RegisterBenchmark(("ForwardDynamicsArms/" + mode + "/N:6").c_str(),
+                                   BM_ForwardDynamics<6, false>, contact,
+                                   saltus::hemami_wyman_2012_arms());
   }
 }
 
@@ -109,8 +126,14 @@ int main(int argc, char** argv) {
   register_n<2>();
   register_n<3>();
   register_n<4>();
+  register_n<5>();
   register_n<6>();
+  register_n<7>();
   register_n<8>();
+  register_n<9>();
+  register_n<10>();
+  register_n<11>();
+  register_n<12>();
   benchmark::RegisterBenchmark("Controller/paper", BM_Controller);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

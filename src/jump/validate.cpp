@@ -34,6 +34,12 @@ void require_rule(std::string_view key, double v) {
 
 std::vector<std::string> validate(const Scenario& sc) {
   std::vector<std::string> warnings = validate(sc.model);
+  // The jump runs the four-body chain (the squat, energising and muscle lists hold four bodies).
+  if (sc.model.size() != 4 || !sc.model.is_chain())
+    throw ScenarioValueError("model: the jump simulator runs four-body chains (this model has " +
+                             std::to_string(sc.model.size()) + " bodies" +
+                             (sc.model.is_chain() ? "" : " in a tree") +
+                             "); other trees run through the core functions");
   // The squat.
   require_finite(sc.squat.pitch, "squat.pitch");
   require_finite(sc.squat.roll, "squat.roll");
