@@ -87,6 +87,7 @@ void BM_Controller(benchmark::State& state) {
     W(k) = rate(rng);
   }
   saltus::ControllerCommand cmd;
+  cmd.desired.setZero(3, 4);
   cmd.desired.row(saltus::kPitch) << 0.3, -0.6, 0.6, -0.3;
   saltus::forward_kinematics(model, data, U, W);
   saltus::ControllerOutput out;

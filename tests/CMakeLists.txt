@@ -69,6 +69,8 @@ saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
 saltus_add_test(NAME muscles_test SOURCES control/muscles_test.cpp LABELS unit)
 saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp LABELS invariants)
+saltus_add_test(NAME tree_controller_test SOURCES control/tree_controller_test.cpp
+                LABELS invariants)
 
 # --- jump tests ---------------------------------------------------------------
 saltus_add_test(NAME jump_regression_test SOURCES jump/jump_regression_test.cpp LABELS regression)

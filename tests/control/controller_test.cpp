@@ -23,8 +23,8 @@ double reference_pair_torque(const Muscles& m, int c, int k, const Vec15& U, con
                              const ControllerCommand& cmd) {
   double stretch = 0;
   for (int i = 0; i < 4; ++i)
-    stretch += m.E[c](i, k) *
-               (U(3 + 3 * i + c) - cmd.desired(c, i) + cmd.velocity_gain_ratio * W(3 + 3 * i + c));
+    stretch += m.E[c](i, k) * (U(3 + 3 * i + c) - (cmd.desired.cols() ? cmd.desired(c, i) : 0.0) +
+                               cmd.velocity_gain_ratio * W(3 + 3 * i + c));
   double u = -cmd.gain_scale * m.gain[c](k) * stretch;
   if (cmd.feedforward.cols() == m.pairs()) u += cmd.feedforward(c, k);
   return u;
@@ -96,6 +96,7 @@ ControllerCommand general_command(int pairs, bool internal_only, bool gravity, b
   ControllerCommand cmd;
   cmd.gain_scale = 0.7;
   cmd.velocity_gain_ratio = 0.3;
+  cmd.desired.resize(3, 4);
   cmd.desired << 0.1, -0.2, 0.05, 0.0,  //
       0.4, -0.8, 0.7, -0.2,             //
       -0.1, 0.2, 0.0, 0.15;

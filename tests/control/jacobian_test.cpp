@@ -94,6 +94,7 @@ saltus::ControllerCommand feedback_command() {
   cmd.gain_scale = 0.5;
   cmd.gravity_compensation = true;
   cmd.nc_pinned = true;
+  cmd.desired.resize(3, 4);
   cmd.desired << 0.05, -0.12, 0.08, 0.02,  //
       -0.9, 1.3, -0.7, 0.25,               //
       0.11, -0.04, 0.09, -0.13;
@@ -273,7 +274,7 @@ Reference reference_controller(const saltus::Model& model, const saltus::Data& d
     for (int k = 0; k < P; ++k) {
       double stretch = 0;
       for (int i = 0; i < N; ++i)
-        stretch += E(i, k) * (U(3 + 3 * i + c) - cmd.desired(c, i)) +
+        stretch += E(i, k) * (U(3 + 3 * i + c) - (cmd.desired.cols() ? cmd.desired(c, i) : 0.0)) +
                    cmd.velocity_gain_ratio * E(i, k) * W(3 + 3 * i + c);
       double u = -cmd.gain_scale * muscles.gain[c](k) * stretch;
       if (cmd.feedforward.cols() == P) u += cmd.feedforward(c, k);

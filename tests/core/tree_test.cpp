@@ -32,7 +32,9 @@ TYPED_TEST(Tree, ModelsAreValidAndTreesWhereTheyShouldBe) {
   Setup<N> s;
   EXPECT_NO_THROW(saltus::validate(s.model));
   EXPECT_EQ(s.model.size(), N);
-  if (N == 12) EXPECT_FALSE(s.model.is_chain());
+  if (N == 12) {
+    EXPECT_FALSE(s.model.is_chain());
+  }
   if (N == 6) {  // a chain, but the shoulder is not at the trunk's r
     EXPECT_EQ(s.model.bodies[4].parent, 3);
     EXPECT_EQ(s.model.joint_name(4), "shoulder");
@@ -120,8 +122,9 @@ TYPED_TEST(Tree, BothContactModesSolveTheWholeSystem) {
       const auto r = saltus_test::free_body_residuals<N>(s.model, data, Ni);
       EXPECT_LT(r[0], 1e-9) << "translation";
       EXPECT_LT(r[1], 1e-9) << "rotation";
-      if (contact == saltus::Contact::pinned)
+      if (contact == saltus::Contact::pinned) {
         EXPECT_LT(saltus::toe_acceleration(s.model, data).norm(), 1e-9);
+      }
     }
   }
 }

@@ -32,18 +32,19 @@ using PairTorques = PairTorquesTpl<double>;
 struct ControllerCommand {
   double gain_scale = 1.0;            ///< multiplies every co-activation gain
   double velocity_gain_ratio = 0.25;  ///< L = ratio K
-  Eigen::Matrix<double, 3, 4> desired = Eigen::Matrix<double, 3, 4>::Zero();  ///< Theta_desired
-  bool gravity_compensation = true;                                           ///< add Nc
-  bool nc_pinned = true;       ///< Nc also balances the toe's support of the weight
-  bool internal_only = false;  ///< drop external pairs and Nc (flight, "internal")
+  /// Theta_desired, columns per body [roll, pitch, yaw] (rad); no columns: upright (zero).
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxBodies> desired;
+  bool gravity_compensation = true;  ///< add Nc
+  bool nc_pinned = true;             ///< Nc also balances the toe's support of the weight
+  bool internal_only = false;        ///< drop external pairs and Nc (flight, "internal")
   /// Feed-forward pair torques (pulses), added to the feedback pair torques; may be empty.
   PairTorques feedforward;
 };
 
-template <typename Scalar>
+template <typename Scalar, int Bodies = 4>
 struct ControllerOutputTpl {
-  LinkTorques<Scalar, 4> N;         ///< link torques, body frames, N m
-  LinkTorques<Scalar, 4> Nc;        ///< the gravity-compensation part of N, N m
+  LinkTorques<Scalar, Bodies> N;    ///< link torques, body frames, N m
+  LinkTorques<Scalar, Bodies> Nc;   ///< the gravity-compensation part of N, N m
   PairTorquesTpl<Scalar> u;         ///< pair torques (feedback + feed-forward), N m
   Vector3<Scalar> external_torque;  ///< sum_i A_i N_i: torque from outside the body, N m
 };
@@ -114,6 +115,10 @@ struct ControllerPlanTpl {
     gravity_compensation = command.gravity_compensation && !command.internal_only;
     nc_pinned = command.nc_pinned;
     // The spans (a, b), numbered as met: b the most distal body with a moment arm, a every other.
+    if (command.desired.cols() != 0 && command.desired.cols() != N)
+      throw std::invalid_argument("ControllerPlan: Theta_desired has " +
+                                  std::to_string(command.desired.cols()) + " columns for " +
+                                  std::to_string(N) + " bodies");
     spans = 0;
     std::array<std::array<int, N>, N> span_of;
     for (auto& row : span_of) row.fill(-1);
@@ -122,7 +127,10 @@ struct ControllerPlanTpl {
       Eigen::Matrix<double, kMaxPairs, N> G = Eigen::Matrix<double, kMaxPairs, N>::Zero();
       Eigen::Matrix<double, kMaxPairs, 1> u0 = Eigen::Matrix<double, kMaxPairs, 1>::Zero();
       Eigen::Matrix<double, kRows, kMaxPairs> R = Eigen::Matrix<double, kRows, kMaxPairs>::Zero();
-      const Eigen::Matrix<double, N, 1> desired = command.desired.row(c).transpose();
+      const Eigen::Matrix<double, N, 1> desired =
+          command.desired.cols() == 0
+              ? Eigen::Matrix<double, N, 1>::Zero()
+              : Eigen::Matrix<double, N, 1>(command.desired.row(c).transpose());
       for (int k = 0; k < pairs; ++k) {
         const double g = -command.gain_scale * muscles.gain[c](k);
         G.row(k) = g * E.col(k).transpose();
@@ -168,8 +176,7 @@ using ControllerPlan = ControllerPlanTpl<4>;
 template <typename MScalar, typename Scalar, int N>
 void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
                         const ControllerPlanTpl<N>& plan, const VectorU<Scalar, N>& U,
-                        const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar>& out) {
-  static_assert(N == 4, "ControllerCommand and ControllerOutput are laid out for four bodies");
+                        const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar, N>& out) {
   using Plan = ControllerPlanTpl<N>;
   const int P = plan.pairs, S = plan.spans;
   out.u.resize(3, P);
@@ -212,7 +219,7 @@ template <typename MScalar, typename Scalar, int N>
 void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
                         const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
                         const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
-                        ControllerOutputTpl<Scalar>& out) {
+                        ControllerOutputTpl<Scalar, N>& out) {
   controller_torques(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, out);
 }
 
@@ -222,7 +229,7 @@ template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
     const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const ControllerPlanTpl<N>& plan,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, Contact contact,
-    ControllerOutputTpl<Scalar>& out) {
+    ControllerOutputTpl<Scalar, N>& out) {
   forward_kinematics(model, data, U, W);
   controller_torques(model, data, plan, U, W, out);
   return solve_dynamics(model, data, out.N, contact);
@@ -233,7 +240,7 @@ template <typename MScalar, typename Scalar, int N>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
     const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
-    Contact contact, ControllerOutputTpl<Scalar>& out) {
+    Contact contact, ControllerOutputTpl<Scalar, N>& out) {
   return closed_loop_dynamics(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, out);
 }
 

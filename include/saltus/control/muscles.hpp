@@ -4,9 +4,12 @@
 /// K = E diag(gain) E' and the velocity gain L = ratio K.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <string>
+
+#include "saltus/core/model.hpp"
 
 namespace saltus {
 
@@ -74,6 +77,56 @@ inline Muscles paper_muscles() {
   const char* names[6] = {"toes", "ankle",         "knee",
                           "hip",  "gastrocnemius", "rectus_femoris_hamstrings"};
   for (int k = 0; k < 6; ++k) m.names[k] = names[k];
+  return m;
+}
+
+/// The default muscles of a model of N bodies: per axis, a toe pair (ground-root, moment arm 1
+/// on the root) and one single-joint pair per joint (moment arms -1 on the parent, +1 on the
+/// child, as the paper's ankle, knee and hip pairs), named after the joints. Gains, the same on
+/// every axis: for the joint of body c, the weight of the subtree rooted at c times the distance
+/// from the joint to that subtree's CoG with every body upright, at least 1 N m/rad (the stiffness
+/// at which the joint alone holds the subtree against gravity); for the toe pair, a tenth of the
+/// same for the whole body about the toe. With the gravity compensation Nc any positive gains hold
+/// a posture; these set the scale of the response by the weight each joint carries.
+template <int N>
+MusclesTpl<N> default_muscles(const Model& model) {
+  if (model.size() != N)
+    throw std::invalid_argument("default_muscles: the model has " + std::to_string(model.size()) +
+                                " bodies, not " + std::to_string(N));
+  if (N > kMaxPairs) throw std::invalid_argument("default_muscles: too many bodies");
+  // CoGs upright (every attitude the identity), and each subtree's weight and first moment.
+  std::array<Eigen::Vector3d, N> x, moment;
+  std::array<double, N> mass;
+  x[0] = Eigen::Vector3d::Zero();
+  for (int c = 1; c < N; ++c)
+    x[c] = x[model.bodies[c].parent] + model.joint_on_parent(c) - model.bodies[c].r;
+  for (int c = 0; c < N; ++c) {
+    mass[c] = model.bodies[c].mass;
+    moment[c] = mass[c] * x[c];
+  }
+  for (int c = N - 1; c > 0; --c) {
+    mass[model.bodies[c].parent] += mass[c];
+    moment[model.bodies[c].parent] += moment[c];
+  }
+  const double g = model.gravity.norm();
+  MusclesTpl<N> m;
+  typename MusclesTpl<N>::MomentArms E = MusclesTpl<N>::MomentArms::Zero(N, N);
+  typename MusclesTpl<N>::PairVector gain(N);
+  const Eigen::Vector3d toe = model.bodies[0].r;
+  E(0, 0) = 1;
+  gain(0) = std::max(1.0, 0.1 * mass[0] * g * (moment[0] / mass[0] - toe).norm());
+  m.names[0] = "toes";
+  for (int c = 1; c < N; ++c) {
+    E(model.bodies[c].parent, c) = -1;
+    E(c, c) = 1;
+    const Eigen::Vector3d joint = x[c] + model.bodies[c].r;
+    gain(c) = std::max(1.0, mass[c] * g * (moment[c] / mass[c] - joint).norm());
+    m.names[c] = model.joint_name(c);
+  }
+  for (int a = 0; a < 3; ++a) {
+    m.E[a] = E;
+    m.gain[a] = gain;
+  }
   return m;
 }
 
