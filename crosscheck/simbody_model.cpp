@@ -5,6 +5,8 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace saltus::crosscheck {
 
@@ -45,34 +47,39 @@ Eigen::Vector3d angles_from_rotation(const Eigen::Matrix3d& A) {
   return {roll, pitch, yaw};
 }
 
-struct SimbodyChain::Impl {
-  ChainParams params;
+struct SimbodyTree::Impl {
+  TreeParams params;
   SimbodyOptions options;
+  TreeTorqueFn torque_fn;  ///< options.tree_torques, or options.torques on the chain's state
   MultibodySystem system;
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
-  std::array<MobilizedBody, 4> bodies;
+  std::vector<MobilizedBody> bodies;
   Constraint::Ball contact;
   std::unique_ptr<Integrator> integ;
   std::unique_ptr<TimeStepper> stepper;
   mutable double liftoff_time = -1;
 
-  void set_state(State& state, const Vec15& U, const Vec15& W) const {
-    std::array<Eigen::Matrix3d, 4> A;
-    for (int i = 0; i < 4; ++i) A[i] = attitude(U.segment<3>(3 + 3 * i));
+  int n() const { return params.size(); }
+  int parent(int i) const { return params.bodies[i].parent; }
+
+  void set_state(State& state, const Eigen::VectorXd& U, const Eigen::VectorXd& W) const {
+    std::vector<Eigen::Matrix3d> A(n());
+    for (int i = 0; i < n(); ++i) A[i] = attitude(U.segment<3>(3 + 3 * i));
     bodies[0].setQToFitTransform(
         state, Transform(Rotation(mat_to_simtk(A[0]), true), to_simtk(U.head<3>())));
-    for (int i = 1; i < 4; ++i) {
-      const Eigen::Matrix3d R_FM = A[i - 1].transpose() * A[i];
+    for (int i = 1; i < n(); ++i) {
+      const Eigen::Matrix3d R_FM = A[parent(i)].transpose() * A[i];
       bodies[i].setQToFitRotation(state, Rotation(mat_to_simtk(R_FM), true));
     }
     system.realize(state, Stage::Position);
     const Eigen::Vector3d w1 = A[0] * W.segment<3>(3);
     bodies[0].setUToFitVelocity(state, SpatialVec(to_simtk(w1), to_simtk(W.head<3>())));
-    for (int i = 1; i < 4; ++i) {
+    for (int i = 1; i < n(); ++i) {
       // w_FM in F (= parent axes): A_p' (A_c Omega_c) - Omega_p.
+      const int p = parent(i);
       const Eigen::Vector3d w_rel =
-          A[i - 1].transpose() * (A[i] * W.segment<3>(3 + 3 * i)) - W.segment<3>(3 * i);
+          A[p].transpose() * (A[i] * W.segment<3>(3 + 3 * i)) - W.segment<3>(3 + 3 * p);
       bodies[i].setUToFitAngularVelocity(state, to_simtk(w_rel));
     }
     system.realize(state, Stage::Velocity);
@@ -82,22 +89,33 @@ struct SimbodyChain::Impl {
     return to_eigen(bodies[i].getBodyRotation(s).asMat33());
   }
 
-  void to_saltus(const State& s, Vec15& U, Vec15& W) const {
+  void to_saltus(const State& s, Eigen::VectorXd& U, Eigen::VectorXd& W) const {
+    U.resize(3 + 3 * n());
+    W.resize(3 + 3 * n());
     U.head<3>() = to_eigen(bodies[0].getBodyOriginLocation(s));
     W.head<3>() = to_eigen(bodies[0].getBodyOriginVelocity(s));
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < n(); ++i) {
       const Eigen::Matrix3d A = rotation(s, i);
       U.segment<3>(3 + 3 * i) = angles_from_rotation(A);
       W.segment<3>(3 + 3 * i) = A.transpose() * to_eigen(bodies[i].getBodyAngularVelocity(s));
     }
   }
 
-  Torques torques(const State& s) const {
-    Torques N = Torques::Zero();
-    if (!options.torques) return N;
-    Vec15 U, W;
+  void accelerations(const State& s, Eigen::VectorXd& Wdot) const {
+    system.realize(s, Stage::Acceleration);
+    Wdot.resize(3 + 3 * n());
+    Wdot.head<3>() = to_eigen(bodies[0].getBodyOriginAcceleration(s));
+    for (int i = 0; i < n(); ++i)
+      Wdot.segment<3>(3 + 3 * i) =
+          rotation(s, i).transpose() * to_eigen(bodies[i].getBodyAngularAcceleration(s));
+  }
+
+  Eigen::Matrix3Xd torques(const State& s) const {
+    Eigen::Matrix3Xd N = Eigen::Matrix3Xd::Zero(3, n());
+    if (!torque_fn) return N;
+    Eigen::VectorXd U, W;
     to_saltus(s, U, W);
-    options.torques(U, W, N);
+    torque_fn(U, W, N);
     return N;
   }
 
@@ -118,12 +136,12 @@ namespace {
 /// Simbody state -> saltus (U, W) -> torque callback -> Ground-frame body torques A_i N_i.
 class ControllerForce : public Force::Custom::Implementation {
  public:
-  explicit ControllerForce(const SimbodyChain::Impl* impl) : impl_(impl) {}
+  explicit ControllerForce(const SimbodyTree::Impl* impl) : impl_(impl) {}
   void calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
                  Vector&) const override {
-    if (!impl_->options.torques) return;
-    const Torques N = impl_->torques(state);
-    for (int i = 0; i < 4; ++i) {
+    if (!impl_->torque_fn) return;
+    const Eigen::Matrix3Xd N = impl_->torques(state);
+    for (int i = 0; i < impl_->n(); ++i) {
       const MobilizedBody& b = impl_->bodies[i];
       bodyForces[b.getMobilizedBodyIndex()][0] +=
           b.getBodyRotation(state) * to_simtk(Eigen::Vector3d(N.col(i)));
@@ -133,13 +151,13 @@ class ControllerForce : public Force::Custom::Implementation {
   bool dependsOnlyOnPositions() const override { return false; }
 
  private:
-  const SimbodyChain::Impl* impl_;
+  const SimbodyTree::Impl* impl_;
 };
 
 /// Disables the contact when Gamma_z falls through zero (lift-off).
 class LiftoffHandler : public TriggeredEventHandler {
  public:
-  explicit LiftoffHandler(const SimbodyChain::Impl* impl)
+  explicit LiftoffHandler(const SimbodyTree::Impl* impl)
       : TriggeredEventHandler(Stage::Acceleration), impl_(impl) {
     getTriggerInfo().setTriggerOnRisingSignTransition(false);
     getTriggerInfo().setTriggerOnFallingSignTransition(true);
@@ -155,34 +173,71 @@ class LiftoffHandler : public TriggeredEventHandler {
   }
 
  private:
-  const SimbodyChain::Impl* impl_;
+  const SimbodyTree::Impl* impl_;
 };
 
 }  // namespace
 
-SimbodyChain::SimbodyChain(const ChainParams& params, SimbodyOptions options)
+bool TreeParams::is_four_body_chain() const {
+  if (size() != 4) return false;
+  for (int i = 0; i < size(); ++i)
+    if (bodies[i].parent != i - 1) return false;
+  return true;
+}
+
+SimbodyTree::SimbodyTree(const TreeParams& params, SimbodyOptions options)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  const int n = params.size();
+  if (n < 1) throw std::invalid_argument("SimbodyTree: no bodies");
+  if (params.bodies[0].parent != -1)
+    throw std::invalid_argument("SimbodyTree: the root (body 1) has no parent");
+  for (int i = 1; i < n; ++i)
+    if (params.bodies[i].parent < 0 || params.bodies[i].parent >= i)
+      throw std::invalid_argument("SimbodyTree: body " + std::to_string(i + 1) +
+                                  "'s parent must be listed before it");
+  if (options.torques && options.tree_torques)
+    throw std::invalid_argument("SimbodyTree: give torques or tree_torques, not both");
+  if (options.torques && !params.is_four_body_chain())
+    throw std::invalid_argument("SimbodyTree: torques (a TorqueFn) needs a four-body chain");
   m.params = params;
   m.options = std::move(options);
+  if (m.options.tree_torques) {
+    m.torque_fn = m.options.tree_torques;
+  } else if (m.options.torques) {
+    m.torque_fn = [fn = m.options.torques](const Eigen::VectorXd& U, const Eigen::VectorXd& W,
+                                           Eigen::Matrix3Xd& N) {
+      const Vec15 u = U, w = W;
+      Torques t = Torques::Zero();
+      fn(u, w, t);
+      N = t;
+    };
+  }
   Force::UniformGravity(m.forces, m.matter, to_simtk(params.gravity));
   auto body_of = [&](int i) {
-    const Eigen::Vector3d& I = params.inertia[i];
-    return Body::Rigid(MassProperties(params.mass[i], Vec3(0), Inertia(I(0), I(1), I(2))));
+    const Eigen::Vector3d& I = params.bodies[i].inertia;
+    return Body::Rigid(MassProperties(params.bodies[i].mass, Vec3(0), Inertia(I(0), I(1), I(2))));
   };
-  m.bodies[0] = MobilizedBody::Free(m.matter.Ground(), Transform(), body_of(0), Transform());
-  for (int i = 1; i < 4; ++i)
-    m.bodies[i] = MobilizedBody::Ball(m.bodies[i - 1], Transform(to_simtk(params.s[i - 1])),
-                                      body_of(i), Transform(to_simtk(params.r[i])));
-  m.contact = Constraint::Ball(m.matter.Ground(), Vec3(0), m.bodies[0], to_simtk(params.r[0]));
+  m.bodies.reserve(n);
+  m.bodies.push_back(MobilizedBody::Free(m.matter.Ground(), Transform(), body_of(0), Transform()));
+  for (int i = 1; i < n; ++i) {
+    const BodyParams& b = params.bodies[i];
+    m.bodies.push_back(MobilizedBody::Ball(m.bodies[b.parent], Transform(to_simtk(b.at)),
+                                           body_of(i), Transform(to_simtk(b.r))));
+  }
+  m.contact =
+      Constraint::Ball(m.matter.Ground(), Vec3(0), m.bodies[0], to_simtk(params.bodies[0].r));
   Force::Custom(m.forces, new ControllerForce(impl_.get()));
   if (m.options.liftoff_event) m.system.addEventHandler(new LiftoffHandler(impl_.get()));
   m.system.realizeTopology();
 }
 
-SimbodyChain::~SimbodyChain() = default;
+SimbodyTree::~SimbodyTree() = default;
 
-void SimbodyChain::reset(const Vec15& U, const Vec15& W, bool contact, double t) {
+void SimbodyTree::reset(const Eigen::VectorXd& U, const Eigen::VectorXd& W, bool contact,
+                        double t) {
+  if (U.size() != 3 + 3 * size() || W.size() != 3 + 3 * size())
+    throw std::invalid_argument("SimbodyTree::reset: U and W have 3 + 3N entries");
   Impl& m = *impl_;
   State state = m.system.getDefaultState();
   if (contact)
@@ -206,45 +261,67 @@ void SimbodyChain::reset(const Vec15& U, const Vec15& W, bool contact, double t)
   m.stepper->initialize(state);
 }
 
-void SimbodyChain::step_to(double t) { impl_->stepper->stepTo(t); }
+void SimbodyTree::step_to(double t) { impl_->stepper->stepTo(t); }
 
-double SimbodyChain::time() const { return impl_->integ->getTime(); }
-bool SimbodyChain::in_contact() const {
+double SimbodyTree::time() const { return impl_->integ->getTime(); }
+bool SimbodyTree::in_contact() const {
   return !impl_->contact.isDisabled(impl_->integ->getState());
 }
-void SimbodyChain::to_saltus(Vec15& U, Vec15& W) const {
+int SimbodyTree::size() const { return impl_->n(); }
+void SimbodyTree::to_saltus(Eigen::VectorXd& U, Eigen::VectorXd& W) const {
   impl_->to_saltus(impl_->integ->getState(), U, W);
 }
-Eigen::Vector3d SimbodyChain::body_cog(int i) const {
+void SimbodyTree::accelerations(Eigen::VectorXd& Wdot) const {
+  impl_->accelerations(impl_->integ->getState(), Wdot);
+}
+Eigen::Vector3d SimbodyTree::body_cog(int i) const {
   return to_eigen(impl_->bodies[i].getBodyOriginLocation(impl_->integ->getState()));
 }
-Eigen::Vector3d SimbodyChain::body_cog_velocity(int i) const {
+Eigen::Vector3d SimbodyTree::body_cog_velocity(int i) const {
   return to_eigen(impl_->bodies[i].getBodyOriginVelocity(impl_->integ->getState()));
 }
-Eigen::Vector3d SimbodyChain::system_cog() const {
+Eigen::Vector3d SimbodyTree::system_cog() const {
   return to_eigen(impl_->matter.calcSystemMassCenterLocationInGround(impl_->integ->getState()));
 }
-Eigen::Matrix3d SimbodyChain::body_rotation(int i) const {
+Eigen::Matrix3d SimbodyTree::body_rotation(int i) const {
   return impl_->rotation(impl_->integ->getState(), i);
 }
-Eigen::Vector3d SimbodyChain::gamma1() const { return impl_->gamma1(impl_->integ->getState()); }
-Eigen::Vector3d SimbodyChain::raw_reaction_on_foot_ground() const {
+Eigen::Vector3d SimbodyTree::gamma1() const { return impl_->gamma1(impl_->integ->getState()); }
+Eigen::Vector3d SimbodyTree::raw_reaction_on_foot_ground() const {
   return impl_->raw_reaction_ground(impl_->integ->getState());
 }
-Eigen::Vector3d SimbodyChain::contact_position_error() const {
+Eigen::Vector3d SimbodyTree::contact_position_error() const {
   const State& s = impl_->integ->getState();
   if (impl_->contact.isDisabled(s)) return Eigen::Vector3d::Zero();
   return to_eigen(impl_->contact.getPositionErrors(s));
 }
-double SimbodyChain::max_abs_udot() const {
+double SimbodyTree::max_abs_udot() const {
   const State& s = impl_->integ->getState();
   impl_->system.realize(s, Stage::Acceleration);
   return s.getUDot().normInf();
 }
-Torques SimbodyChain::applied_link_torques() const {
+Eigen::Matrix3Xd SimbodyTree::applied_link_torques() const {
   return impl_->torques(impl_->integ->getState());
 }
-long SimbodyChain::steps_taken() const { return impl_->integ->getNumStepsTaken(); }
-double SimbodyChain::liftoff_time() const { return impl_->liftoff_time; }
+long SimbodyTree::steps_taken() const { return impl_->integ->getNumStepsTaken(); }
+double SimbodyTree::liftoff_time() const { return impl_->liftoff_time; }
+
+namespace {
+const ChainParams& checked_chain(const ChainParams& params) {
+  if (!params.is_four_body_chain())
+    throw std::invalid_argument("SimbodyChain: the parameters are not a four-body chain");
+  return params;
+}
+}  // namespace
+
+SimbodyChain::SimbodyChain(const ChainParams& params, SimbodyOptions options)
+    : SimbodyTree(checked_chain(params), std::move(options)) {}
+void SimbodyChain::to_saltus(Vec15& U, Vec15& W) const {
+  Eigen::VectorXd u, w;
+  SimbodyTree::to_saltus(u, w);
+  U = u;
+  W = w;
+}
+Torques SimbodyChain::applied_link_torques() const { return SimbodyTree::applied_link_torques(); }
 
 }  // namespace saltus::crosscheck

@@ -1,39 +1,61 @@
 #pragma once
-/// An independent Simbody model of the four-body chain of Hemami & Wyman (2012), for
-/// cross-checking saltus (crosscheck/). Built only when Simbody is found.
+/// An independent Simbody model of a saltus tree of rigid bodies (the four-body chain of Hemami &
+/// Wyman (2012), its arms model, any tree saltus takes), for cross-checking saltus
+/// (crosscheck/). Built only when Simbody is found.
 ///
-/// Bodies: the foot on a MobilizedBody::Free from Ground, the leg, thigh and trunk each on a
-/// MobilizedBody::Ball from the previous body (inboard frame at s_i of the parent, outboard at
-/// r_{i+1} of the child, both axis-aligned with the body frames). Every body frame is the body's
-/// principal axes at its CoG, as in saltus. Contact is a Constraint::Ball between Ground at the
-/// origin and the foot at r_1, enabled in contact and disabled in flight. Actuation is a
-/// Force::Custom that converts Simbody's state to saltus's (U, W), calls a torque callback
-/// (saltus::controller_torques, see saltus_bridge.hpp) and applies each N_i (body frame) as the
-/// Ground-frame torque A_i N_i.
+/// Bodies, parent first as in saltus: the root (the foot) on a MobilizedBody::Free from Ground,
+/// every other body on a MobilizedBody::Ball from its parent (inboard frame at the joint point
+/// `at` on the parent, outboard at r_i of the child, both axis-aligned with the body frames).
+/// Every body frame is the body's principal axes at its CoG, as in saltus. Contact is a
+/// Constraint::Ball between Ground at the origin and the root at r_1, enabled in contact and
+/// disabled in flight. Actuation is a Force::Custom that converts Simbody's state to saltus's
+/// (U, W), calls a torque callback (saltus::controller_torques, see saltus_bridge.hpp, or given
+/// link torques) and applies each N_i (body frame) as the Ground-frame torque A_i N_i.
 ///
 /// Simbody 3.7's headers do not compile as C++20 (ambiguous reversed operator== of its index
 /// types), and saltus needs C++20, so this header has no Simbody type in it: the Simbody side is
 /// compiled as C++17 behind a pimpl, and talks to saltus only through Eigen types.
 
 #include <Eigen/Core>
-#include <array>
 #include <functional>
 #include <memory>
+#include <vector>
 
 namespace saltus::crosscheck {
 
 using Vec15 = Eigen::Matrix<double, 15, 1>;
 using Torques = Eigen::Matrix<double, 3, 4>;  ///< N_i, one column per body, body frames
 
-/// The constant parameters, copied from a saltus::Model (saltus_bridge.hpp: chain_params).
-struct ChainParams {
-  std::array<double, 4> mass{};
-  std::array<Eigen::Vector3d, 4> inertia, r, s;  ///< principal moments; r_i, s_i from the CoG
-  Eigen::Vector3d gravity{0, 0, -9.81};
+/// One body's constant parameters, copied from a saltus body (saltus_bridge.hpp: tree_params).
+/// Vectors in the body frame (principal axes) from its CoG; `at` in the parent's frame.
+struct BodyParams {
+  int parent = -1;  ///< index of the parent body (listed before this one); -1 for the root
+  double mass = 1;
+  Eigen::Vector3d inertia = Eigen::Vector3d::Ones();  ///< principal moments about the CoG
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();       ///< the joint point on the parent (not root)
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();        ///< own joint point; the root's: the toe
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
 };
 
-/// Link torques at saltus's state (U, W); empty = passive (no torques).
+/// The constant parameters of a tree: bodies parent first, the root (index 0) on the ground.
+struct TreeParams {
+  std::vector<BodyParams> bodies;
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  int size() const { return static_cast<int>(bodies.size()); }
+  /// Whether this is a four-body chain (every body's parent the body before it); the joint
+  /// points may be anywhere.
+  bool is_four_body_chain() const;
+};
+/// The four-body chain's parameters are a TreeParams with four bodies (saltus_bridge.hpp:
+/// chain_params).
+using ChainParams = TreeParams;
+
+/// Link torques at saltus's state (U, W) of a four-body chain; empty = passive (no torques).
 using TorqueFn = std::function<void(const Vec15& U, const Vec15& W, Torques& N)>;
+/// Link torques at saltus's state (U, W) of any tree (3 + 3N entries each); N is 3 x N, zero
+/// on entry, one column per body in its body frame.
+using TreeTorqueFn =
+    std::function<void(const Eigen::VectorXd& U, const Eigen::VectorXd& W, Eigen::Matrix3Xd& N)>;
 
 /// saltus's attitude convention, A = Ry(pitch) Rx(roll) Rz(yaw), re-implemented here.
 Eigen::Matrix3d attitude(const Eigen::Vector3d& roll_pitch_yaw);
@@ -46,7 +68,8 @@ Eigen::Vector3d angles_from_rotation(const Eigen::Matrix3d& A);
 enum class SimbodyIntegrator { runge_kutta_merson, cpodes };
 
 struct SimbodyOptions {
-  TorqueFn torques;            ///< empty: passive
+  TorqueFn torques;            ///< four-body chains only; empty: passive
+  TreeTorqueFn tree_torques;   ///< any tree (not with `torques`); empty: passive
   bool liftoff_event = false;  ///< disable the contact when Gamma_z falls through zero
   SimbodyIntegrator integrator = SimbodyIntegrator::runge_kutta_merson;
   double accuracy = 1e-12;
@@ -54,26 +77,35 @@ struct SimbodyOptions {
   bool allow_interpolation = false;  ///< false: the integrator stops exactly at stepTo times
 };
 
-class SimbodyChain {
+/// The Simbody model of a tree of any size; states are saltus's (U, W), 3 + 3N entries each.
+class SimbodyTree {
  public:
-  SimbodyChain(const ChainParams& params, SimbodyOptions options);
-  ~SimbodyChain();
-  SimbodyChain(const SimbodyChain&) = delete;
-  SimbodyChain& operator=(const SimbodyChain&) = delete;
+  /// Throws std::invalid_argument for a parent that is not listed before its child, or
+  /// options.torques on a tree that is not a four-body chain, and what Simbody throws for
+  /// inertias it refuses (principal moments breaking the triangle inequality).
+  SimbodyTree(const TreeParams& params, SimbodyOptions options);
+  ~SimbodyTree();
+  SimbodyTree(const SimbodyTree&) = delete;
+  SimbodyTree& operator=(const SimbodyTree&) = delete;
+
+  int size() const;  ///< N, the number of bodies
 
   /// Sets the state to saltus's (U, W) at time t (contact enabled or disabled) and initializes
   /// the integrator from it. (U, W) should satisfy the pin when contact (saltus::pin_toe).
-  void reset(const Vec15& U, const Vec15& W, bool contact, double t = 0);
+  void reset(const Eigen::VectorXd& U, const Eigen::VectorXd& W, bool contact, double t = 0);
   /// Integrates to t (events handled by a SimTK::TimeStepper).
   void step_to(double t);
 
   // --- the current state (after reset or step_to) ---
   double time() const;
   bool in_contact() const;
-  /// saltus's (U, W): A_i -> angles, Omega_i = A_i' w_i, X_1 and V_1 = foot CoG location and
+  /// saltus's (U, W): A_i -> angles, Omega_i = A_i' w_i, X_1 and V_1 = root CoG location and
   /// velocity.
-  void to_saltus(Vec15& U, Vec15& W) const;
-  Eigen::Vector3d body_cog(int i) const;  ///< i = 0..3, inertial, m
+  void to_saltus(Eigen::VectorXd& U, Eigen::VectorXd& W) const;
+  /// saltus's dW/dt: dV_1/dt = the root CoG's acceleration, dOmega_i/dt = A_i' dw_i/dt (the
+  /// Omega_i x Omega_i term of d(A_i' w_i)/dt vanishes).
+  void accelerations(Eigen::VectorXd& Wdot) const;
+  Eigen::Vector3d body_cog(int i) const;  ///< i = 0..N-1, inertial, m
   Eigen::Vector3d body_cog_velocity(int i) const;
   Eigen::Vector3d system_cog() const;
   Eigen::Matrix3d body_rotation(int i) const;
@@ -83,7 +115,7 @@ class SimbodyChain {
   Eigen::Vector3d raw_reaction_on_foot_ground() const;
   Eigen::Vector3d contact_position_error() const;
   double max_abs_udot() const;
-  Torques applied_link_torques() const;  ///< what the custom force applies now (body frames)
+  Eigen::Matrix3Xd applied_link_torques() const;  ///< what the custom force applies now
   long steps_taken() const;
   /// Time the lift-off event fired (liftoff_event), or a negative number.
   double liftoff_time() const;
@@ -92,6 +124,16 @@ class SimbodyChain {
 
  private:
   std::unique_ptr<Impl> impl_;
+};
+
+/// The four-body chain, with saltus's fixed-size state (Vec15) and torques (Torques).
+class SimbodyChain : public SimbodyTree {
+ public:
+  /// Throws std::invalid_argument unless params is a four-body chain.
+  SimbodyChain(const ChainParams& params, SimbodyOptions options);
+  using SimbodyTree::to_saltus;
+  void to_saltus(Vec15& U, Vec15& W) const;
+  Torques applied_link_torques() const;
 };
 
 }  // namespace saltus::crosscheck
