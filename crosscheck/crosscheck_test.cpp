@@ -1,4 +1,6 @@
-// saltus against an independent Simbody model of the same chain (crosscheck/simbody_model.hpp).
+// saltus against an independent Simbody model of the same bodies (crosscheck/simbody_model.hpp):
+// the paper's four-body chain, and (at the end) trees: the chain again, the arms model and a
+// 12-body tree with branches and joints off the parents' s.
 //
 // Tolerance: every compared quantity (CoG of each body and of the whole body, each body's
 // rotation matrix, the contact force Gamma_1) must agree to 1e-6 relative:
@@ -15,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/core/test_util.hpp"  // make_tree, StateGen
 #include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
@@ -313,5 +316,242 @@ TEST(Crosscheck, PaperImpulseThroughLiftoff) {
   std::printf("Simbody: %ld steps, toe error %.2e m; %d comparison times\n", chain.steps_taken(),
               chain.contact_position_error().norm(), compared);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Trees: any saltus model through SimbodyTree (parents and joint points `at` as in saltus), on
+// the chain (physical inertias), the arms model and a 12-body tree with branches and joints off
+// the parents' s, pinned and in flight: the instantaneous dW/dt and Gamma_1 in general 3-D states
+// under given link torques, and a 0.25 s segment under constant link torques.
+
+/// hemami_wyman_2012_arms() with physical moments: leg I_zz = 0.40 as in
+/// hemami_wyman_2012_physical(), and the trunk's I_xx lowered by the 1.05 kg m^2 that preset
+/// takes off the paper's (the arms take the same share from either).
+Model arms_physical() {
+  Model m = hemami_wyman_2012_arms();
+  const Model paper = hemami_wyman_2012(), physical = hemami_wyman_2012_physical();
+  m.bodies[1].inertia(2) = physical.bodies[1].inertia(2);
+  m.bodies[3].inertia(0) -= paper.bodies[3].inertia(0) - physical.bodies[3].inertia(0);
+  return m;
+}
+
+template <int N>
+Model tree_model() {
+  if constexpr (N == 4)
+    return hemami_wyman_2012_physical();
+  else if constexpr (N == 6)
+    return arms_physical();
+  else
+    return saltus_test::make_tree<N>();
+}
+
+template <int N>
+const char* tree_name() {
+  if constexpr (N == 4)
+    return "chain";
+  else if constexpr (N == 6)
+    return "arms";
+  else
+    return "12-body tree";
+}
+
+/// Link torques of a size that moves each model visibly in 0.25 s without tumbling it (N m).
+template <int N>
+double torque_scale() {
+  return N == 12 ? 0.5 : 5.0;
+}
+
+template <typename T>
+class CrosscheckTree : public ::testing::Test {};
+using TreeSizes = ::testing::Types<std::integral_constant<int, 4>, std::integral_constant<int, 6>,
+                                   std::integral_constant<int, 12>>;
+TYPED_TEST_SUITE(CrosscheckTree, TreeSizes);
+
+TYPED_TEST(CrosscheckTree, ModelsArePhysicalAndTheTreesBranch) {
+  constexpr int N = TypeParam::value;
+  const Model model = tree_model<N>();
+  ASSERT_EQ(model.size(), N);
+  EXPECT_TRUE(validate(model).empty());  // Simbody takes only physical inertias
+  EXPECT_NO_THROW(SimbodyTree(tree_params(model), {}));
+  if constexpr (N == 12) {
+    EXPECT_FALSE(model.is_chain());
+    int off_s = 0;
+    for (int i = 1; i < N; ++i) off_s += model.bodies[i].at.has_value();
+    EXPECT_GT(off_s, 0);
+  }
+  if constexpr (N == 4) {  // the chain helper refuses anything else
+    EXPECT_NO_THROW(SimbodyChain(chain_params(model), {}));
+    EXPECT_ANY_THROW(chain_params(tree_model<6>()));
+    EXPECT_ANY_THROW(SimbodyChain(tree_params(tree_model<12>()), {}));
+  }
+}
+
+TYPED_TEST(CrosscheckTree, InstantaneousAccelerationsAndContactForce) {
+  constexpr int N = TypeParam::value;
+  using Vec = VectorU<double, N>;
+  const Model model = tree_model<N>();
+  saltus_test::StateGen gen(4242u + N);
+  DataTpl<double, N> d;
+  for (const bool pinned : {true, false}) {
+    double e_state = 0, e_kin = 0, e_wd = 0, e_g = 0, e_n = 0, wd_norm = 0, g_norm = 0;
+    for (int trial = 0; trial < 5; ++trial) {
+      Vec U = gen.template U<N>(), W = gen.template W<N>(2.0);
+      const LinkTorques<double, N> Ni = gen.template torques<N>(torque_scale<N>());
+      if (pinned) pin_toe(model, U, W);
+      const Vec Wd =
+          forward_dynamics(model, d, U, W, Ni, pinned ? Contact::pinned : Contact::flight);
+      SimbodyOptions opt;
+      opt.tree_torques = constant_torques(Ni);
+      SimbodyTree tree(tree_params(model), opt);
+      tree.reset(U, W, pinned);
+      const std::string where = std::string(tree_name<N>()) + (pinned ? " pinned" : " flight") +
+                                " trial " + std::to_string(trial);
+      // the state goes through Simbody's coordinates unchanged, and its joints put every body
+      // where saltus's tree kinematics does
+      Eigen::VectorXd U2, W2, Wd2;
+      tree.to_saltus(U2, W2);
+      e_state = std::max({e_state, (U2 - U).cwiseAbs().maxCoeff(), (W2 - W).cwiseAbs().maxCoeff()});
+      for (int i = 0; i < N; ++i)
+        e_kin = std::max({e_kin, (tree.body_cog(i) - d.X[i]).norm(),
+                          (tree.body_cog_velocity(i) - d.V[i]).norm(),
+                          (tree.body_rotation(i) - d.A[i]).norm()});
+      e_n = std::max(e_n, (tree.applied_link_torques() - Ni).norm());
+      tree.accelerations(Wd2);
+      const double ewd = rel_diff(Wd2, Wd), eg = rel_diff(tree.gamma1(), d.Gamma1);
+      e_wd = std::max(e_wd, ewd);
+      e_g = std::max(e_g, eg);
+      wd_norm = std::max(wd_norm, Wd.norm());
+      g_norm = std::max(g_norm, d.Gamma1.norm());
+      EXPECT_LE(ewd, kTol) << where << ": dW/dt\nsimbody " << Wd2.transpose() << "\nsaltus  "
+                           << Wd.transpose();
+      EXPECT_LE(eg, kTol) << where << ": Gamma_1 simbody " << tree.gamma1().transpose()
+                          << " saltus " << d.Gamma1.transpose();
+      if (pinned) {
+        EXPECT_LE(tree.contact_position_error().norm(), 1e-13) << where;
+        EXPECT_GT(d.Gamma1.norm(), 1.0) << where;
+      }
+    }
+    EXPECT_LE(e_state, 1e-12);
+    EXPECT_LE(e_kin, 1e-12);
+    EXPECT_LE(e_n, 0.0);
+    std::printf(
+        "[%s, %s, instantaneous] max differences: state %.2e, kinematics %.2e, dW/dt %.3e "
+        "(|dW/dt| up to %.3g), Gamma_1 %.3e (|Gamma_1| up to %.3g N)\n",
+        tree_name<N>(), pinned ? "pinned" : "flight", e_state, e_kin, e_wd, wd_norm, e_g, g_norm);
+  }
+}
+
+/// saltus on a tree under constant link torques, classical RK4 (the toe re-pinned at every
+/// stage in contact, as saltus's simulator does).
+template <int N>
+class SaltusTreeRk4 {
+ public:
+  using Vec = VectorU<double, N>;
+  SaltusTreeRk4(const Model& m, Contact c, const LinkTorques<double, N>& Ni)
+      : model_(m), contact_(c), Ni_(Ni) {}
+  void step(Vec& U, Vec& W, double h) {
+    Vec k1u, k1w, k2u, k2w, k3u, k3w, k4u, k4w;
+    f(U, W, k1u, k1w);
+    f(U + 0.5 * h * k1u, W + 0.5 * h * k1w, k2u, k2w);
+    f(U + 0.5 * h * k2u, W + 0.5 * h * k2w, k3u, k3w);
+    f(U + h * k3u, W + h * k3w, k4u, k4w);
+    U += h / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    W += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    if (contact_ == Contact::pinned) pin_toe(model_, U, W);
+  }
+  /// Fills the data (kinematics, Gamma_1) at (U, W).
+  const DataTpl<double, N>& eval(const Vec& U, const Vec& W) {
+    forward_dynamics(model_, data_, U, W, Ni_, contact_);
+    return data_;
+  }
+
+ private:
+  void f(Vec U, Vec W, Vec& dU, Vec& dW) {
+    if (contact_ == Contact::pinned) pin_toe(model_, U, W);
+    eval(U, W);
+    dU = configuration_rates<double, N>(U, W);
+    dW = data_.Wdot;
+  }
+  const Model& model_;
+  Contact contact_;
+  LinkTorques<double, N> Ni_;
+  DataTpl<double, N> data_;
+};
+
+template <int N>
+void run_tree_segment(bool pinned) {
+  using Vec = VectorU<double, N>;
+  const Model model = tree_model<N>();
+  saltus_test::StateGen gen(777u + N);
+  Vec U = gen.template U<N>(), W = gen.template W<N>(1.0);
+  const LinkTorques<double, N> Ni = gen.template torques<N>(torque_scale<N>());
+  if (pinned) {
+    pin_toe(model, U, W);
+  } else {
+    U.template head<3>() << 0.05, -0.02, 0.30;
+    W.template head<3>() << 0.40, -0.30, 2.50;
+  }
+  const Contact contact = pinned ? Contact::pinned : Contact::flight;
+  SaltusTreeRk4<N> rk4(model, contact, Ni);
+  SimbodyOptions opt;
+  opt.tree_torques = constant_torques(Ni);
+  SimbodyTree tree(tree_params(model), opt);
+  tree.reset(U, W, pinned);
+  const std::string name =
+      std::string(tree_name<N>()) + (pinned ? " pinned" : " flight") + " segment";
+  MaxDiff md;
+  double e_w = 0, max_roll = 0, moved = 0;
+  const Eigen::Vector3d cog0 = tree.system_cog();
+  const Eigen::Matrix3d A0 = tree.body_rotation(N - 1);
+  auto check = [&](const std::string& where) {
+    const DataTpl<double, N>& d = rk4.eval(U, W);
+    for (int i = 0; i < N; ++i) {
+      const double e_cog = rel_diff(tree.body_cog(i), d.X[i]);
+      const double e_rot = rel_diff(tree.body_rotation(i), d.A[i]);
+      md.cog = std::max(md.cog, e_cog);
+      md.rot = std::max(md.rot, e_rot);
+      EXPECT_LE(e_cog, kTol) << where << " body " << i + 1 << " CoG";
+      EXPECT_LE(e_rot, kTol) << where << " body " << i + 1 << " rotation";
+    }
+    const double e_com = rel_diff(tree.system_cog(), center_of_mass(model, d));
+    md.com = std::max(md.com, e_com);
+    EXPECT_LE(e_com, kTol) << where << " whole-body CoG";
+    Eigen::VectorXd U2, W2;
+    tree.to_saltus(U2, W2);
+    const double ew = rel_diff(W2, W);
+    e_w = std::max(e_w, ew);
+    EXPECT_LE(ew, kTol) << where << " W";
+    const double eg = rel_diff(tree.gamma1(), d.Gamma1);
+    md.gamma = std::max(md.gamma, eg);
+    EXPECT_LE(eg, kTol) << where << " Gamma_1: simbody " << tree.gamma1().transpose() << " saltus "
+                        << d.Gamma1.transpose();
+  };
+  check(name + " t=0");
+  const double h = 1e-5, t_end = 0.25;
+  long step = 0;
+  for (int k = 1; k <= 5; ++k) {
+    const double t = t_end * k / 5;
+    const long n = std::lround(t / h);
+    for (; step < n; ++step) {
+      rk4.step(U, W, h);
+      for (int i = 0; i < N; ++i) max_roll = std::max(max_roll, std::abs(U(3 + 3 * i + kRoll)));
+    }
+    tree.step_to(t);
+    ASSERT_NEAR(tree.time(), t, 1e-14);
+    check(name + " t=" + std::to_string(t));
+  }
+  // the segment moves the bodies well away from the start, and away from saltus's attitude
+  // singularity (roll = +-pi/2)
+  moved = std::max((tree.system_cog() - cog0).norm(), (tree.body_rotation(N - 1) - A0).norm());
+  EXPECT_GT(moved, 0.05);
+  EXPECT_LT(max_roll, 1.4);
+  md.print(name.c_str());
+  std::printf(
+      "[%s] W %.3e; moved %.3f (CoG m / last body's rotation), max |roll| %.3f rad; "
+      "Simbody: %ld steps, toe error %.2e m\n",
+      name.c_str(), e_w, moved, max_roll, tree.steps_taken(), tree.contact_position_error().norm());
+}
+
+TYPED_TEST(CrosscheckTree, SegmentPinned) { run_tree_segment<TypeParam::value>(true); }
+TYPED_TEST(CrosscheckTree, SegmentFlight) { run_tree_segment<TypeParam::value>(false); }
 
 }  // namespace
