@@ -36,11 +36,13 @@ const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar>&
     const Matrix3<Scalar>& Q = data.Q[j];
     // M_jj = J_j + sum_c mu_c (|l_c|^2 I - l_c l_c') + m_j (|r|^2 I - r r'), symmetric: the
     // model's alone
+    std::array<int, N> kids;
+    const int nk = children_of<N>(model, j, kids);
     MScalar diag(0), v[3][3];
     for (auto& row : v)
       for (auto& e : row) e = MScalar(0);
-    for (int c = j + 1; c < N; ++c) {
-      if (model.bodies[c].parent != j) continue;
+    for (int n = 0; n < nk; ++n) {
+      const int c = kids[n];
       const Vector3<MScalar> l = model.lever(c);
       diag += mu[c] * l.squaredNorm();
       for (int q = 0; q < 3; ++q)
@@ -59,8 +61,7 @@ const typename DataTpl<Scalar, N>::MatrixW& mass_matrix(const ModelTpl<MScalar>&
     for (int q = 0; q < 3; ++q)
       for (int r = 0; r < 3; ++r) {
         Scalar e(0);
-        for (int c = j + 1; c < N; ++c)
-          if (model.bodies[c].parent == j) e += mu[c] * data.P[c](r, q);
+        for (int n = 0; n < nk; ++n) e += mu[kids[n]] * data.P[kids[n]](r, q);
         if constexpr (j > 0) e += b.mass * Q(r, q);
         M(r, o + q) = e;
         M(o + q, r) = e;
@@ -111,14 +112,16 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MS
     const auto& b = model.bodies[j];
     const Matrix3<Scalar>& Q = data.Q[j];
     for (int k = 0; k < 3; ++k) data.F[j](k) = b.mass * (model.gravity(k) - data.Hb[j](k));
+    std::array<int, N> kids;
+    const int nk = children_of<N>(model, j, kids);
     const Vector3<Scalar>& w = data.omega[j];
     const Scalar Jw0 = b.inertia(0) * w(0), Jw1 = b.inertia(1) * w(1), Jw2 = b.inertia(2) * w(2);
     const Scalar f[3] = {Jw1 * w(2) - Jw2 * w(1), Jw2 * w(0) - Jw0 * w(2),
                          Jw0 * w(1) - Jw1 * w(0)};  // -Omega x J Omega
     for (int k = 0; k < 3; ++k) {
       Scalar v = f[k] + Ni(k, j);
-      for (int c = j + 1; c < N; ++c) {
-        if (model.bodies[c].parent != j) continue;
+      for (int n = 0; n < nk; ++n) {
+        const int c = kids[n];
         const Matrix3<Scalar>& P = data.P[c];
         v += P(0, k) * sub[c][0] + P(1, k) * sub[c][1] + P(2, k) * sub[c][2];
       }
@@ -128,8 +131,7 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MS
     }
     for (int k = 0; k < 3; ++k) {
       sub[j][k] = data.F[j](k);
-      for (int c = j + 1; c < N; ++c)
-        if (model.bodies[c].parent == j) sub[j][k] = sub[c][k] + sub[j][k];
+      for (int n = 0; n < nk; ++n) sub[j][k] = sub[kids[n]][k] + sub[j][k];
     }
   });
   for (int k = 0; k < 3; ++k) data.rhs(k) = sub[0][k];

@@ -108,9 +108,14 @@ void tree_kinematics(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
       }
       if constexpr (kHa) {
         // Ha's blocks: Q_i = A_i r~_i, P_i = -A_p l~_i (l_i = at_i - r_p, or at_i on the root).
-        const Vector3<MScalar> l = model.lever(i);
         set_mul_skew(data.Q[i], A, r0, r1, r2);
-        set_mul_skew(data.P[i], Ap, MScalar(-l(0)), MScalar(-l(1)), MScalar(-l(2)));
+        if (p == 0) {
+          set_mul_skew(data.P[i], Ap, MScalar(-t0), MScalar(-t1), MScalar(-t2));
+        } else {
+          const Vector3<MScalar>& rp = model.bodies[p].r;
+          set_mul_skew(data.P[i], Ap, MScalar(rp(0) - t0), MScalar(rp(1) - t1),
+                       MScalar(rp(2) - t2));
+        }
         const Scalar b0 = wp(1) * wt2 - wp(2) * wt1, b1 = wp(2) * wt0 - wp(0) * wt2,
                      b2 = wp(0) * wt1 - wp(1) * wt0;
         const Scalar a0 = w1 * wr2 - w2 * wr1, a1 = w2 * wr0 - w0 * wr2, a2 = w0 * wr1 - w1 * wr0;

@@ -30,6 +30,16 @@ std::vector<int> children(const ModelTpl<Scalar>& model, int i) {
   return out;
 }
 
+/// The children of body j, in body order, into kids; returns how many there are. For the loops of
+/// the algorithms, without allocation.
+template <int N, typename Scalar>
+int children_of(const ModelTpl<Scalar>& model, int j, std::array<int, N>& kids) {
+  int count = 0;
+  for (int c = j + 1; c < N; ++c)
+    if (model.bodies[c].parent == j) kids[count++] = c;
+  return count;
+}
+
 /// Adds every body's value into its parent's, leaves to root: value[i] becomes the sum over the
 /// subtree rooted at i (the body and all its descendants).
 template <typename Scalar, typename Values>
