@@ -43,6 +43,7 @@ class ResolvedWalk {
                                   is_physical ? ModelBase::physical : ModelBase::paper);
               }},
              {"bodies", [&](auto k) { bodies(k, s.model); }},
+             {"scale", nullptr},  // the bodies are written scaled
              {"gravity", [&](auto k) { number(k, -s.model.gravity.z()); }},
              {"squat", [&](auto k) { map(k, false, [&] { squat(s.squat); }); }},
              {"energise", [&](auto k) { map(k, false, [&] { energise(s.energise); }); }},

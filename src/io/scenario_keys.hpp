@@ -14,10 +14,11 @@ namespace saltus::detail::keys {
 template <typename E>
 using Choices = std::span<const std::pair<std::string_view, E>>;
 
-inline constexpr std::string_view kTopKeys[] = {"name",  "model",    "bodies",    "gravity",
-                                                "squat", "energise", "control",   "friction",
-                                                "fall",  "stop",     "integrator"};
+inline constexpr std::string_view kTopKeys[] = {"name",     "model", "bodies",   "scale",
+                                                "gravity",  "squat", "energise", "control",
+                                                "friction", "fall",  "stop",     "integrator"};
 inline constexpr std::string_view kBodyKeys[] = {"name", "mass", "inertia", "r", "s"};
+inline constexpr std::string_view kScaleKeys[] = {"mass", "height"};
 inline constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
 inline constexpr std::string_view kEnergiseKeys[] = {"type", "pitch_rates", "torques",
                                                      "joint_torques", "width"};

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "../jump/scenario_rules.hpp"
+#include "saltus/core/anthropometry.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "scenario_keys.hpp"
@@ -677,6 +678,7 @@ class Reader {
 
   // -- sections --------------------------------------------------------------------------------
   void read_bodies(const Field& f, Model& model);
+  void read_scale(const Field& f, Model& model);
   void read_squat(const Field& f, SquatSpec& squat);
   void read_energise(const Field& f, EnergiseSpec& e);
   void read_control(const Field& f, ControlSpec& c);
@@ -706,6 +708,17 @@ void Reader::read_bodies(const Field& f, Model& model) {
     if (auto* x = get(fs, "r")) vec3(*x, abs_le(10), "m", b.r, " (lower connection point)");
     if (auto* x = get(fs, "s")) vec3(*x, abs_le(10), "m", b.s, " (upper connection point)");
   }
+}
+
+// The model (the preset with the bodies' overrides) scaled to a body mass and stature; an absent
+// key keeps the model's.
+void Reader::read_scale(const Field& f, Model& model) {
+  const Fields fs = fields(f, kScaleKeys);
+  double mass = model.total_mass(), height = stature<4>(model);
+  bool ok = true;
+  if (auto* x = get(fs, "mass")) ok = number(*x, open_closed(0, 1e4), "kg", mass) && ok;
+  if (auto* x = get(fs, "height")) ok = number(*x, open_closed(0, 10), "m", height) && ok;
+  if (ok) model = scaled<4>(model, mass, height);
 }
 
 void Reader::read_squat(const Field& f, SquatSpec& squat) {
@@ -987,6 +1000,7 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     if (choice<ModelBase>(*model, kModelBases, base)) s.model = base_model(base);
   }
   if (bodies) read_bodies(*bodies, s.model);
+  if (auto* x = get(fs, "scale")) read_scale(*x, s.model);
   if (gravity) {
     double g = 0;
     if (number(*gravity, open_closed(0, 100), "m/s^2", g))

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "saltus/core/anthropometry.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "saltus/jump/simulator.hpp"
 
@@ -1038,4 +1039,38 @@ TEST(ScenarioUnits, ByDottedKey) {
   EXPECT_EQ(saltus::scenario_units("energise: {type: impulse, torques: [1, 2, 3, 4]}\n")
                 .at("energise.torques.0"),
             "N m s");
+}
+
+// scale: the model (the preset with the bodies' overrides) scaled to a body mass and stature.
+TEST(ScenarioYaml, ScaleScalesTheModelToABodyMassAndStature) {
+  Scenario s;
+  auto d = check("scale: {mass: 82, height: 1.86}\n", &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  const saltus::Model paper = saltus::hemami_wyman_2012();
+  const saltus::Model ref = saltus::scaled<4>(paper, 82, 1.86);
+  const double kl = 1.86 / 1.955;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(s.model.bodies[i].mass, ref.bodies[i].mass);
+    EXPECT_EQ(s.model.bodies[i].inertia, ref.bodies[i].inertia);
+    EXPECT_EQ(s.model.bodies[i].r, ref.bodies[i].r);
+    EXPECT_EQ(s.model.bodies[i].s, ref.bodies[i].s);
+    EXPECT_NEAR(s.model.bodies[i].s.z(), kl * paper.bodies[i].s.z(), 1e-15);
+  }
+  EXPECT_NEAR(s.model.total_mass(), 82.0, 1e-12);
+  // The resolved scenario holds the scaled bodies and no scale: read back, the same model.
+  const Scenario back = round_trip(s);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(back.model.bodies[i].mass, s.model.bodies[i].mass);
+    EXPECT_EQ(back.model.bodies[i].r, s.model.bodies[i].r);
+  }
+  EXPECT_EQ(saltus::resolved_scenario_yaml(s).find("\nscale:"), std::string::npos);
+  // After the overrides, and one key alone: the lengths keep the model's stature.
+  d = check("bodies: [{mass: 4}, {}, {}, {}]\nscale: {mass: 144}\n", &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_NEAR(s.model.total_mass(), 144.0, 1e-12);
+  EXPECT_NEAR(s.model.bodies[0].mass, 8.0, 1e-12);
+  EXPECT_EQ(s.model.bodies[3].s, paper.bodies[3].s);
+  expect_single_error("scale: {mass: -1}\n", "scale.mass", 1, "> 0");
+  expect_single_error("scale: {height: 0}\n", "scale.height", 1, "> 0 and <= 10 m");
+  expect_single_error("scale: {weight: 80}\n", "scale.weight", 1, "");
 }
