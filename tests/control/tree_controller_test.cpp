@@ -1,7 +1,7 @@
 // The controller and the closed loop's automatic-differentiation Jacobian on trees: the arms
-// model and a 12-body tree with their default muscles (one toe pair and one single-joint pair
-// per joint), in contact and in flight, against central differences of the same right-hand
-// side; the default muscles hold any posture with the gravity compensation.
+// model and an 8-body tree (branches, joints off s) with their default muscles (one toe pair and
+// one single-joint pair per joint), in contact and in flight, against central differences of the
+// same right-hand side; the default muscles hold any posture with the gravity compensation.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -15,8 +15,17 @@ using saltus::Contact;
 
 template <typename T>
 class TreeController : public ::testing::Test {};
-using Sizes = ::testing::Types<std::integral_constant<int, 6>, std::integral_constant<int, 12>>;
+using Sizes = ::testing::Types<std::integral_constant<int, 6>, std::integral_constant<int, 8>>;
 TYPED_TEST_SUITE(TreeController, Sizes);
+
+/// The arms model for N = 6, a tree with branches otherwise.
+template <int N>
+saltus::Model tree_model() {
+  if constexpr (N == 6)
+    return saltus::hemami_wyman_2012_arms();
+  else
+    return saltus_test::make_tree<N>();
+}
 
 /// The simulator's right-hand side: in contact the toe is pinned first, then
 /// dy/dt = [configuration_rates; closed_loop_dynamics].
@@ -53,7 +62,7 @@ saltus::ControllerCommand general_command(saltus_test::StateGen& gen) {
 
 TYPED_TEST(TreeController, DefaultMusclesHaveOnePairPerJointAndThePairsOfTheJoints) {
   constexpr int N = TypeParam::value;
-  const saltus::Model model = saltus_test::test_model<N>();
+  const saltus::Model model = tree_model<N>();
   const auto m = saltus::default_muscles<N>(model);
   EXPECT_EQ(m.pairs(), N);
   EXPECT_EQ(m.names[0], "toes");
@@ -72,7 +81,7 @@ TYPED_TEST(TreeController, DefaultMusclesHaveOnePairPerJointAndThePairsOfTheJoin
 
 TYPED_TEST(TreeController, GravityCompensationAndTheDefaultMusclesHoldAPosture) {
   constexpr int N = TypeParam::value;
-  const saltus::Model model = saltus_test::test_model<N>();
+  const saltus::Model model = tree_model<N>();
   saltus_test::StateGen gen(77u);
   saltus::VectorU<double, N> U = gen.template U<N>(), W = saltus::VectorU<double, N>::Zero();
   saltus::pin_toe(model, U, W);
@@ -97,7 +106,7 @@ TYPED_TEST(TreeController, ClosedLoopJacobianMatchesFiniteDifferences) {
   constexpr int N = TypeParam::value;
   constexpr int D = 3 + 3 * N, S = 2 * D;
   using State = Eigen::Matrix<double, S, 1>;
-  const saltus::Model model = saltus_test::test_model<N>();
+  const saltus::Model model = tree_model<N>();
   saltus_test::StateGen gen(31u + N);
   const saltus::ControllerPlanTpl<N> plan(saltus::default_muscles<N>(model),
                                           general_command<N>(gen));
