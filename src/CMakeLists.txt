@@ -12,9 +12,6 @@ set(SALTUS_SOURCES
   io/sweep_figure.cpp
   jump/result.cpp
   jump/cvode_session.cpp
-  jump/jump_callbacks.cpp
-  jump/jump_phases.cpp
-  jump/jump_sampling.cpp
   jump/scenario_rules.cpp
   jump/simulator.cpp
   jump/validate.cpp
@@ -23,9 +20,17 @@ set(SALTUS_SOURCES
   jump/plausibility.cpp
 )
 
+# The jump run, one translation unit per body count (from jump/jump_run_instance.cpp.in).
+foreach(bodies RANGE 2 12)
+  set(SALTUS_BODIES ${bodies})
+  configure_file(jump/jump_run_instance.cpp.in jump_run_${bodies}.cpp @ONLY)
+  list(APPEND SALTUS_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/jump_run_${bodies}.cpp)
+endforeach()
+
 # Static unless BUILD_SHARED_LIBS is on.
 add_library(saltus ${SALTUS_SOURCES})
 add_library(saltus::saltus ALIAS saltus)
+target_include_directories(saltus PRIVATE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 set_target_properties(saltus PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   EXPORT_NAME saltus

@@ -4,6 +4,7 @@
 
 #include "saltus/core/anthropometry.hpp"
 #include "saltus/core/attitude.hpp"
+#include "saltus/core/body_count.hpp"
 #include "saltus/core/data.hpp"
 #include "saltus/core/dynamics.hpp"
 #include "saltus/core/impulse.hpp"

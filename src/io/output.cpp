@@ -126,7 +126,7 @@ double value(const Sample& s, const TrajectoryColumn& c) {
     case Quantity::external_torque:
       return s.external_torque(a);
     case Quantity::point:
-      return s.points[static_cast<std::size_t>(i)](a);
+      return s.points(a, i);
   }
   throw std::logic_error("trajectory: column '" + c.name + "' holds no number");
 }

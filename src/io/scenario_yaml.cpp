@@ -585,7 +585,7 @@ class Reader {
   }
 
   /// Four angles in rad, foot..trunk (angle()).
-  bool angles4(const Field& f, const Range& r, Eigen::Vector4d& out) {
+  bool angles4(const Field& f, const Range& r, BodyValues& out) {
     const std::string rule = "must be a list of 4 numbers in rad, foot..trunk";
     if (!f.node.IsSequence() || f.node.size() != 4) {
       shape_err(f, rule + " (got " + describe(f.node) + ")");
@@ -635,10 +635,11 @@ class Reader {
     return out;
   }
 
-  bool vec4(const Field& f, const Range& r, const std::string& unit, Eigen::Vector4d& out,
+  bool vec4(const Field& f, const Range& r, const std::string& unit, BodyValues& out,
             const std::string& what = ", foot..trunk") {
     auto v = numbers(f, 4, r, unit, what);
     if (!v) return false;
+    out.resize(4);
     for (int i = 0; i < 4; ++i) out(i) = (*v)[static_cast<std::size_t>(i)];
     return true;
   }
@@ -960,7 +961,7 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
     const Fields ds = fields(*x, kAxisKeys);
     const auto& axes = kAxisKeys;
     for (int a = 0; a < 3; ++a) {
-      Eigen::Vector4d v;
+      BodyValues v;
       if (auto* d = get(ds, axes[a]); d && angles4(*d, abs_le(10), v))
         c.desired_after_squat.row(a) = v.transpose();
     }

@@ -28,13 +28,9 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
 }
 
 std::string squat_below_ground(const Scenario& sc) {
-  constexpr int kN = 4;
   // A point exactly on the ground (the toe) is not below it; allow for rounding.
   constexpr double kTolerance = 1e-12;
   const Model& model = sc.model;
-  Data data;
-  const VectorU<double, kN> U = pinned_posture<kN>(model, sc.squat.angles());
-  position_kinematics(model, data, U, VectorU<double, kN>::Zero());
   std::string below;
   auto add = [&](const std::string& what, double z) {
     if (z >= -kTolerance) return;
@@ -42,27 +38,36 @@ std::string squat_below_ground(const Scenario& sc) {
     std::snprintf(buf, sizeof buf, "%s at z = %.4f m", what.c_str(), z);
     below += (below.empty() ? "" : ", ") + std::string(buf);
   };
-  for (int k = 0; k <= kN; ++k) add(kPointNames[k], chain_point(model, data, k).z());
-  add("the whole-body CoG", center_of_mass(model, data).z());
+  with_body_count(model.size(), [&]<int N>() {
+    DataTpl<double, N> data;
+    const VectorU<double, N> U = pinned_posture<N>(model, sc.squat.angles());
+    position_kinematics(model, data, U, VectorU<double, N>::Zero());
+    for (const BodyPoint& p : body_points(model)) add(p.name, point_position(data, p).z());
+    add("the whole-body CoG", center_of_mass(model, data).z());
+  });
   if (below.empty()) return below;
   return "the squat puts the body below the ground (z < 0): " + below;
 }
 
 double standing_com_height(const Model& model) {
-  constexpr int kN = 4;
-  Data data;
-  position_kinematics(model, data, standing_posture<kN>(model), VectorU<double, kN>::Zero());
-  return center_of_mass(model, data).z();
+  return with_body_count(model.size(), [&]<int N>() {
+    DataTpl<double, N> data;
+    position_kinematics(model, data, standing_posture<N>(model), VectorU<double, N>::Zero());
+    return center_of_mass(model, data).z();
+  });
 }
 
-SquatAnalysis analyse_squat(const Scenario& sc) {
-  constexpr int kN = 4;
-  using Vec15 = VectorU<double, kN>;
+namespace {
+
+template <int N>
+SquatAnalysis analyse_squat_of(const Scenario& sc) {
+  using Vec15 = VectorU<double, N>;
   const Model& model = sc.model;
-  Data data;
-  ControllerOutput ctl;
-  const ControllerPlan plan(sc.control.muscles, phase_command(sc, Phase::squat));
-  const Vec15 U0 = pinned_posture<kN>(model, sc.squat.angles());
+  DataTpl<double, N> data;
+  ControllerOutputTpl<double, N> ctl;
+  const ControllerPlanTpl<N> plan(MusclesTpl<N>(sc.control.muscles),
+                                  phase_command(sc, Phase::squat));
+  const Vec15 U0 = pinned_posture<N>(model, sc.squat.angles());
 
   SquatAnalysis a;
   const Vec15 W0 = Vec15::Zero();
@@ -75,34 +80,41 @@ SquatAnalysis analyse_squat(const Scenario& sc) {
   a.base_max_x = std::max(toe_x, ankle_x);
   a.com_over_base = a.com.x() >= a.base_min_x && a.com.x() <= a.base_max_x;
 
-  // x = [Theta (12), Omega (12)]; X_1 and V_1 follow from the pin.
-  constexpr int kX = 6 * kN;
-  auto f = [&](const Eigen::Matrix<double, kX, 1>& x) {
+  // x = [Theta (3N), Omega (3N)]; X_1 and V_1 follow from the pin.
+  constexpr int kX = 6 * N;
+  using State = Eigen::Matrix<double, kX, 1>;
+  auto f = [&](const State& x) {
     Vec15 U = U0, W = W0;
-    U.tail<3 * kN>() = x.head<3 * kN>();
-    W.tail<3 * kN>() = x.tail<3 * kN>();
+    U.template tail<3 * N>() = x.template head<3 * N>();
+    W.template tail<3 * N>() = x.template tail<3 * N>();
     pin_toe(model, U, W);
     closed_loop_dynamics(model, data, plan, U, W, Contact::pinned, ctl);
-    Eigen::Matrix<double, kX, 1> dx;
-    dx.head<3 * kN>() = configuration_rates<double, kN>(U, W).tail<3 * kN>();
-    dx.tail<3 * kN>() = data.Wdot.tail<3 * kN>();
+    State dx;
+    dx.template head<3 * N>() = configuration_rates<double, N>(U, W).template tail<3 * N>();
+    dx.template tail<3 * N>() = data.Wdot.template tail<3 * N>();
     return dx;
   };
-  Eigen::Matrix<double, kX, 1> x0;
-  x0.head<3 * kN>() = U0.tail<3 * kN>();
-  x0.tail<3 * kN>() = W0.tail<3 * kN>();
-  Eigen::Matrix<double, kX, kX> J;
+  State x0;
+  x0.template head<3 * N>() = U0.template tail<3 * N>();
+  x0.template tail<3 * N>() = W0.template tail<3 * N>();
+  Eigen::MatrixXd J(kX, kX);
   const double h = 1e-6;
   for (int k = 0; k < kX; ++k) {
-    Eigen::Matrix<double, kX, 1> xp = x0, xm = x0;
+    State xp = x0, xm = x0;
     xp(k) += h;
     xm(k) -= h;
     J.col(k) = (f(xp) - f(xm)) / (2 * h);
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(J), false);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
   a.eigenvalues = es.eigenvalues();
   a.max_real_part = a.eigenvalues.real().maxCoeff();
   return a;
+}
+
+}  // namespace
+
+SquatAnalysis analyse_squat(const Scenario& sc) {
+  return with_body_count(sc.model.size(), [&]<int N>() { return analyse_squat_of<N>(sc); });
 }
 
 std::vector<std::string> squat_warnings(const SquatAnalysis& a) {

@@ -8,8 +8,6 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "dense_lu.hpp"
-#include "vector_ops.hpp"
 
 namespace saltus {
 
@@ -18,29 +16,16 @@ namespace saltus {
 // ---------------------------------------------------------------------------------------------
 
 Simulator::Workspace::Workspace() {
-  using detail::kN;
-  using detail::kStates;
-  try {
-    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
-    y = N_VNew_Serial(kStates, ctx);
-    if (!y) throw std::runtime_error("CVODE: out of memory");
-    if (!detail::use_eigen_vector_ops<kStates>(y))
-      throw std::logic_error("CVODE state of the wrong length");
-    dky = N_VClone(y);
-    sample = N_VClone(y);
-    if (!dky || !sample) throw std::runtime_error("CVODE: out of memory");
-    jac = detail::make_dense_matrix<kStates>(ctx);
-    ls = detail::make_chain_newton_lu<kStates, kN>(ctx);
-    if (!jac || !ls) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
-  } catch (...) {
-    release();
-    throw;
-  }
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
 }
 
-Simulator::Workspace::~Workspace() { release(); }
+Simulator::Workspace::~Workspace() {
+  release_sized();
+  if (ctx) SUNContext_Free(&ctx);
+}
 
-void Simulator::Workspace::release() {
+void Simulator::Workspace::release_sized() {
+  jws.reset();
   if (bdf) CVodeFree(&bdf);
   if (adams) CVodeFree(&adams);
   if (ls) SUNLinSolFree(ls);
@@ -48,7 +33,11 @@ void Simulator::Workspace::release() {
   if (sample) N_VDestroy(sample);
   if (dky) N_VDestroy(dky);
   if (y) N_VDestroy(y);
-  if (ctx) SUNContext_Free(&ctx);
+  bdf = adams = nullptr;
+  ls = nullptr;
+  jac = nullptr;
+  sample = dky = y = nullptr;
+  bodies = 0;
 }
 
 namespace detail {

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "cvode_state.hpp"
+#include "dense_lu.hpp"
+#include "vector_ops.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
@@ -18,20 +20,36 @@
 
 namespace saltus {
 
+namespace detail {
+/// The exact Jacobian's AD workspace of some body count (SizedJacobianWorkspace<N>).
+struct AnyJacobianWorkspace {
+  virtual ~AnyJacobianWorkspace() = default;
+};
+template <int N>
+struct SizedJacobianWorkspace final : AnyJacobianWorkspace {
+  explicit SizedJacobianWorkspace(const Model& model) : ws(model) {}
+  ClosedLoopJacobianWorkspace<N> ws;
+};
+}  // namespace detail
+
 /// What a run integrates with, owned by a Simulator and kept between its runs: the SUNDIALS
-/// context, the state, derivative and sample vectors, the Newton matrix and its solver (shared by
-/// the two methods' memories: one integrates at a time, and CVODE sets the solver up again after
-/// every (re)start), a CVODE memory of each method, made at its first use, and the exact
-/// Jacobian's AD workspace. A run gives each memory its own settings and restarts it.
+/// context and, for the body count of the last run, the state, derivative and sample vectors,
+/// the Newton matrix and its solver (shared by the two methods' memories: one integrates at a
+/// time, and CVODE sets the solver up again after every (re)start), a CVODE memory of each
+/// method, made at its first use, and the exact Jacobian's AD workspace. A run gives each memory
+/// its own settings and restarts it; a run of another body count makes them anew
+/// (size_workspace()).
 struct Simulator::Workspace {
   Workspace();
   ~Workspace();
   Workspace(const Workspace&) = delete;
   Workspace& operator=(const Workspace&) = delete;
 
-  void release();
+  /// Frees what is sized for a body count (everything but the context).
+  void release_sized();
 
   SUNContext ctx = nullptr;
+  int bodies = 0;  ///< the body count the members below are made for; 0: none yet
   N_Vector y = nullptr;
   N_Vector dky = nullptr;
   N_Vector sample = nullptr;
@@ -39,10 +57,31 @@ struct Simulator::Workspace {
   SUNLinearSolver ls = nullptr;
   void* adams = nullptr;
   void* bdf = nullptr;
-  std::unique_ptr<ClosedLoopJacobianWorkspace<detail::kN>> jws;
+  std::unique_ptr<detail::AnyJacobianWorkspace> jws;
 };
 
 namespace detail {
+
+/// Makes the workspace's vectors, Newton matrix and solver for N bodies, unless they are
+/// (freeing those of another body count and its memories). Throws std::runtime_error if
+/// SUNDIALS runs out of memory.
+template <int N>
+void size_workspace(Simulator::Workspace& ws) {
+  if (ws.bodies == N) return;
+  ws.release_sized();
+  constexpr int kStates = StateLayout<N>::kStates;
+  ws.y = N_VNew_Serial(kStates, ws.ctx);
+  if (!ws.y) throw std::runtime_error("CVODE: out of memory");
+  if (!use_eigen_vector_ops<kStates>(ws.y))
+    throw std::logic_error("CVODE state of the wrong length");
+  ws.dky = N_VClone(ws.y);
+  ws.sample = N_VClone(ws.y);
+  if (!ws.dky || !ws.sample) throw std::runtime_error("CVODE: out of memory");
+  ws.jac = make_dense_matrix<kStates>(ws.ctx);
+  ws.ls = make_chain_newton_lu<kStates, N>(ws.ctx);
+  if (!ws.jac || !ws.ls) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
+  ws.bodies = N;
+}
 
 /// The name of a CVODE return flag.
 std::string flag_name(int flag);

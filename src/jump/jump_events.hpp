@@ -1,10 +1,12 @@
 #pragma once
 // The events of a jump as data: for each phase with the toe pinned (contact) and in the air
-// (flight) one table of entries {name, direction, root function, outcome}. The CVODE root
-// callback evaluates a table's root functions in its order, the root directions are its
-// directions, and after a root the phase machine does what the found entries' outcomes say.
-// Adding an event is one entry in one table (and, for a new kind of consequence, one Outcome
-// and its case in JumpRun::on_root). Not installed.
+// (flight) one table of entries {name, direction, root function, outcome}, followed by one
+// touchdown root per watched point of the model (every point in the air, all but the contact
+// point with the toe pinned). The CVODE root callback evaluates a table's root functions in its
+// order, then the points' heights; the root directions are the table's and -1 for the points;
+// after a root the phase machine does what the found entries' outcomes say. Adding an event is
+// one entry in one table (and, for a new kind of consequence, one Outcome and its case in
+// JumpRun::on_root). Not installed.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include <cstddef>
 #include <utility>
 
-#include "cvode_state.hpp"
 #include "saltus/core.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
@@ -42,52 +43,65 @@ inline bool in_friction_window(double gz, double weight) {
 
 /// What a root function reads: the state evaluated at the root's time (in contact with Gamma_1,
 /// in the air positions and velocities only).
+template <int N>
 struct RootInputs {
   const Scenario& sc;
   const Model& model;
-  const Data& data;
+  const DataTpl<double, N>& data;
   const Eigen::Vector3d& com;  ///< the whole-body CoG
   double weight;               ///< N
-  /// Added to each chain point's height: kOnGround while a point that started the phase on the
-  /// ground has not yet risen above it, else 0.
-  const std::array<double, kN + 1>& ground_margin;
+  int trunk;                   ///< the body fall.trunk_below watches (fall_watch_body())
 };
 
-/// A root function: zero at the event. `point` is the chain point of a per-point entry.
-using RootFn = double (*)(const RootInputs& in, int point);
+/// A root function: zero at the event.
+template <int N>
+using RootFn = double (*)(const RootInputs<N>& in);
+
+/// The body whose CoG fall.trunk_below bounds: the one named "trunk", else the last body.
+inline int fall_watch_body(const Model& model) {
+  const int trunk = model.find("trunk");
+  return trunk >= 0 ? trunk : model.size() - 1;
+}
 
 /// The CoG above its fall bound.
-inline double com_above_bound(const RootInputs& in, int) {
+template <int N>
+double com_above_bound(const RootInputs<N>& in) {
   return in.com.z() - in.sc.fall.com_below;
 }
 /// The trunk's CoG above its fall bound.
-inline double trunk_above_bound(const RootInputs& in, int) {
-  return in.data.X[kN - 1].z() - in.sc.fall.trunk_below;
+template <int N>
+double trunk_above_bound(const RootInputs<N>& in) {
+  return in.data.X[in.trunk].z() - in.sc.fall.trunk_below;
 }
 /// The attitudes' distance from the angle convention's singularity, |cos roll| = 0.
-inline double regularity(const RootInputs& in, int) {
+template <int N>
+double regularity(const RootInputs<N>& in) {
   double regular = 1.0;
-  for (int i = 0; i < kN; ++i) regular = std::min(regular, std::abs(in.data.trig[i].cr));
+  for (int i = 0; i < N; ++i) regular = std::min(regular, std::abs(in.data.trig[i].cr));
   return regular - kMinRegularity;
 }
 /// The vertical contact force Gamma_z.
-inline double vertical_force(const RootInputs& in, int) { return in.data.Gamma1.z(); }
+template <int N>
+double vertical_force(const RootInputs<N>& in) {
+  return in.data.Gamma1.z();
+}
 /// With friction.mu the distance inside the friction cone; without, where |Gamma_h| / Gamma_z
 /// passes 1.
-inline double inside_friction_cone(const RootInputs& in, int) {
-  const double gz = in.data.Gamma1.z(), gh = in.data.Gamma1.head<2>().norm();
+template <int N>
+double inside_friction_cone(const RootInputs<N>& in) {
+  const double gz = in.data.Gamma1.z(), gh = in.data.Gamma1.template head<2>().norm();
   const auto& mu = in.sc.friction.mu;
   return mu ? *mu * gz - gh : gz - gh;
 }
 /// Gamma_z above the friction ratio's window (kFrictionWindow of the weight).
-inline double above_friction_window(const RootInputs& in, int) {
+template <int N>
+double above_friction_window(const RootInputs<N>& in) {
   return in.data.Gamma1.z() - kFrictionWindow * in.weight;
 }
 /// The CoG's vertical velocity.
-inline double com_rising(const RootInputs& in, int) { return com_velocity(in.model, in.data).z(); }
-/// The height of chain point `point` above the ground.
-inline double point_height(const RootInputs& in, int point) {
-  return chain_point(in.model, in.data, point).z() + in.ground_margin[point];
+template <int N>
+double com_rising(const RootInputs<N>& in) {
+  return com_velocity(in.model, in.data).z();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -107,79 +121,60 @@ enum class Outcome {
   none,       ///< nothing: the root only ends a step there (the extrema's window)
 };
 
+template <int N>
 struct EventEntry {
   const char* name = "";
   int direction = -1;  ///< CVodeSetRootDirection's: -1 when g crosses zero downwards
-  RootFn g = nullptr;
+  RootFn<N> g = nullptr;
   Outcome outcome = Outcome::none;
-  int point = -1;  ///< the chain point of a per-point entry, else -1
 };
 
-/// Each chain point First..Last reaching the ground: one touchdown entry a point.
-template <int First, int Last>
-constexpr std::array<EventEntry, Last - First + 1> touchdown_entries() {
-  std::array<EventEntry, Last - First + 1> out{};
-  for (int k = First; k <= Last; ++k)
-    out[k - First] = {kPointNames[k], -1, point_height, Outcome::touchdown, k};
-  return out;
-}
+/// The events of the phases of a body of N bodies, before the points' touchdowns. In every
+/// phase the falls and the singularity come first (CVODE's root order matters where roots
+/// coincide).
+template <int N>
+struct PhaseEvents {
+  /// With the toe pinned (the squat and the push-off).
+  static constexpr std::array<EventEntry<N>, 6> kContact{{
+      {"fall_com", -1, com_above_bound<N>, Outcome::fall},
+      {"fall_trunk", -1, trunk_above_bound<N>, Outcome::fall},
+      {"singular", -1, regularity<N>, Outcome::singular},
+      {"liftoff", -1, vertical_force<N>, Outcome::release},
+      {"friction", -1, inside_friction_cone<N>, Outcome::friction},
+      {"friction_window", -1, above_friction_window<N>, Outcome::none},
+  }};
+  /// In the air.
+  static constexpr std::array<EventEntry<N>, 4> kFlight{{
+      {"fall_com", -1, com_above_bound<N>, Outcome::fall},
+      {"fall_trunk", -1, trunk_above_bound<N>, Outcome::fall},
+      {"singular", -1, regularity<N>, Outcome::singular},
+      {"apex", -1, com_rising<N>, Outcome::apex},
+  }};
+};
 
-template <std::size_t A, std::size_t B>
-constexpr std::array<EventEntry, A + B> join(const std::array<EventEntry, A>& a,
-                                             const std::array<EventEntry, B>& b) {
-  std::array<EventEntry, A + B> out{};
-  for (std::size_t i = 0; i < A; ++i) out[i] = a[i];
-  for (std::size_t i = 0; i < B; ++i) out[A + i] = b[i];
-  return out;
-}
+/// The largest number of roots of a phase: its table and the points.
+constexpr int kMaxRoots = 6 + kMaxPoints;
 
-// In every phase, first (CVODE's root order matters where roots coincide).
-inline constexpr EventEntry kFallCoG{"fall_com", -1, com_above_bound, Outcome::fall};
-inline constexpr EventEntry kFallTrunk{"fall_trunk", -1, trunk_above_bound, Outcome::fall};
-inline constexpr EventEntry kSingular{"singular", -1, regularity, Outcome::singular};
-
-/// With the toe pinned (the squat and the push-off); the touchdowns of the points above the toe.
-inline constexpr auto kContactEvents =
-    join(std::to_array<EventEntry>({
-             kFallCoG,
-             kFallTrunk,
-             kSingular,
-             {"liftoff", -1, vertical_force, Outcome::release},
-             {"friction", -1, inside_friction_cone, Outcome::friction},
-             {"friction_window", -1, above_friction_window, Outcome::none},
-         }),
-         touchdown_entries<1, kN>());
-
-/// In the air; the touchdowns of every point, the toe included.
-inline constexpr auto kFlightEvents = join(std::to_array<EventEntry>({
-                                               kFallCoG,
-                                               kFallTrunk,
-                                               kSingular,
-                                               {"apex", -1, com_rising, Outcome::apex},
-                                           }),
-                                           touchdown_entries<0, kN>());
-
-constexpr std::size_t kMaxRoots = std::max(kContactEvents.size(), kFlightEvents.size());
-
-/// A table's directions, for CVodeSetRootDirection.
-template <std::size_t M>
-constexpr std::array<int, M> root_directions(const std::array<EventEntry, M>& table) {
-  std::array<int, M> out{};
+/// The root directions of a table followed by `points` touchdowns, for CVodeSetRootDirection;
+/// returns their number.
+template <std::size_t M, typename Entry>
+int root_directions(const std::array<Entry, M>& table, int points, std::array<int, kMaxRoots>& out) {
   for (std::size_t i = 0; i < M; ++i) out[i] = table[i].direction;
-  return out;
+  for (int k = 0; k < points; ++k) out[M + static_cast<std::size_t>(k)] = -1;
+  return static_cast<int>(M) + points;
 }
 
-template <RootFn G, int Point>
-double call_root(const RootInputs& in) {
-  return G(in, Point);
+template <auto G, int N>
+double call_root(const RootInputs<N>& in) {
+  return G(in);
 }
 
-/// g[i] = the table's root function i at `in`. Each entry's function and point are constants
-/// here, so every call is direct: the flattened root callback inlines them all.
-template <const auto& kTable>
-void evaluate_roots(const RootInputs& in, double* g) {
+/// g[i] = the table's root function i at `in`. Each entry's function is a constant here, so
+/// every call is direct: the flattened root callback inlines them all.
+template <const auto& kTable, int N>
+void evaluate_roots(const RootInputs<N>& in, double* g) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    ((g[I] = call_root<kTable[I].g, kTable[I].point>(in)), ...);
+    ((g[I] = call_root<kTable[I].g, N>(in)), ...);
   }
   (std::make_index_sequence<kTable.size()>{});
 }

@@ -1,9 +1,11 @@
 #pragma once
-// One jump run (JumpRun): its state, the declarations of the phase machine
-// (jump_phases.cpp), the CVODE callbacks (jump_callbacks.cpp) and the sampling and extrema
-// (jump_sampling.cpp), and the evaluation of the dynamics at a CVODE state, inline below: the
-// flattened callbacks and record() compile it into their own instruction-set clones
-// (src/dispatch.hpp), which they can only do with its body in sight. Not installed.
+// One jump run of a body of N bodies (JumpRun<N>): its state, the declarations of the phase
+// machine (jump_phases.hpp), the CVODE callbacks (jump_callbacks.hpp) and the sampling and
+// extrema (jump_sampling.hpp), and the evaluation of the dynamics at a CVODE state, inline
+// below: the flattened callbacks and record() compile it into their own instruction-set clones
+// (src/dispatch.hpp), which they can only do with its body in sight. Each body count the
+// library simulates is instantiated in its own translation unit (jump_run_instance.cpp.in).
+// Not installed.
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -11,6 +13,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cvode_session.hpp"
 #include "cvode_state.hpp"
@@ -43,26 +46,41 @@ enum class Event {
 struct Probe {
   double t = 0;
   double com_z = 0, com_vz = 0, foot_z = 0, foot_vz = 0;
-  std::array<double, kN + 1> point_z{};  ///< heights of the chain points, toe to head
+  std::array<double, kMaxPoints> point_z{};  ///< heights of the model's points (body_points())
   bool contact = false, has_rate = false;
   Eigen::Vector3d gamma = Eigen::Vector3d::Zero(), gamma_rate = Eigen::Vector3d::Zero();
 };
 
+/// Empties r as a default JumpResult, but keeps its trajectory's capacity.
+void clear_keeping_storage(JumpResult& r);
+
+/// Runs the jump of a validated scenario whose model has N bodies into `result`, with
+/// validate()'s warnings, on the workspace (sized for N on the way). Instantiated per body count.
+template <int N>
+void run_jump(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+              JumpResult& result, std::vector<std::string> warnings);
+
+template <int N>
 class JumpRun {
  public:
-  /// Validates the scenario (which may throw), then clears `result` for the run to fill,
-  /// keeping its trajectory's storage.
+  using Layout = StateLayout<N>;
+  static constexpr int kN = N;
+  static constexpr int kDof = Layout::kDof, kAngles = Layout::kAngles, kRates = Layout::kRates;
+  static constexpr int kX1 = Layout::kX1, kV1 = Layout::kV1, kWork = Layout::kWork;
+  static constexpr int kImpulse = Layout::kImpulse, kStates = Layout::kStates;
+  using Vec15 = typename Layout::Vec15;
+  using Data = DataTpl<double, N>;
+
+  /// Clears `result` for the run to fill (keeping its trajectory's storage) and sizes the
+  /// workspace for N bodies. The scenario is validated (validate()), with these warnings.
   JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
-          JumpResult& result);
+          JumpResult& result, std::vector<std::string> warnings);
 
   JumpRun(const JumpRun&) = delete;
   JumpRun& operator=(const JumpRun&) = delete;
 
   /// Runs the jump into the result.
   void run();
-
-  /// Empties r as a default JumpResult, but keeps its trajectory's capacity.
-  static void clear_keeping_storage(JumpResult& r);
 
   // CVODE callbacks (jump_callbacks.cpp).
   static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
@@ -114,8 +132,11 @@ class JumpRun {
   /// phase's table): the outcomes in Outcome's order, each found entry's in table order, until
   /// one ends the segment. Nothing if none does.
   std::optional<Event> on_roots(const int* found, double t);
-  /// What one found entry does at t (Outcome); nothing if the segment goes on.
-  std::optional<Event> on_root(const EventEntry& entry, double t);
+  /// What a found entry of the phase's table does at t (its Outcome); nothing if the segment
+  /// goes on.
+  std::optional<Event> on_root(Outcome outcome, double t);
+  /// Point k (points_) reached the ground at t: a touchdown (reported) if it is moving down.
+  bool touchdown(int k, double t);
   /// The checks at the start of a phase or segment at t, on the sample recorded there (a new one
   /// if `new_sample`, as on both sides of a pulse edge): a body already below a fall bound falls;
   /// in contact, a vertical force <= 0 is a lift-off (release()) and a force outside the cone a
@@ -124,7 +145,7 @@ class JumpRun {
   /// At Gamma_z = 0 in contact, time t: lift-off if the toe, freed, would not accelerate into the
   /// ground (the free dynamics under the airborne command); otherwise no consistent contact state.
   Event release(double t);
-  /// The summary's touchdown report for chain point k at t, from the evaluated state.
+  /// The summary's touchdown report for point k (points_) at t, from the evaluated state.
   void report_touchdown(int k, double t);
   /// The summary's status, message and derived figures (flight time, jump height) for the
   /// event that ended the run.
@@ -164,22 +185,32 @@ class JumpRun {
   /// position-independent library is not inlined).
   inline void track(const Probe& p);
 
+  static void get_state(const double* y, Vec15& U, Vec15& W) { Layout::get_state(y, U, W); }
+  static void put_state(const Vec15& U, const Vec15& W, double* y) { Layout::put_state(U, W, y); }
+  /// The points watched in the current phase: all in the air, all but the contact point (the
+  /// first) with the toe pinned.
+  int first_watched_point() const { return contact() ? 1 : 0; }
+
   const Scenario& sc_;
   const SimulateOptions opts_;
   Model model_;
+  std::vector<BodyPoint> points_;  ///< the model's points (body_points()), sampled and watched
+  int trunk_ = 0;                  ///< the body fall.trunk_below watches
+  MusclesTpl<N> muscles_;
   Data data_;
-  ControllerOutput ctl_;
+  ControllerOutputTpl<double, N> ctl_;
   /// The controller of the current segment's command: constant between phase changes and pulse
   /// edges, which are CVODE stop times, so a step ending on an edge still sees the segment's own
   /// command.
-  ControllerPlan plan_;
+  ControllerPlanTpl<N> plan_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
-  std::array<Eigen::Matrix4d, 3> E4inv_;
+  /// Per axis the inverse of the single-joint pairs' block of E: joint torques from link torques.
+  std::array<Eigen::Matrix<double, N, N>, 3> Ejinv_;
   Simulator::Workspace& ws_;
   /// The exact Jacobian's AD workspace (the workspace's; null unless integrator.jacobian =
   /// exact) and result.
-  ClosedLoopJacobianWorkspace<kN>* jws_ = nullptr;
-  ClosedLoopJacobian<kN> jac_closed_loop_;
+  ClosedLoopJacobianWorkspace<N>* jws_ = nullptr;
+  ClosedLoopJacobian<N> jac_closed_loop_;
   double weight_ = 0;
 
   Phase phase_ = Phase::squat;
@@ -190,10 +221,10 @@ class JumpRun {
   Probe last_probe_;      ///< at the last CVODE return (or the phase's start)
   Probe step_end_probe_;  ///< root_cb's at the last step's end
   bool step_end_valid_ = false;
-  int touchdown_point_ = -1;  ///< the chain point of a touchdown root
+  int touchdown_point_ = -1;  ///< the point (points_) of a touchdown root
   /// Added to each point's height in its touchdown root: kOnGround for a point that started the
   /// phase on the ground and has not yet risen above kOnGround, else 0.
-  std::array<double, kN + 1> ground_margin_{};
+  std::array<double, kMaxPoints> ground_margin_{};
   double com_liftoff_z_ = 0;            ///< CoG height at lift-off, m
   std::optional<double> com_apex_air_;  ///< highest CoG in the air, m
   std::string inconsistency_;           ///< release()'s sentence when the toe cannot lift off
@@ -220,7 +251,8 @@ class JumpRun {
 // Evaluation at a CVODE state
 // ---------------------------------------------------------------------------------------------
 
-inline bool JumpRun::evaluate(const double* y, bool accelerations) {
+template <int N>
+bool JumpRun<N>::evaluate(const double* y, bool accelerations) {
   get_state(y, U_, W_);
   if (contact()) {
     pin_toe(model_, U_, W_);
@@ -228,8 +260,8 @@ inline bool JumpRun::evaluate(const double* y, bool accelerations) {
   } else {
     // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
     // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
-    U_.head<3>().setZero();
-    W_.head<3>().setZero();
+    U_.template head<3>().setZero();
+    W_.template head<3>().setZero();
     if (accelerations) {
       closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
     } else {
@@ -243,28 +275,31 @@ inline bool JumpRun::evaluate(const double* y, bool accelerations) {
   return data_.Wdot.allFinite() && data_.Gamma1.allFinite() && ctl_.N.allFinite();
 }
 
-inline void JumpRun::place_at_com(const double* y) {
+template <int N>
+void JumpRun<N>::place_at_com(const double* y) {
   const Eigen::Vector3d x1 =
       Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
   const Eigen::Vector3d v1 =
       Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
-  U_.head<3>() = x1;
-  W_.head<3>() = v1;
-  for (int i = 0; i < kN; ++i) {
+  U_.template head<3>() = x1;
+  W_.template head<3>() = v1;
+  for (int i = 0; i < N; ++i) {
     data_.X[i] += x1;
     data_.V[i] += v1;
   }
 }
 
-inline void JumpRun::flight_positions(const double* y) {
+template <int N>
+void JumpRun<N>::flight_positions(const double* y) {
   get_state(y, U_, W_);
-  U_.head<3>().setZero();
-  W_.head<3>().setZero();
+  U_.template head<3>().setZero();
+  W_.template head<3>().setZero();
   position_kinematics(model_, data_, U_, W_);
   place_at_com(y);
 }
 
-inline bool JumpRun::contact_step_end(double t, const double* y) {
+template <int N>
+bool JumpRun<N>::contact_step_end(double t, const double* y) {
   double tn = 0;
   if (CVodeGetCurrentTime(mem_, &tn) != CV_SUCCESS || t != tn) return false;
   get_state(y, U_, W_);
@@ -276,14 +311,15 @@ inline bool JumpRun::contact_step_end(double t, const double* y) {
   return data_.Gamma1.allFinite();
 }
 
-inline Probe JumpRun::probe_evaluated(double t) const {
+template <int N>
+Probe JumpRun<N>::probe_evaluated(double t) const {
   Probe p;
   p.t = t;
   p.com_z = center_of_mass(model_, data_).z();
   p.com_vz = com_velocity(model_, data_).z();
   p.foot_z = U_(2);
   p.foot_vz = W_(2);
-  for (int k = 0; k <= kN; ++k) p.point_z[k] = chain_point(model_, data_, k).z();
+  for (std::size_t k = 0; k < points_.size(); ++k) p.point_z[k] = point_position(data_, points_[k]).z();
   p.contact = contact();
   p.gamma = data_.Gamma1;
   return p;

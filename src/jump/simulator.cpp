@@ -1,14 +1,27 @@
-// saltus::Simulator and saltus::simulate(): a run of the phase machine (jump_run.hpp) on the
-// simulator's CVODE session (cvode_session.hpp).
+// saltus::Simulator and saltus::simulate(): a run of the phase machine (jump_run.hpp) of the
+// scenario's body count on the simulator's CVODE session (cvode_session.hpp).
 #include "saltus/jump/simulator.hpp"
 
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "cvode_session.hpp"
 #include "jump_run.hpp"
+#include "saltus/core/body_count.hpp"
 
 namespace saltus {
+
+namespace detail {
+
+void clear_keeping_storage(JumpResult& r) {
+  std::vector<Sample> trajectory = std::move(r.trajectory);
+  trajectory.clear();
+  r = JumpResult{};
+  r.trajectory = std::move(trajectory);
+}
+
+}  // namespace detail
 
 Simulator::Simulator() : ws_(std::make_unique<Workspace>()) {}
 Simulator::~Simulator() = default;
@@ -24,13 +37,10 @@ JumpResult Simulator::simulate(const Scenario& scenario, const SimulateOptions& 
 void Simulator::simulate(const Scenario& scenario, const SimulateOptions& options,
                          JumpResult& result) {
   if (!ws_) throw std::logic_error("saltus::Simulator used after a move");
-  detail::JumpRun run(scenario, options, *ws_, result);
-  try {
-    run.run();
-  } catch (...) {
-    detail::JumpRun::clear_keeping_storage(result);  // no partial result
-    throw;
-  }
+  std::vector<std::string> warnings = validate(scenario);
+  with_body_count(scenario.model.size(), [&]<int N>() {
+    detail::run_jump<N>(scenario, options, *ws_, result, std::move(warnings));
+  });
 }
 
 JumpResult simulate(const Scenario& scenario, const SimulateOptions& options) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "jump_events.hpp"
+#include "saltus/core/points.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
 #include "scenario_rules.hpp"
@@ -15,6 +16,17 @@ namespace {
 template <typename Derived>
 void require_finite(const Eigen::MatrixBase<Derived>& v, const char* key) {
   if (!v.allFinite()) throw ScenarioValueError(std::string(key) + ": must be finite");
+}
+
+/// A per-body list: one entry (a column of a matrix) per body.
+template <typename Derived>
+void require_bodies(const Eigen::MatrixBase<Derived>& v, int n, const char* key) {
+  const auto got = Derived::ColsAtCompileTime == 1 ? v.size() : v.cols();
+  if (got != n)
+    throw ScenarioValueError(std::string(key) + ": must hold one entry per body (" +
+                             std::to_string(n) + "), got " + std::to_string(got));
+  if (Derived::ColsAtCompileTime != 1 && v.rows() != 3)
+    throw ScenarioValueError(std::string(key) + ": must hold [roll, pitch, yaw] per body");
 }
 
 void require(bool ok, const char* key, const char* rule) {
@@ -34,12 +46,19 @@ void require_rule(std::string_view key, double v) {
 
 std::vector<std::string> validate(const Scenario& sc) {
   std::vector<std::string> warnings = validate(sc.model);
-  // The jump runs the four-body chain (the squat, energising and muscle lists hold four bodies).
-  if (sc.model.size() != 4 || !sc.model.is_chain())
-    throw ScenarioValueError("model: the jump simulator runs four-body chains (this model has " +
-                             std::to_string(sc.model.size()) + " bodies" +
-                             (sc.model.is_chain() ? "" : " in a tree") +
-                             "); other trees run through the core functions");
+  const int n = sc.model.size();
+  const auto points = static_cast<int>(body_points(sc.model).size());
+  if (points > kMaxPoints)
+    throw ScenarioValueError("model: has " + std::to_string(points) +
+                             " points (the contact point, the joints and the named points); "
+                             "at most " + std::to_string(kMaxPoints) + " are sampled");
+  // Every per-body list holds one entry per body.
+  require_bodies(sc.squat.pitch, n, "squat.pitch");
+  require_bodies(sc.squat.roll, n, "squat.roll");
+  require_bodies(sc.squat.yaw, n, "squat.yaw");
+  require_bodies(sc.squat.omega, n, "squat.omega");
+  require_bodies(sc.energise.values, n, "energise.values");
+  require_bodies(sc.control.desired_after_squat, n, "control.desired_after_squat");
   // The squat.
   require_finite(sc.squat.pitch, "squat.pitch");
   require_finite(sc.squat.roll, "squat.roll");
@@ -60,16 +79,22 @@ std::vector<std::string> validate(const Scenario& sc) {
   require_rule("control.velocity_gain_ratio", c.velocity_gain_ratio);
   require_finite(c.desired_after_squat, "control.desired_after_squat");
   const auto& ms = c.muscles;
+  const std::string bodies = std::to_string(n);
   for (int a = 0; a < 3; ++a) {
+    if (ms.E[a].rows() != n)
+      throw ScenarioValueError("control.muscles.E: must have a row per body (" + bodies +
+                               "), got " + std::to_string(ms.E[a].rows()));
     require(ms.E[a].cols() == ms.gain[a].size(), "control.muscles",
             "E and gains must have the same number of pairs");
-    require(ms.E[a].cols() >= 4, "control.muscles.E",
-            "needs at least 4 pairs (the single-joint ones first)");
+    if (ms.E[a].cols() < n)
+      throw ScenarioValueError("control.muscles.E: needs at least " + bodies +
+                               " pairs, one per body (the single-joint ones first)");
     require_finite(ms.E[a], "control.muscles.E");
     require(ms.gain[a].allFinite() && (ms.gain[a].array() >= 0).all(), "control.muscles.gains",
             "must be finite and >= 0 N m/rad");
-    require(Eigen::FullPivLU<Eigen::Matrix4d>(ms.single_joint_block(a)).isInvertible(),
-            "control.muscles.E", "its first four columns (single-joint pairs) must be invertible");
+    if (!Eigen::FullPivLU<Eigen::MatrixXd>(ms.single_joint_block(a)).isInvertible())
+      throw ScenarioValueError("control.muscles.E: its first " + bodies +
+                               " columns (the single-joint pairs) must be invertible");
   }
   // The contact, the fall bounds and the end.
   if (sc.friction.mu) require_rule("friction.mu", *sc.friction.mu);

@@ -16,10 +16,24 @@ namespace saltus {
 /// At most this many pairs per axis (so pair torques live on the stack).
 inline constexpr int kMaxPairs = 16;
 
+/// The muscle pairs of N bodies; N = Eigen::Dynamic sizes them at run time (at most kMaxBodies
+/// rows), as a scenario holds them. Either converts to the other of the same size.
 template <int N>
 struct MusclesTpl {
-  using MomentArms = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kMaxPairs>;
+  static constexpr int kMaxRows = N == Eigen::Dynamic ? kMaxBodies : N;
+  using MomentArms = Eigen::Matrix<double, N, Eigen::Dynamic, 0, kMaxRows, kMaxPairs>;
   using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1>;
+  using BodyMatrix = Eigen::Matrix<double, N, N, 0, kMaxRows, kMaxRows>;
+
+  MusclesTpl() = default;
+  template <int M>
+  MusclesTpl(const MusclesTpl<M>& other)  // NOLINT(google-explicit-constructor): same data
+      : gain(other.gain), names(other.names) {
+    if (N != Eigen::Dynamic && other.bodies() != N)
+      throw std::invalid_argument("muscles of " + std::to_string(other.bodies()) +
+                                  " bodies where " + std::to_string(N) + " are needed");
+    for (int a = 0; a < 3; ++a) E[a] = other.E[a];
+  }
 
   /// E per axis [roll, pitch, yaw]: column k holds pair k's unit moment arms on bodies 1..N.
   std::array<MomentArms, 3> E;
@@ -29,9 +43,10 @@ struct MusclesTpl {
   std::array<std::string, kMaxPairs> names;
 
   int pairs() const { return static_cast<int>(E[1].cols()); }
+  int bodies() const { return static_cast<int>(E[1].rows()); }
 
   /// K = E diag(gain) E' for one axis (N x N, N m/rad).
-  Eigen::Matrix<double, N, N> K(int axis) const {
+  BodyMatrix K(int axis) const {
     return E[axis] * gain[axis].asDiagonal() * E[axis].transpose();
   }
 
@@ -41,13 +56,15 @@ struct MusclesTpl {
 
   /// The N single-joint pairs' block of E (its first N columns): joint torques u from link
   /// torques by u = E_N^-1 N.
-  Eigen::Matrix<double, N, N> single_joint_block(int axis) const {
-    if (pairs() < N) throw std::invalid_argument("fewer pairs than bodies: no single-joint block");
-    return E[axis].template leftCols<N>();
+  BodyMatrix single_joint_block(int axis) const {
+    if (pairs() < bodies())
+      throw std::invalid_argument("fewer pairs than bodies: no single-joint block");
+    return E[axis].leftCols(bodies());
   }
 };
 
-using Muscles = MusclesTpl<4>;
+/// Muscles sized at run time (a scenario's).
+using Muscles = MusclesTpl<Eigen::Dynamic>;
 
 /// The paper's six pairs per axis, gains [50 250 150 150 150 150] N m/rad on every axis. Four
 /// single-joint pairs: toes (ground-foot), ankle (foot-leg), knee (leg-thigh), hip
@@ -88,39 +105,37 @@ inline Muscles paper_muscles() {
 /// at which the joint alone holds the subtree against gravity); for the toe pair, a tenth of the
 /// same for the whole body about the toe. With the gravity compensation Nc any positive gains hold
 /// a posture; these set the scale of the response by the weight each joint carries.
-template <int N>
-MusclesTpl<N> default_muscles(const Model& model) {
-  if (model.size() != N)
-    throw std::invalid_argument("default_muscles: the model has " + std::to_string(model.size()) +
-                                " bodies, not " + std::to_string(N));
-  if (N > kMaxPairs) throw std::invalid_argument("default_muscles: too many bodies");
+inline Muscles default_muscles(const Model& model) {
+  const int n = model.size();
+  if (n < 1 || n > kMaxBodies) throw std::invalid_argument("default_muscles: too many bodies");
   // CoGs upright (every attitude the identity), and each subtree's weight and first moment.
-  std::array<Eigen::Vector3d, N> x, moment;
-  std::array<double, N> mass;
-  x[0] = Eigen::Vector3d::Zero();
-  for (int c = 1; c < N; ++c)
-    x[c] = x[model.bodies[c].parent] + model.joint_on_parent(c) - model.bodies[c].r;
-  for (int c = 0; c < N; ++c) {
-    mass[c] = model.bodies[c].mass;
-    moment[c] = mass[c] * x[c];
+  BodyColumns x(3, n), moment(3, n);
+  BodyValues mass(n);
+  x.col(0).setZero();
+  for (int c = 1; c < n; ++c)
+    x.col(c) = x.col(model.bodies[c].parent) + model.joint_on_parent(c) - model.bodies[c].r;
+  for (int c = 0; c < n; ++c) {
+    mass(c) = model.bodies[c].mass;
+    moment.col(c) = mass(c) * x.col(c);
   }
-  for (int c = N - 1; c > 0; --c) {
-    mass[model.bodies[c].parent] += mass[c];
-    moment[model.bodies[c].parent] += moment[c];
+  for (int c = n - 1; c > 0; --c) {
+    mass(model.bodies[c].parent) += mass(c);
+    moment.col(model.bodies[c].parent) += moment.col(c);
   }
+  // One pair per joint, -1 on the parent and +1 on the child, after the toe pair.
   const double g = model.gravity.norm();
-  MusclesTpl<N> m;
-  typename MusclesTpl<N>::MomentArms E = MusclesTpl<N>::MomentArms::Zero(N, N);
-  typename MusclesTpl<N>::PairVector gain(N);
+  Muscles m;
+  Muscles::MomentArms E = Muscles::MomentArms::Zero(n, n);
+  Muscles::PairVector gain(n);
   const Eigen::Vector3d toe = model.bodies[0].r;
   E(0, 0) = 1;
-  gain(0) = std::max(1.0, 0.1 * mass[0] * g * (moment[0] / mass[0] - toe).norm());
+  gain(0) = std::max(1.0, 0.1 * mass(0) * g * (moment.col(0) / mass(0) - toe).norm());
   m.names[0] = "toes";
-  for (int c = 1; c < N; ++c) {
+  for (int c = 1; c < n; ++c) {
     E(model.bodies[c].parent, c) = -1;
     E(c, c) = 1;
-    const Eigen::Vector3d joint = x[c] + model.bodies[c].r;
-    gain(c) = std::max(1.0, mass[c] * g * (moment[c] / mass[c] - joint).norm());
+    const Eigen::Vector3d joint = x.col(c) + model.bodies[c].r;
+    gain(c) = std::max(1.0, mass(c) * g * (moment.col(c) / mass(c) - joint).norm());
     m.names[c] = model.joint_name(c);
   }
   for (int a = 0; a < 3; ++a) {
@@ -128,6 +143,16 @@ MusclesTpl<N> default_muscles(const Model& model) {
     m.gain[a] = gain;
   }
   return m;
+}
+
+/// default_muscles(model) sized at compile time; throws std::invalid_argument unless the model
+/// has N bodies.
+template <int N>
+MusclesTpl<N> default_muscles(const Model& model) {
+  if (model.size() != N)
+    throw std::invalid_argument("default_muscles: the model has " + std::to_string(model.size()) +
+                                " bodies, not " + std::to_string(N));
+  return MusclesTpl<N>(default_muscles(model));
 }
 
 }  // namespace saltus

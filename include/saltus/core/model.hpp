@@ -19,6 +19,13 @@ namespace saltus {
 /// The largest model: 12 bodies (39 coordinates).
 inline constexpr int kMaxBodies = 12;
 
+/// One value per body of a model sized at run time, in body order (on the stack).
+using BodyValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBodies, 1>;
+/// A column per body [roll, pitch, yaw] of a model sized at run time, in body order.
+using BodyColumns = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxBodies>;
+/// U or W (3 + 3N entries) of a model sized at run time.
+using StateValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 + 3 * kMaxBodies, 1>;
+
 /// Thrown for a model that cannot be simulated (non-positive mass, bad inertia, zero-length link,
 /// a parent that does not come before its child).
 class ModelError : public std::invalid_argument {

@@ -23,13 +23,13 @@ struct SquatAnalysis {
   bool com_over_base = true;
   Eigen::Vector3d contact_force;     ///< Gamma_1 at rest in the squat, N
   double residual_acceleration = 0;  ///< max |dW/dt| at rest: 0 when the squat is an equilibrium
-  /// Eigenvalues of the squat linearised about the posture (24 states: Theta, Omega; toe pinned,
+  /// Eigenvalues of the squat linearised about the posture (6N states: Theta, Omega; toe pinned,
   /// squat gains), 1/s.
   Eigen::VectorXcd eigenvalues;
   double max_real_part = 0;  ///< 1/s; > 0: the gains cannot hold the squat
 };
 
-/// The squat's points (toe, joints, head) and whole-body CoG that lie below the ground, as one
+/// The squat's points (body_points(): the contact point, the joints, the named points) and whole-body CoG that lie below the ground, as one
 /// sentence with their heights; empty when none does.
 std::string squat_below_ground(const Scenario& scenario);
 

@@ -30,27 +30,33 @@ enum class Status {
 };
 const char* to_string(Status s);
 
-/// The points of the chain that Sample::points holds and that touchdown watches, toe to head
-/// (chain_point k = 0..4).
+/// The points of the paper's body that Sample::points holds, toe to head: body_points() of its
+/// model, in that order.
 inline constexpr std::array<const char*, 5> kPointNames = {"toe", "ankle", "knee", "hip", "head"};
 
-/// The joints whose pitch torques Sample::joint_torque_pitch holds, toe to hip.
+/// The paper body's joints whose pitch torques Sample::joint_torque_pitch holds, toe to hip: the
+/// toe pair and the joints of bodies 2..N.
 inline constexpr std::array<const char*, 4> kJointNames = {"toes", "ankle", "knee", "hip"};
+
+/// At most this many points of a model (body_points()) are sampled and watched.
+inline constexpr int kMaxPoints = 32;
+/// The positions of a model's points (body_points() order), a column each.
+using PointPositions = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxPoints>;
 
 /// One output sample (every output step and every event).
 struct Sample {
   double t = 0;
   Phase phase = Phase::squat;
-  VectorU<double, 4> U, W;            ///< coordinates and velocities (Omega in body frames)
+  StateValues U, W;                   ///< coordinates and velocities (Omega in body frames)
   Eigen::Vector3d gamma1;             ///< Gamma_1, force of the ground on the toe, N
   Eigen::Vector3d com, com_v;         ///< whole-body CoG, m, and its velocity, m/s
   double kinetic = 0, potential = 0;  ///< J
   double work = 0;                    ///< work done by the actuators since t = 0 (impulses too), J
-  Eigen::Matrix<double, 3, 4> link_torque;                            ///< N_i, body frames, N m
+  BodyColumns link_torque;                                            ///< N_i, body frames, N m
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> u_pitch;  ///< pair torques, pitch, N m
-  Eigen::Vector4d joint_torque_pitch;     ///< kJointNames: u = E4^-1 N (pitch), N m
-  Eigen::Vector3d external_torque;        ///< net actuator torque from outside the body, N m
-  std::array<Eigen::Vector3d, 5> points;  ///< toe, ankle, knee, hip, head (top of trunk), m
+  BodyValues joint_torque_pitch;     ///< toe pair and joints: u = E_N^-1 N (pitch), N m
+  Eigen::Vector3d external_torque;   ///< net actuator torque from outside the body, N m
+  PointPositions points;             ///< the model's points (body_points()), m
 };
 
 /// CVODE statistics of one phase (or a whole run).
@@ -62,9 +68,9 @@ struct PhaseStats {
 
 struct ImpulseReport {
   Eigen::Vector3d gamma_d;      ///< impulsive contact force, N s
-  Eigen::Vector4d nd_pitch;     ///< impulsive pitch link torques, N m s
+  BodyValues nd_pitch;          ///< impulsive pitch link torques, N m s
   Eigen::Vector3d v1;           ///< foot CoG velocity after the impulse, m/s
-  Eigen::Vector4d pitch_rates;  ///< body-y angular velocities after the impulse, rad/s
+  BodyValues pitch_rates;       ///< body-y angular velocities after the impulse, rad/s
   double energy = 0;            ///< kinetic energy the impulse added, J
 };
 
@@ -74,7 +80,7 @@ struct TouchdownReport {
   std::string point;         ///< the point's name (toe, ankle, knee, hip, head, ...)
   Eigen::Vector3d position;  ///< the point, m (z = 0)
   Eigen::Vector3d velocity;  ///< the point's velocity, m/s
-  VectorU<double, 4> U, W;   ///< the body's state there
+  StateValues U, W;          ///< the body's state there
 };
 
 struct Summary {

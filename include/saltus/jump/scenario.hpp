@@ -7,6 +7,7 @@
 #include <string>
 
 #include "saltus/control/muscles.hpp"
+#include "saltus/core/anthropometry.hpp"
 #include "saltus/core/attitude.hpp"
 #include "saltus/core/model.hpp"
 #include "saltus/core/squat.hpp"
@@ -58,17 +59,20 @@ enum class JacobianKind {
   difference,  ///< CVODE's difference quotients (one right-hand side per state)
 };
 
+// Every per-body list of a scenario holds one entry per body of its model, in body order (the
+// defaults below are the paper's four; default_scenario() sizes them for any model).
+
 struct SquatSpec {
-  Eigen::Vector4d pitch = paper_squat_pitch();     ///< rad, foot..trunk
-  Eigen::Vector4d roll = Eigen::Vector4d::Zero();  ///< rad
-  Eigen::Vector4d yaw = Eigen::Vector4d::Zero();   ///< rad
+  BodyValues pitch = paper_squat_pitch();  ///< rad, foot..trunk
+  BodyValues roll = BodyValues::Zero(4);   ///< rad
+  BodyValues yaw = BodyValues::Zero(4);    ///< rad
   /// Initial body angular velocities (body frames, rad/s), columns per body [roll,pitch,yaw].
-  Eigen::Matrix<double, 3, 4> omega = Eigen::Matrix<double, 3, 4>::Zero();
+  BodyColumns omega = BodyColumns::Zero(3, 4);
   double duration = 0.14;  ///< s, how long the squat is held before energising
 
   /// Theta_i of the squat, columns per body [roll, pitch, yaw] (rad).
-  Eigen::Matrix<double, 3, 4> angles() const {
-    Eigen::Matrix<double, 3, 4> theta;
+  BodyColumns angles() const {
+    BodyColumns theta(3, pitch.size());
     theta.row(kRoll) = roll.transpose();
     theta.row(kPitch) = pitch.transpose();
     theta.row(kYaw) = yaw.transpose();
@@ -78,19 +82,19 @@ struct SquatSpec {
 
 struct EnergiseSpec {
   EnergiseType type = EnergiseType::impulse_rates;
-  Eigen::Vector4d values{2.70, -2.70, 3.6, -2.70};  ///< rad/s, N m s or N m by type
-  double width = 0.05;                              ///< s, pulse only
+  BodyValues values = Eigen::Vector4d(2.70, -2.70, 3.6, -2.70);  ///< rad/s, N m s or N m by type
+  double width = 0.05;                                           ///< s, pulse only
 };
 
 struct ControlSpec {
-  MusclesTpl<4> muscles = paper_muscles();
+  Muscles muscles = paper_muscles();
   double velocity_gain_ratio = 0.25;  ///< L = ratio K
   double gain_scale_squat = 1.0;
   double gain_scale_after_squat = 0.5;
   GravityCompensation gravity_compensation = GravityCompensation::pinned;
   FlightControl flight = FlightControl::paper;
   /// Desired posture after the squat (rad), columns per body [roll, pitch, yaw]; upright = 0.
-  Eigen::Matrix<double, 3, 4> desired_after_squat = Eigen::Matrix<double, 3, 4>::Zero();
+  BodyColumns desired_after_squat = BodyColumns::Zero(3, 4);
 };
 
 struct FrictionSpec {
@@ -129,6 +133,21 @@ struct Scenario {
   IntegratorSpec integrator;
 };
 
+/// A scenario for `model` with Scenario{}'s settings and every per-body list sized to its
+/// bodies: the squat upright and at rest, the energising values zero, the desired posture
+/// upright and the muscles default_muscles(model).
+inline Scenario default_scenario(const Model& model) {
+  const int n = model.size();
+  Scenario s;
+  s.model = model;
+  s.squat.pitch = s.squat.roll = s.squat.yaw = BodyValues::Zero(n);
+  s.squat.omega = BodyColumns::Zero(3, n);
+  s.energise.values = BodyValues::Zero(n);
+  s.control.muscles = default_muscles(model);
+  s.control.desired_after_squat = BodyColumns::Zero(3, n);
+  return s;
+}
+
 /// The paper's section 4.1 run: 0.14 s squat, Case 2 impulse, to 0.75 s.
 inline Scenario paper_impulse_scenario() {
   Scenario s;
@@ -154,6 +173,42 @@ inline Scenario paper_pulse_scenario() {
   s.energise.type = EnergiseType::pulse_link;
   s.energise.values = Eigen::Vector4d(1200, -1680, 1500, -920);
   s.energise.width = 0.05;
+  return s;
+}
+
+/// The paper's muscles on the body with arms (hemami_wyman_2012_arms): per axis the single-joint
+/// pairs toes, ankle, knee, hip, shoulder and elbow, then the paper's two two-joint pairs, with
+/// the paper's gains and default_muscles()'s for the shoulder and the elbow.
+inline Muscles paper_arms_muscles(const Model& arms) {
+  const Muscles paper = paper_muscles(), arm_pairs = default_muscles(arms);
+  Muscles m;
+  Muscles::MomentArms E = Muscles::MomentArms::Zero(6, 8);
+  E.topLeftCorner<4, 4>() = paper.E[kPitch].leftCols<4>();
+  E.block<4, 2>(0, 6) = paper.E[kPitch].rightCols<2>();
+  E.block<6, 2>(0, 4) = arm_pairs.E[kPitch].middleCols<2>(4);
+  Muscles::PairVector gain(8);
+  gain << paper.gain[kPitch].head<4>(), arm_pairs.gain[kPitch].segment<2>(4),
+      paper.gain[kPitch].tail<2>();
+  for (int a = 0; a < 3; ++a) {
+    m.E[a] = E;
+    m.gain[a] = gain;
+  }
+  const int order[8] = {0, 1, 2, 3, -1, -2, 4, 5};  // paper pair, or -1 - arm pair
+  for (int k = 0; k < 8; ++k)
+    m.names[k] = order[k] >= 0 ? paper.names[order[k]] : arm_pairs.names[4 - 1 - order[k]];
+  return m;
+}
+
+/// The paper's section 4.1 run on the body with arms: its squat with the arms hanging
+/// (paper_arms_squat_pitch), its muscles with shoulder and elbow pairs (paper_arms_muscles), and
+/// the impulse giving the arms the trunk's pitch rate, as if held to it.
+inline Scenario paper_arms_scenario() {
+  Scenario s = default_scenario(hemami_wyman_2012_arms());
+  s.name = "paper-arms";
+  s.squat.pitch = paper_arms_squat_pitch();
+  s.control.muscles = paper_arms_muscles(s.model);
+  s.energise.values.head<4>() = paper_impulse_scenario().energise.values;
+  s.energise.values.tail<2>().setConstant(s.energise.values(3));
   return s;
 }
 

@@ -1,6 +1,8 @@
+#pragma once
 // The CVODE callbacks of a jump run: the right-hand side, the root functions (the phase's event
 // table, jump_events.hpp), the exact Jacobian and the error handler. The first three are
-// compiled for two instruction sets (src/dispatch.hpp).
+// compiled for two instruction sets (src/dispatch.hpp). Included by the translation units that
+// instantiate JumpRun<N>. Not installed.
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -15,7 +17,8 @@ namespace saltus::detail {
 // Gamma_1 + m g in contact
 // ---------------------------------------------------------------------------------------------
 
-SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
+template <int N>
+SALTUS_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
@@ -28,7 +31,7 @@ SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, voi
       dv[kV1 + k] = run->model_.gravity(k);
     }
   double power = 0;
-  for (int i = 0; i < kN; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
+  for (int i = 0; i < N; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
   dv[kWork] = power;
   const Eigen::Vector3d net =
       run->contact()
@@ -42,7 +45,8 @@ SALTUS_DISPATCH int JumpRun::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, voi
 // Roots: the phase's event table at the evaluated state
 // ---------------------------------------------------------------------------------------------
 
-SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self) {
+template <int N>
+SALTUS_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   bool step_end = true;
@@ -60,11 +64,19 @@ SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self
   // CVODE evaluates the roots first at every step's end: keep what the extrema need there.
   run->step_end_valid_ = step_end;
   if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
-  const RootInputs in{run->sc_, run->model_, run->data_, com, run->weight_, run->ground_margin_};
-  if (run->contact())
-    evaluate_roots<kContactEvents>(in, g);
-  else
-    evaluate_roots<kFlightEvents>(in, g);
+  const RootInputs<N> in{run->sc_, run->model_, run->data_, com, run->weight_, run->trunk_};
+  std::size_t roots = 0;
+  if (run->contact()) {
+    evaluate_roots<PhaseEvents<N>::kContact>(in, g);
+    roots = PhaseEvents<N>::kContact.size();
+  } else {
+    evaluate_roots<PhaseEvents<N>::kFlight>(in, g);
+    roots = PhaseEvents<N>::kFlight.size();
+  }
+  // Then each watched point's height (with its margin while it leaves the ground).
+  const auto& points = run->points_;
+  for (std::size_t k = static_cast<std::size_t>(run->first_watched_point()); k < points.size(); ++k)
+    g[roots++] = point_position(run->data_, points[k]).z() + run->ground_margin_[k];
   return 0;
 }
 
@@ -75,7 +87,8 @@ SALTUS_DISPATCH int JumpRun::root_cb(double t, N_Vector y, double* g, void* self
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
 /// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
 /// from the same pass (nothing depends on the integrals, so their columns are zero).
-SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
+template <int N>
+SALTUS_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
                                     void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
@@ -88,20 +101,20 @@ SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, S
   Jm.setZero();
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
-      Jm(state_index(r), state_index(c)) = run->jac_closed_loop_(r, c);
+      Jm(Layout::state_index(r), Layout::state_index(c)) = run->jac_closed_loop_(r, c);
   // In the air the X_1 and V_1 slots hold the CoG: d/dt (c, v_c) = (v_c, g), whose Jacobian rows
   // are [0 I] (as for X_1) and zero; nothing depends on c or v_c (their columns are zero).
-  if (contact == Contact::flight) Jm.block<3, kStates>(kV1, 0).setZero();
+  if (contact == Contact::flight) Jm.template block<3, kStates>(kV1, 0).setZero();
   // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
-  using Grad = ClosedLoopJacobianWorkspace<kN>::Gradient;
-  constexpr int V = 3 * kN;
+  using Grad = typename ClosedLoopJacobianWorkspace<N>::Gradient;
+  constexpr int V = 3 * N;
   auto put_row = [&](int row, const Grad& g) {
-    Jm.block<1, V>(row, kAngles) = g.head<V>().transpose();
-    Jm.block<1, V>(row, kRates) = g.tail<V>().transpose();
+    Jm.template block<1, V>(row, kAngles) = g.template head<V>().transpose();
+    Jm.template block<1, V>(row, kRates) = g.template tail<V>().transpose();
   };
   // The power as rhs_cb computes it, in the AD scalar.
-  ClosedLoopJacobianWorkspace<kN>::AD power(0.0, Grad::Zero());
-  for (int i = 0; i < kN; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+  typename ClosedLoopJacobianWorkspace<N>::AD power(0.0, Grad::Zero());
+  for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
   put_row(kWork, power.derivatives());
   if (contact == Contact::pinned)
     for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
@@ -112,7 +125,8 @@ SALTUS_DISPATCH int JumpRun::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, S
 // Errors: CVODE's message, for the run's status
 // ---------------------------------------------------------------------------------------------
 
-void JumpRun::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
+template <int N>
+void JumpRun<N>::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   run->cvode_message_ = std::string(fn) + ": " + msg;
 }

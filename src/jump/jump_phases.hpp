@@ -1,6 +1,8 @@
+#pragma once
 // The phase machine of a jump: squat (toe pinned, held) -> energise (impulse or pulse) ->
 // push-off (toe pinned until Gamma_z = 0) -> flight, each phase integrated up to the first of
 // its events (jump_events.hpp) and CVODE restarted at every phase boundary and pulse edge.
+// Included by the translation units that instantiate JumpRun<N>. Not installed.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -13,51 +15,60 @@
 #include "saltus/jump/analysis.hpp"
 
 namespace saltus::detail {
-namespace {
-
-constexpr auto kContactDirections = root_directions(kContactEvents);
-constexpr auto kFlightDirections = root_directions(kFlightEvents);
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Set-up
 // ---------------------------------------------------------------------------------------------
 
-JumpRun::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
-                 JumpResult& result)
-    : sc_(sc), opts_(opts), model_(sc.model), ws_(ws), result_(result) {
-  std::vector<std::string> warnings = validate(sc_);
+template <int N>
+JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+                    JumpResult& result, std::vector<std::string> warnings)
+    : sc_(sc),
+      opts_(opts),
+      model_(sc.model),
+      points_(body_points(sc.model)),
+      trunk_(fall_watch_body(sc.model)),
+      muscles_(sc.control.muscles),
+      ws_(ws),
+      result_(result) {
+  size_workspace<N>(ws_);
   clear_keeping_storage(result_);
   result_.warnings = std::move(warnings);
-  for (int c = 0; c < 3; ++c) E4inv_[c] = sc_.control.muscles.single_joint_block(c).inverse();
+  for (int c = 0; c < 3; ++c) Ejinv_[c] = muscles_.single_joint_block(c).inverse();
   weight_ = model_.weight();
 }
 
-void JumpRun::clear_keeping_storage(JumpResult& r) {
-  std::vector<Sample> trajectory = std::move(r.trajectory);
-  trajectory.clear();
-  r = JumpResult{};
-  r.trajectory = std::move(trajectory);
+template <int N>
+void run_jump(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
+              JumpResult& result, std::vector<std::string> warnings) {
+  JumpRun<N> run(sc, opts, ws, result, std::move(warnings));
+  try {
+    run.run();
+  } catch (...) {
+    clear_keeping_storage(result);  // no partial result
+    throw;
+  }
 }
 
-std::string JumpRun::where(double t) const {
+template <int N>
+std::string JumpRun<N>::where(double t) const {
   std::ostringstream os;
   os << "at t = " << t << " s in phase " << to_string(phase_);
   return os.str();
 }
 
-ControllerCommand JumpRun::command(Phase p, double t) const {
+template <int N>
+ControllerCommand JumpRun<N>::command(Phase p, double t) const {
   const auto& c = sc_.control;
   ControllerCommand cmd = phase_command(sc_, p);
   const auto type = sc_.energise.type;
   if (is_pulse(type) && energised_ && t < t_pulse_end_) {
     const int P = c.muscles.pairs();
     cmd.feedforward = PairTorques::Zero(3, P);
-    const Eigen::Vector4d u = type == EnergiseType::pulse_joint
-                                  ? Eigen::Vector4d(sc_.energise.values)
-                                  : Eigen::Vector4d(E4inv_[kPitch] * sc_.energise.values);
-    cmd.feedforward.row(kPitch).head<kN>() = u.transpose();
+    const Eigen::Matrix<double, N, 1> values = sc_.energise.values;
+    const Eigen::Matrix<double, N, 1> u =
+        type == EnergiseType::pulse_joint ? values : Eigen::Matrix<double, N, 1>(Ejinv_[kPitch] * values);
+    cmd.feedforward.row(kPitch).template head<N>() = u.transpose();
   }
   return cmd;
 }
@@ -67,7 +78,8 @@ ControllerCommand JumpRun::command(Phase p, double t) const {
 // their slots hold the CoG
 // ---------------------------------------------------------------------------------------------
 
-void JumpRun::read_state(const double* y, Vec15& U, Vec15& W) {
+template <int N>
+void JumpRun<N>::read_state(const double* y, Vec15& U, Vec15& W) {
   if (contact()) {
     get_state(y, U, W);
     return;
@@ -77,7 +89,8 @@ void JumpRun::read_state(const double* y, Vec15& U, Vec15& W) {
   W = W_;
 }
 
-void JumpRun::write_state(const Vec15& U, const Vec15& W, double* y) {
+template <int N>
+void JumpRun<N>::write_state(const Vec15& U, const Vec15& W, double* y) {
   put_state(U, W, y);
   if (contact()) return;
   position_kinematics(model_, data_, U, W);
@@ -89,16 +102,21 @@ void JumpRun::write_state(const Vec15& U, const Vec15& W, double* y) {
 // CVODE: this run's memories, their restarts and statistics
 // ---------------------------------------------------------------------------------------------
 
-void JumpRun::init_cvode() {
+template <int N>
+void JumpRun<N>::init_cvode() {
   y_ = ws_.y;
   dky_ = ws_.dky;
   N_VConst(0.0, y_);  // every run starts its integrals (work, contact impulse) at zero
   if (sc_.integrator.jacobian == JacobianKind::exact) {
-    if (ws_.jws)
-      ws_.jws->set_model(model_);
-    else
-      ws_.jws = std::make_unique<ClosedLoopJacobianWorkspace<kN>>(model_);
-    jws_ = ws_.jws.get();
+    // The workspace holds one of this body count: size_workspace() dropped any other.
+    if (ws_.jws) {
+      jws_ = &static_cast<SizedJacobianWorkspace<N>&>(*ws_.jws).ws;
+      jws_->set_model(model_);
+    } else {
+      auto made = std::make_unique<SizedJacobianWorkspace<N>>(model_);
+      jws_ = &made->ws;
+      ws_.jws = std::move(made);
+    }
   }
   const IntegratorMethod m = sc_.integrator.method;
   ground_mem_ = cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
@@ -107,12 +125,14 @@ void JumpRun::init_cvode() {
   mem_ = ground_mem_;
 }
 
-void* JumpRun::cvode(int lmm) {
+template <int N>
+void* JumpRun<N>::cvode(int lmm) {
   // Without a Jacobian function CVODE's difference quotients.
   return prepare_memory(ws_, lmm, sc_.integrator, {this, rhs_cb, err_cb, jws_ ? jac_cb : nullptr});
 }
 
-void JumpRun::collect_stats() {
+template <int N>
+void JumpRun<N>::collect_stats() {
   const PhaseStats s = phase_stats(mem_);
   result_.summary.phase_stats[static_cast<int>(phase_)] += s;
   result_.summary.stats += s;
@@ -120,7 +140,8 @@ void JumpRun::collect_stats() {
 
 /// The right-hand side changes at every phase boundary and pulse edge, so the integrator never
 /// steps across one.
-void JumpRun::enter_phase(Phase p, double t) {
+template <int N>
+void JumpRun<N>::enter_phase(Phase p, double t) {
   if (phase_ != p || t > 0) collect_stats();
   // In contact X_1 and V_1 follow from the pin; make the stored state say so before and after.
   double* y = N_VGetArrayPointer(y_);
@@ -130,12 +151,15 @@ void JumpRun::enter_phase(Phase p, double t) {
   phase_ = p;
   if (contact()) pin_toe(model_, U, W);
   write_state(U, W, y);
-  plan_.build(sc_.control.muscles, command(t));
+  plan_.build(muscles_, command(t));
   if (!contact() && !air_mem_) air_mem_ = cvode(CV_BDF);
   mem_ = contact() ? ground_mem_ : air_mem_;
-  const std::span<const int> directions = contact() ? std::span<const int>(kContactDirections)
-                                                    : std::span<const int>(kFlightDirections);
-  const int flag = restart(mem_, t, y_, root_cb, directions);
+  std::array<int, kMaxRoots> directions{};
+  const int watched = static_cast<int>(points_.size()) - first_watched_point();
+  const int roots = contact() ? root_directions(PhaseEvents<N>::kContact, watched, directions)
+                              : root_directions(PhaseEvents<N>::kFlight, watched, directions);
+  const int flag =
+      restart(mem_, t, y_, root_cb, std::span<const int>(directions.data(), static_cast<std::size_t>(roots)));
   if (flag != CV_SUCCESS) {
     fail(flag, t);
     return;
@@ -144,11 +168,12 @@ void JumpRun::enter_phase(Phase p, double t) {
   // it on the ground.
   if (!evaluate(y)) return;
   last_probe_ = probe_evaluated(t);
-  for (int k = 0; k <= kN; ++k)
+  for (std::size_t k = 0; k < points_.size(); ++k)
     ground_margin_[k] = std::abs(last_probe_.point_z[k]) <= kOnGround ? kOnGround : 0.0;
 }
 
-void JumpRun::fail(int flag, double t) {
+template <int N>
+void JumpRun<N>::fail(int flag, double t) {
   auto& s = result_.summary;
   s.status = Status::error;
   std::ostringstream os;
@@ -158,7 +183,8 @@ void JumpRun::fail(int flag, double t) {
   stop_requested_ = true;
 }
 
-void JumpRun::fail_nonfinite(double t) {
+template <int N>
+void JumpRun<N>::fail_nonfinite(double t) {
   auto& s = result_.summary;
   s.status = Status::error;
   s.message = "the state or the dynamics became non-finite (NaN or Inf) " + where(t);
@@ -169,7 +195,8 @@ void JumpRun::fail_nonfinite(double t) {
 // Energising at the squat's end: an impulse changes the rates at once, a pulse starts
 // ---------------------------------------------------------------------------------------------
 
-void JumpRun::energise(double t) {
+template <int N>
+void JumpRun<N>::energise(double t) {
   energised_ = true;
   auto& s = result_.summary;
   s.energise_time = t;
@@ -180,13 +207,13 @@ void JumpRun::energise(double t) {
   if (is_impulse(type)) {
     forward_kinematics(model_, data_, U, W);
     const double ke_minus = kinetic_energy(model_, data_);
-    ImpulseTpl<double, kN> imp;
+    ImpulseTpl<double, N> imp;
     if (type == EnergiseType::impulse_rates) {
-      Eigen::Matrix<double, 12, 1> omega = W.tail<12>();
-      for (int i = 0; i < kN; ++i) omega(3 * i + kPitch) = sc_.energise.values(i);
+      Eigen::Matrix<double, 3 * N, 1> omega = W.template tail<3 * N>();
+      for (int i = 0; i < N; ++i) omega(3 * i + kPitch) = sc_.energise.values(i);
       imp = impulse_from_rates(model_, data_, U, Vec15(W), omega);
     } else {
-      LinkTorques<double, kN> Nd = LinkTorques<double, kN>::Zero();
+      LinkTorques<double, N> Nd = LinkTorques<double, N>::Zero();
       Nd.row(kPitch) = sc_.energise.values.transpose();
       imp = impulse_from_torques(model_, data_, U, Vec15(W), Nd);
     }
@@ -196,8 +223,9 @@ void JumpRun::energise(double t) {
     ImpulseReport rep;
     rep.gamma_d = imp.Gamma_d;
     rep.nd_pitch = imp.Nd.row(kPitch).transpose();
-    rep.v1 = W.head<3>();
-    for (int i = 0; i < kN; ++i) rep.pitch_rates(i) = W(3 + 3 * i + kPitch);
+    rep.v1 = W.template head<3>();
+    rep.pitch_rates.resize(N);
+    for (int i = 0; i < N; ++i) rep.pitch_rates(i) = W(3 + 3 * i + kPitch);
     rep.energy = kinetic_energy(model_, data_) - ke_minus;
     y[kWork] += rep.energy;  // the impulsive torques do this work
     Eigen::Map<Eigen::Vector3d>(y + kImpulse) += imp.Gamma_d;
@@ -215,7 +243,8 @@ void JumpRun::energise(double t) {
 /// Integrates the current phase up to t_target (a CVODE stop time). With a trajectory CVODE
 /// takes one step a call and the output grid's samples come from each step's polynomial, so
 /// that the grid's times are neither CVODE returns nor root checks.
-Event JumpRun::advance(double t_target) {
+template <int N>
+Event JumpRun<N>::advance(double t_target) {
   auto& s = result_.summary;
   int flag = CVodeSetStopTime(mem_, t_target);
   if (flag != CV_SUCCESS) {
@@ -263,30 +292,43 @@ Event JumpRun::advance(double t_target) {
   }
 }
 
-std::optional<Event> JumpRun::on_roots(const int* found, double t) {
-  const std::span<const EventEntry> table = contact() ? std::span<const EventEntry>(kContactEvents)
-                                                      : std::span<const EventEntry>(kFlightEvents);
-  for (int o = 0; o <= static_cast<int>(Outcome::none); ++o)
+template <int N>
+std::optional<Event> JumpRun<N>::on_roots(const int* found, double t) {
+  const std::span<const EventEntry<N>> table =
+      contact() ? std::span<const EventEntry<N>>(PhaseEvents<N>::kContact)
+                : std::span<const EventEntry<N>>(PhaseEvents<N>::kFlight);
+  const int first = first_watched_point(), points = static_cast<int>(points_.size());
+  for (int o = 0; o <= static_cast<int>(Outcome::none); ++o) {
     for (std::size_t i = 0; i < table.size(); ++i)
       if (found[i] && table[i].outcome == static_cast<Outcome>(o))
-        if (const std::optional<Event> ev = on_root(table[i], t)) return ev;
+        if (const std::optional<Event> ev = on_root(table[i].outcome, t)) return ev;
+    // The points' touchdowns follow the table.
+    if (static_cast<Outcome>(o) == Outcome::touchdown)
+      for (int k = first; k < points; ++k)
+        if (found[table.size() + static_cast<std::size_t>(k - first)] && touchdown(k, t))
+          return Event::touchdown;
+  }
   return std::nullopt;
 }
 
-std::optional<Event> JumpRun::on_root(const EventEntry& entry, double t) {
+template <int N>
+bool JumpRun<N>::touchdown(int k, double t) {
+  // A point reaching the ground from above; a root where it is rising is the integration's
+  // error about a point that has just left the ground, not an arrival.
+  if (point_velocity(data_, points_[static_cast<std::size_t>(k)]).z() >= 0) return false;
+  report_touchdown(k, t);
+  return true;
+}
+
+template <int N>
+std::optional<Event> JumpRun<N>::on_root(Outcome outcome, double t) {
   auto& s = result_.summary;
-  switch (entry.outcome) {
+  switch (outcome) {
     case Outcome::singular:
       return Event::singular;
     case Outcome::fall:
       return Event::fall;
-    case Outcome::touchdown:
-      // A point reaching the ground from above; a root where it is rising is the integration's
-      // error about a point that has just left the ground, not an arrival.
-      if (chain_point_velocity(model_, data_, entry.point).z() < 0) {
-        report_touchdown(entry.point, t);
-        return Event::touchdown;
-      }
+    case Outcome::touchdown:  // the points' (touchdown())
       return std::nullopt;
     case Outcome::release:
       return release(t);
@@ -305,27 +347,29 @@ std::optional<Event> JumpRun::on_root(const EventEntry& entry, double t) {
   return std::nullopt;
 }
 
-Event JumpRun::start_segment(double t, bool new_sample) {
+template <int N>
+Event JumpRun<N>::start_segment(double t, bool new_sample) {
   if (stop_requested_) return Event::failed;
   if (!(new_sample ? record(t) : record_once(t))) return Event::failed;
-  if (last_com_z_ < sc_.fall.com_below || data_.X[kN - 1].z() < sc_.fall.trunk_below)
+  if (last_com_z_ < sc_.fall.com_below || data_.X[trunk_].z() < sc_.fall.trunk_below)
     return Event::fall;
   if (!contact()) return Event::reached;
-  const double gz = data_.Gamma1.z(), gh = data_.Gamma1.head<2>().norm();
+  const double gz = data_.Gamma1.z(), gh = data_.Gamma1.template head<2>().norm();
   if (gz <= 0.0) return release(t);
   if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
   return Event::reached;
 }
 
-Event JumpRun::release(double t) {
+template <int N>
+Event JumpRun<N>::release(double t) {
   // The contact state at t, then the same state with the toe free under the airborne command.
   Vec15 U, W;
   get_state(N_VGetArrayPointer(y_), U, W);
   pin_toe(model_, U, W);
   forward_kinematics(model_, data_, U, W);
   const Eigen::Vector3d gamma = data_.Gamma1;
-  const ControllerPlan air(sc_.control.muscles, command(Phase::airborne, t));
-  ControllerOutput out;
+  const ControllerPlanTpl<N> air(muscles_, command(Phase::airborne, t));
+  ControllerOutputTpl<double, N> out;
   closed_loop_dynamics(model_, data_, air, U, W, Contact::flight, out);
   const double toe_az = toe_acceleration(model_, data_).z();
   if (toe_az >= 0.0) return Event::liftoff;
@@ -342,19 +386,22 @@ Event JumpRun::release(double t) {
   return Event::inconsistent;
 }
 
-void JumpRun::report_touchdown(int k, double t) {
+template <int N>
+void JumpRun<N>::report_touchdown(int k, double t) {
   touchdown_point_ = k;
   TouchdownReport td;
   td.time = t;
-  td.point = kPointNames[k];
-  td.position = chain_point(model_, data_, k);
-  td.velocity = chain_point_velocity(model_, data_, k);
+  const BodyPoint& point = points_[static_cast<std::size_t>(k)];
+  td.point = point.name;
+  td.position = point_position(data_, point);
+  td.velocity = point_velocity(data_, point);
   td.U = U_;
   td.W = W_;
   result_.summary.touchdown = td;
 }
 
-void JumpRun::close_momentum_balance() {
+template <int N>
+void JumpRun<N>::close_momentum_balance() {
   auto& s = result_.summary;
   s.contact_impulse_z = N_VGetArrayPointer(y_)[kImpulse + 2];
   s.momentum_gain_z = model_.total_mass() * last_com_v_.z() - pz0_;
@@ -364,7 +411,8 @@ void JumpRun::close_momentum_balance() {
 // The run: the phases in order, and the summary of how it ended
 // ---------------------------------------------------------------------------------------------
 
-void JumpRun::run() {
+template <int N>
+void JumpRun<N>::run() {
   init_cvode();
   if (opts_.trajectory) {
     const double samples = sc_.stop.time / sc_.integrator.output_step + 16;
@@ -374,8 +422,8 @@ void JumpRun::run() {
   // Initial state: the squat posture with the toe pinned.
   double* y = N_VGetArrayPointer(y_);
   {
-    Vec15 U = pinned_posture<kN>(model_, sc_.squat.angles()), W = Vec15::Zero();
-    for (int i = 0; i < kN; ++i) W.segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
+    Vec15 U = pinned_posture<N>(model_, sc_.squat.angles()), W = Vec15::Zero();
+    for (int i = 0; i < N; ++i) W.template segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
     pin_toe(model_, U, W);
     put_state(U, W, y);
     foot_z0_ = U(2);
@@ -423,7 +471,8 @@ void JumpRun::run() {
   finish(ev);
 }
 
-void JumpRun::finish(Event ev) {
+template <int N>
+void JumpRun<N>::finish(Event ev) {
   auto& s = result_.summary;
   if (s.liftoff_time) {
     s.flight_time = (s.touchdown ? s.touchdown->time : s.final_time) - *s.liftoff_time;
@@ -446,8 +495,8 @@ void JumpRun::finish(Event ev) {
       break;
     case Event::touchdown:
       s.status = Status::touchdown;
-      s.message = std::string("the ") + kPointNames[touchdown_point_] + " reached the ground " +
-                  where(s.final_time);
+      s.message = "the " + points_[static_cast<std::size_t>(touchdown_point_)].name +
+                  " reached the ground " + where(s.final_time);
       break;
     case Event::inconsistent:
       s.status = Status::contact_inconsistent;

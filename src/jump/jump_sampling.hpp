@@ -1,6 +1,8 @@
+#pragma once
 // The samples and the summary's extrema of a jump run: the trajectory's samples (at events and
 // on the output grid, from the steps' polynomials), and the extrema of the computed solution
-// over each step, located on its polynomial.
+// over each step, located on its polynomial. Included by the translation units that instantiate
+// JumpRun<N>. Not installed.
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -9,7 +11,7 @@
 #include "jump_run.hpp"
 
 namespace saltus::detail {
-namespace {
+namespace sampling {
 
 /// The zero of f in (a, b), where f(a) > 0 > f(b), by the Illinois method; f is a function of
 /// time. Returns the last point evaluated.
@@ -37,19 +39,20 @@ double locate_zero(double a, double fa, double b, double fb, F&& f) {
 }
 
 /// |Gamma_h| / Gamma_z and its rate along the polynomial.
-std::pair<double, double> friction_ratio(const Probe& p) {
+inline std::pair<double, double> friction_ratio(const Probe& p) {
   const double gh = p.gamma.head<2>().norm(), gz = p.gamma.z();
   const double gh_rate = gh > 0 ? p.gamma.head<2>().dot(p.gamma_rate.head<2>()) / gh : 0.0;
   return {gh / gz, (gh_rate * gz - gh * p.gamma_rate.z()) / (gz * gz)};
 }
 
-}  // namespace
+}  // namespace sampling
 
 // ---------------------------------------------------------------------------------------------
 // Probes: the state and Gamma_1 on the last step's polynomial
 // ---------------------------------------------------------------------------------------------
 
-bool JumpRun::probe_polynomial(double t, Probe& p) {
+template <int N>
+bool JumpRun<N>::probe_polynomial(double t, Probe& p) {
   if (CVodeGetDky(mem_, t, 0, ws_.sample) != CV_SUCCESS) return false;
   const double* y = N_VGetArrayPointer(ws_.sample);
   if (contact()) {
@@ -63,7 +66,8 @@ bool JumpRun::probe_polynomial(double t, Probe& p) {
   return !contact() || polynomial_force(t, p);
 }
 
-bool JumpRun::polynomial_force(double t, Probe& p) {
+template <int N>
+bool JumpRun<N>::polynomial_force(double t, Probe& p) {
   // Gamma_1 and its rate: the polynomial's first and second derivatives of the contact impulse,
   // whose rate is Gamma_1 + m g. The second needs a polynomial of order 2 or more.
   if (CVodeGetDky(mem_, t, 1, dky_) != CV_SUCCESS) return false;
@@ -81,7 +85,8 @@ bool JumpRun::polynomial_force(double t, Probe& p) {
 // Extrema
 // ---------------------------------------------------------------------------------------------
 
-bool JumpRun::track_step(double t0, double t1) {
+template <int N>
+bool JumpRun<N>::track_step(double t0, double t1) {
   // The end: root_cb's probe when the return is the step's end, else from the polynomial.
   Probe end;
   if (step_end_valid_ && step_end_probe_.t == t1) {
@@ -94,7 +99,7 @@ bool JumpRun::track_step(double t0, double t1) {
   Probe start = last_probe_;
   if (contact() && !polynomial_force(t0, start)) return false;
   track(end);
-  for (int k = 0; k <= kN; ++k)
+  for (std::size_t k = 0; k < points_.size(); ++k)
     if (end.point_z[k] > kOnGround) ground_margin_[k] = 0;
   // Each quantity's maximum inside the step, where its rate turns from + to -.
   using Rate = double (*)(const Probe&);
@@ -111,7 +116,7 @@ bool JumpRun::track_step(double t0, double t1) {
     };
     rates[n_rates++] = [](const Probe& p) { return p.gamma_rate.z(); };
     if (in_friction_window(start.gamma.z(), weight_) && in_friction_window(end.gamma.z(), weight_))
-      rates[n_rates++] = [](const Probe& p) { return friction_ratio(p).second; };
+      rates[n_rates++] = [](const Probe& p) { return sampling::friction_ratio(p).second; };
   }
   bool ok = true;
   for (int i = 0; i < n_rates; ++i) {
@@ -125,13 +130,14 @@ bool JumpRun::track_step(double t0, double t1) {
       track(p);
       return rate(p);
     };
-    locate_zero(t0, r0, t1, r1, rate_at);
+    sampling::locate_zero(t0, r0, t1, r1, rate_at);
   }
   last_probe_ = end;
   return ok;
 }
 
-inline void JumpRun::track(const Probe& p) {
+template <int N>
+void JumpRun<N>::track(const Probe& p) {
   auto& s = result_.summary;
   s.foot_rise = std::max(s.foot_rise, p.foot_z - foot_z0_);
   s.com_apex = tracked_ ? std::max(s.com_apex, p.com_z) : p.com_z;
@@ -151,7 +157,8 @@ inline void JumpRun::track(const Probe& p) {
 // Samples
 // ---------------------------------------------------------------------------------------------
 
-SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
+template <int N>
+SALTUS_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   // An event's sample (the integrator's state) counts in the extrema; a grid sample, between
   // the steps' ends, does not: track_step() takes the maxima inside the steps.
   const bool event = !y;
@@ -186,16 +193,19 @@ SALTUS_DISPATCH bool JumpRun::record(double t, const double* y) {
   smp.link_torque = ctl_.N;
   // Nc is not a pair torque: attribute its pitch part to the single-joint pairs.
   smp.u_pitch = ctl_.u.row(kPitch).transpose();
-  const Eigen::Vector4d nc_pairs = E4inv_[kPitch] * ctl_.Nc.row(kPitch).transpose();
-  smp.u_pitch.head<kN>() += nc_pairs;
-  smp.joint_torque_pitch = E4inv_[kPitch] * ctl_.N.row(kPitch).transpose();
+  const Eigen::Matrix<double, N, 1> nc_pairs = Ejinv_[kPitch] * ctl_.Nc.row(kPitch).transpose();
+  smp.u_pitch.template head<N>() += nc_pairs;
+  smp.joint_torque_pitch = Ejinv_[kPitch] * ctl_.N.row(kPitch).transpose();
   smp.external_torque = ctl_.external_torque;
-  for (int k = 0; k <= kN; ++k) smp.points[k] = chain_point(model_, data_, k);
+  smp.points.resize(3, static_cast<Eigen::Index>(points_.size()));
+  for (std::size_t k = 0; k < points_.size(); ++k)
+    smp.points.col(static_cast<Eigen::Index>(k)) = point_position(data_, points_[k]);
   result_.trajectory.push_back(std::move(smp));
   return true;
 }
 
-bool JumpRun::record_grid(double t, bool through) {
+template <int N>
+bool JumpRun<N>::record_grid(double t, bool through) {
   if (!opts_.trajectory) return true;
   const double h = sc_.integrator.output_step;
   while (true) {
@@ -215,7 +225,8 @@ bool JumpRun::record_grid(double t, bool through) {
   }
 }
 
-bool JumpRun::record_once(double t) {
+template <int N>
+bool JumpRun<N>::record_once(double t) {
   if (!recorded_at(t)) return record(t);
   return evaluate(N_VGetArrayPointer(y_));
 }
