@@ -230,7 +230,8 @@ int describe_command(const std::vector<std::string>& args) {
   const auto sc = load(a.positional.front());
   if (!sc) return 2;
   const Model& m = sc->model;
-  std::printf("model: %d bodies, total mass %.3f kg, weight %.2f N, g = %s m/s^2\n", 4,
+  const int n = m.size();
+  std::printf("model: %d bodies, total mass %.3f kg, weight %.2f N, g = %s m/s^2\n", n,
               m.total_mass(), m.weight(), vec(m.gravity, "%.3f").c_str());
   std::printf("\n  %-6s %8s  %-28s %-22s %-22s %8s\n", "body", "mass kg", "inertia kg m^2", "r (m)",
               "s (m)", "length m");
@@ -238,20 +239,27 @@ int describe_command(const std::vector<std::string>& args) {
     std::printf("  %-6s %8.3f  %-28s %-22s %-22s %8.3f\n", b.name.c_str(), b.mass,
                 vec(b.inertia).c_str(), vec(b.r, "%.3f").c_str(), vec(b.s, "%.3f").c_str(),
                 (b.s - b.r).norm());
+  // A tree: each joint, its parent and where it sits on the parent.
+  if (!m.is_chain()) {
+    std::printf("\n  %-10s %-10s %-10s %s\n", "joint", "body", "parent", "at (m, parent frame)");
+    for (int i = 1; i < n; ++i)
+      std::printf("  %-10s %-10s %-10s %s\n", m.joint_name(i).c_str(), m.bodies[i].name.c_str(),
+                  m.bodies[m.bodies[i].parent].name.c_str(),
+                  vec(m.joint_on_parent(i), "%.3f").c_str());
+  }
   for (const auto& w : validate(m)) std::printf("  warning: %s\n", w.c_str());
 
-  const Eigen::Matrix<double, 3, 4> theta = sc->squat.angles();
-  const auto U = pinned_posture<4>(m, theta);
-  Data data;
-  forward_kinematics(m, data, U, VectorU<double, 4>::Zero());
+  const BodyColumns theta = sc->squat.angles();
   std::printf("\nsquat (held %.3f s), angles rad [roll, pitch, yaw]:\n", sc->squat.duration);
-  for (int i = 0; i < 4; ++i)
+  const SquatPosture posture = squat_posture(*sc);
+  for (int i = 0; i < n; ++i)
     std::printf("  %-6s angles %-28s CoG %s m\n", m.bodies[i].name.c_str(),
-                vec(theta.col(i)).c_str(), vec(data.X[i]).c_str());
-  for (int k = 0; k <= 4; ++k)
-    std::printf("  %-6s at %s m\n", kPointNames[static_cast<std::size_t>(k)],
-                vec(chain_point(m, data, k)).c_str());
-  std::printf("  whole-body CoG %s m\n", vec(center_of_mass(m, data)).c_str());
+                vec(theta.col(i)).c_str(), vec(posture.body_com.col(i)).c_str());
+  const std::vector<BodyPoint> points = body_points(m);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    std::printf("  %-6s at %s m\n", points[k].name.c_str(),
+                vec(posture.points.col(static_cast<Eigen::Index>(k))).c_str());
+  std::printf("  whole-body CoG %s m\n", vec(posture.com).c_str());
 
   const auto& ms = sc->control.muscles;
   const char* axes[3] = {"roll", "pitch", "yaw"};
@@ -259,15 +267,15 @@ int describe_command(const std::vector<std::string>& args) {
   for (int k = 0; k < ms.pairs(); ++k) std::printf(" %s", ms.names[k].c_str());
   std::printf("\n");
   for (int c = 0; c < 3; ++c) {
-    const Eigen::Matrix4d K = ms.K(c);
+    const Eigen::MatrixXd K = ms.K(c);
     std::printf("  %s: gains %s N m/rad\n", axes[c], vec(ms.gain[c], "%.0f").c_str());
     std::printf("    K = E diag(gain) E' (N m/rad)          L = %.3f K (N m s/rad)\n",
                 sc->control.velocity_gain_ratio);
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < n; ++i) {
       std::printf("    ");
-      for (int j = 0; j < 4; ++j) std::printf("%8s", num(K(i, j), "%.1f").c_str());
+      for (int j = 0; j < n; ++j) std::printf("%8s", num(K(i, j), "%.1f").c_str());
       std::printf("    ");
-      for (int j = 0; j < 4; ++j)
+      for (int j = 0; j < n; ++j)
         std::printf("%8s", num(sc->control.velocity_gain_ratio * K(i, j), "%.2f").c_str());
       std::printf("\n");
     }

@@ -5,6 +5,8 @@
 
 #include <cvode/cvode.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include <memory>
 #include <span>
@@ -72,13 +74,20 @@ void size_workspace(Simulator::Workspace& ws) {
   constexpr int kStates = StateLayout<N>::kStates;
   ws.y = N_VNew_Serial(kStates, ws.ctx);
   if (!ws.y) throw std::runtime_error("CVODE: out of memory");
-  if (!use_eigen_vector_ops<kStates>(ws.y))
-    throw std::logic_error("CVODE state of the wrong length");
+  if constexpr (N == kTunedBodies) {
+    if (!use_eigen_vector_ops<kStates>(ws.y))
+      throw std::logic_error("CVODE state of the wrong length");
+  }
   ws.dky = N_VClone(ws.y);
   ws.sample = N_VClone(ws.y);
   if (!ws.dky || !ws.sample) throw std::runtime_error("CVODE: out of memory");
-  ws.jac = make_dense_matrix<kStates>(ws.ctx);
-  ws.ls = make_chain_newton_lu<kStates, N>(ws.ctx);
+  if constexpr (N == kTunedBodies) {
+    ws.jac = make_dense_matrix<kStates>(ws.ctx);
+    ws.ls = make_chain_newton_lu<kStates, N>(ws.ctx);
+  } else {
+    ws.jac = SUNDenseMatrix(kStates, kStates, ws.ctx);
+    ws.ls = ws.jac ? SUNLinSol_Dense(ws.y, ws.jac, ws.ctx) : nullptr;
+  }
   if (!ws.jac || !ws.ls) throw std::runtime_error("CVODE: out of memory (dense linear solver)");
   ws.bodies = N;
 }

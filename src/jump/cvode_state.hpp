@@ -8,6 +8,13 @@
 
 namespace saltus::detail {
 
+/// The body count whose jump runs hand-tuned code, the paper's: the Newton systems solved by a
+/// fixed-size block LU (make_chain_newton_lu), the vector operations in Eigen at a fixed size,
+/// and the callbacks compiled per instruction set (SALTUS_JUMP_DISPATCH). Every other body
+/// count runs the plain code: SUNDIALS' dense matrix and LU, its serial vector operations and
+/// the callbacks as the build compiles them.
+constexpr int kTunedBodies = 4;
+
 // y: the angles of U (3N), the angle rates of W (3N), X_1 (3), V_1 (3), the actuator work (1)
 // and the integral of (Gamma_1 + m g) over contact (3). The order is the Newton solver's
 // (make_chain_newton_lu): the kinematic rows, the dynamic rows, then the states nothing depends

@@ -18,7 +18,7 @@ namespace saltus::detail {
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-SALTUS_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
+SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
@@ -46,7 +46,7 @@ SALTUS_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, 
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-SALTUS_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, void* self) {
+SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   bool step_end = true;
@@ -86,9 +86,9 @@ SALTUS_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, void* s
 
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
 /// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
-/// from the same pass (nothing depends on the integrals, so their columns are zero).
+/// from the same passes (nothing depends on the integrals, so their columns are zero).
 template <int N>
-SALTUS_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
+SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
                                     void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
@@ -96,28 +96,33 @@ SALTUS_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/
   get_state(yv, U, W);
   auto& ws = *run->jws_;
   const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
-  closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_);
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
+  // The rows of the two integrals, from each pass's gradients (over the AD variables: the angles
+  // U(3..) then the rates W(3..)): the power as rhs_cb computes it, and Gamma_1 + m g.
+  using Ws = ClosedLoopJacobianWorkspace<N>;
+  using Grad = typename Ws::Gradient;
+  constexpr int V = 3 * N;
+  const auto put_row = [&](int row, int first, const Grad& g) {
+    for (int j = 0; j < Ws::kChunk; ++j) {
+      const int var = first + j;
+      Jm(row, var < V ? kAngles + var : kRates + var - V) = g(j);
+    }
+  };
+  const auto integral_rows = [&](int first) {
+    typename Ws::AD power(0.0, Grad::Zero());
+    for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+    put_row(kWork, first, power.derivatives());
+    if (contact == Contact::pinned)
+      for (int a = 0; a < 3; ++a) put_row(kImpulse + a, first, ws.data.Gamma1(a).derivatives());
+  };
   Jm.setZero();
+  closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_, integral_rows);
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
       Jm(Layout::state_index(r), Layout::state_index(c)) = run->jac_closed_loop_(r, c);
   // In the air the X_1 and V_1 slots hold the CoG: d/dt (c, v_c) = (v_c, g), whose Jacobian rows
   // are [0 I] (as for X_1) and zero; nothing depends on c or v_c (their columns are zero).
   if (contact == Contact::flight) Jm.template block<3, kStates>(kV1, 0).setZero();
-  // Gradients over the AD variables: the angles U(3..) then the rates W(3..).
-  using Grad = typename ClosedLoopJacobianWorkspace<N>::Gradient;
-  constexpr int V = 3 * N;
-  auto put_row = [&](int row, const Grad& g) {
-    Jm.template block<1, V>(row, kAngles) = g.template head<V>().transpose();
-    Jm.template block<1, V>(row, kRates) = g.template tail<V>().transpose();
-  };
-  // The power as rhs_cb computes it, in the AD scalar.
-  typename ClosedLoopJacobianWorkspace<N>::AD power(0.0, Grad::Zero());
-  for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
-  put_row(kWork, power.derivatives());
-  if (contact == Contact::pinned)
-    for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
   return ws.f.allFinite() && Jm.allFinite() ? 0 : 1;
 }
 

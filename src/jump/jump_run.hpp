@@ -17,6 +17,7 @@
 
 #include "cvode_session.hpp"
 #include "cvode_state.hpp"
+#include "body_count_ops.hpp"
 #include "jump_events.hpp"
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
@@ -53,12 +54,6 @@ struct Probe {
 
 /// Empties r as a default JumpResult, but keeps its trajectory's capacity.
 void clear_keeping_storage(JumpResult& r);
-
-/// Runs the jump of a validated scenario whose model has N bodies into `result`, with
-/// validate()'s warnings, on the workspace (sized for N on the way). Instantiated per body count.
-template <int N>
-void run_jump(const Scenario& sc, const SimulateOptions& opts, Simulator::Workspace& ws,
-              JumpResult& result, std::vector<std::string> warnings);
 
 template <int N>
 class JumpRun {

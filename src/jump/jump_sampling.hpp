@@ -158,7 +158,7 @@ void JumpRun<N>::track(const Probe& p) {
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-SALTUS_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
+SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   // An event's sample (the integrator's state) counts in the extrema; a grid sample, between
   // the steps' ends, does not: track_step() takes the maxima inside the steps.
   const bool event = !y;

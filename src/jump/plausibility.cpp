@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "../jump/body_count_ops.hpp"
 #include "saltus/core.hpp"
 
 namespace saltus {
@@ -10,32 +11,8 @@ namespace saltus {
 std::optional<ImpulseEstimate> estimate_impulse(const Scenario& sc) {
   const auto type = sc.energise.type;
   if (!is_impulse(type)) return std::nullopt;
-  const Model& m = sc.model;
-  Data data;
-  const auto U = pinned_posture<4>(m, sc.squat.angles());
-  const VectorU<double, 4> W = VectorU<double, 4>::Zero();
-
-  // apply the impulse to the squat at rest
-  ImpulseTpl<double, 4> imp;
-  if (type == EnergiseType::impulse_rates) {
-    Eigen::Matrix<double, 12, 1> omega = Eigen::Matrix<double, 12, 1>::Zero();
-    for (int i = 0; i < 4; ++i) omega(3 * i + kPitch) = sc.energise.values(i);
-    imp = impulse_from_rates(m, data, U, W, omega);
-  } else {
-    LinkTorques<double, 4> Nd = LinkTorques<double, 4>::Zero();
-    Nd.row(kPitch) = sc.energise.values.transpose();
-    imp = impulse_from_torques(m, data, U, W, Nd);
-  }
-
-  // energy and ballistic apex of the CoG
-  forward_kinematics(m, data, U, imp.W_plus);
-  ImpulseEstimate e;
-  e.energy = kinetic_energy(m, data);
-  e.com_z = center_of_mass(m, data).z();
-  e.com_vz = com_velocity(m, data).z();
-  const double g = -m.gravity.z();
-  e.apex = e.com_z + (e.com_vz > 0 && g > 0 ? e.com_vz * e.com_vz / (2 * g) : 0.0);
-  return e;
+  return with_body_count(sc.model.size(),
+                         [&]<int N>() { return detail::estimate_impulse_at<N>(sc); });
 }
 
 std::vector<std::string> run_plausibility_warnings(const Scenario& sc, const Summary& s) {

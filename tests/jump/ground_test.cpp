@@ -97,7 +97,7 @@ TEST(Ground, ALiftOffLeavesTheToeRising) {
   EXPECT_GE(free_toe_acceleration_z(sc, at), 0.0);
   for (const auto& smp : r.trajectory) {
     if (smp.phase == Phase::airborne) {
-      ASSERT_GE(smp.points[0].z(), -1e-12) << "t = " << smp.t;
+      ASSERT_GE(smp.points(2, 0), -1e-12) << "t = " << smp.t;
     }
   }
 }

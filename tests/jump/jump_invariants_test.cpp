@@ -53,7 +53,7 @@ TEST(JumpInvariants, SquatHoldsStillForOneSecond) {
     ASSERT_LT((s.U - U0).cwiseAbs().maxCoeff(), 1e-10) << "t = " << s.t;
     ASSERT_LT(s.W.cwiseAbs().maxCoeff(), 1e-9) << "t = " << s.t;
     ASSERT_NEAR(s.gamma1.z(), 686.7, 1e-8);
-    ASSERT_LT(s.points[0].norm(), 1e-12);  // toe at the origin
+    ASSERT_LT(s.points.col(0).norm(), 1e-12);  // toe at the origin
   }
 }
 
@@ -171,7 +171,7 @@ TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
     forward_kinematics(model, data, s.U, s.W);
     EXPECT_LE((center_of_mass(model, data) - s.com).norm(), 1e-13) << "t = " << s.t;
     EXPECT_LE((com_velocity(model, data) - s.com_v).norm(), 1e-13) << "t = " << s.t;
-    EXPECT_LE((toe_position(model, data) - s.points[0]).norm(), 1e-13) << "t = " << s.t;
+    EXPECT_LE((toe_position(model, data) - s.points.col(0)).norm(), 1e-13) << "t = " << s.t;
   }
   EXPECT_LE(worst_x, 1e-12);
   EXPECT_LE(worst_v, 1e-12);

@@ -34,7 +34,7 @@ inline Scenario touchdown_scenario() {
 inline double lowest_point(const JumpResult& r) {
   double z = INFINITY;
   for (const auto& s : r.trajectory)
-    for (const auto& p : s.points) z = std::min(z, p.z());
+    z = std::min(z, s.points.row(2).minCoeff());
   return z;
 }
 

@@ -22,12 +22,12 @@ DriftReport check_chain(const Scenario& sc, const JumpResult& r) {
   Data data;
   const auto& b = sc.model.bodies;
   for (const auto& s : r.trajectory) {
-    d.toe = std::max(d.toe, s.points[0].norm());
-    EXPECT_LT(s.points[0].norm(), 1e-8) << "toe drifted, t = " << s.t;
+    d.toe = std::max(d.toe, s.points.col(0).norm());
+    EXPECT_LT(s.points.col(0).norm(), 1e-8) << "toe drifted, t = " << s.t;
     forward_kinematics(sc.model, data, s.U, s.W);
     EXPECT_LT(toe_position(sc.model, data).norm(), 1e-8) << "toe from U, t = " << s.t;
     for (int k = 0; k <= 4; ++k) {
-      const double e = (chain_point(sc.model, data, k) - s.points[k]).norm();
+      const double e = (chain_point(sc.model, data, k) - s.points.col(k)).norm();
       d.points = std::max(d.points, e);
       EXPECT_LT(e, 1e-12) << "point " << k << ", t = " << s.t;
     }

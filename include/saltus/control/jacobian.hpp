@@ -74,13 +74,21 @@ struct ClosedLoopJacobianWorkspace {
   StateVector f;
 };
 
+namespace detail {
+struct NoPassHook {
+  void operator()(int) const {}
+};
+}  // namespace detail
+
 /// J = df/dy at y = [U; W] (see the top of this file) for the toe pinned or free, with the model
 /// held by ws. The command (gains, Theta_desired, feed-forward) is constant. Also stores f(y) in
-/// ws.f. No heap allocation.
-template <int N>
+/// ws.f. After each forward pass, on_pass(first) may read the gradients of anything else the
+/// pass evaluated (ws.data, ws.out) along its variables first..first+kChunk-1 (the angles U(3..)
+/// then the rates W(3..)). No heap allocation.
+template <int N, typename OnPass = detail::NoPassHook>
 void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPlanTpl<N>& plan,
                           const VectorU<double, N>& U, const VectorU<double, N>& W, Contact contact,
-                          ClosedLoopJacobian<N>& J) {
+                          ClosedLoopJacobian<N>& J, OnPass&& on_pass = {}) {
   using Ws = ClosedLoopJacobianWorkspace<N>;
   using AD = typename Ws::AD;
   constexpr int D = Ws::kDof, V = 3 * N, K = Ws::kChunk;
@@ -117,6 +125,7 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPl
         J(D + r, column(first + j)) = gw(j);
       }
     }
+    on_pass(first);
   }
   if (contact == Contact::flight) J.template block<3, 3>(0, D).setIdentity();  // dX_1/dt = V_1
 }
