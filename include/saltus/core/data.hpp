@@ -239,6 +239,16 @@ void solve_spd(ChainLLT<MatrixType>& llt, const MatrixType& S, Eigen::MatrixBase
 }
 }  // namespace detail
 
+/// The recursive solve's record of the subtree rooted at body i (solve_dynamics_recursive): for a
+/// the acceleration of body i's joint point less its velocity-squared part, the parent's force on
+/// the subtree there is Gamma_i = K a + k, and dOmega_i/dt = z - Y a. K, k and a are inertial
+/// (K symmetric); a holds the last solve's value.
+template <typename Scalar>
+struct ArticulatedTpl {
+  Matrix3<Scalar> K, Y;
+  Vector3<Scalar> k, z, a;
+};
+
 template <typename Scalar, int N>
 struct DataTpl {
   static constexpr int kDof = 3 + 3 * N;
@@ -278,6 +288,9 @@ struct DataTpl {
   /// floating-point scalar; with AD the values are factored apart, see detail::solve_spd).
   Eigen::Matrix<Scalar, 3 * N, 3 * N> M_reduced;
   detail::ChainLLT<Eigen::Matrix<Scalar, 3 * N, 3 * N>> llt_reduced;
+  /// The recursive solve (solve_dynamics_recursive), per body i: the subtree rooted at i seen at
+  /// its joint point (the toe for the pinned root, the CoG for the free one).
+  std::array<ArticulatedTpl<Scalar>, N> articulated;
   VectorW Wdot;            ///< dW/dt
   Vector3<Scalar> Gamma1;  ///< Gamma_1: force of the ground on the toe, inertial, N
   /// Gamma_i, i = 1..N: force the parent exerts on body i at r_i (Gamma[0] = Gamma_1, the
