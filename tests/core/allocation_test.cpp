@@ -94,6 +94,11 @@ double run_all(const saltus::Model& model, saltus::DataTpl<double, M>& data,
   sum += saltus::forward_dynamics(model, data, U, W, Ni, saltus::Contact::flight).sum();
   saltus::joint_forces(model, data);
   sum += data.Gamma[M - 1].sum();
+  // both of solve_dynamics' algorithms, whichever it picks for M
+  for (const auto contact : {saltus::Contact::pinned, saltus::Contact::flight}) {
+    sum += saltus::solve_dynamics_recursive(model, data, Ni, contact).sum() + data.Gamma1.sum();
+    sum += saltus::solve_dynamics_dense(model, data, Ni, contact).sum() + data.Gamma1.sum();
+  }
   const auto c2 = saltus::impulse_from_rates(model, data, U, W, omega_plus);
   sum += c2.Gamma_d.sum() + c2.Nd.sum();
   const auto c1 = saltus::impulse_from_torques(model, data, U, W, c2.Nd);
@@ -145,6 +150,36 @@ TEST(Allocation, EightBodyChainAllocatesNothing) {
   EXPECT_EQ(w.news(), 0);
   EXPECT_EQ(w.asserts(), 0);
   EXPECT_NEAR(sum, warm, 1e-9 * std::abs(warm));
+}
+
+// The trees, where solve_dynamics runs the recursion: the paper's body with arms and a 12-body
+// tree with branches.
+template <int M>
+void expect_no_allocation(const saltus::Model& model, unsigned seed) {
+  saltus::DataTpl<double, M> data;
+  saltus_test::StateGen gen(seed);
+  auto U = gen.U<M>();
+  auto W = gen.W<M>();
+  const auto Ni = gen.torques<M>(5.0);
+  const Eigen::Matrix<double, 3 * M, 1> omega_plus = W.template tail<3 * M>();
+  const double warm = run_all(model, data, U, W, Ni, omega_plus);
+  Window w;
+  w.open();
+  const double sum = run_all(model, data, U, W, Ni, omega_plus);
+  w.close();
+  EXPECT_EQ(w.news(), 0);
+  EXPECT_EQ(w.asserts(), 0);
+  EXPECT_NEAR(sum, warm, 1e-9 * std::abs(warm));
+}
+
+TEST(Allocation, ArmsModelAllocatesNothing) {
+  expect_no_allocation<6>(saltus::hemami_wyman_2012_arms(), 62);
+}
+
+TEST(Allocation, TwelveBodyTreeAllocatesNothing) {
+  const saltus::Model tree = saltus_test::make_tree<12>();
+  ASSERT_FALSE(tree.is_chain());
+  expect_no_allocation<12>(tree, 63);
 }
 
 }  // namespace

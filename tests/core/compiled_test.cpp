@@ -22,7 +22,8 @@ TYPED_TEST_SUITE(Compiled, Sizes);
 static_assert(saltus::kCompiledChain<4> && !saltus::kCompiledChain<5>);
 
 // The two differ in rounding only (fused multiply-adds where the CPU runs the x86-64-v3 copy):
-// dW/dt, Gamma_1 and the mass matrix agree to 1e-12 relative to each one's largest entry.
+// dW/dt, Gamma_1 and the mass matrix (or the root's articulated inertia) agree to 1e-12 relative
+// to each one's largest entry.
 TYPED_TEST(Compiled, EqualsTheTemplateToRounding) {
   constexpr int N = TypeParam::value;
   const auto model = saltus_test::make_chain<N>(300 + N);
@@ -45,7 +46,14 @@ TYPED_TEST(Compiled, EqualsTheTemplateToRounding) {
       if (contact == saltus::Contact::pinned) {
         EXPECT_GT(ref.Gamma1.norm(), 1.0);
       }
-      EXPECT_EIGEN_NEAR(data.M, ref.M, 1e-12 * ref.M.cwiseAbs().maxCoeff());
+      // the solve's intermediate results: M for the dense solve, the whole body's articulated
+      // inertia at the root for the recursion
+      if constexpr (N < saltus::kRecursiveDynamicsFrom) {
+        EXPECT_EIGEN_NEAR(data.M, ref.M, 1e-12 * ref.M.cwiseAbs().maxCoeff());
+      } else {
+        const auto& K = ref.articulated[0].K;
+        EXPECT_EIGEN_NEAR(data.articulated[0].K, K, 1e-12 * K.cwiseAbs().maxCoeff());
+      }
     }
   }
 }

@@ -129,6 +129,43 @@ TYPED_TEST(Tree, BothContactModesSolveTheWholeSystem) {
   }
 }
 
+TYPED_TEST(Tree, RecursiveAndDenseSolvesAgreeWithTheWholeSystem) {
+  // Both of solve_dynamics' algorithms on every model, whichever one solve_dynamics picks for N:
+  // dW/dt and Gamma_1 against the pivoted LU of eqs. 15-18, relative to their largest entries.
+  constexpr int N = TypeParam::value;
+  using Vec = saltus_test::VecU<N>;
+  Setup<N> s;
+  saltus::DataTpl<double, N> data;
+  for (const auto contact : {saltus::Contact::pinned, saltus::Contact::flight}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Vec U = s.gen.template U<N>(), W = s.gen.template W<N>(3.0);
+      if (contact == saltus::Contact::pinned) saltus::pin_toe(s.model, U, W);
+      const auto Ni = s.gen.template torques<N>();
+      saltus::forward_kinematics(s.model, data, U, W);
+      const auto [Wref, Gref] = saltus::reference::forward_dynamics<N>(s.model, data, Ni, contact);
+      const double w_scale = Wref.cwiseAbs().maxCoeff();
+      const double g_scale = std::max(Gref.norm(), 1.0);  // Gref = 0 in flight
+      ASSERT_GT(w_scale, 1.0);
+      if (contact == saltus::Contact::pinned) {
+        ASSERT_GT(g_scale, 10.0);
+      }
+      const Vec recursive = saltus::solve_dynamics_recursive(s.model, data, Ni, contact);
+      const Vector3d recursive_Gamma1 = data.Gamma1;
+      EXPECT_EIGEN_NEAR(recursive, Wref, 1e-12 * w_scale);
+      EXPECT_EIGEN_NEAR(recursive_Gamma1, Gref, 1e-12 * g_scale);
+      const Vec dense = saltus::solve_dynamics_dense(s.model, data, Ni, contact);
+      const Vector3d dense_Gamma1 = data.Gamma1;
+      EXPECT_EIGEN_NEAR(dense, Wref, 1e-12 * w_scale);
+      EXPECT_EIGEN_NEAR(dense_Gamma1, Gref, 1e-12 * g_scale);
+      // solve_dynamics is one of the two, bit for bit: the dense solve below five bodies
+      const Vec picked = saltus::solve_dynamics(s.model, data, Ni, contact);
+      const bool dense_picked = N < saltus::kRecursiveDynamicsFrom;
+      EXPECT_EIGEN_NEAR(picked, dense_picked ? dense : recursive, 0.0);
+      EXPECT_EIGEN_NEAR(data.Gamma1, dense_picked ? dense_Gamma1 : recursive_Gamma1, 0.0);
+    }
+  }
+}
+
 TYPED_TEST(Tree, PassiveFlightConservesEnergyAndMomenta) {
   constexpr int N = TypeParam::value;
   using Vec = saltus_test::VecU<N>;
