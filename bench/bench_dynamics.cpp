@@ -1,6 +1,8 @@
-// Forward-dynamics right-hand side (forward_kinematics + mass matrix + Cholesky, and the contact
-// Schur complement when pinned) for chains of N = 2, 3, 4, 6, 8 bodies, double, general 3-D
-// states (non-zero roll, pitch and yaw on every body and every velocity component non-zero).
+// Forward-dynamics right-hand side (forward_kinematics + solve_dynamics: the dense solve up to
+// four bodies, the recursion over the tree from five) for chains and trees of N = 2 to 12 bodies
+// and the paper's body with arms, double, general 3-D states (non-zero roll, pitch and yaw on
+// every body and every velocity component non-zero). For the chains the other algorithm is
+// measured too (ForwardDynamicsDense / ForwardDynamicsRecursive).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -41,10 +43,13 @@ saltus::Model tree_model() {
   return m;
 }
 
-/// forward_dynamics compiled here (the templates, for this build's target) or the library's
-/// compiled copy (saltus/core/compiled.hpp: with runtime dispatch, the x86-64-v3 code on a CPU
-/// that has it).
-template <int N, bool kLibrary>
+/// What BM_ForwardDynamics runs: forward_dynamics compiled here (the templates, for this build's
+/// target), the library's compiled copy (saltus/core/compiled.hpp: with runtime dispatch, the
+/// x86-64-v3 code on a CPU that has it), or forward_kinematics followed by one of
+/// solve_dynamics' two algorithms.
+enum class Solve { header, library, dense, recursive };
+
+template <int N, Solve kSolve>
 void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact,
                         const saltus::Model& model) {
   saltus::DataTpl<double, N> data;
@@ -61,11 +66,18 @@ void BM_ForwardDynamics(benchmark::State& state, saltus::Contact contact,
   if (contact == saltus::Contact::pinned) saltus::pin_toe(model, U, W);
   for (auto _ : state) {
     benchmark::DoNotOptimize(U.data());
-    if constexpr (kLibrary)
+    if constexpr (kSolve == Solve::library) {
       benchmark::DoNotOptimize(
           saltus::forward_dynamics_compiled(model, data, U, W, Ni, contact).data());
-    else
+    } else if constexpr (kSolve == Solve::header) {
       benchmark::DoNotOptimize(saltus::forward_dynamics(model, data, U, W, Ni, contact).data());
+    } else {
+      saltus::forward_kinematics(model, data, U, W);
+      if constexpr (kSolve == Solve::dense)
+        benchmark::DoNotOptimize(saltus::solve_dynamics_dense(model, data, Ni, contact).data());
+      else
+        benchmark::DoNotOptimize(saltus::solve_dynamics_recursive(model, data, Ni, contact).data());
+    }
     benchmark::DoNotOptimize(data.Gamma1.data());
     benchmark::ClobberMemory();
   }
@@ -107,16 +119,25 @@ void register_n() {
                                       std::pair{"flight", saltus::Contact::flight}}) {
     const std::string mode(name);
     benchmark::RegisterBenchmark(("ForwardDynamics/" + mode + "/N:" + n).c_str(),
-                                 BM_ForwardDynamics<N, false>, contact, chain_model<N>());
+                                 BM_ForwardDynamics<N, Solve::header>, contact, chain_model<N>());
     if constexpr (saltus::kCompiledChain<N>)
       benchmark::RegisterBenchmark(("ForwardDynamicsCompiled/" + mode + "/N:" + n).c_str(),
-                                   BM_ForwardDynamics<N, true>, contact, chain_model<N>());
+                                   BM_ForwardDynamics<N, Solve::library>, contact,
+                                   chain_model<N>());
+    // the algorithm solve_dynamics does not pick for N
+    if constexpr (N < saltus::kRecursiveDynamicsFrom)
+      benchmark::RegisterBenchmark(("ForwardDynamicsRecursive/" + mode + "/N:" + n).c_str(),
+                                   BM_ForwardDynamics<N, Solve::recursive>, contact,
+                                   chain_model<N>());
+    else
+      benchmark::RegisterBenchmark(("ForwardDynamicsDense/" + mode + "/N:" + n).c_str(),
+                                   BM_ForwardDynamics<N, Solve::dense>, contact, chain_model<N>());
     if constexpr (N >= 3)
       benchmark::RegisterBenchmark(("ForwardDynamicsTree/" + mode + "/N:" + n).c_str(),
-                                   BM_ForwardDynamics<N, false>, contact, tree_model<N>());
+                                   BM_ForwardDynamics<N, Solve::header>, contact, tree_model<N>());
     if constexpr (N == 6)
       benchmark::RegisterBenchmark(("ForwardDynamicsArms/" + mode + "/N:6").c_str(),
-                                   BM_ForwardDynamics<6, false>, contact,
+                                   BM_ForwardDynamics<6, Solve::header>, contact,
                                    saltus::hemami_wyman_2012_arms());
   }
 }
