@@ -79,4 +79,30 @@ bool satisfies(const NumberRule& rule, double v) {
   return std::isfinite(v) && rule.range.contains(v) && (!rule.integer || v == std::floor(v));
 }
 
+std::string BodyListRule::text(int n) const {
+  std::string s =
+      "a list of N = " + std::to_string(n) + (triples ? " lists [roll, pitch, yaw]" : " numbers");
+  if (!unit.empty()) s.append(" in ").append(unit);
+  if (!what.empty()) s.append(" (").append(what).append(")");
+  return s + ", in body order";
+}
+
+const BodyListRule& body_list_rule(std::string_view key) {
+  for (const BodyListRule& r : kBodyListRules)
+    if (r.key == key) return r;
+  throw std::logic_error("no scenario list rule for " + std::string(key));
+}
+
+const BodyListRule& energise_rule(EnergiseType type) {
+  for (const BodyListRule& r : kBodyListRules)
+    if (r.energise == type) return r;
+  throw std::logic_error("no scenario list rule for the energising type");
+}
+
+std::string MomentArmsRule::text(int n) const {
+  const std::string N = std::to_string(n);
+  return "a list of N = " + N + " rows (one per body, in body order) of P numbers, one per pair, " +
+         N + " <= P <= " + std::to_string(max_pairs);
+}
+
 }  // namespace saltus::detail

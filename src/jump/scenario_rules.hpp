@@ -1,13 +1,17 @@
 #pragma once
 // The scenario's numeric rules, each once: the key as the YAML spells it, the bounds (open or
-// closed ends) and the unit the message names. The YAML reader (src/io/scenario_yaml.cpp)
-// checks what it reads against them and saltus::validate() (validate.cpp) checks a scenario
-// built in code against the same rules, so the two cannot disagree. Not installed.
+// closed ends) and the unit the message names, and the per-body lists' lengths (N entries in
+// body order, N the model's body count). The YAML reader (src/io/scenario_yaml.cpp) checks what
+// it reads against them and saltus::validate() (validate.cpp) checks a scenario built in code
+// against the same rules, so the two cannot disagree. Not installed.
 
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+
+#include "saltus/control/muscles.hpp"
+#include "saltus/jump/scenario.hpp"
 
 namespace saltus::detail {
 
@@ -70,5 +74,64 @@ const NumberRule& number_rule(std::string_view key);
 
 /// Whether v meets the rule (finite, in range, whole if it must be).
 bool satisfies(const NumberRule& rule, double v);
+
+/// A per-body list of a scenario: N entries in body order, each a number within `range` or,
+/// with `triples`, a [roll, pitch, yaw] of such numbers.
+struct BodyListRule {
+  std::string_view key;   ///< as the YAML spells it: squat.pitch
+  Range range;            ///< each number within it
+  std::string_view unit;  ///< rad, rad/s, N m s
+  std::string_view what;  ///< what the numbers are, for the message; may be empty
+  bool angles = false;    ///< the reader takes angle expressions (-3*pi/8)
+  bool triples = false;   ///< each entry is [roll, pitch, yaw]
+  /// The energising the list holds the values of (energise.values); unset for the others.
+  std::optional<EnergiseType> energise = std::nullopt;
+
+  /// "a list of N = 6 numbers in rad/s (pitch rates after the impulse), in body order".
+  std::string text(int n) const;
+};
+
+// The per-body lists. energise.values is one list under the key of its type; with type none
+// it is not read, and only its length is checked.
+inline constexpr BodyListRule kBodyListRules[] = {
+    {"squat.pitch", abs_le(10), "rad", "", true},
+    {"squat.roll", abs_lt(1.5), "rad", "", true},
+    {"squat.yaw", abs_le(10), "rad", "", true},
+    {"squat.omega", abs_le(1e3), "rad/s", "body frames", false, true},
+    {"energise.pitch_rates", abs_le(1e5), "rad/s", "pitch rates after the impulse", false, false,
+     EnergiseType::impulse_rates},
+    {"energise.torques", abs_le(1e5), "N m s", "impulsive pitch link torques", false, false,
+     EnergiseType::impulse_torques},
+    {"energise.torques", abs_le(1e5), "N m", "pitch link torques", false, false,
+     EnergiseType::pulse_link},
+    {"energise.joint_torques", abs_le(1e5), "N m", "pitch torques of pairs 1..N", false, false,
+     EnergiseType::pulse_joint},
+    {"energise.values", any(), "", "unused with type none", false, false, EnergiseType::none},
+    {"control.desired_after_squat.roll", abs_le(10), "rad", "", true},
+    {"control.desired_after_squat.pitch", abs_le(10), "rad", "", true},
+    {"control.desired_after_squat.yaw", abs_le(10), "rad", "", true},
+};
+
+/// The per-body list rule of `key` (the first, for energise.torques); std::logic_error if none.
+const BodyListRule& body_list_rule(std::string_view key);
+/// The rule of energise.values for an energising type.
+const BodyListRule& energise_rule(EnergiseType type);
+
+/// control.muscles.E: a row per body (N rows, in body order) and a column per pair,
+/// N <= P <= kMaxPairs (the single-joint pairs first), each moment arm within `range`.
+struct MomentArmsRule {
+  std::string_view key = "control.muscles.E";
+  Range range = abs_le(100);
+  int max_pairs = kMaxPairs;
+
+  /// Whether rows x cols is the shape of E for n bodies.
+  bool shape_ok(int n, int rows, int cols) const {
+    return rows == n && cols >= n && cols <= max_pairs;
+  }
+  /// "a list of N = 6 rows (one per body, in body order) of P numbers, one per pair,
+  /// 6 <= P <= 16".
+  std::string text(int n) const;
+};
+inline constexpr MomentArmsRule kMomentArmsRule{};
 
 }  // namespace saltus::detail

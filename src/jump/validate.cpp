@@ -18,15 +18,13 @@ void require_finite(const Eigen::MatrixBase<Derived>& v, const char* key) {
   if (!v.allFinite()) throw ScenarioValueError(std::string(key) + ": must be finite");
 }
 
-/// A per-body list: one entry (a column of a matrix) per body.
+/// A per-body list by its scenario rule: a value (or, with triples, a column) per body.
 template <typename Derived>
-void require_bodies(const Eigen::MatrixBase<Derived>& v, int n, const char* key) {
-  const auto got = Derived::ColsAtCompileTime == 1 ? v.size() : v.cols();
-  if (got != n)
-    throw ScenarioValueError(std::string(key) + ": must hold one entry per body (" +
-                             std::to_string(n) + "), got " + std::to_string(got));
-  if (Derived::ColsAtCompileTime != 1 && v.rows() != 3)
-    throw ScenarioValueError(std::string(key) + ": must hold [roll, pitch, yaw] per body");
+void require_list(const detail::BodyListRule& rule, const Eigen::MatrixBase<Derived>& v, int n) {
+  const auto got = rule.triples ? v.cols() : v.size();
+  if (got != n || (rule.triples && v.rows() != 3))
+    throw ScenarioValueError(std::string(rule.key) + ": must be " + rule.text(n) +
+                             " (got a list of " + std::to_string(got) + ")");
 }
 
 void require(bool ok, const char* key, const char* rule) {
@@ -51,14 +49,18 @@ std::vector<std::string> validate(const Scenario& sc) {
   if (points > kMaxPoints)
     throw ScenarioValueError("model: has " + std::to_string(points) +
                              " points (the contact point, the joints and the named points); "
-                             "at most " + std::to_string(kMaxPoints) + " are sampled");
+                             "at most " +
+                             std::to_string(kMaxPoints) + " are sampled");
   // Every per-body list holds one entry per body.
-  require_bodies(sc.squat.pitch, n, "squat.pitch");
-  require_bodies(sc.squat.roll, n, "squat.roll");
-  require_bodies(sc.squat.yaw, n, "squat.yaw");
-  require_bodies(sc.squat.omega, n, "squat.omega");
-  require_bodies(sc.energise.values, n, "energise.values");
-  require_bodies(sc.control.desired_after_squat, n, "control.desired_after_squat");
+  require_list(detail::body_list_rule("squat.pitch"), sc.squat.pitch, n);
+  require_list(detail::body_list_rule("squat.roll"), sc.squat.roll, n);
+  require_list(detail::body_list_rule("squat.yaw"), sc.squat.yaw, n);
+  require_list(detail::body_list_rule("squat.omega"), sc.squat.omega, n);
+  require_list(detail::energise_rule(sc.energise.type), sc.energise.values, n);
+  const char* const axes[3] = {"roll", "pitch", "yaw"};  // rows kRoll, kPitch, kYaw
+  for (int a = 0; a < 3; ++a)
+    require_list(detail::body_list_rule(std::string("control.desired_after_squat.") + axes[a]),
+                 sc.control.desired_after_squat.row(a), n);
   // The squat.
   require_finite(sc.squat.pitch, "squat.pitch");
   require_finite(sc.squat.roll, "squat.roll");
@@ -80,15 +82,14 @@ std::vector<std::string> validate(const Scenario& sc) {
   require_finite(c.desired_after_squat, "control.desired_after_squat");
   const auto& ms = c.muscles;
   const std::string bodies = std::to_string(n);
+  const detail::MomentArmsRule& arms = detail::kMomentArmsRule;
   for (int a = 0; a < 3; ++a) {
-    if (ms.E[a].rows() != n)
-      throw ScenarioValueError("control.muscles.E: must have a row per body (" + bodies +
-                               "), got " + std::to_string(ms.E[a].rows()));
+    const auto rows = static_cast<int>(ms.E[a].rows()), cols = static_cast<int>(ms.E[a].cols());
+    if (!arms.shape_ok(n, rows, cols))
+      throw ScenarioValueError(std::string(arms.key) + ": must be " + arms.text(n) + " (got " +
+                               std::to_string(rows) + " rows of " + std::to_string(cols) + ")");
     require(ms.E[a].cols() == ms.gain[a].size(), "control.muscles",
             "E and gains must have the same number of pairs");
-    if (ms.E[a].cols() < n)
-      throw ScenarioValueError("control.muscles.E: needs at least " + bodies +
-                               " pairs, one per body (the single-joint ones first)");
     require_finite(ms.E[a], "control.muscles.E");
     require(ms.gain[a].allFinite() && (ms.gain[a].array() >= 0).all(), "control.muscles.gains",
             "must be finite and >= 0 N m/rad");
