@@ -3,6 +3,7 @@
 #include "resolved_scenario.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <functional>
 #include <initializer_list>
@@ -30,19 +31,13 @@ class ResolvedWalk {
   explicit ResolvedWalk(detail::ResolvedWriter& out) : out_(out) {}
 
   void write(const Scenario& s) {
-    const Model physical = hemami_wyman_2012_physical();
-    const bool is_physical = std::equal(
-        s.model.bodies.begin(), s.model.bodies.end(), physical.bodies.begin(),
-        [](const BodyTpl<double>& a, const BodyTpl<double>& b) { return a.inertia == b.inertia; });
+    // A four-body preset unchanged by its name; any other model as custom, every body in full.
+    const ModelBase base = preset_of(s.model);
     out_.begin_map("", false);
     section(kTopKeys,
             {{"name", [&](auto k) { out_.text(k, s.name); }},
-             {"model",
-              [&](auto k) {
-                choice<ModelBase>(k, kModelBases,
-                                  is_physical ? ModelBase::physical : ModelBase::paper);
-              }},
-             {"bodies", [&](auto k) { bodies(k, s.model); }},
+             {"model", [&](auto k) { choice<ModelBase>(k, kModelBases, base); }},
+             {"bodies", [&](auto k) { bodies(k, s.model, base == ModelBase::custom); }},
              {"scale", nullptr},  // the bodies are written scaled
              {"gravity", [&](auto k) { number(k, -s.model.gravity.z()); }},
              {"squat", [&](auto k) { map(k, false, [&] { squat(s.squat); }); }},
@@ -91,15 +86,28 @@ class ResolvedWalk {
     throw std::logic_error("resolved scenario: key " + std::string(k) + " has no name");
   }
 
-  void bodies(std::string_view k, const Model& m) {
+  /// The bodies; in full (parent by name, at, joint and points where given) for custom.
+  void bodies(std::string_view k, const Model& m, bool full) {
+    using Write = std::function<void(std::string_view)>;
     out_.begin_list(k, false);
-    for (const BodyTpl<double>& b : m.bodies) {
+    for (int i = 0; i < m.size(); ++i) {
+      const BodyTpl<double>& b = m.bodies[static_cast<std::size_t>(i)];
+      auto when = [&](bool given, Write w) { return full && given ? w : Write{}; };
       out_.begin_map("", true);
-      section(kBodyKeys, {{"name", [&](auto n) { out_.text(n, b.name); }},
-                          {"mass", [&](auto n) { number(n, b.mass); }},
-                          {"inertia", [&](auto n) { numbers(n, b.inertia); }},
-                          {"r", [&](auto n) { numbers(n, b.r); }},
-                          {"s", [&](auto n) { numbers(n, b.s); }}});
+      section(kBodyKeys,
+              {{"name", [&](auto n) { out_.text(n, b.name); }},
+               {"parent", when(i > 0, [&](auto n) { out_.text(n, m.bodies[b.parent].name); })},
+               {"at", when(i > 0 && b.at.has_value(), [&](auto n) { numbers(n, *b.at); })},
+               {"joint", when(!b.joint.empty(), [&](auto n) { out_.text(n, b.joint); })},
+               {"mass", [&](auto n) { number(n, b.mass); }},
+               {"inertia", [&](auto n) { numbers(n, b.inertia); }},
+               {"r", [&](auto n) { numbers(n, b.r); }},
+               {"s", [&](auto n) { numbers(n, b.s); }},
+               {"points", when(!b.points.empty(), [&](auto n) {
+                  out_.begin_map(n, true);
+                  for (const auto& p : b.points) numbers(p.name, p.position);
+                  out_.end_map();
+                })}});
       out_.end_map();
     }
     out_.end_list();
@@ -112,7 +120,8 @@ class ResolvedWalk {
                          {"omega",
                           [&](auto k) {
                             out_.begin_list(k, true);
-                            for (int i = 0; i < 4; ++i) numbers("", q.omega.col(i));
+                            for (Eigen::Index i = 0; i < q.omega.cols(); ++i)
+                              numbers("", q.omega.col(i));
                             out_.end_list();
                           }},
                          {"duration", [&](auto k) { number(k, q.duration); }}});
@@ -137,7 +146,7 @@ class ResolvedWalk {
                                             : nullptr}});
   }
 
-  void axes(const Eigen::Matrix<double, 3, 4>& rows) {
+  void axes(const BodyColumns& rows) {
     section(kAxisKeys, {{"roll", [&](auto k) { numbers(k, rows.row(kRoll)); }},
                         {"pitch", [&](auto k) { numbers(k, rows.row(kPitch)); }},
                         {"yaw", [&](auto k) { numbers(k, rows.row(kYaw)); }}});
@@ -148,7 +157,8 @@ class ResolvedWalk {
     section(kMusclesKeys, {{"E",
                             [&](auto k) {
                               out_.begin_list(k, false);
-                              for (int i = 0; i < 4; ++i) numbers("", m.E[kPitch].row(i));
+                              for (Eigen::Index i = 0; i < m.E[kPitch].rows(); ++i)
+                                numbers("", m.E[kPitch].row(i));
                               out_.end_list();
                             }},
                            {"gains",
@@ -247,7 +257,7 @@ class YamlText : public detail::ResolvedWriter {
       out_.append(f.indent, ' ');
       if (!f.map) out_ += "- ";
     }
-    if (f.map) out_.append(key).append(": ");
+    if (f.map) out_.append(plain_key(key) ? std::string(key) : double_quoted(key)).append(": ");
     ++f.count;
   }
   void end_entry() {
@@ -279,6 +289,15 @@ class YamlText : public detail::ResolvedWriter {
       out_ += f.map ? '}' : ']';
       end_entry();
     }
+  }
+
+  /// Whether a key reads back as itself unquoted: a letter or _, then letters, digits and _,
+  /// and not a null.
+  static bool plain_key(std::string_view k) {
+    if (k.empty() || k == "null" || k == "Null" || k == "NULL") return false;
+    auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    return (std::isalpha(static_cast<unsigned char>(k[0])) || k[0] == '_') &&
+           std::all_of(k.begin(), k.end(), word);
   }
 
   /// A YAML double-quoted scalar: quotes, backslashes and control characters escaped.

@@ -3,6 +3,7 @@
 // (scenario_yaml.cpp) and the order and the names the resolved scenario is written with
 // (resolved_scenario.cpp). Not installed.
 
+#include <algorithm>
 #include <span>
 #include <string_view>
 #include <utility>
@@ -17,7 +18,8 @@ using Choices = std::span<const std::pair<std::string_view, E>>;
 inline constexpr std::string_view kTopKeys[] = {"name",     "model", "bodies",   "scale",
                                                 "gravity",  "squat", "energise", "control",
                                                 "friction", "fall",  "stop",     "integrator"};
-inline constexpr std::string_view kBodyKeys[] = {"name", "mass", "inertia", "r", "s"};
+inline constexpr std::string_view kBodyKeys[] = {"name",    "parent", "at", "joint", "mass",
+                                                 "inertia", "r",      "s",  "points"};
 inline constexpr std::string_view kScaleKeys[] = {"mass", "height"};
 inline constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
 inline constexpr std::string_view kEnergiseKeys[] = {"type", "pitch_rates", "torques",
@@ -38,9 +40,13 @@ inline constexpr std::string_view kStopKeys[] = {"at", "time"};
 inline constexpr std::string_view kIntegratorKeys[] = {
     "method", "jacobian", "rtol", "atol", "output_step", "max_steps", "max_step"};
 
-enum class ModelBase { paper, physical };
+/// `model`: a preset, whose bodies `bodies` overrides, or custom, where `bodies` is the model.
+enum class ModelBase { paper, physical, arms, custom };
 inline constexpr std::pair<std::string_view, ModelBase> kModelBases[] = {
-    {"hemami_wyman_2012", ModelBase::paper}, {"hemami_wyman_2012_physical", ModelBase::physical}};
+    {"hemami_wyman_2012", ModelBase::paper},
+    {"hemami_wyman_2012_physical", ModelBase::physical},
+    {"hemami_wyman_2012_arms", ModelBase::arms},
+    {"custom", ModelBase::custom}};
 inline constexpr std::pair<std::string_view, GravityCompensation> kGravityCompensations[] = {
     {"pinned", GravityCompensation::pinned},
     {"literal", GravityCompensation::literal},
@@ -56,7 +62,7 @@ inline constexpr std::pair<std::string_view, IntegratorMethod> kIntegratorMethod
 inline constexpr std::pair<std::string_view, JacobianKind> kJacobianKinds[] = {
     {"exact", JacobianKind::exact}, {"difference", JacobianKind::difference}};
 
-/// The energising forms: each EnergiseType as `type` and the key of its four values.
+/// The energising forms: each EnergiseType as `type` and the key of its values (one per body).
 struct EnergiseForm {
   EnergiseType type;
   std::string_view type_name;   ///< energise.type
@@ -69,8 +75,54 @@ inline constexpr EnergiseForm kEnergiseForms[] = {
     {EnergiseType::pulse_joint, "pulse", "joint_torques"},
     {EnergiseType::none, "none", ""}};
 
+/// The preset's model; no bodies for custom.
 inline Model base_model(ModelBase b) {
-  return b == ModelBase::paper ? hemami_wyman_2012() : hemami_wyman_2012_physical();
+  switch (b) {
+    case ModelBase::paper:
+      return hemami_wyman_2012();
+    case ModelBase::physical:
+      return hemami_wyman_2012_physical();
+    case ModelBase::arms:
+      return hemami_wyman_2012_arms();
+    case ModelBase::custom:
+      break;
+  }
+  return Model{};
+}
+
+/// The scenario defaults of a model read with base `b`: Scenario{}'s for the four-body presets,
+/// paper_arms_scenario()'s for the arms preset, default_scenario(model)'s for custom. `model`
+/// must pass validate(Model).
+inline Scenario base_scenario(ModelBase b, const Model& model) {
+  Scenario s = b == ModelBase::arms     ? paper_arms_scenario()
+               : b == ModelBase::custom ? default_scenario(model)
+                                        : Scenario{};
+  s.name.clear();
+  s.model = model;
+  return s;
+}
+
+/// Whether two models have the same bodies, every field (gravity aside).
+inline bool same_bodies(const Model& a, const Model& b) {
+  auto same_points = [](const BodyTpl<double>& x, const BodyTpl<double>& y) {
+    return std::equal(
+        x.points.begin(), x.points.end(), y.points.begin(), y.points.end(),
+        [](const auto& p, const auto& q) { return p.name == q.name && p.position == q.position; });
+  };
+  return a.stature == b.stature &&
+         std::equal(a.bodies.begin(), a.bodies.end(), b.bodies.begin(), b.bodies.end(),
+                    [&](const BodyTpl<double>& x, const BodyTpl<double>& y) {
+                      return x.name == y.name && x.parent == y.parent && x.at == y.at &&
+                             x.joint == y.joint && x.mass == y.mass && x.inertia == y.inertia &&
+                             x.r == y.r && x.s == y.s && same_points(x, y);
+                    });
+}
+
+/// The four-body preset `model` is, unchanged; custom for any other model.
+inline ModelBase preset_of(const Model& model) {
+  for (const ModelBase b : {ModelBase::paper, ModelBase::physical})
+    if (same_bodies(model, base_model(b))) return b;
+  return ModelBase::custom;
 }
 
 }  // namespace saltus::detail::keys

@@ -23,6 +23,7 @@
 
 #include "../jump/scenario_rules.hpp"
 #include "saltus/core/anthropometry.hpp"
+#include "saltus/core/body_count.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "scenario_keys.hpp"
@@ -584,17 +585,34 @@ class Reader {
     return true;
   }
 
-  /// Four angles in rad, foot..trunk (angle()).
-  bool angles4(const Field& f, const Range& r, BodyValues& out) {
-    const std::string rule = "must be a list of 4 numbers in rad, foot..trunk";
-    if (!f.node.IsSequence() || f.node.size() != 4) {
-      shape_err(f, rule + " (got " + describe(f.node) + ")");
+  /// A per-body list by its scenario rule: N entries in body order, each a number (an angle
+  /// expression with rule.angles) or with rule.triples a [roll, pitch, yaw]. Not read while the
+  /// body count is unknown (the model has errors that leave it so); out keeps its value unless
+  /// the whole list is good.
+  template <typename Out>
+  bool body_list(const Field& f, const detail::BodyListRule& rule, Out& out) {
+    if (n_ == 0) return false;
+    if (!f.node.IsSequence() || f.node.size() != static_cast<std::size_t>(n_)) {
+      shape_err(f, "must be " + rule.text(n_) + " (got " + describe(f.node) + ")");
       return false;
     }
+    const std::string unit(rule.unit);
     bool ok = true;
-    Eigen::Vector4d v;
-    for (std::size_t i = 0; i < 4; ++i)
-      ok = angle(element(f, f.node[i], i), r, v(static_cast<Eigen::Index>(i))) && ok;
+    constexpr bool triples = Out::ColsAtCompileTime != 1;
+    Out v = Out::Zero(triples ? 3 : n_, triples ? n_ : 1);
+    for (int i = 0; i < n_; ++i) {
+      const Field el = element(f, f.node[static_cast<std::size_t>(i)], static_cast<std::size_t>(i));
+      if constexpr (triples) {
+        Vector3<double> w;
+        const bool good = vec3(el, rule.range, unit, w, " [roll, pitch, yaw]");
+        if (good) v.col(i) = w;
+        ok = good && ok;
+      } else if (rule.angles) {
+        ok = angle(el, rule.range, v(i)) && ok;
+      } else {
+        ok = number(el, rule.range, unit, v(i)) && ok;
+      }
+    }
     if (ok) out = v;
     return ok;
   }
@@ -635,15 +653,6 @@ class Reader {
     return out;
   }
 
-  bool vec4(const Field& f, const Range& r, const std::string& unit, BodyValues& out,
-            const std::string& what = ", foot..trunk") {
-    auto v = numbers(f, 4, r, unit, what);
-    if (!v) return false;
-    out.resize(4);
-    for (int i = 0; i < 4; ++i) out(i) = (*v)[static_cast<std::size_t>(i)];
-    return true;
-  }
-
   bool vec3(const Field& f, const Range& r, const std::string& unit, Vector3<double>& out,
             const std::string& what = "") {
     auto v = numbers(f, 3, r, unit, what);
@@ -678,8 +687,13 @@ class Reader {
   }
 
   // -- sections --------------------------------------------------------------------------------
-  void read_bodies(const Field& f, Model& model);
-  void read_scale(const Field& f, Model& model);
+  ModelBase read_model(const Fields& fs, Scenario& s);
+  void read_custom_bodies(const Field& f, Model& model);
+  void read_body_overrides(const Field& f, Model& model);
+  bool read_body(const Fields& fs, int index, Model& model, std::vector<const Field*>& parents);
+  void read_parents(const std::vector<const Field*>& parents, Model& model);
+  void check_unique_names(const std::vector<const Field*>& names, const Model& model);
+  void read_scale(const Field& f, Model& model, bool apply);
   void read_squat(const Field& f, SquatSpec& squat);
   void read_energise(const Field& f, EnergiseSpec& e);
   void read_control(const Field& f, ControlSpec& c);
@@ -688,61 +702,223 @@ class Reader {
   void plausible_impulse(const Scenario& s, const Field* energise);
 
   Sink& sink_;
+  int n_ = 0;                         // the model's body count; 0 while unknown
   const Field* muscles_E_ = nullptr;  // where E was given (for cross checks)
   Field muscles_E_store_;
 };
 
-void Reader::read_bodies(const Field& f, Model& model) {
-  const std::string rule = "must be a list of exactly 4 mappings (foot, leg, thigh, trunk)";
-  if (!f.node.IsSequence() || f.node.size() != 4) {
-    shape_err(f, rule + " (got " + describe(f.node) + ")");
-    return;
-  }
-  for (std::size_t i = 0; i < 4; ++i) {
-    const Field el = element(f, f.node[i], i);
-    auto& b = model.bodies[i];
-    const Fields fs = fields(el, kBodyKeys);
-    if (auto* x = get(fs, "name")) string(*x, b.name);
-    if (auto* x = get(fs, "mass")) number(*x, open_closed(0, 1e3), "kg", b.mass);
-    if (auto* x = get(fs, "inertia"))
-      vec3(*x, open_closed(0, 1e3), "kg m^2", b.inertia, " (principal moments I_xx, I_yy, I_zz)");
-    if (auto* x = get(fs, "r")) vec3(*x, abs_le(10), "m", b.r, " (lower connection point)");
-    if (auto* x = get(fs, "s")) vec3(*x, abs_le(10), "m", b.s, " (upper connection point)");
-  }
+/// The body names of a model, for messages: "foot, leg, thigh, trunk".
+std::string body_names(const Model& model) {
+  std::string s;
+  for (const auto& b : model.bodies) s += (s.empty() ? "" : ", ") + b.name;
+  return s;
 }
 
-// The model (the preset with the bodies' overrides) scaled to a body mass and stature; an absent
-// key keeps the model's.
-void Reader::read_scale(const Field& f, Model& model) {
-  const Fields fs = fields(f, kScaleKeys);
-  double mass = model.total_mass(), height = stature<4>(model);
-  bool ok = true;
-  if (auto* x = get(fs, "mass")) ok = number(*x, open_closed(0, 1e4), "kg", mass) && ok;
-  if (auto* x = get(fs, "height")) ok = number(*x, open_closed(0, 10), "m", height) && ok;
-  if (ok) model = scaled<4>(model, mass, height);
-}
-
-void Reader::read_squat(const Field& f, SquatSpec& squat) {
-  const Fields fs = fields(f, kSquatKeys);
-  if (auto* x = get(fs, "pitch")) angles4(*x, abs_le(10), squat.pitch);
-  if (auto* x = get(fs, "roll")) angles4(*x, abs_lt(1.5), squat.roll);
-  if (auto* x = get(fs, "yaw")) angles4(*x, abs_le(10), squat.yaw);
-  if (auto* x = get(fs, "omega")) {
-    const std::string rule =
-        "must be a list of 4 lists [roll, pitch, yaw] in rad/s (body frames), one per body";
-    if (!x->node.IsSequence() || x->node.size() != 4) {
-      shape_err(*x, rule + " (got " + describe(x->node) + ")");
+// One body's keys into model.bodies[index]; `parent` is resolved later by name (parents[index]).
+// Returns false on an error in a key.
+bool Reader::read_body(const Fields& fs, int index, Model& model,
+                       std::vector<const Field*>& parents) {
+  auto& b = model.bodies[static_cast<std::size_t>(index)];
+  const int errors = sink_.errors();
+  const bool root = index == 0;
+  if (auto* x = get(fs, "name")) {
+    if (string(*x, b.name) && b.name.empty()) err(*x, "must be a non-empty string");
+  }
+  for (const char* key : {"parent", "at"})
+    if (auto* x = get(fs, key); x && root)
+      shape_err(*x, "not allowed on the root (the first body, on the ground): it has no parent");
+  if (auto* x = get(fs, "parent"); x && !root) {
+    std::string name;
+    if (string(*x, name)) parents[static_cast<std::size_t>(index)] = x;
+  }
+  if (auto* x = get(fs, "at"); x && !root) {
+    Vector3<double> at;
+    if (vec3(*x, abs_le(10), "m", at, " (the joint point on the parent, in the parent's frame)"))
+      b.at = at;
+  }
+  if (auto* x = get(fs, "joint")) string(*x, b.joint);
+  if (auto* x = get(fs, "mass")) number(*x, open_closed(0, 1e3), "kg", b.mass);
+  if (auto* x = get(fs, "inertia"))
+    vec3(*x, open_closed(0, 1e3), "kg m^2", b.inertia, " (principal moments I_xx, I_yy, I_zz)");
+  if (auto* x = get(fs, "r"))
+    vec3(*x, abs_le(10), "m", b.r,
+         root ? " (the contact point)" : " (the joint point on this body)");
+  if (auto* x = get(fs, "s")) vec3(*x, abs_le(10), "m", b.s, " (the upper point)");
+  if (auto* x = get(fs, "points")) {
+    // name: [x, y, z]; a point of the same name is moved, a new one added
+    if (!x->node.IsMap()) {
+      shape_err(
+          *x, "must be a mapping of point names to [x, y, z] in m (got " + describe(x->node) + ")");
     } else {
-      for (std::size_t i = 0; i < 4; ++i) {
-        Vector3<double> w;
-        const Field body = element(*x, x->node[i], i);
-        if (vec3(body, abs_le(1e3), "rad/s", w, " [roll, pitch, yaw]")) {
-          squat.omega.col(static_cast<Eigen::Index>(i)) = w;
-          plausible_pitch_rates(body, {0.0, w(kPitch)}, kPitch);
+      std::map<std::string, int> first_line;
+      for (auto it = x->node.begin(); it != x->node.end(); ++it) {
+        const Pos kp = pos_of(it->first.Mark()).valid() ? pos_of(it->first.Mark()) : x->at;
+        if (!it->first.IsScalar() || it->first.Scalar().empty()) {
+          sink_.structural_error(
+              kp, x->path,
+              "point names must be non-empty strings (got " + describe(it->first) + ")");
+          continue;
         }
+        const std::string name = it->first.Scalar();
+        Field p;
+        p.node = it->second;
+        p.path = join_path(x->path, name);
+        p.key_at = kp;
+        const Pos vp = pos_of(it->second.Mark());
+        p.at = vp.valid() && !it->second.IsNull() ? vp : kp;
+        if (auto seen = first_line.find(name); seen != first_line.end()) {
+          sink_.structural_error(
+              kp, p.path,
+              "duplicate point (first given at line " + std::to_string(seen->second) + ")");
+          continue;
+        }
+        first_line[name] = kp.line;
+        Vector3<double> at;
+        if (!vec3(p, abs_le(10), "m", at, " (body frame, from the CoG)")) continue;
+        auto same = std::find_if(b.points.begin(), b.points.end(),
+                                 [&](const auto& q) { return q.name == name; });
+        if (same != b.points.end())
+          same->position = at;
+        else
+          b.points.push_back({name, at});
       }
     }
   }
+  return sink_.errors() == errors;
+}
+
+// Each given `parent` (parents[i] for body i) by name: a body listed before the child.
+void Reader::read_parents(const std::vector<const Field*>& parents, Model& model) {
+  for (int child = 0; child < model.size(); ++child) {
+    const Field* x = parents[static_cast<std::size_t>(child)];
+    if (!x) continue;
+    const std::string& name = x->node.Scalar();
+    const int p = model.find(name);
+    const std::string rule = "must name a body listed before this one (got " + clip(name);
+    if (p < 0)
+      err(*x, rule + ", which names no body; the bodies are " + body_names(model) + ")");
+    else if (p == child)
+      err(*x, rule + ", the body itself)");
+    else if (p > child)
+      err(*x, rule + ", body " + std::to_string(p + 1) + ", listed after it)");
+    else
+      model.bodies[static_cast<std::size_t>(child)].parent = p;
+  }
+}
+
+// Body names given twice (names[i]: where body i's name was given, if it was): an error on the
+// later body's name, or on the given one when the other is the preset's.
+void Reader::check_unique_names(const std::vector<const Field*>& names, const Model& model) {
+  for (int i = 0; i < model.size(); ++i) {
+    const Field* x = names[static_cast<std::size_t>(i)];
+    if (!x) continue;
+    const std::string& name = model.bodies[static_cast<std::size_t>(i)].name;
+    for (int j = 0; j < model.size(); ++j) {
+      if (j == i || model.bodies[static_cast<std::size_t>(j)].name != name) continue;
+      if (j > i && names[static_cast<std::size_t>(j)]) continue;  // reported on body j
+      err(*x, "must be unique: body " + std::to_string(j + 1) + " is also called " + clip(name));
+      break;
+    }
+  }
+}
+
+// model: custom. The bodies are the model, root first: every entry gives name, mass, inertia,
+// r and s; parent defaults to the body before and at to the parent's s.
+void Reader::read_custom_bodies(const Field& f, Model& model) {
+  if (!f.node.IsSequence() || f.node.size() < 2 ||
+      f.node.size() > static_cast<std::size_t>(kMaxBodies)) {
+    shape_err(f, "must be a list of 2 to " + std::to_string(kMaxBodies) +
+                     " mappings, the bodies root first (model: custom) (got " + describe(f.node) +
+                     ")");
+    return;
+  }
+  const int n = static_cast<int>(f.node.size());
+  model = make_chain_model(n);
+  std::vector<const Field*> parents(static_cast<std::size_t>(n), nullptr);
+  std::vector<const Field*> names(static_cast<std::size_t>(n), nullptr);
+  std::vector<Fields> entries(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Field el = element(f, f.node[i], i);
+    entries[i] = fields(el, kBodyKeys);
+    if (!el.node.IsMap()) continue;
+    for (const char* key : {"name", "mass", "inertia", "r", "s"})
+      if (!get(entries[i], key))
+        sink_.structural_error(el.at, join_path(el.path, key),
+                               "missing required key (with model: custom every body gives name, "
+                               "mass, inertia, r and s)");
+    read_body(entries[i], static_cast<int>(i), model, parents);
+    names[i] = get(entries[i], "name");
+  }
+  check_unique_names(names, model);
+  read_parents(parents, model);
+}
+
+// A preset's bodies overridden: an entry whose name is a preset body's overrides that body,
+// any other entry the body at its index (and its name renames that body).
+void Reader::read_body_overrides(const Field& f, Model& model) {
+  const int n = model.size();
+  if (!f.node.IsSequence() || f.node.size() > static_cast<std::size_t>(n)) {
+    shape_err(f, "must be a list of at most " + std::to_string(n) +
+                     " mappings, each overriding the preset's body of its name, or else of its "
+                     "index (" +
+                     body_names(model) + "; model: custom for other bodies) (got " +
+                     describe(f.node) + ")");
+    return;
+  }
+  const Model preset = model;
+  std::vector<const Field*> parents(static_cast<std::size_t>(n), nullptr);
+  std::vector<const Field*> names(static_cast<std::size_t>(n), nullptr);
+  std::vector<int> given_by(static_cast<std::size_t>(n), -1);  // the entry of each body
+  std::vector<Fields> entries(f.node.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Field el = element(f, f.node[i], i);
+    entries[i] = fields(el, kBodyKeys);
+    if (!el.node.IsMap()) continue;
+    // the body it overrides: by name, else by index
+    int target = static_cast<int>(i);
+    if (const Field* x = get(entries[i], "name"); x && x->node.IsScalar())
+      if (const int named = preset.find(x->node.Scalar()); named >= 0) target = named;
+    const auto t = static_cast<std::size_t>(target);
+    if (given_by[t] >= 0) {
+      shape_err(el, "overrides body " + std::to_string(target + 1) + " (" + preset.bodies[t].name +
+                        "), already overridden by bodies." + std::to_string(given_by[t]));
+      continue;
+    }
+    given_by[t] = static_cast<int>(i);
+    read_body(entries[i], target, model, parents);
+    names[t] = get(entries[i], "name");
+  }
+  check_unique_names(names, model);
+  read_parents(parents, model);
+}
+
+// The model (the preset with the bodies' overrides) scaled to a body mass and stature; an absent
+// key keeps the model's. With `apply` false (a model with errors) only the values are checked.
+void Reader::read_scale(const Field& f, Model& model, bool apply) {
+  const Fields fs = fields(f, kScaleKeys);
+  double mass = 1, height = 1;
+  if (apply) {
+    mass = model.total_mass();
+    height = with_body_count(model.size(), [&]<int N>() { return stature<N>(model); });
+  }
+  bool ok = true;
+  if (auto* x = get(fs, "mass")) ok = number(*x, open_closed(0, 1e4), "kg", mass) && ok;
+  if (auto* x = get(fs, "height")) ok = number(*x, open_closed(0, 10), "m", height) && ok;
+  if (ok && apply)
+    model = with_body_count(model.size(), [&]<int N>() { return scaled<N>(model, mass, height); });
+}
+
+void Reader::read_squat(const Field& f, SquatSpec& squat) {
+  using detail::body_list_rule;
+  const Fields fs = fields(f, kSquatKeys);
+  if (auto* x = get(fs, "pitch")) body_list(*x, body_list_rule("squat.pitch"), squat.pitch);
+  if (auto* x = get(fs, "roll")) body_list(*x, body_list_rule("squat.roll"), squat.roll);
+  if (auto* x = get(fs, "yaw")) body_list(*x, body_list_rule("squat.yaw"), squat.yaw);
+  if (auto* x = get(fs, "omega"); x && body_list(*x, body_list_rule("squat.omega"), squat.omega))
+    for (int i = 0; i < n_; ++i)
+      plausible_pitch_rates(
+          element(*x, x->node[static_cast<std::size_t>(i)], static_cast<std::size_t>(i)),
+          {0.0, squat.omega(kPitch, i)}, kPitch);
   if (auto* x = get(fs, "duration")) number(*x, "squat.duration", squat.duration);
 }
 
@@ -763,7 +939,6 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
   const Field* torques = get(fs, "torques");
   const Field* joint = get(fs, "joint_torques");
   const Field* width = get(fs, "width");
-  const Range values = abs_le(1e5);
   auto not_for = [&](const Field* x, const std::string& only) {
     if (x)
       shape_err(*x, "only allowed with type " + only + " (type is " + type->node.Scalar() + ")");
@@ -784,11 +959,11 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
             "type impulse needs exactly one of pitch_rates (rad/s) or torques (N m s)");
       } else if (rates) {
         e.type = EnergiseType::impulse_rates;
-        if (vec4(*rates, values, "rad/s", e.values, ", pitch rates after the impulse, foot..trunk"))
-          plausible_pitch_rates(*rates, {e.values.data(), e.values.data() + 4});
+        if (body_list(*rates, detail::energise_rule(e.type), e.values))
+          plausible_pitch_rates(*rates, {e.values.data(), e.values.data() + e.values.size()});
       } else {
         e.type = EnergiseType::impulse_torques;
-        vec4(*torques, values, "N m s", e.values, ", impulsive pitch link torques, foot..trunk");
+        body_list(*torques, detail::energise_rule(e.type), e.values);
       }
       break;
     case Kind::pulse:
@@ -798,10 +973,10 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
                                "type pulse needs exactly one of torques or joint_torques (N m)");
       } else if (torques) {
         e.type = EnergiseType::pulse_link;
-        vec4(*torques, values, "N m", e.values, ", pitch link torques, foot..trunk");
+        body_list(*torques, detail::energise_rule(e.type), e.values);
       } else {
         e.type = EnergiseType::pulse_joint;
-        vec4(*joint, values, "N m", e.values, ", pitch joint torques, pairs 1..4");
+        body_list(*joint, detail::energise_rule(e.type), e.values);
       }
       e.width = 0.05;
       if (width) number(*width, "energise.width", e.width);
@@ -812,6 +987,7 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
 void Reader::read_muscles(const Field& f, Muscles& m) {
   const Fields fs = fields(f, kMusclesKeys);
   if (!f.node.IsMap()) return;
+  if (n_ == 0) return;  // the rows of E follow the model's bodies
   Muscles out = m;
   int P = out.pairs();
   bool p_known = true;
@@ -820,15 +996,17 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
   if (E) {
     muscles_E_store_ = *E;
     muscles_E_ = &muscles_E_store_;
-    const std::string rule =
-        "must be a list of 4 rows (bodies foot..trunk) of P numbers, one per pair, 4 <= P <= 16";
-    if (!E->node.IsSequence() || E->node.size() != 4) {
-      shape_err(*E, rule + " (got " + describe(E->node) + ")");
+    // N rows (one per body), each of P numbers, N <= P <= 16: the scenario rule of E
+    const detail::MomentArmsRule& arms = detail::kMomentArmsRule;
+    const auto N = static_cast<std::size_t>(n_);
+    const std::string P_range = std::to_string(n_) + " <= P <= " + std::to_string(arms.max_pairs);
+    if (!E->node.IsSequence() || E->node.size() != N) {
+      shape_err(*E, "must be " + arms.text(n_) + " (got " + describe(E->node) + ")");
       p_known = false;
       ok = false;
     } else {
       std::vector<std::vector<double>> rows;
-      for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t i = 0; i < N; ++i) {
         const Field row = element(*E, E->node[i], i);
         if (!row.node.IsSequence()) {
           shape_err(row, "must be a list of P numbers (moment arms, one per pair) (got " +
@@ -839,8 +1017,8 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
         }
         const int cols = static_cast<int>(row.node.size());
         if (i == 0) {
-          if (cols < 4 || cols > kMaxPairs) {
-            shape_err(row, "must have 4 <= P <= 16 columns, one per pair (got " +
+          if (!arms.shape_ok(n_, n_, cols)) {
+            shape_err(row, "must have " + P_range + " columns, one per pair (got " +
                                describe(row.node) + ")");
             ok = false;
             p_known = false;
@@ -853,7 +1031,7 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
           ok = false;
           continue;
         }
-        auto v = numbers(row, cols, abs_le(100), "", " (moment arms)");
+        auto v = numbers(row, cols, arms.range, "", " (moment arms)");
         if (!v) {
           ok = false;
           continue;
@@ -861,8 +1039,8 @@ void Reader::read_muscles(const Field& f, Muscles& m) {
         rows.push_back(*v);
       }
       if (ok) {
-        Muscles::MomentArms M(4, P);
-        for (int i = 0; i < 4; ++i)
+        Muscles::MomentArms M(n_, P);
+        for (int i = 0; i < n_; ++i)
           for (int k = 0; k < P; ++k)
             M(i, k) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
         for (int a = 0; a < 3; ++a) out.E[static_cast<std::size_t>(a)] = M;
@@ -961,8 +1139,9 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
     const Fields ds = fields(*x, kAxisKeys);
     const auto& axes = kAxisKeys;
     for (int a = 0; a < 3; ++a) {
+      const std::string key = "control.desired_after_squat." + std::string(axes[a]);
       BodyValues v;
-      if (auto* d = get(ds, axes[a]); d && angles4(*d, abs_le(10), v))
+      if (auto* d = get(ds, axes[a]); d && body_list(*d, detail::body_list_rule(key), v))
         c.desired_after_squat.row(a) = v.transpose();
     }
   }
@@ -991,17 +1170,32 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
 
   if (auto* x = get(fs, "name")) string(*x, s.name);
 
-  // The model: base model, body overrides, gravity; then saltus::validate.
+  // The model: a preset with the bodies' overrides or the custom bodies, scale and gravity; then
+  // saltus::validate. The per-body lists' defaults follow the model.
   const int errors_before_model = sink_.errors();
   const Field* model = get(fs, "model");
   const Field* bodies = get(fs, "bodies");
   const Field* gravity = get(fs, "gravity");
-  if (model) {
-    ModelBase base = ModelBase::paper;
-    if (choice<ModelBase>(*model, kModelBases, base)) s.model = base_model(base);
-  }
-  if (bodies) read_bodies(*bodies, s.model);
-  if (auto* x = get(fs, "scale")) read_scale(*x, s.model);
+  ModelBase base = ModelBase::paper;
+  if (model && choice<ModelBase>(*model, kModelBases, base)) s.model = base_model(base);
+  if (base == ModelBase::custom && !bodies)
+    sink_.structural_error(model->key_at, "bodies",
+                           "missing required key: model: custom takes its bodies from bodies (2 "
+                           "to " +
+                               std::to_string(kMaxBodies) + " mappings, the root first)");
+  if (base == ModelBase::custom && bodies) read_custom_bodies(*bodies, s.model);
+  if (base != ModelBase::custom && bodies) read_body_overrides(*bodies, s.model);
+  // Whether the model can be computed with (scaled, its default muscles found).
+  const auto usable = [&] {
+    try {
+      validate(s.model);
+      return true;
+    } catch (const ModelError&) {
+      return false;
+    }
+  };
+  if (auto* x = get(fs, "scale"))
+    read_scale(*x, s.model, sink_.errors() == errors_before_model && usable());
   if (gravity) {
     double g = 0;
     if (number(*gravity, open_closed(0, 100), "m/s^2", g))
@@ -1015,6 +1209,17 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     } catch (const ModelError& e) {
       sink_.error(at, key, e.what());
     }
+  }
+  // The defaults of the per-body lists, N entries each. A custom model with errors gets a
+  // chain's; with no body count (2 to 12) the lists are not read.
+  const int n = s.model.size();
+  if (n >= 2 && n <= kMaxBodies) {
+    const bool good = usable();
+    Scenario defaults = base_scenario(base, good ? s.model : make_chain_model(n));
+    defaults.name = s.name;
+    defaults.model = s.model;
+    s = std::move(defaults);
+    n_ = n;
   }
 
   const int errors_before_squat = sink_.errors();
@@ -1060,12 +1265,12 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   // Cross checks.
   if (sink_.errors() == 0) {
     if (s.energise.type == EnergiseType::pulse_joint) {
-      const Eigen::Matrix4d block = s.control.muscles.E[1].leftCols<4>();
+      const Eigen::MatrixXd block = s.control.muscles.single_joint_block(kPitch);
       if (!(std::abs(block.determinant()) > 1e-9)) {
         if (muscles_E_)
-          err(*muscles_E_,
-              "its first 4 columns (the single-joint pairs) must be invertible for energise "
-              "joint_torques");
+          err(*muscles_E_, "its first " + std::to_string(n_) +
+                               " columns (the single-joint pairs) must be invertible for "
+                               "energise joint_torques");
       }
     }
     if (s.stop.time / s.integrator.output_step > 1e6) {
