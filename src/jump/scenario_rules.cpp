@@ -80,11 +80,11 @@ bool satisfies(const NumberRule& rule, double v) {
 }
 
 std::string BodyListRule::text(int n) const {
-  std::string s =
-      "a list of N = " + std::to_string(n) + (triples ? " lists [roll, pitch, yaw]" : " numbers");
+  const std::string N = std::to_string(n);
+  std::string s = "a list of " + N + (triples ? " lists [roll, pitch, yaw]" : " numbers");
   if (!unit.empty()) s.append(" in ").append(unit);
   if (!what.empty()) s.append(" (").append(what).append(")");
-  return s + ", in body order";
+  return s + ", one per body (N = " + N + ") in body order";
 }
 
 const BodyListRule& body_list_rule(std::string_view key) {
@@ -101,8 +101,9 @@ const BodyListRule& energise_rule(EnergiseType type) {
 
 std::string MomentArmsRule::text(int n) const {
   const std::string N = std::to_string(n);
-  return "a list of N = " + N + " rows (one per body, in body order) of P numbers, one per pair, " +
-         N + " <= P <= " + std::to_string(max_pairs);
+  return "a list of " + N + " rows, one per body (N = " + N +
+         ") in body order, of P numbers, one per pair, " + N +
+         " <= P <= " + std::to_string(max_pairs);
 }
 
 }  // namespace saltus::detail
