@@ -555,7 +555,7 @@ TEST(ScenarioYaml, MuscleRules) {
 }
 
 TEST(ScenarioYaml, BodiesAndModelValidation) {
-  expect_single_error("bodies: [{}, {}, {}]\n", "bodies", 1, "exactly 4 mappings");
+  expect_single_error("bodies: [{}, {}, {}, {}, {}]\n", "bodies", 1, "at most 4 mappings");
   expect_single_error("bodies:\n  - {}\n  - {mass: -6}\n  - {}\n  - {}\n", "bodies.1.mass", 3,
                       "> 0 and <= 1000 kg (got -6)");
   expect_single_error("bodies:\n  - {}\n  - {}\n  - {}\n  - {inertia: [1, 0, 1]}\n",
@@ -727,14 +727,23 @@ namespace {
 /// Every field of two scenarios, compared exactly.
 void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.name, b.name);
-  for (std::size_t i = 0; i < 4; ++i) {
+  ASSERT_EQ(a.model.size(), b.model.size());
+  for (std::size_t i = 0; i < a.model.bodies.size(); ++i) {
     SCOPED_TRACE("body " + std::to_string(i));
     const auto &x = a.model.bodies[i], &y = b.model.bodies[i];
     EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.parent, y.parent);
+    EXPECT_EQ(x.at, y.at);
+    EXPECT_EQ(x.joint, y.joint);
     EXPECT_EQ(x.mass, y.mass);
     EXPECT_EQ(x.inertia, y.inertia);
     EXPECT_EQ(x.r, y.r);
     EXPECT_EQ(x.s, y.s);
+    ASSERT_EQ(x.points.size(), y.points.size());
+    for (std::size_t k = 0; k < x.points.size(); ++k) {
+      EXPECT_EQ(x.points[k].name, y.points[k].name);
+      EXPECT_EQ(x.points[k].position, y.points[k].position);
+    }
   }
   EXPECT_EQ(a.model.gravity, b.model.gravity);
   EXPECT_EQ(a.squat.pitch, b.squat.pitch);
@@ -1073,4 +1082,325 @@ TEST(ScenarioYaml, ScaleScalesTheModelToABodyMassAndStature) {
   expect_single_error("scale: {mass: -1}\n", "scale.mass", 1, "> 0");
   expect_single_error("scale: {height: 0}\n", "scale.height", 1, "> 0 and <= 10 m");
   expect_single_error("scale: {weight: 80}\n", "scale.weight", 1, "");
+}
+
+// ----------------------------------------------------------------------------------------------
+// Any tree: model: custom, the arms preset, per-body lists of N
+// ----------------------------------------------------------------------------------------------
+
+namespace {
+
+// The issue's example: a chain with an arm on the trunk, 6 bodies.
+const char* const kChainWithArm = R"(model: custom
+bodies:
+  - {name: foot, mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, -0.15], s: [0, 0, 0.15],
+     points: {heel: [0.03, 0, 0.12]}}
+  - {name: leg, mass: 6, inertia: [0.2411, 0.21, 0.40], r: [0, 0, -0.27], s: [0, 0, 0.24]}
+  - {name: thigh, mass: 16, inertia: [0.2963, 0.18, 0.1735], r: [0, 0, -0.25], s: [0, 0, 0.20]}
+  - {name: trunk, mass: 39, inertia: [1.1, 0.8, 0.4], r: [0, 0, -0.28], s: [0, 0, 0.28]}
+  - {name: upper_arm, parent: trunk, at: [0, 0, 0.20], mass: 3.9, inertia: [0.03, 0.03, 0.005],
+     r: [0, 0, 0.14], s: [0, 0, -0.18]}
+  - {name: forearm, mass: 3.1, inertia: [0.03, 0.03, 0.003], r: [0, 0, 0.16], s: [0, 0, -0.2]}
+)";
+
+// A tree with a branch: two arms on the trunk as bodies of their own, joints named, points.
+const char* const kTwoArms = R"(model: custom
+bodies:
+  - {name: foot, mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, -0.15], s: [0, 0, 0.15],
+     points: {toe: [0, 0, -0.15]}}
+  - {name: leg, joint: ankle, mass: 6, inertia: [0.2411, 0.21, 0.40], r: [0, 0, -0.27],
+     s: [0, 0, 0.24]}
+  - {name: thigh, joint: knee, mass: 16, inertia: [0.2963, 0.18, 0.1735], r: [0, 0, -0.25],
+     s: [0, 0, 0.20]}
+  - {name: trunk, joint: hip, mass: 39, inertia: [1.1, 0.8, 0.4], r: [0, 0, -0.28],
+     s: [0, 0, 0.28], points: {head: [0, 0, 0.28]}}
+  - {name: left_arm, parent: trunk, at: [0, 0.18, 0.2], joint: left_shoulder, mass: 3.5,
+     inertia: [0.1, 0.1, 0.005], r: [0, 0, 0.3], s: [0, 0, -0.35]}
+  - {name: right_arm, parent: trunk, at: [0, -0.18, 0.2], mass: 3.5, inertia: [0.1, 0.1, 0.005],
+     r: [0, 0, 0.3], s: [0, 0, -0.35], points: {"right hand": [0, 0, -0.35]}}
+)";
+
+Scenario read_ok(const std::string& yaml) {
+  Scenario s;
+  const auto d = check(yaml, &s);
+  EXPECT_TRUE(errors_of(d).empty()) << dump(d) << yaml;
+  return s;
+}
+
+}  // namespace
+
+TEST(AnyTree, TheIssuesExampleReadsAndValidates) {
+  const Scenario s = read_ok(kChainWithArm);
+  const saltus::Model& m = s.model;
+  ASSERT_EQ(m.size(), 6);
+  // parent: the body before, unless given; at: the parent's s, unless given.
+  const int parents[] = {-1, 0, 1, 2, 3, 4};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(m.bodies[i].parent, parents[i]) << i;
+  ASSERT_TRUE(m.bodies[4].at.has_value());
+  EXPECT_EQ(*m.bodies[4].at, Eigen::Vector3d(0, 0, 0.2));
+  for (int i : {1, 2, 3, 5}) EXPECT_FALSE(m.bodies[i].at.has_value()) << i;
+  EXPECT_EQ(m.joint_on_parent(5), m.bodies[4].s);
+  EXPECT_EQ(m.joint_name(4), "trunk_upper_arm");
+  ASSERT_EQ(m.bodies[0].points.size(), 1u);
+  EXPECT_EQ(m.bodies[0].points[0].name, "heel");
+  EXPECT_EQ(m.bodies[0].points[0].position, Eigen::Vector3d(0.03, 0, 0.12));
+  EXPECT_EQ(m.stature, 0.0);
+  // The defaults are default_scenario(model)'s: every per-body list of 6.
+  Scenario ref = saltus::default_scenario(m);
+  ref.name.clear();
+  expect_same(s, ref);
+  EXPECT_EQ(s.squat.pitch.size(), 6);
+  EXPECT_EQ(s.control.muscles.E[saltus::kPitch].rows(), 6);
+  EXPECT_NO_THROW(saltus::validate(s));
+}
+
+TEST(AnyTree, ABranchedTreeWithJointsAndPoints) {
+  const Scenario s =
+      read_ok(std::string(kTwoArms) +
+              "squat: {pitch: [-1.1, 0.8, -1, 1, 1, 1]}\n"
+              "energise: {type: impulse, pitch_rates: [2.7, -2.7, 3.6, -2.7, 0, 0]}\n");
+  const saltus::Model& m = s.model;
+  ASSERT_EQ(m.size(), 6);
+  EXPECT_FALSE(m.is_chain());
+  EXPECT_EQ(m.bodies[4].parent, 3);
+  EXPECT_EQ(m.bodies[5].parent, 3);
+  EXPECT_EQ(*m.bodies[5].at, Eigen::Vector3d(0, -0.18, 0.2));
+  EXPECT_EQ(m.joint_name(4), "left_shoulder");
+  EXPECT_EQ(m.joint_name(5), "trunk_right_arm");
+  EXPECT_EQ(m.bodies[5].points[0].name, "right hand");
+  EXPECT_EQ(s.energise.values.size(), 6);
+  EXPECT_NO_THROW(saltus::validate(s));
+}
+
+TEST(AnyTree, TheShippedCustomTreeReadsAndValidates) {
+  std::vector<Diagnostic> warnings;
+  const Scenario s = saltus::load_scenario(kDir / "custom-tree.yaml", &warnings);
+  EXPECT_TRUE(warnings.empty()) << dump(warnings);
+  ASSERT_EQ(s.model.size(), 6);
+  EXPECT_EQ(s.model.bodies[4].name, "head");
+  EXPECT_EQ(s.model.bodies[4].parent, 3);
+  EXPECT_EQ(s.model.bodies[5].parent, 3);
+  EXPECT_EQ(s.energise.type, saltus::EnergiseType::impulse_rates);
+  EXPECT_EQ(s.energise.values.size(), 6);
+  EXPECT_NO_THROW(saltus::validate(s));
+}
+
+TEST(AnyTree, TheArmsPresetDefaultsAreThePaperArmsScenario) {
+  const Scenario s = read_ok("model: hemami_wyman_2012_arms\n");
+  Scenario ref = saltus::paper_arms_scenario();
+  ref.name.clear();
+  expect_same(s, ref);
+  EXPECT_EQ(s.squat.pitch, saltus::BodyValues(saltus::paper_arms_squat_pitch()));
+  EXPECT_EQ(s.control.muscles.pairs(), 8);
+  EXPECT_NO_THROW(saltus::validate(s));
+  // The four-body presets keep Scenario{}'s.
+  Scenario four;
+  four.name.clear();
+  four.model = saltus::hemami_wyman_2012_physical();
+  expect_same(read_ok("model: hemami_wyman_2012_physical\n"), four);
+}
+
+TEST(AnyTree, PresetBodiesAreOverriddenByNameOrIndex) {
+  const saltus::Model arms = saltus::hemami_wyman_2012_arms();
+  // by name: the forearm, wherever the entry is
+  Scenario s = read_ok("model: hemami_wyman_2012_arms\nbodies: [{name: forearm, mass: 3}]\n");
+  EXPECT_EQ(s.model.bodies[5].mass, 3.0);
+  EXPECT_EQ(s.model.bodies[0].mass, arms.bodies[0].mass);
+  // by index, and a name that is no preset body's renames the body at the index
+  s = read_ok("model: hemami_wyman_2012_arms\nbodies: [{name: toes}, {mass: 7}]\n");
+  EXPECT_EQ(s.model.bodies[0].name, "toes");
+  EXPECT_EQ(s.model.bodies[1].mass, 7.0);
+  EXPECT_EQ(s.model.bodies[1].name, "leg");
+  // a point added, one moved, and a joint named
+  s = read_ok(
+      "bodies:\n  - {name: foot, points: {heel: [0.03, 0, 0.12], toe: [0, 0, -0.14]}}\n"
+      "  - {name: trunk, joint: waist}\n");
+  ASSERT_EQ(s.model.bodies[0].points.size(), 2u);
+  EXPECT_EQ(s.model.bodies[0].points[0].position, Eigen::Vector3d(0, 0, -0.14));
+  EXPECT_EQ(s.model.bodies[0].points[1].name, "heel");
+  EXPECT_EQ(s.model.joint_name(3), "waist");
+  // the shoulder moved down the trunk
+  s = read_ok("model: hemami_wyman_2012_arms\nbodies: [{name: upper_arm, at: [0, 0, 0.2]}]\n");
+  EXPECT_EQ(*s.model.bodies[4].at, Eigen::Vector3d(0, 0, 0.2));
+}
+
+TEST(AnyTree, ModelErrors) {
+  const std::string custom = "model: custom\n";
+  const std::string two =
+      "  - {name: a, mass: 1, inertia: [1, 1, 1], r: [0, 0, -0.1], s: [0, 0, 0.1]}\n";
+  expect_single_error(custom, "bodies", 1, "missing required key: model: custom");
+  expect_single_error(custom + "bodies:\n" + two, "bodies", 3, "2 to 12 mappings");
+  expect_single_error(custom + "bodies:\n" + two +
+                          "  - {name: b, inertia: [1, 1, 1], r: [0, 0, 0.1], s: [0, 0, -0.1]}\n",
+                      "bodies.1.mass", 4, "missing required key (with model: custom");
+  expect_single_error(custom + "bodies:\n" + two +
+                          "  - {name: b, parent: c, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], "
+                          "s: [0, 0, -0.1]}\n",
+                      "bodies.1.parent", 4, "which names no body; the bodies are a, b");
+  expect_single_error(
+      custom + "bodies:\n" + two +
+          "  - {name: b, parent: c, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], s: [0, 0, -0.1]}\n"
+          "  - {name: c, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], s: [0, 0, -0.1]}\n",
+      "bodies.1.parent", 4, "c, body 3, listed after it");
+  expect_single_error(custom + "bodies:\n" + two +
+                          "  - {name: b, parent: b, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], "
+                          "s: [0, 0, -0.1]}\n",
+                      "bodies.1.parent", 4, "the body itself");
+  expect_single_error(custom + "bodies:\n" + two + two, "bodies.1.name", 4,
+                      "must be unique: body 1 is also called a");
+  expect_single_error(
+      custom +
+          "bodies:\n  - {name: a, parent: b, mass: 1, inertia: [1, 1, 1], r: [0, 0, -0.1], s: [0, "
+          "0, 0.1]}\n"
+          "  - {name: b, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], s: [0, 0, -0.1]}\n",
+      "bodies.0.parent", 3, "not allowed on the root");
+  // validate(Model) on `bodies`: a zero-length link.
+  expect_single_error(
+      custom + "bodies:\n" + two +
+          "  - {name: b, mass: 1, inertia: [1, 1, 1], r: [0, 0, 0.1], s: [0, 0, 0.1]}\n",
+      "bodies", 2, "body 2 (b): zero-length link");
+  std::string thirteen = custom + "bodies:\n";
+  for (int i = 0; i < 13; ++i)
+    thirteen += "  - {name: b" + std::to_string(i) +
+                ", mass: 1, inertia: [1, 1, 1], r: [0, 0, -0.1], s: [0, 0, 0.1]}\n";
+  expect_single_error(thirteen, "bodies", 3, "2 to 12 mappings");
+  // A preset's bodies: at most its N, each overridden once.
+  expect_single_error("model: hemami_wyman_2012_arms\nbodies: [{}, {}, {}, {}, {}, {}, {}]\n",
+                      "bodies", 2, "at most 6 mappings");
+  expect_single_error("bodies: [{name: leg}, {name: leg, mass: 3}]\n", "bodies.1", 1,
+                      "overrides body 2 (leg), already overridden by bodies.0");
+  expect_single_error("bodies: [{}, {name: foot}]\n", "bodies.1", 1,
+                      "already overridden by bodies.0");
+  expect_single_error("bodies: [{name: toes}, {name: toes}]\n", "bodies.1.name", 1,
+                      "must be unique: body 1 is also called toes");
+  expect_single_error("bodies: [{name: trunk, parent: thigh, points: {toe: 1}}]\n",
+                      "bodies.0.points.toe", 1, "list of 3 numbers in m");
+}
+
+TEST(AnyTree, PerBodyListsHoldNEntriesInBodyOrder) {
+  const std::string arms = "model: hemami_wyman_2012_arms\n";
+  expect_single_error(arms + "squat: {pitch: [0, 0, 0, 0]}\n", "squat.pitch", 2,
+                      "must be a list of 6 numbers in rad, one per body (N = 6) in body order "
+                      "(got a list of 4)");
+  expect_single_error(arms + "squat: {omega: [[0, 0, 0]]}\n", "squat.omega", 2,
+                      "6 lists [roll, pitch, yaw] in rad/s (body frames), one per body (N = 6)");
+  expect_single_error(arms + "energise: {type: impulse, pitch_rates: [1, 2, 3, 4]}\n",
+                      "energise.pitch_rates", 2,
+                      "6 numbers in rad/s (pitch rates after the impulse)");
+  expect_single_error(arms + "energise: {type: pulse, joint_torques: [1, 2, 3, 4, 5, 6, 7]}\n",
+                      "energise.joint_torques", 2, "6 numbers in N m");
+  expect_single_error(arms +
+                          "control: {desired_after_squat: {roll: [0, 0, 0, 0, 0, 0], pitch: [0], "
+                          "yaw: [0, 0, 0, 0, 0, 0]}}\n",
+                      "control.desired_after_squat.pitch", 2, "6 numbers in rad");
+  // E: a row per body, N <= P <= 16 columns.
+  expect_single_error(arms +
+                          "control:\n  muscles:\n    E: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], "
+                          "[0, 0, 0, 1]]\n    gains: [1, 2, 3, 4]\n",
+                      "control.muscles.E", 4,
+                      "a list of 6 rows, one per body (N = 6) in body order");
+  expect_single_error(
+      arms +
+          "control:\n  muscles:\n    E: [[1, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0, 0], "
+          "[0, 0, 0, 1, 0], [0, 0, 0, 0, 1], [0, 0, 0, 0, 0]]\n    gains: [1, 2, 3, 4, 5]\n",
+      "control.muscles.E.0", 4, "6 <= P <= 16");
+  // A good E of 6 rows and 7 pairs, and the lists of 6.
+  const Scenario s = read_ok(arms +
+                             "squat: {pitch: [-1.1, 0.8, -1, 1, 1, 1], yaw: [0, 0, 0, 0, 0, 0.1]}\n"
+                             "control:\n  muscles:\n    E:\n"
+                             "      - [1, -1, 0, 0, 0, 0, 0.5]\n      - [0, 1, -1, 0, 0, 0, 0]\n"
+                             "      - [0, 0, 1, -1, 0, 0, 0]\n      - [0, 0, 0, 1, -1, 0, 0]\n"
+                             "      - [0, 0, 0, 0, 1, -1, 0]\n      - [0, 0, 0, 0, 0, 1, 0]\n"
+                             "    gains: [50, 250, 150, 150, 20, 10, 40]\n");
+  EXPECT_EQ(s.control.muscles.pairs(), 7);
+  EXPECT_EQ(s.control.muscles.names[6], "pair7");
+  EXPECT_EQ(s.squat.yaw(5), 0.1);
+  EXPECT_NO_THROW(saltus::validate(s));
+}
+
+// The same rule, and message, from a file and from validate() of a scenario built in code.
+TEST(AnyTree, TheReaderAndValidateSayTheSameOfAShortList) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+    void (*edit)(Scenario&);
+  };
+  const Case cases[] = {
+      {"squat: {pitch: [0, 0, 0, 0]}\n", "squat.pitch",
+       [](Scenario& s) { s.squat.pitch = saltus::BodyValues::Zero(4); }},
+      {"squat: {omega: [[0, 0, 0], [0, 0, 0]]}\n", "squat.omega",
+       [](Scenario& s) { s.squat.omega = saltus::BodyColumns::Zero(3, 2); }},
+      {"energise: {type: impulse, torques: [1, 2, 3, 4]}\n", "energise.torques",
+       [](Scenario& s) {
+         s.energise.type = saltus::EnergiseType::impulse_torques;
+         s.energise.values = Eigen::Vector4d(1, 2, 3, 4);
+       }},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    const auto d = check(std::string("model: hemami_wyman_2012_arms\n") + c.yaml);
+    const auto e = errors_of(d);
+    ASSERT_EQ(e.size(), 1u) << dump(d);
+    EXPECT_EQ(e[0].key, c.key);
+    Scenario sc = saltus::paper_arms_scenario();
+    c.edit(sc);
+    std::string thrown;
+    try {
+      saltus::validate(sc);
+    } catch (const saltus::ScenarioValueError& x) {
+      thrown = x.what();
+    }
+    EXPECT_EQ(thrown, std::string(c.key) + ": " + e[0].message);
+  }
+}
+
+TEST(AnyTree, ResolvedScenariosOfTreesRoundTrip) {
+  // The arms preset: written as custom, every body in full.
+  const Scenario arms = saltus::paper_arms_scenario();
+  const std::string yaml = saltus::resolved_scenario_yaml(arms);
+  EXPECT_TRUE(contains(yaml, "model: custom\n")) << yaml;
+  EXPECT_TRUE(contains(yaml, "parent: \"trunk\", joint: \"shoulder\"")) << yaml;
+  EXPECT_TRUE(contains(yaml, "points: {hand: [")) << yaml;
+  Scenario back = round_trip(arms);
+  expect_same(back, arms);
+  // A custom tree with a branch, and values that are not short decimals.
+  Scenario tree = read_ok(kTwoArms);
+  tree.name = "two arms";
+  tree.model.bodies[4].mass = 3.5 + 1.0 / 3.0;
+  tree.squat.pitch << -1.2, 0.8, -1.0 / 3.0, 1.1, 0.7, 1.3;
+  tree.squat.omega(1, 5) = 0.1 + 0.2;
+  tree.energise.values << 2.7, -2.7, 3.6, -2.7, 1.0 / 7.0, -2.7;
+  tree.control.desired_after_squat(1, 4) = 0.25;
+  back = round_trip(tree);
+  expect_same(back, tree);
+  const std::string tree_yaml = saltus::resolved_scenario_yaml(tree);
+  EXPECT_TRUE(contains(tree_yaml, "at: [0, -0.18, 0.2]")) << tree_yaml;
+  EXPECT_TRUE(contains(tree_yaml, "points: {\"right hand\": [0, 0, -0.35]}")) << tree_yaml;
+  // A four-body preset changed is written in full too, and reads back the same.
+  Scenario changed;
+  changed.model.bodies[2].mass = 17;
+  EXPECT_TRUE(contains(saltus::resolved_scenario_yaml(changed), "model: custom\n"));
+  expect_same(round_trip(changed), changed);
+}
+
+TEST(AnyTree, ScaleOnTheArmsPreset) {
+  const Scenario s = read_ok("model: hemami_wyman_2012_arms\nscale: {mass: 82, height: 1.86}\n");
+  const saltus::Model ref = saltus::scaled<6>(saltus::hemami_wyman_2012_arms(), 82, 1.86);
+  ASSERT_EQ(s.model.size(), 6);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(s.model.bodies[i].mass, ref.bodies[i].mass) << i;
+    EXPECT_EQ(s.model.bodies[i].inertia, ref.bodies[i].inertia) << i;
+    EXPECT_EQ(s.model.bodies[i].r, ref.bodies[i].r) << i;
+    EXPECT_EQ(s.model.bodies[i].s, ref.bodies[i].s) << i;
+  }
+  EXPECT_EQ(s.model.bodies[5].points[0].position, ref.bodies[5].points[0].position);
+  EXPECT_NEAR(s.model.total_mass(), 82.0, 1e-12);
+  EXPECT_EQ(s.model.stature, 1.86);
+  EXPECT_NO_THROW(saltus::validate(s));
+  // A custom model scales from the height of its highest point standing.
+  const Scenario c = read_ok(std::string(kChainWithArm) + "scale: {height: 2}\n");
+  EXPECT_EQ(c.model.stature, 2.0);
+  const saltus::Model unscaled = read_ok(kChainWithArm).model;
+  const saltus::Model c_ref = saltus::scaled<6>(unscaled, unscaled.total_mass(), 2.0);
+  EXPECT_EQ(c.model.bodies[3].s, c_ref.bodies[3].s);
 }
