@@ -87,7 +87,8 @@ struct BodyListRule {
   /// The energising the list holds the values of (energise.values); unset for the others.
   std::optional<EnergiseType> energise = std::nullopt;
 
-  /// "a list of N = 6 numbers in rad/s (pitch rates after the impulse), in body order".
+  /// "a list of 6 numbers in rad/s (pitch rates after the impulse), one per body (N = 6) in
+  /// body order".
   std::string text(int n) const;
 };
 
@@ -128,7 +129,7 @@ struct MomentArmsRule {
   bool shape_ok(int n, int rows, int cols) const {
     return rows == n && cols >= n && cols <= max_pairs;
   }
-  /// "a list of N = 6 rows (one per body, in body order) of P numbers, one per pair,
+  /// "a list of 6 rows, one per body (N = 6) in body order, of P numbers, one per pair,
   /// 6 <= P <= 16".
   std::string text(int n) const;
 };

@@ -6,31 +6,45 @@
 /// keys are errors, and all problems in a file are reported at once as Diagnostics. The keys:
 ///
 ///   name: paper-impulse                # string
-///   model: hemami_wyman_2012           # or hemami_wyman_2012_physical
-///   bodies:                            # exactly 4 maps (foot, leg, thigh, trunk); each key
+///   model: hemami_wyman_2012           # or hemami_wyman_2012_physical, hemami_wyman_2012_arms
+///                                      # (6 bodies), custom (the bodies below are the model)
+///   bodies:                            # with a preset: at most N maps, each overriding the
 ///     - {name: foot, mass: 2, inertia: [0.0193, 0.0154, 0.0047], r: [0, 0, -0.15],
-///        s: [0, 0, 0.15]}              # optional: kg (0, 1e3], kg m^2 (0, 1e3], m |x| <= 10
+///        s: [0, 0, 0.15]}              # preset body of its name, else the one at its index
+///     - {name: arm, parent: trunk, at: [0, 0, 0.2], joint: shoulder, mass: 7,
+///        inertia: [0.2, 0.2, 0.01], r: [0, 0, 0.3], s: [0, 0, -0.3],
+///        points: {hand: [0, 0, -0.3]}}
+///     # kg (0, 1e3], kg m^2 (0, 1e3], m |x| <= 10. With custom: 2 to 12 maps, root first, each
+///     # with name, mass, inertia, r and s; `parent` (a body listed before, by name) defaults to
+///     # the body before, `at` (the joint point on the parent, parent's frame) to the parent's
+///     # s, `joint` to "<parent>_<name>". For the root r is the contact point; for any other
+///     # body its joint point. Names are unique. `points` adds named points (or moves a preset's).
+///   scale: {mass: 82, height: 1.86}    # kg, m: the model scaled to this body mass and stature
 ///   gravity: 9.81                      # m/s^2, (0, 100], acts along -z
-///   squat: {pitch: [4], roll: [4], yaw: [4],   # rad, finite; |roll| < 1.5
-///           omega: [[3], [3], [3], [3]],       # rad/s, body frames, one [roll, pitch, yaw] per
-///           body duration: 0.14}                    # s, [0, 100]
-///   energise: {type: impulse, pitch_rates: [4]}        # rad/s  -> EnergiseType::impulse_rates
-///           | {type: impulse, torques: [4]}            # N m s  -> impulse_torques
-///           | {type: pulse, torques: [4], width: 0.05} # N m    -> pulse_link
-///           | {type: pulse, joint_torques: [4], width} # N m    -> pulse_joint
+///   # Every per-body list holds N entries in body order (N the model's body count): [N].
+///   # Their defaults: Scenario{}'s with a four-body preset, paper_arms_scenario()'s with
+///   # hemami_wyman_2012_arms, default_scenario(model)'s with custom.
+///   squat: {pitch: [N], roll: [N], yaw: [N],   # rad, finite; |roll| < 1.5
+///           omega: [[3] x N],                  # rad/s, body frames, one [roll, pitch, yaw]
+///           duration: 0.14}                    # s, [0, 100]
+///   energise: {type: impulse, pitch_rates: [N]}        # rad/s  -> EnergiseType::impulse_rates
+///           | {type: impulse, torques: [N]}            # N m s  -> impulse_torques
+///           | {type: pulse, torques: [N], width: 0.05} # N m    -> pulse_link
+///           | {type: pulse, joint_torques: [N], width} # N m    -> pulse_joint
 ///           | {type: none}
 ///     # `type` is required when `energise` is given; values finite, |value| <= 1e5; width s,
 ///     # (0, 10], pulse only, default 0.05.
 ///   control: {gravity_compensation: pinned|literal|none, flight: paper|internal,
 ///             gain_scale_squat: 1.0, gain_scale_after_squat: 0.5, velocity_gain_ratio: 0.25,
-///             desired_after_squat: {pitch: [4], roll: [4], yaw: [4]},   # rad, finite
-///             muscles: {E: [[P], [P], [P], [P]],  # 4 rows, 4 <= P <= 16, |value| <= 100,
+///             desired_after_squat: {pitch: [N], roll: [N], yaw: [N]},   # rad, finite
+///             muscles: {E: [[P] x N],             # N rows, N <= P <= 16, |value| <= 100,
 ///                                                 # the same E on every axis
 ///                       gains: [P] | {roll: [P], pitch: [P], yaw: [P]},  # N m/rad, [0, 1e6]
 ///                       names: [P strings]}}
-///     # scales and ratio in [0, 100]. Without E the paper's six pairs are kept (P = 6). With E,
-///     # gains are required; names default to pair1..pairP. With energise pulse joint_torques the
-///     # first 4 columns of E (the single-joint pairs) must be invertible.
+///     # scales and ratio in [0, 100]. Without E the default muscles are kept (the paper's six
+///     # pairs on the four-body presets). With E, gains are required; names default to
+///     # pair1..pairP. With energise pulse joint_torques the first N columns of E (the
+///     # single-joint pairs) must be invertible.
 ///   friction: {mu: 0.8}                # (0, 100]; absent = unbounded friction
 ///   fall: {com_below: 0.35, trunk_below: 0.25}   # m, finite
 ///   stop: {at: end|apex, time: 0.75}   # s, (0, 1000]
@@ -39,8 +53,8 @@
 ///     # rtol [1e-14, 1e-2], atol [1e-16, 1], output_step s (0, 1], max_steps an integer in
 ///     # [1, 1e8], max_step s >= 0 (0 = no limit)
 ///   # The bounds of the single numbers (squat.duration, energise.width, the control's scales and
-///   # ratio, friction.mu, stop.time, the integrator's) are saltus::validate()'s too: one rule
-///   # each, for a file and for a scenario built in code.
+///   # ratio, friction.mu, stop.time, the integrator's) and the lengths of the per-body lists and
+///   # E are saltus::validate()'s too: one rule each, for a file and a scenario built in code.
 ///
 /// Numbers must be plain YAML scalars: quoted numbers ("1.5") are strings and a type error;
 /// .nan / .inf are errors ("must be finite"). Angles in rad (squat pitch, roll, yaw and
@@ -50,8 +64,9 @@
 /// an impulse adding more than 5 kJ or sending the CoG ballistically above 5 m. After the Scenario
 /// is built, saltus::validate() checks the model: a ModelError becomes an error and its warnings
 /// become warnings, on key `bodies` (or `model` when no bodies are given; the paper's own model has
-/// two warnings). Also warned: output_step > stop.time / 10, squat.duration >= stop.time. Warnings
-/// are given whatever the errors in other keys.
+/// two warnings). While the bodies have errors that leave the body count unknown, the per-body
+/// lists are not read. Also warned: output_step > stop.time / 10, squat.duration >= stop.time.
+/// Warnings are given whatever the errors in other keys.
 ///
 /// Diagnostics come in file order; at most 100 errors are listed (then one "too many errors").
 /// Input limits: at most 1 MiB, UTF-8 text without NUL bytes, one YAML document whose top level is
@@ -133,7 +148,10 @@ Scenario load_scenario(const std::filesystem::path& file,
 /// check_scenario() of the text gives back `s` field by field. Keys that do not apply are left
 /// out (the other energise types' values, energise.width without a pulse, friction.mu for
 /// unbounded friction). What a file cannot say is not written: gravity is its z component, and
-/// control.muscles.E is the pitch axis's (a file gives one E for all axes).
+/// control.muscles.E is the pitch axis's (a file gives one E for all axes). A four-body preset
+/// unchanged is written by its name and its bodies; any other model as `model: custom` with
+/// every body in full (parent by name, at, joint and points where given). The model's stature
+/// is not written: a custom model read back scales from the height of its highest point.
 std::string resolved_scenario_yaml(const Scenario& s);
 
 }  // namespace saltus
