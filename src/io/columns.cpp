@@ -1,10 +1,11 @@
 // The names and order of trajectory.csv's columns (see saltus/io/columns.hpp).
 #include "saltus/io/columns.hpp"
 
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
-#include "saltus/jump/result.hpp"
+#include "saltus/core/points.hpp"
 
 namespace saltus {
 
@@ -72,14 +73,40 @@ std::string numbered(std::string stem, int k) {
 
 ColumnKind column_kind(Quantity q) { return info(q).kind; }
 
-TrajectoryShape chain_shape(int pairs) {
+TrajectoryShape model_shape(const Model& model, int pairs) {
+  if (model.size() == 0) throw std::invalid_argument("model_shape: a model without bodies");
   TrajectoryShape shape;
-  shape.bodies = decltype(Sample::link_torque)::ColsAtCompileTime;
-  shape.joints.assign(kJointNames.begin(), kJointNames.end());
-  shape.points.assign(kPointNames.begin(), kPointNames.end());
+  shape.bodies = model.size();
   shape.pairs = pairs;
+  for (const auto& b : model.bodies) shape.body_names.push_back(b.name);
+  // The toe pair, then the joint of every body after the root.
+  shape.joints.push_back("toes");
+  for (int i = 1; i < model.size(); ++i) shape.joints.push_back(model.joint_name(i));
+
+  // The points, and where each body's sticks start: the contact point for the root, its joint
+  // (listed in body order) for the others.
+  const std::vector<BodyPoint> points = body_points(model);
+  std::vector<int> base(static_cast<std::size_t>(model.size()), 0);
+  int child = 1;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    shape.points.push_back(points[k].name);
+    if (points[k].kind == BodyPoint::Kind::contact) base[0] = static_cast<int>(k);
+    if (points[k].kind == BodyPoint::Kind::joint)
+      base[static_cast<std::size_t>(child++)] = static_cast<int>(k);
+  }
+  // Every other point is the end of a stick of the body it is on: a child's joint on its
+  // parent, a named point (or a tip) on its own body.
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k].kind == BodyPoint::Kind::contact) continue;
+    const int body = points[k].body;
+    shape.segments.push_back({body, base[static_cast<std::size_t>(body)], static_cast<int>(k)});
+  }
+  std::stable_sort(shape.segments.begin(), shape.segments.end(),
+                   [](const StickSegment& a, const StickSegment& b) { return a.body < b.body; });
   return shape;
 }
+
+TrajectoryShape chain_shape(int pairs) { return model_shape(hemami_wyman_2012(), pairs); }
 
 std::string scalar_column(Quantity q) { return stem(q, ColumnKind::scalar, "scalar_column"); }
 

@@ -72,13 +72,13 @@ std::string format_time(double t) {
 // Trajectory columns: the names and order of saltus/io/columns.hpp, each read from a Sample.
 // ---------------------------------------------------------------------------
 
-/// The layout of a trajectory with `pairs` pitch pairs.
-std::vector<TrajectoryColumn> layout_for(int pairs) {
+/// The layout of a trajectory of `model` with `pairs` pitch pairs.
+std::vector<TrajectoryColumn> layout_for(const Model& model, int pairs) {
   if (pairs < 0 || pairs > kMaxPairs) {
     throw std::invalid_argument("trajectory_columns: pairs must be in [0, " +
                                 std::to_string(kMaxPairs) + "], got " + std::to_string(pairs));
   }
-  return trajectory_layout(chain_shape(pairs));
+  return trajectory_layout(model_shape(model, pairs));
 }
 
 /// The number column c holds in sample s (the phase column holds none).
@@ -142,9 +142,9 @@ std::vector<TrajectoryColumn> numeric_columns(std::vector<TrajectoryColumn> layo
   return layout;
 }
 
-/// Throws OutputError unless every sample has `pairs` pitch pair torques and every number that
-/// would be written is finite.
-void check_trajectory(const JumpResult& result, int pairs,
+/// Throws OutputError unless every sample is sized for `shape` and every number that would be
+/// written is finite.
+void check_trajectory(const JumpResult& result, const TrajectoryShape& shape,
                       const std::vector<TrajectoryColumn>& cols) {
   for (std::size_t r = 0; r < result.trajectory.size(); ++r) {
     const Sample& s = result.trajectory[r];
@@ -152,11 +152,22 @@ void check_trajectory(const JumpResult& result, int pairs,
       throw OutputError("trajectory: non-finite time t = " + format_time(s.t) + " in sample " +
                         std::to_string(r));
     }
-    if (s.u_pitch.size() != pairs) {
+    // Each list as long as the model (and the muscles) say.
+    const auto sized = [&](const char* what, Eigen::Index got, std::size_t expected,
+                           const char* of) {
+      if (got == static_cast<Eigen::Index>(expected)) return;
       throw OutputError("trajectory: sample at t = " + format_time(s.t) + " has " +
-                        std::to_string(s.u_pitch.size()) + " pitch pair torques, expected " +
-                        std::to_string(pairs) + " (the muscles' pairs)");
-    }
+                        std::to_string(got) + " " + what + ", expected " +
+                        std::to_string(expected) + " (" + of + ")");
+    };
+    const auto n = static_cast<std::size_t>(shape.bodies);
+    sized("pitch pair torques", s.u_pitch.size(), static_cast<std::size_t>(shape.pairs),
+          "the muscles' pairs");
+    sized("coordinates U", s.U.size(), 3 + 3 * n, "3 + 3N");
+    sized("velocities W", s.W.size(), 3 + 3 * n, "3 + 3N");
+    sized("link torques", s.link_torque.cols(), n, "one a body");
+    sized("joint torques", s.joint_torque_pitch.size(), shape.joints.size(), "one a joint");
+    sized("points", s.points.cols(), shape.points.size(), "the model's points");
     for (const TrajectoryColumn& c : cols) {
       const double v = value(s, c);
       if (!std::isfinite(v)) {
@@ -422,6 +433,33 @@ void write_stats(JsonWriter& w, const PhaseStats& s) {
   w.member("nonlinear_failures", s.nonlinear_failures);
 }
 
+/// The figures' shape of a model: its bodies, joints and points by name, and the stick figure's
+/// segments as [body, from point, to point].
+void write_shape(JsonWriter& w, const TrajectoryShape& shape) {
+  const auto names = [&w](const char* key, const std::vector<std::string>& list) {
+    w.key(key);
+    w.begin_array(true);
+    for (const std::string& n : list) w.value(n);
+    w.end_array();
+  };
+  w.key("model");
+  w.begin_object();
+  names("bodies", shape.body_names);
+  names("joints", shape.joints);
+  names("points", shape.points);
+  w.key("segments");
+  w.begin_array(false);
+  for (const StickSegment& g : shape.segments) {
+    w.begin_array(true);
+    w.value(shape.body_names[static_cast<std::size_t>(g.body)]);
+    w.value(shape.points[static_cast<std::size_t>(g.from)]);
+    w.value(shape.points[static_cast<std::size_t>(g.to)]);
+    w.end_array();
+  }
+  w.end_array();
+  w.end_object();
+}
+
 /// Writes the summary JSON; returns where the first non-finite number is (empty if none).
 std::string write_summary(std::ostream& os, const JumpResult& result, const Scenario& scenario) {
   const StreamFormat format(os, 12);
@@ -438,6 +476,9 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   const Muscles& muscles = scenario.control.muscles;
   for (int k = 0; k < muscles.pairs(); ++k) w.value(muscles.names[static_cast<std::size_t>(k)]);
   w.end_array();
+  // The shape the figures draw, for any body but the paper's (whose outputs stay as they were).
+  const TrajectoryShape shape = model_shape(scenario.model, 0);
+  if (!(shape == chain_shape(0))) write_shape(w, shape);
   w.member("energise_time", s.energise_time);
   w.member("liftoff_time", s.liftoff_time);
   w.member("apex_time", s.apex_time);
@@ -569,17 +610,21 @@ std::atomic<unsigned long> temp_counter{0};
 // Public API
 // ---------------------------------------------------------------------------
 
-std::vector<std::string> trajectory_columns(int pairs) {
+std::vector<std::string> trajectory_columns(const Model& model, int pairs) {
   std::vector<std::string> names;
-  for (TrajectoryColumn& c : layout_for(pairs)) names.push_back(std::move(c.name));
+  for (TrajectoryColumn& c : layout_for(model, pairs)) names.push_back(std::move(c.name));
   return names;
 }
 
-void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles) {
-  const int pairs = muscles.pairs();
-  const std::vector<TrajectoryColumn> layout = layout_for(pairs);
+std::vector<std::string> trajectory_columns(int pairs) {
+  return trajectory_columns(hemami_wyman_2012(), pairs);
+}
+
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Model& model,
+                          const Muscles& muscles) {
+  const std::vector<TrajectoryColumn> layout = layout_for(model, muscles.pairs());
   const std::vector<TrajectoryColumn> cols = numeric_columns(layout);
-  check_trajectory(result, pairs, cols);
+  check_trajectory(result, model_shape(model, muscles.pairs()), cols);
 
   const StreamFormat format(os, 10);
   for (std::size_t k = 0; k < layout.size(); ++k) os << (k ? "," : "") << layout[k].name;
@@ -602,7 +647,7 @@ void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scen
   // Render (and check) everything first: nothing touches the file system unless the whole
   // output is good.
   std::ostringstream csv, json;
-  write_trajectory_csv(csv, result, scenario.control.muscles);
+  write_trajectory_csv(csv, result, scenario.model, scenario.control.muscles);
   const std::string nonfinite = write_summary(json, result, scenario);
   if (!nonfinite.empty()) {
     throw OutputError("summary: non-finite value at '" + nonfinite +

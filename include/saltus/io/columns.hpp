@@ -1,12 +1,14 @@
 #pragma once
 /// The columns of trajectory.csv: their names and their order, generated from the model (its
-/// number of bodies, its joints and its named points) and the number of muscle pairs. The
-/// trajectory writer (write_trajectory_csv()) and the figures (render_figures()) both ask these
-/// functions for the names they write and read.
+/// number of bodies, its joints and its points) and the number of muscle pairs, and the stick
+/// figure drawn through those points. The trajectory writer (write_trajectory_csv()) and the
+/// figures (render_figures()) both ask these functions for the names they write and read.
 
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "saltus/core/model.hpp"
 
 namespace saltus {
 
@@ -46,16 +48,37 @@ enum class ColumnKind {
 };
 ColumnKind column_kind(Quantity q);
 
-/// What the columns depend on: the model's bodies, joints and named points, and the pairs.
-struct TrajectoryShape {
-  int bodies = 0;                   ///< N
-  std::vector<std::string> joints;  ///< in column order
-  std::vector<std::string> points;  ///< in column order
-  int pairs = 0;                    ///< P
+/// A line of the stick figure: body `body` drawn from point `from` to point `to` (indices into
+/// TrajectoryShape::points).
+struct StickSegment {
+  int body = 0;
+  int from = 0, to = 0;
+  bool operator==(const StickSegment&) const = default;
 };
 
-/// The shape of a JumpResult's trajectory (Sample): the chain's four bodies, its joints
-/// (kJointNames) and its points (kPointNames), with `pairs` muscle pairs.
+/// What the columns depend on: the model's bodies, joints and points, and the pairs; and what
+/// the figures draw with them: the bodies' names and the stick figure.
+struct TrajectoryShape {
+  int bodies = 0;                       ///< N
+  std::vector<std::string> joints;      ///< in column order
+  std::vector<std::string> points;      ///< in column order
+  int pairs = 0;                        ///< P
+  std::vector<std::string> body_names;  ///< in body order, for the legends (empty: "body k")
+  std::vector<StickSegment> segments;   ///< the stick figure, in body order
+  bool operator==(const TrajectoryShape&) const = default;
+};
+
+/// The shape of the trajectory of a run of `model` (Sample) with `pairs` muscle pairs: its N
+/// bodies and their names; the joints "toes" (the toe pair) then model.joint_name(i) of bodies
+/// 2..N; the points of body_points(model); and the stick figure, every body drawn from its base
+/// (the contact point for the root, its joint for the others) to each of its children's joints
+/// and to each of its own named points (its tip included), the segments in body order.
+/// std::invalid_argument for a model without bodies.
+TrajectoryShape model_shape(const Model& model, int pairs);
+
+/// The shape of the paper's four-body chain, model_shape(hemami_wyman_2012(), pairs): joints
+/// kJointNames, points kPointNames, segments toe-ankle (foot), ankle-knee (leg), knee-hip (thigh)
+/// and hip-head (trunk).
 TrajectoryShape chain_shape(int pairs);
 
 /// One column: what it holds, which body, pair, joint or point (from 0) and which axis (x, y, z

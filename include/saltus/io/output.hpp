@@ -26,27 +26,35 @@ inline constexpr const char* kTrajectoryFileName = "trajectory.csv";
 inline constexpr const char* kSummaryFileName = "summary.json";
 inline constexpr const char* kScenarioFileName = "scenario.yaml";
 
-/// The CSV header of write_trajectory_csv() for `pairs` pitch pairs (68 + pairs columns):
-/// t, phase, foot_x..z, com_x..z, com_vx..vz, pitch_1..4, pitch_rate_1..4, roll_1..4, yaw_1..4,
-/// roll_rate_1..4, yaw_rate_1..4, gamma_x..z, kinetic, potential, energy, work,
-/// u_pitch_1..u_pitch_<pairs>, joint_torque_toes, joint_torque_ankle, joint_torque_knee,
-/// joint_torque_hip, n_pitch_1..4, external_torque_x..z, toe_x..z, ankle_x..z, knee_x..z,
-/// hip_x..z, head_x..z: the names of trajectory_layout(chain_shape(pairs)) (saltus/io/columns.hpp).
-/// std::invalid_argument unless pairs is in [0, kMaxPairs].
+/// The CSV header of write_trajectory_csv() for a run of `model` with `pairs` pitch pairs: the
+/// names of trajectory_layout(model_shape(model, pairs)) (saltus/io/columns.hpp). For the paper's
+/// body (hemami_wyman_2012(), 68 + pairs columns): t, phase, foot_x..z, com_x..z, com_vx..vz,
+/// pitch_1..4, pitch_rate_1..4, roll_1..4, yaw_1..4, roll_rate_1..4, yaw_rate_1..4, gamma_x..z,
+/// kinetic, potential, energy, work, u_pitch_1..u_pitch_<pairs>, joint_torque_toes,
+/// joint_torque_ankle, joint_torque_knee, joint_torque_hip, n_pitch_1..4, external_torque_x..z,
+/// toe_x..z, ankle_x..z, knee_x..z, hip_x..z, head_x..z. std::invalid_argument unless pairs is in
+/// [0, kMaxPairs].
+std::vector<std::string> trajectory_columns(const Model& model, int pairs);
+/// The header for the paper's body: trajectory_columns(hemami_wyman_2012(), pairs).
 std::vector<std::string> trajectory_columns(int pairs);
 
-/// One header row, then one row per Sample. Numbers with 10 significant digits (0, never -0;
-/// classic locale, default float format; the stream's formatting state is restored afterwards); the
-/// phase as its name. Every sample must carry muscles.pairs() pitch pair torques, and every number
-/// must be finite: otherwise OutputError (naming the column and time) is thrown before anything is
-/// written.
-void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Muscles& muscles);
+/// One header row, then one row per Sample of a run of `model`. Numbers with 10 significant
+/// digits (0, never -0; classic locale, default float format; the stream's formatting state is
+/// restored afterwards); the phase as its name. Every sample must be sized for the model (3 + 3N
+/// coordinates, N bodies, the points of body_points(model)) and carry muscles.pairs() pitch pair
+/// torques, and every number must be finite: otherwise OutputError (naming the column or the
+/// size, and the time) is thrown before anything is written.
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Model& model,
+                          const Muscles& muscles);
 
 /// The summary as a pretty-printed JSON object, numbers with 12 significant digits; absent
-/// optionals are null. It records the saltus version (`saltus_version`) and, last, the resolved
-/// scenario as an object (`resolved_scenario`, the keys of scenario.yaml, numbers exact). A
-/// non-finite number is written as null and the object then carries "nonfinite": true
-/// (write_run_outputs() refuses such a result instead).
+/// optionals are null. It records the saltus version (`saltus_version`), for a model other than
+/// the paper's body (whose trajectory shape differs from chain_shape()) the shape the figures
+/// need (`model`: `bodies`, `joints` and `points` by name, and the stick figure's `segments`, each
+/// [body, from point, to point]) and, last, the resolved scenario as an object
+/// (`resolved_scenario`, the keys of scenario.yaml, numbers exact). A non-finite number is
+/// written as null and the object then carries "nonfinite": true (write_run_outputs() refuses
+/// such a result instead).
 void write_summary_json(std::ostream& os, const JumpResult& result, const Scenario& scenario);
 
 /// Writes `dir`/trajectory.csv, `dir`/summary.json and `dir`/scenario.yaml (the resolved
