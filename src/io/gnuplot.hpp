@@ -83,9 +83,10 @@ std::string num(double v, int precision = 10);
 /// v with `decimals` decimals, classic locale.
 std::string fixed(double v, int decimals);
 
-/// Line colours: foot, leg, thigh, trunk, then more series.
+/// Line colours: foot, leg, thigh, trunk, then more series (one a body of the largest model).
 inline constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                           "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+                                           "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                           "#bcbd22", "#7f7f7f", "#393b79", "#e7969c"};
 inline constexpr int kColourCount = static_cast<int>(std::size(kColours));
 
 }  // namespace saltus::detail

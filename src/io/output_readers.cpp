@@ -30,36 +30,14 @@ std::string_view trim(std::string_view s) {
 // summary.json
 // ---------------------------------------------------------------------------
 
-/// The top-level members of summary.json that are numbers, null or strings; nested objects and
-/// arrays are skipped. A deliberately small reader: enough for write_summary_json()'s output.
+/// The members of summary.json that are numbers, null, strings, arrays of strings or arrays of
+/// arrays of strings, by their path ("status", "model.points"); nested objects are read too,
+/// other values skipped. A deliberately small reader: enough for write_summary_json()'s output.
 class SummaryReader {
  public:
   SummaryReader(std::string text, std::string file) : s_(std::move(text)), file_(std::move(file)) {
     ws();
-    expect('{');
-    ws();
-    if (peek() == '}') return;
-    while (true) {
-      ws();
-      const std::string key = string();
-      ws();
-      expect(':');
-      ws();
-      const char c = peek();
-      if (c == '"') {
-        strings_[key] = string();
-      } else if (c == 'n') {
-        literal("null");
-        numbers_[key] = std::nullopt;
-      } else if (c == '-' || (c >= '0' && c <= '9')) {
-        numbers_[key] = number();
-      } else if (c == '[') {
-        if (auto list = string_list()) string_lists_[key] = std::move(*list);
-      } else {
-        skip_value(0);
-      }
-      if (!more('}')) break;
-    }
+    object("", 0);
   }
 
   /// The member's number; nullopt for null or absent.
@@ -76,8 +54,49 @@ class SummaryReader {
     const auto it = string_lists_.find(key);
     return it == string_lists_.end() ? std::vector<std::string>() : it->second;
   }
+  /// Whether the member is an array of strings (an empty array included).
+  bool has_texts(const std::string& key) const { return string_lists_.count(key) != 0; }
+  /// The member's rows if it is an array of arrays of strings; empty otherwise.
+  std::vector<std::vector<std::string>> rows(const std::string& key) const {
+    const auto it = string_rows_.find(key);
+    return it == string_rows_.end() ? std::vector<std::vector<std::string>>() : it->second;
+  }
 
  private:
+  /// An object's members, their keys after `prefix`.
+  void object(const std::string& prefix, int depth) {
+    if (depth > 64) fail("nested too deeply");
+    expect('{');
+    ws();
+    if (peek() == '}') {
+      ++i_;
+      return;
+    }
+    while (true) {
+      ws();
+      const std::string key = prefix + string();
+      ws();
+      expect(':');
+      ws();
+      const char c = peek();
+      if (c == '"') {
+        strings_[key] = string();
+      } else if (c == 'n') {
+        literal("null");
+        numbers_[key] = std::nullopt;
+      } else if (c == '-' || (c >= '0' && c <= '9')) {
+        numbers_[key] = number();
+      } else if (c == '[') {
+        list(key, depth);
+      } else if (c == '{') {
+        object(key + ".", depth + 1);
+      } else {
+        skip_value(depth);
+      }
+      if (!more('}')) break;
+    }
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw PlotError(file_ + ": malformed JSON at byte " + std::to_string(i_) + ": " + what);
   }
@@ -152,11 +171,47 @@ class SummaryReader {
     i_ += static_cast<std::size_t>(r.ptr - first);
     return v;
   }
-  /// An array; its strings, or nullopt if an element is not a string.
-  std::optional<std::vector<std::string>> string_list() {
+  /// An array, kept as `key`'s strings if all its elements are strings, or as its rows if all
+  /// are arrays of strings.
+  void list(const std::string& key, int depth) {
+    expect('[');
+    std::vector<std::string> strings;
+    std::vector<std::vector<std::string>> rows;
+    bool all_strings = true, all_rows = true;
+    ws();
+    if (peek() == ']') {
+      ++i_;
+      string_lists_[key];
+      return;
+    }
+    while (true) {
+      ws();
+      if (peek() == '"') {
+        strings.push_back(string());
+        all_rows = false;
+      } else if (peek() == '[') {
+        const std::size_t start = i_;
+        if (auto row = string_row()) {
+          rows.push_back(std::move(*row));
+        } else {
+          i_ = start;
+          skip_value(depth + 1);
+          all_rows = false;
+        }
+        all_strings = false;
+      } else {
+        skip_value(depth + 1);
+        all_strings = all_rows = false;
+      }
+      if (!more(']')) break;
+    }
+    if (all_strings) string_lists_[key] = std::move(strings);
+    if (all_rows) string_rows_[key] = std::move(rows);
+  }
+  /// An array of strings, or nullopt (where it stops) if an element is not a string.
+  std::optional<std::vector<std::string>> string_row() {
     expect('[');
     std::vector<std::string> out;
-    bool strings = true;
     ws();
     if (peek() == ']') {
       ++i_;
@@ -164,15 +219,10 @@ class SummaryReader {
     }
     while (true) {
       ws();
-      if (peek() == '"') {
-        out.push_back(string());
-      } else {
-        skip_value(1);
-        strings = false;
-      }
+      if (peek() != '"') return std::nullopt;
+      out.push_back(string());
       if (!more(']')) break;
     }
-    if (!strings) return std::nullopt;
     return out;
   }
   void skip_value(int depth) {
@@ -216,7 +266,49 @@ class SummaryReader {
   std::map<std::string, std::optional<double>> numbers_;
   std::map<std::string, std::string> strings_;
   std::map<std::string, std::vector<std::string>> string_lists_;
+  std::map<std::string, std::vector<std::vector<std::string>>> string_rows_;
 };
+
+/// The index of `name` in `names`, or PlotError naming what it is and the file.
+int index_of(const std::vector<std::string>& names, const std::string& name, const char* what,
+             const fs::path& file) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return static_cast<int>(k);
+  throw PlotError(file.string() + ": model.segments names " + what + " '" + name +
+                  "', which model." + what + "s does not list");
+}
+
+/// The shape summary.json's `model` describes (write_summary_json()).
+TrajectoryShape read_shape(const SummaryReader& s, const fs::path& file) {
+  TrajectoryShape shape;
+  shape.body_names = s.texts("model.bodies");
+  shape.bodies = static_cast<int>(shape.body_names.size());
+  shape.joints = s.texts("model.joints");
+  shape.points = s.texts("model.points");
+  if (shape.bodies == 0 || shape.points.empty())
+    throw PlotError(file.string() + ": model lists no bodies or no points");
+  for (const std::vector<std::string>& row : s.rows("model.segments")) {
+    if (row.size() != 3)
+      throw PlotError(file.string() + ": a model.segments entry is not [body, from, to]");
+    shape.segments.push_back({index_of(shape.body_names, row[0], "body", file),
+                              index_of(shape.points, row[1], "point", file),
+                              index_of(shape.points, row[2], "point", file)});
+  }
+  return shape;
+}
+
+/// PlotError unless the trajectory has the per-body columns of exactly shape.bodies bodies.
+void check_bodies(const TrajectoryShape& shape, const Trajectory& tr, const fs::path& dir,
+                  bool described) {
+  const int n = shape.bodies;
+  if (tr.has(body_column(Quantity::pitch, n - 1)) && !tr.has(body_column(Quantity::pitch, n)))
+    return;
+  throw PlotError("'" + (dir / kTrajectoryFileName).string() +
+                  "' does not hold the pitch angles of " + std::to_string(n) +
+                  " bodies, pitch_1.." + body_column(Quantity::pitch, n - 1) +
+                  (described ? ", as summary.json's model lists"
+                             : " (the paper's body; summary.json describes any other model)"));
+}
 
 }  // namespace
 
@@ -301,6 +393,7 @@ const std::vector<double>& Trajectory::get(const std::string& name) const {
 
 RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
   RunInfo info;
+  info.shape = chain_shape(0);
   const fs::path summary = dir / kSummaryFileName;
   std::error_code ec;
   if (fs::exists(summary, ec)) {
@@ -314,9 +407,14 @@ RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
     info.title = (name.empty() ? dir.filename().string() : name) +
                  (status.empty() ? "" : " (" + status + ")");
     info.pair_names = s.texts("pair_names");
+    // The model's shape if it is not the paper's body.
+    const bool described = s.has_texts("model.bodies");
+    if (described) info.shape = read_shape(s, summary);
+    check_bodies(info.shape, tr, dir, described);
     return info;
   }
-  // No summary: the phase column's changes are the events.
+  // No summary: the paper's body, and the phase column's changes are the events.
+  check_bodies(info.shape, tr, dir, false);
   info.title = dir.filename().string();
   const std::vector<std::string>& phase = tr.phase();
   const std::vector<double>& t = tr.get(scalar_column(Quantity::time));

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "saltus/io/columns.hpp"
+
 namespace saltus::detail {
 
 /// The cell as a finite number ('+' allowed in front), or NaN (empty, text, non-finite).
@@ -58,10 +60,13 @@ struct RunInfo {
   std::string title;                    ///< the scenario's name and "(status)"
   std::vector<Event> events;            ///< energise, pulse end, lift-off, apex: those it has
   std::vector<std::string> pair_names;  ///< in the order of u_pitch_1..P; may be empty
+  TrajectoryShape shape;                ///< the model's (its pairs left 0)
 };
 
-/// The title, event times and pair names from `dir`/summary.json; without one, the
-/// directory's name and the events of the trajectory's phase column.
+/// The title, event times, pair names and the model's shape (its `model`, or the paper's body
+/// without one) from `dir`/summary.json; without one, the directory's name, the events of the
+/// trajectory's phase column and the paper's body. PlotError if the trajectory does not hold
+/// the shape's bodies.
 RunInfo read_run_info(const std::filesystem::path& dir, const Trajectory& tr);
 
 // ---------------------------------------------------------------------------

@@ -39,21 +39,13 @@ constexpr double kCsvResolution = 1e-9;
 constexpr int kGifDelay = 4;
 constexpr double kGifFrameStep = 0.01;
 
-/// The chain's bodies as the legends name them, foot to trunk.
-const char* const kBodies[] = {"foot", "leg", "thigh", "trunk"};
-
-/// Body i's name in the legends (from 0).
-std::string body_name(int i) {
-  return i < static_cast<int>(std::size(kBodies)) ? kBodies[i] : "body " + std::to_string(i + 1);
-}
-
 /// What a positive torque of the joint does (README, Conventions), for the legends.
 std::string joint_legend(const std::string& joint) {
   if (joint == "toes") return "toes (+: heel up)";
   if (joint == "ankle") return "ankle (+: dorsiflexes)";
   if (joint == "knee") return "knee (+: extends)";
   if (joint == "hip") return "hip (+: flexes)";
-  return joint;
+  return literal_text(joint);
 }
 
 struct KeyFrame {
@@ -122,7 +114,7 @@ class ScriptBuilder {
  public:
   ScriptBuilder(const Trajectory& tr, RunInfo info, fs::path work, fs::path out)
       : tr_(tr),
-        shape_(chain_shape(0)),
+        shape_(std::move(info.shape)),
         events_(std::move(info.events)),
         title_(literal_text(info.title)),  // names and statuses shown as written
         pair_names_(std::move(info.pair_names)),
@@ -293,11 +285,15 @@ class ScriptBuilder {
     end();
   }
 
-  /// One panel a body of the per-body quantity q.
+  /// One panel a body of the per-body quantity q: two columns of 550 x 400 pixel panels for up
+  /// to four bodies, three for up to nine, four for more.
   void pitch(const std::string& file, Quantity q, const std::string& what,
              const std::string& ylabel) {
-    time_figure(file, 1100, 800, 2, 2, what);
-    for (int i = 0; i < shape_.bodies; ++i) {
+    const int n = shape_.bodies;
+    const int cols = n <= 4 ? 2 : n <= 9 ? 3 : 4;
+    const int rows = (n + cols - 1) / cols;
+    time_figure(file, 550 * cols, 400 * rows, rows, cols, what);
+    for (int i = 0; i < n; ++i) {
       s_ << "set title " << dq(body_name(i) + " (body " + std::to_string(i + 1) + ")")
          << "\nset ylabel " << dq(ylabel) << "\nunset key\nplot " << series() << ' '
          << using_t(body_column(q, i)) << " with lines lw 1.5 lc rgb '"
@@ -360,7 +356,8 @@ class ScriptBuilder {
     std::vector<std::pair<std::string, std::string>> joints;
     for (const std::string& j : shape_.joints)
       joints.emplace_back(joint_column(j), joint_legend(j));
-    panel("Joint torques (pitch), u = E_4^{-1} N", "torque (N m)", joints);
+    panel("Joint torques (pitch), u = E_" + std::to_string(shape_.bodies) + "^{-1} N",
+          "torque (N m)", joints);
     std::vector<std::pair<std::string, std::string>> pairs;
     for (int k = 0; k < shape_.pairs; ++k) {
       const auto name = static_cast<std::size_t>(k) < pair_names_.size()
@@ -436,14 +433,15 @@ class ScriptBuilder {
     return frontal ? *p.y[k] : *p.x[k];
   }
 
-  /// Segment rows "h z dh dz colour" for sample r, shifted by dx: one a pair of successive
-  /// points, coloured by the body between them.
-  static void segments(std::ostream& os, const Points& p, std::size_t r, double dx, bool frontal) {
-    for (std::size_t k = 0; k + 1 < p.z.size(); ++k) {
-      const double h0 = h(p, k, frontal)[r] + dx, z0 = (*p.z[k])[r];
-      const double h1 = h(p, k + 1, frontal)[r] + dx, z1 = (*p.z[k + 1])[r];
+  /// Segment rows "h z dh dz colour" for sample r, shifted by dx: one a segment of the stick
+  /// figure (the shape's), coloured by its body.
+  void segments(std::ostream& os, const Points& p, std::size_t r, double dx, bool frontal) const {
+    for (const StickSegment& g : shape_.segments) {
+      const auto from = static_cast<std::size_t>(g.from), to = static_cast<std::size_t>(g.to);
+      const double h0 = h(p, from, frontal)[r] + dx, z0 = (*p.z[from])[r];
+      const double h1 = h(p, to, frontal)[r] + dx, z1 = (*p.z[to])[r];
       os << num(h0) << ' ' << num(z0) << ' ' << num(h1 - h0) << ' ' << num(z1 - z0) << ' '
-         << (k + 1) << '\n';
+         << (g.body + 1) << '\n';
     }
   }
 
@@ -630,8 +628,16 @@ class ScriptBuilder {
     s_ << "set output\n";
   }
 
+  /// Body i's name in the legends (from 0).
+  std::string body_name(int i) const {
+    const auto k = static_cast<std::size_t>(i);
+    return k < shape_.body_names.size() && !shape_.body_names[k].empty()
+               ? literal_text(shape_.body_names[k])
+               : "body " + std::to_string(i + 1);
+  }
+
   const Trajectory& tr_;
-  TrajectoryShape shape_;  ///< the chain's; its pairs counted from the header
+  TrajectoryShape shape_;  ///< the model's; its pairs counted from the header
   std::vector<Event> events_;
   std::string title_;
   std::vector<std::string> pair_names_;

@@ -35,9 +35,17 @@ inline constexpr const char* kFiguresDirName = "figures";
 /// with `apt-get install gnuplot-nox`") is thrown before anything is read or written. Columns are
 /// found by their header names. summary.json provides the event times (energise, the pulse's
 /// end when `pulse_end_time` is a number, lift-off, apex), drawn as dashed lines on the time
-/// axes with the pulse's span shaded, and the pair names (`pair_names`) for the legends; without
-/// it the events are taken from the phase column (no pulse end or apex then) and the pairs are
+/// axes with the pulse's span shaded, the pair names (`pair_names`) for the legends, and for a
+/// model other than the paper's body its shape (`model`, see write_summary_json()): the bodies
+/// (one panel each in the pitch figures, named in the legends), the joints, the points and the
+/// stick figure's segments. Without `model` the run is of the paper's body (foot, leg, thigh,
+/// trunk; PlotError if the trajectory's pitch columns are not its four); without summary.json
+/// the events are taken from the phase column (no pulse end or apex then) and the pairs are
 /// "pair k". Repeated times (a phase boundary or a pulse edge is sampled twice) are fine.
+///
+/// The key-frame strips and jump.gif draw every body as its segments: from its joint (the
+/// contact point for the root) to its children's joints and to its named points, so that any
+/// tree is drawn, arms included.
 ///
 /// jump.gif shows one frame per 10 ms of simulated time (more if the samples are farther apart)
 /// for 40 ms each, and says on every frame how much slower than real time it runs.
