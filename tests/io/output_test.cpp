@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "saltus/core/anthropometry.hpp"
+#include "saltus/core/points.hpp"
 #include "saltus/io/columns.hpp"
 #include "saltus/io/scenario_yaml.hpp"
 #include "saltus/version.hpp"
@@ -30,12 +32,15 @@ namespace {
 constexpr int kPairs = 6;                      // paper_muscles()
 constexpr std::size_t kColumns = 68 + kPairs;  // see expected_header()
 
-/// Sample r (0, 1, 2) with a distinct, known number in every field.
-Sample make_sample(int r) {
+/// Sample r (0, 1, 2) of a run of `bodies` bodies with `points` points and `pairs` pairs, with
+/// a distinct, known number in every field.
+Sample make_sample(int r, int bodies = 4, int points = 5, int pairs = kPairs) {
   Sample s;
   s.t = 0.001 * r;
   s.phase = r == 0 ? Phase::squat : (r == 1 ? Phase::liftoff : Phase::airborne);
   const double base = 10.0 * (r + 1);
+  s.U.resize(3 + 3 * bodies);
+  s.W.resize(3 + 3 * bodies);
   for (int k = 0; k < s.U.size(); ++k) s.U(k) = base + 0.01 * (k + 1);
   for (int k = 0; k < s.W.size(); ++k) s.W(k) = -base - 0.02 * (k + 1);
   s.gamma1 = Eigen::Vector3d(1.5 + r, -2.25, 1234.5 + r);
@@ -44,18 +49,66 @@ Sample make_sample(int r) {
   s.kinetic = 12.5 + r;
   s.potential = 700.125 - r;
   s.work = 3.0 / 7.0 + r;  // not a short decimal: round-trips to 10 digits only
-  for (int c = 0; c < 4; ++c) {
+  s.link_torque.resize(3, bodies);
+  for (int c = 0; c < bodies; ++c) {
     for (int a = 0; a < 3; ++a) s.link_torque(a, c) = 100.0 * a + c + 0.5 * r;
   }
-  s.u_pitch.resize(kPairs);
-  for (int k = 0; k < kPairs; ++k) s.u_pitch(k) = -5.0 * (k + 1) + r;
-  s.joint_torque_pitch = Eigen::Vector4d(1.25, 2.5, 3.75, 5.0 + r);
+  s.u_pitch.resize(pairs);
+  for (int k = 0; k < pairs; ++k) s.u_pitch(k) = -5.0 * (k + 1) + r;
+  s.joint_torque_pitch.resize(bodies);
+  for (int j = 0; j < bodies; ++j) s.joint_torque_pitch(j) = 1.25 * (j + 1) + (j + 1 == bodies) * r;
   s.external_torque = Eigen::Vector3d(0.0, 42.0 + r, -1e-7);
-  for (int p = 0; p < 5; ++p) {
-    s.points[static_cast<std::size_t>(p)] =
-        Eigen::Vector3d(0.1 * p, -0.05 * p, 0.25 * p + 0.001 * r);
-  }
+  s.points.resize(3, points);
+  for (int p = 0; p < points; ++p)
+    s.points.col(p) = Eigen::Vector3d(0.1 * p, -0.05 * p, 0.25 * p + 0.001 * r);
   return s;
+}
+
+/// A branched tree of 7 bodies: a foot with a heel, a leg, a trunk carrying two arms and a head,
+/// and a forearm with a hand on the left arm; the right arm and the head are leaves without
+/// points (drawn to their tips).
+Model branched_tree() {
+  Model m = make_chain_model(7);
+  const auto body = [&m](int i, const char* name, int parent, const char* joint) {
+    m.bodies[static_cast<std::size_t>(i)].name = name;
+    m.bodies[static_cast<std::size_t>(i)].parent = parent;
+    m.bodies[static_cast<std::size_t>(i)].joint = joint;
+    m.bodies[static_cast<std::size_t>(i)].r = Eigen::Vector3d(0, 0, -0.2);
+    m.bodies[static_cast<std::size_t>(i)].s = Eigen::Vector3d(0, 0, 0.2);
+  };
+  body(0, "foot", -1, "");
+  body(1, "leg", 0, "ankle");
+  body(2, "trunk", 1, "hip");
+  body(3, "left_arm", 2, "left_shoulder");
+  body(4, "right_arm", 2, "right_shoulder");
+  body(5, "head", 2, "");  // joint "trunk_head"
+  body(6, "left_forearm", 3, "left_elbow");
+  m.bodies[2].points = {{"navel", Eigen::Vector3d(0.1, 0, 0)}};
+  m.bodies[3].at = Eigen::Vector3d(0, 0.2, 0.2);
+  m.bodies[4].at = Eigen::Vector3d(0, -0.2, 0.2);
+  m.bodies[0].points = {{"toe", m.bodies[0].r}, {"heel", Eigen::Vector3d(-0.1, 0, -0.2)}};
+  m.bodies[6].points = {{"left_hand", m.bodies[6].s}};
+  return m;
+}
+
+/// Three samples (make_sample()) sized for `model` with `pairs` pairs.
+JumpResult result_for(const Model& model, int pairs) {
+  JumpResult res;
+  const int points = static_cast<int>(body_points(model).size());
+  for (int r = 0; r < 3; ++r) res.trajectory.push_back(make_sample(r, model.size(), points, pairs));
+  res.summary.final_time = 0.002;
+  return res;
+}
+
+/// The segments of a shape by name: {body, from, to}.
+std::vector<std::vector<std::string>> named_segments(const TrajectoryShape& shape) {
+  std::vector<std::vector<std::string>> out;
+  for (const StickSegment& g : shape.segments) {
+    out.push_back({shape.body_names[static_cast<std::size_t>(g.body)],
+                   shape.points[static_cast<std::size_t>(g.from)],
+                   shape.points[static_cast<std::size_t>(g.to)]});
+  }
+  return out;
 }
 
 JumpResult make_result() {
@@ -137,8 +190,8 @@ std::vector<double> expected_values(const Sample& s) {
   for (int i = 0; i < 4; ++i) v.push_back(s.joint_torque_pitch(i));
   for (int i = 0; i < 4; ++i) v.push_back(s.link_torque(1, i));
   for (int a = 0; a < 3; ++a) v.push_back(s.external_torque(a));
-  for (const auto& p : s.points) {
-    for (int a = 0; a < 3; ++a) v.push_back(p(a));
+  for (int p = 0; p < s.points.cols(); ++p) {
+    for (int a = 0; a < 3; ++a) v.push_back(s.points(a, p));
   }
   return v;
 }
@@ -162,7 +215,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 std::string csv_of(const JumpResult& r) {
   std::ostringstream os;
-  write_trajectory_csv(os, r, paper_muscles());
+  write_trajectory_csv(os, r, hemami_wyman_2012(), paper_muscles());
   return os.str();
 }
 
@@ -291,7 +344,7 @@ TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
 }
 
 TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
-  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1};
+  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1, {}, {}};
   std::vector<std::string> names;
   for (const TrajectoryColumn& c : trajectory_layout(shape)) names.push_back(c.name);
   const std::vector<std::string> expected = {"t",
@@ -375,7 +428,159 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
   EXPECT_THROW(body_column(Quantity::gamma, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::pitch, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::com, 3), std::invalid_argument);
-  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0}), std::invalid_argument);
+  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0, {}, {}}), std::invalid_argument);
+}
+
+// The paper's body: its shape is the chain's, drawn toe to head.
+TEST(TrajectoryColumns, PaperShapeIsTheChain) {
+  const TrajectoryShape shape = chain_shape(kPairs);
+  EXPECT_EQ(shape, model_shape(hemami_wyman_2012(), kPairs));
+  EXPECT_EQ(shape.bodies, 4);
+  EXPECT_EQ(shape.body_names, (std::vector<std::string>{"foot", "leg", "thigh", "trunk"}));
+  EXPECT_EQ(shape.joints, std::vector<std::string>(kJointNames.begin(), kJointNames.end()));
+  EXPECT_EQ(shape.points, std::vector<std::string>(kPointNames.begin(), kPointNames.end()));
+  EXPECT_EQ(named_segments(shape),
+            (std::vector<std::vector<std::string>>{{"foot", "toe", "ankle"},
+                                                   {"leg", "ankle", "knee"},
+                                                   {"thigh", "knee", "hip"},
+                                                   {"trunk", "hip", "head"}}));
+  EXPECT_EQ(trajectory_columns(hemami_wyman_2012(), kPairs), expected_header(kPairs));
+  EXPECT_EQ(model_shape(hemami_wyman_2012_physical(), 0), chain_shape(0));
+}
+
+// The body with arms: six bodies, the shoulder and the elbow, the hand; the trunk drawn to the
+// shoulder and to the head.
+TEST(TrajectoryColumns, ArmsModel) {
+  const Model arms = hemami_wyman_2012_arms();
+  const TrajectoryShape shape = model_shape(arms, 8);
+  EXPECT_EQ(shape.bodies, 6);
+  EXPECT_EQ(shape.body_names,
+            (std::vector<std::string>{"foot", "leg", "thigh", "trunk", "upper_arm", "forearm"}));
+  EXPECT_EQ(shape.joints,
+            (std::vector<std::string>{"toes", "ankle", "knee", "hip", "shoulder", "elbow"}));
+  EXPECT_EQ(shape.points, (std::vector<std::string>{"toe", "ankle", "knee", "hip", "shoulder",
+                                                    "elbow", "head", "hand"}));
+  EXPECT_EQ(named_segments(shape),
+            (std::vector<std::vector<std::string>>{{"foot", "toe", "ankle"},
+                                                   {"leg", "ankle", "knee"},
+                                                   {"thigh", "knee", "hip"},
+                                                   {"trunk", "hip", "shoulder"},
+                                                   {"trunk", "hip", "head"},
+                                                   {"upper_arm", "shoulder", "elbow"},
+                                                   {"forearm", "elbow", "hand"}}));
+
+  // The header: the paper's, with six bodies, eight pairs, two more joints and three more points.
+  const std::vector<std::string> cols = trajectory_columns(arms, 8);
+  EXPECT_EQ(cols.size(), 11u + 6 * 6 + 7 + 8 + 6 + 6 + 3 + 3 * 8);
+  const auto index = [&cols](const std::string& name) {
+    return std::find(cols.begin(), cols.end(), name) - cols.begin();
+  };
+  EXPECT_EQ(index("pitch_6") + 1, index("pitch_rate_1"));
+  EXPECT_EQ(index("yaw_rate_6") + 1, index("gamma_x"));
+  EXPECT_EQ(index("u_pitch_8") + 1, index("joint_torque_toes"));
+  EXPECT_EQ(index("joint_torque_elbow") + 1, index("n_pitch_1"));
+  EXPECT_EQ(index("n_pitch_6") + 1, index("external_torque_x"));
+  EXPECT_EQ(index("external_torque_z") + 1, index("toe_x"));
+  EXPECT_EQ(index("shoulder_x"), index("hip_z") + 1);
+  EXPECT_EQ(cols.back(), "hand_z");
+  EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size()) << "unique";
+}
+
+// A branched tree: every body drawn from its joint (the toe for the root) to its children's
+// joints and its own points, leaves without points to their tips.
+TEST(TrajectoryColumns, BranchedTree) {
+  const TrajectoryShape shape = model_shape(branched_tree(), 0);
+  EXPECT_EQ(shape.bodies, 7);
+  EXPECT_EQ(shape.joints, (std::vector<std::string>{"toes", "ankle", "hip", "left_shoulder",
+                                                    "right_shoulder", "trunk_head", "left_elbow"}));
+  EXPECT_EQ(shape.points,
+            (std::vector<std::string>{"toe", "ankle", "hip", "left_shoulder", "right_shoulder",
+                                      "trunk_head", "left_elbow", "heel", "navel", "right_arm_tip",
+                                      "head_tip", "left_hand"}));
+  EXPECT_EQ(named_segments(shape),
+            (std::vector<std::vector<std::string>>{{"foot", "toe", "ankle"},
+                                                   {"foot", "toe", "heel"},
+                                                   {"leg", "ankle", "hip"},
+                                                   {"trunk", "hip", "left_shoulder"},
+                                                   {"trunk", "hip", "right_shoulder"},
+                                                   {"trunk", "hip", "trunk_head"},
+                                                   {"trunk", "hip", "navel"},
+                                                   {"left_arm", "left_shoulder", "left_elbow"},
+                                                   {"right_arm", "right_shoulder", "right_arm_tip"},
+                                                   {"head", "trunk_head", "head_tip"},
+                                                   {"left_forearm", "left_elbow", "left_hand"}}));
+  // Every point but the contact ends exactly one segment: the figure is connected.
+  std::vector<int> ends(shape.points.size(), 0);
+  for (const StickSegment& g : shape.segments) ++ends[static_cast<std::size_t>(g.to)];
+  EXPECT_EQ(ends[0], 0);
+  for (std::size_t k = 1; k < ends.size(); ++k) EXPECT_EQ(ends[k], 1) << shape.points[k];
+
+  const std::vector<std::string> cols = trajectory_columns(branched_tree(), 0);
+  EXPECT_EQ(cols.size(), 11u + 6 * 7 + 7 + 7 + 7 + 3 + 3 * 12);
+  EXPECT_NE(std::find(cols.begin(), cols.end(), "joint_torque_trunk_head"), cols.end());
+  EXPECT_NE(std::find(cols.begin(), cols.end(), "right_arm_tip_y"), cols.end());
+  EXPECT_THROW(model_shape(Model{}, 0), std::invalid_argument);
+}
+
+// A run of the body with arms: its columns, each value from its body, joint or point.
+TEST(TrajectoryCsv, ArmsModelRows) {
+  const Model arms = hemami_wyman_2012_arms();
+  const Muscles muscles = paper_arms_muscles(arms);
+  const JumpResult res = result_for(arms, muscles.pairs());
+  std::ostringstream os;
+  write_trajectory_csv(os, res, arms, muscles);
+  const auto lines = lines_of(os.str());
+  ASSERT_EQ(lines.size(), 4u);
+  const std::vector<std::string> cols = trajectory_columns(arms, muscles.pairs());
+  EXPECT_EQ(split(lines[0], ','), cols);
+  const auto row = split(lines[3], ',');
+  ASSERT_EQ(row.size(), cols.size());
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return std::stod(row[static_cast<std::size_t>(it - cols.begin())]);
+  };
+  const Sample& s = res.trajectory[2];
+  EXPECT_DOUBLE_EQ(at("pitch_6"), s.U(3 + 3 * 5 + 1));
+  EXPECT_DOUBLE_EQ(at("roll_5"), s.U(3 + 3 * 4));
+  EXPECT_DOUBLE_EQ(at("yaw_rate_6"), s.W(3 + 3 * 5 + 2));
+  EXPECT_DOUBLE_EQ(at("u_pitch_8"), s.u_pitch(7));
+  EXPECT_DOUBLE_EQ(at("joint_torque_shoulder"), s.joint_torque_pitch(4));
+  EXPECT_DOUBLE_EQ(at("joint_torque_elbow"), s.joint_torque_pitch(5));
+  EXPECT_DOUBLE_EQ(at("n_pitch_6"), s.link_torque(1, 5));
+  EXPECT_DOUBLE_EQ(at("shoulder_x"), s.points(0, 4));
+  EXPECT_DOUBLE_EQ(at("head_z"), s.points(2, 6));
+  EXPECT_DOUBLE_EQ(at("hand_z"), s.points(2, 7));
+
+  // Samples of another body are refused, naming what does not fit.
+  std::ostringstream paper;
+  try {
+    write_trajectory_csv(paper, make_result(), arms, muscles);
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(paper.str().empty());
+  JumpResult short_points = res;
+  short_points.trajectory[1].points.resize(3, 7);
+  try {
+    write_trajectory_csv(paper, short_points, arms, muscles);
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("7 points, expected 8"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrajectoryCsv, BranchedTreeRows) {
+  const Model tree = branched_tree();
+  const Muscles muscles = default_muscles(tree);
+  const JumpResult res = result_for(tree, muscles.pairs());
+  std::ostringstream os;
+  write_trajectory_csv(os, res, tree, muscles);
+  const auto lines = lines_of(os.str());
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(split(lines[0], ','), trajectory_columns(tree, muscles.pairs()));
+  EXPECT_EQ(split(lines[1], ',').size(), split(lines[0], ',').size());
 }
 
 TEST(TrajectoryCsv, HeaderRowsAndValuesRoundTrip) {
@@ -439,7 +644,7 @@ TEST(TrajectoryCsv, ClassicLocaleAndStreamStateRestored) {
   std::ostringstream os;
   os.imbue(std::locale(std::locale::classic(), new CommaDecimal));
   os << std::fixed << std::setprecision(3);
-  write_trajectory_csv(os, res, paper_muscles());
+  write_trajectory_csv(os, res, hemami_wyman_2012(), paper_muscles());
   const auto lines = lines_of(os.str());
   ASSERT_EQ(lines.size(), 4u);
   for (std::size_t r = 1; r < lines.size(); ++r) EXPECT_EQ(split(lines[r], ',').size(), kColumns);
@@ -462,7 +667,7 @@ TEST(TrajectoryCsv, RejectsNonFiniteAndRaggedSamples) {
   res.trajectory[1].W(7) = std::numeric_limits<double>::quiet_NaN();  // pitch_rate_2
   std::ostringstream os;
   try {
-    write_trajectory_csv(os, res, paper_muscles());
+    write_trajectory_csv(os, res, hemami_wyman_2012(), paper_muscles());
     FAIL() << "no OutputError";
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("pitch_rate_2"), std::string::npos) << e.what();
@@ -631,7 +836,7 @@ TEST_F(OutputDir, NonFiniteSampleThrowsAndLeavesEarlierOutputsUntouched) {
   const std::string json_before = read_file(dir / kSummaryFileName);
 
   JumpResult bad = make_result();
-  bad.trajectory[2].points[3](1) = std::numeric_limits<double>::quiet_NaN();  // hip_y
+  bad.trajectory[2].points(1, 3) = std::numeric_limits<double>::quiet_NaN();  // hip_y
   try {
     write_run_outputs(dir, bad, sc);
     FAIL() << "no OutputError";
@@ -741,6 +946,32 @@ TEST_F(OutputDir, UnwritableDirectoryThrows) {
   EXPECT_TRUE(entries(dir).empty());
   EXPECT_THROW(write_run_outputs(dir / "sub", make_result(), make_scenario()), OutputError);
   EXPECT_TRUE(entries(dir).empty());
+}
+
+// The paper's body is not described (its outputs stay as they were); any other is, by name.
+TEST(SummaryJson, ModelShapeForAnyBodyButThePapers) {
+  EXPECT_EQ(json_of(make_result(), make_scenario()).find("\"model\": {"), std::string::npos);
+  const Scenario arms = paper_arms_scenario();
+  const std::string j = json_of(result_for(arms.model, arms.control.muscles.pairs()), arms);
+  EXPECT_TRUE(json_balanced(j)) << j;
+  const auto model = j.find("\"model\": {");
+  ASSERT_NE(model, std::string::npos) << j;
+  EXPECT_LT(model, j.find("\"resolved_scenario\": {"));
+  EXPECT_NE(j.find("\"bodies\": [\"foot\", \"leg\", \"thigh\", \"trunk\", \"upper_arm\", "
+                   "\"forearm\"]",
+                   model),
+            std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"joints\": [\"toes\", \"ankle\", \"knee\", \"hip\", \"shoulder\", "
+                   "\"elbow\"]",
+                   model),
+            std::string::npos);
+  EXPECT_NE(j.find("\"points\": [\"toe\", \"ankle\", \"knee\", \"hip\", \"shoulder\", "
+                   "\"elbow\", \"head\", \"hand\"]",
+                   model),
+            std::string::npos);
+  EXPECT_NE(j.find("[\"trunk\", \"hip\", \"head\"]", model), std::string::npos) << j;
+  EXPECT_NE(j.find("[\"forearm\", \"elbow\", \"hand\"]", model), std::string::npos) << j;
 }
 
 // The pairs' names, for the figures' legends: one per pair, in E's column order.
