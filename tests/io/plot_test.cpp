@@ -20,6 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "saltus/core/anthropometry.hpp"
+#include "saltus/core/points.hpp"
+#include "saltus/io/columns.hpp"
 #include "saltus/io/output.hpp"
 #include "saltus/jump/simulator.hpp"
 
@@ -74,6 +77,62 @@ void make_run(const fs::path& dir, double stop_time) {
   s.stop.time = stop_time;
   const JumpResult r = simulate(s);
   write_run_outputs(dir, r, s);
+}
+
+/// A made-up run of `scenario`'s model, 0.15 s in the sagittal plane: a squat to 0.05 s, lift-off
+/// at 0.1 s; the points k apart in height, leaning with time.
+JumpResult synthetic_run(const Scenario& scenario) {
+  const Model& model = scenario.model;
+  const int n = model.size();
+  const int points = static_cast<int>(body_points(model).size());
+  JumpResult res;
+  for (int r = 0; r <= 15; ++r) {
+    Sample s;
+    s.t = 0.01 * r;
+    s.phase = s.t < 0.05 ? Phase::squat : (s.t < 0.1 ? Phase::liftoff : Phase::airborne);
+    s.U = StateValues::Zero(3 + 3 * n);
+    s.W = StateValues::Zero(3 + 3 * n);
+    for (int i = 0; i < n; ++i) {
+      s.U(3 + 3 * i + 1) = 0.1 * (i + 1) + 0.01 * r;
+      s.W(3 + 3 * i + 1) = 1.0;
+    }
+    s.gamma1 = Eigen::Vector3d(10.0 - r, 0, r < 10 ? 700.0 + 10 * r : 0.0);
+    s.com = Eigen::Vector3d(0.001 * r, 0, 0.9 + 0.002 * r);
+    s.com_v = Eigen::Vector3d(0.1, 0, 0.2);
+    s.kinetic = 1.0 * r;
+    s.potential = 700.0 - r;
+    s.link_torque = BodyColumns::Zero(3, n);
+    s.u_pitch = Eigen::VectorXd::Constant(scenario.control.muscles.pairs(), 2.0);
+    s.joint_torque_pitch = BodyValues::LinSpaced(n, 1.0, 2.0);
+    s.external_torque.setZero();
+    s.points.resize(3, points);
+    for (int k = 0; k < points; ++k)
+      s.points.col(k) = Eigen::Vector3d(0.02 * k + 0.003 * r, 0.0, 0.15 * k + 0.002 * r);
+    res.trajectory.push_back(s);
+  }
+  res.summary.status = Status::end;
+  res.summary.energise_time = 0.05;
+  res.summary.liftoff_time = 0.1;
+  res.summary.final_time = 0.15;
+  return res;
+}
+
+/// A branched tree of 6 bodies: a foot, a leg, a trunk with two arms and a head (leaves without
+/// points, drawn to their tips), the trunk with a named point.
+Model branched_tree() {
+  Model m = make_chain_model(6);
+  const char* names[6] = {"foot", "leg", "trunk", "left_arm", "right_arm", "head"};
+  const int parents[6] = {-1, 0, 1, 2, 2, 2};
+  for (std::size_t i = 0; i < 6; ++i) {
+    m.bodies[i].name = names[i];
+    m.bodies[i].parent = parents[i];
+    m.bodies[i].r = Eigen::Vector3d(0, 0, -0.2);
+    m.bodies[i].s = Eigen::Vector3d(0, 0, 0.2);
+  }
+  m.bodies[3].at = Eigen::Vector3d(0, 0.2, 0.2);
+  m.bodies[4].at = Eigen::Vector3d(0, -0.2, 0.2);
+  m.bodies[2].points = {{"navel", Eigen::Vector3d(0.1, 0, 0)}};
+  return m;
 }
 
 std::uint32_t be32(const std::string& b, std::size_t at) {
@@ -479,6 +538,99 @@ TEST_F(PlotTest, PairLegendsUseThePairNames) {
   render_figures(dir, capturing_gnuplot(dir));
   gp = script_of(dir, "joint_torques.png");
   EXPECT_NE(gp.find("title \"5\""), std::string::npos) << gp;
+}
+
+/// The rows of a whitespace-separated data file's first block (up to its first blank line).
+std::vector<std::vector<double>> first_block(const fs::path& dat) {
+  std::istringstream in(read_bytes(dat));
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line) && !line.empty();) {
+    if (line[0] == '#') continue;
+    std::istringstream cells(line);
+    std::vector<double> row;
+    for (double v; cells >> v;) row.push_back(v);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// The stick figure of the first frame (row 0, not shifted) in the data file `dat` of a run in
+/// `dir`: a row "x z dx dz colour" for each segment of the model's shape, in order, from its
+/// first point to its second (their columns in trajectory.csv) in its body's colour.
+void expect_first_frame_sticks(const fs::path& dir, const fs::path& dat, const Model& model) {
+  const TrajectoryShape shape = model_shape(model, 0);
+  const std::vector<std::vector<double>> rows = first_block(dat);
+  ASSERT_EQ(rows.size(), shape.segments.size()) << dat;
+  const fs::path csv = dir / kTrajectoryFileName;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const StickSegment& g = shape.segments[k];
+    const std::string& from = shape.points[static_cast<std::size_t>(g.from)];
+    const std::string& to = shape.points[static_cast<std::size_t>(g.to)];
+    const double x0 = csv_column(csv, from + "_x").at(0), z0 = csv_column(csv, from + "_z").at(0);
+    const double x1 = csv_column(csv, to + "_x").at(0), z1 = csv_column(csv, to + "_z").at(0);
+    ASSERT_EQ(rows[k].size(), 5u) << dat << " row " << k;
+    EXPECT_NEAR(rows[k][0], x0, 1e-9) << from << "-" << to;
+    EXPECT_NEAR(rows[k][1], z0, 1e-9) << from << "-" << to;
+    EXPECT_NEAR(rows[k][2], x1 - x0, 1e-9) << from << "-" << to;
+    EXPECT_NEAR(rows[k][3], z1 - z0, 1e-9) << from << "-" << to;
+    EXPECT_EQ(rows[k][4], g.body + 1) << from << "-" << to;
+  }
+}
+
+// The body with arms, from its files alone: a pitch panel and a legend entry per body, and the
+// stick figures drawn through its shoulder, elbow and hand.
+TEST_F(PlotTest, ArmsRunDrawsEveryBody) {
+  const fs::path dir = fresh_dir("arms");
+  const Scenario sc = paper_arms_scenario();
+  write_run_outputs(dir, synthetic_run(sc), sc);
+  const std::vector<fs::path> files = render_figures(dir, capturing_gnuplot(dir));
+  EXPECT_EQ(files.size(), kExpected.size());
+  for (const std::string& f : kExpected) expect_valid_figure(dir / "figures" / f);
+
+  const std::string pitch = script_of(dir, "pitch_angles.png");
+  EXPECT_NE(pitch.find("layout 2,3"), std::string::npos) << pitch;
+  EXPECT_NE(pitch.find("\"upper\\\\_arm (body 5)\""), std::string::npos) << pitch;
+  EXPECT_NE(pitch.find("\"forearm (body 6)\""), std::string::npos) << pitch;
+  const std::string series = read_bytes(dir / "work" / "series.dat");
+  EXPECT_NE(series.substr(0, series.find('\n')).find(" pitch_6 "), std::string::npos);
+  const std::string torques = script_of(dir, "joint_torques.png");
+  EXPECT_NE(torques.find("E_6^{-1}"), std::string::npos) << torques;
+  EXPECT_NE(torques.find("title \"elbow\""), std::string::npos) << torques;
+  const std::string strip = script_of(dir, "stick_strip.png");
+  EXPECT_NE(strip.find("title 'upper\\_arm'"), std::string::npos) << strip;
+  EXPECT_NE(strip.find("lc 6 title 'forearm'"), std::string::npos) << strip;
+
+  expect_first_frame_sticks(dir, dir / "work" / "strip_sticks.dat", sc.model);
+  expect_first_frame_sticks(dir, dir / "work" / "anim_sticks.dat", sc.model);
+}
+
+// A branched tree: every branch drawn from the trunk's hip joint, the leaves to their tips.
+TEST_F(PlotTest, BranchedTreeRunDrawsEveryBranch) {
+  const fs::path dir = fresh_dir("tree");
+  const Scenario sc = default_scenario(branched_tree());
+  write_run_outputs(dir, synthetic_run(sc), sc);
+  render_figures(dir, capturing_gnuplot(dir));
+  for (const std::string& f : kExpected) expect_valid_figure(dir / "figures" / f);
+  expect_first_frame_sticks(dir, dir / "work" / "strip_sticks.dat", sc.model);
+  expect_first_frame_sticks(dir, dir / "work" / "anim_sticks.dat", sc.model);
+  const std::string pitch = script_of(dir, "pitch_angles.png");
+  EXPECT_NE(pitch.find("\"right\\\\_arm (body 5)\""), std::string::npos) << pitch;
+}
+
+// Without summary.json a run is taken for the paper's body: another body's trajectory is refused,
+// saying so.
+TEST_F(PlotTest, OtherBodyWithoutSummaryIsAnError) {
+  const fs::path dir = fresh_dir("arms-nosummary");
+  const Scenario sc = paper_arms_scenario();
+  write_run_outputs(dir, synthetic_run(sc), sc);
+  fs::remove(dir / kSummaryFileName);
+  try {
+    render_figures(dir);
+    FAIL() << "no PlotError";
+  } catch (const PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "figures"));
 }
 
 // A sweep's CSV as write_sweep_csv() writes it, with a point whose cells are empty (invalid) and
