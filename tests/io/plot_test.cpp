@@ -555,14 +555,16 @@ std::vector<std::vector<double>> first_block(const fs::path& dat) {
 }
 
 /// The stick figure of the first frame (row 0, not shifted) in the data file `dat` of a run in
-/// `dir`: a row "x z dx dz colour" for each segment of the model's shape, in order, from its
-/// first point to its second (their columns in trajectory.csv) in its body's colour.
+/// `dir`, its first rows: a row "x z dx dz colour" for each segment of the model's shape, in
+/// order, from its first point to its second (their columns in trajectory.csv) in its body's
+/// colour.
 void expect_first_frame_sticks(const fs::path& dir, const fs::path& dat, const Model& model) {
   const TrajectoryShape shape = model_shape(model, 0);
   const std::vector<std::vector<double>> rows = first_block(dat);
-  ASSERT_EQ(rows.size(), shape.segments.size()) << dat;
+  ASSERT_GE(rows.size(), shape.segments.size()) << dat;
+  EXPECT_EQ(rows.size() % shape.segments.size(), 0u) << dat << ": whole figures";
   const fs::path csv = dir / kTrajectoryFileName;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
+  for (std::size_t k = 0; k < shape.segments.size(); ++k) {
     const StickSegment& g = shape.segments[k];
     const std::string& from = shape.points[static_cast<std::size_t>(g.from)];
     const std::string& to = shape.points[static_cast<std::size_t>(g.to)];
