@@ -9,3 +9,4 @@ endfunction()
 
 saltus_add_example(impulse_case2 impulse_case2.cpp)
 saltus_add_example(jump jump.cpp)
+saltus_add_example(arm_swing arm_swing.cpp)

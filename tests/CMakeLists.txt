@@ -170,3 +170,12 @@ if(SALTUS_CLANG_FORMAT)
     COMMAND ${SALTUS_CLANG_FORMAT} --dry-run --Werror ${SALTUS_FORMATTED_SOURCES})
   set_tests_properties(clang_format_check PROPERTIES LABELS unit)
 endif()
+
+# --- the arm-swing study ----------------------------------------------------------
+# The README's table: the example's rows for the arms held and swung.
+if(TARGET arm_swing)
+  add_test(NAME arm_swing_example
+           COMMAND arm_swing ${PROJECT_SOURCE_DIR}/scenarios/arm-swing.yaml)
+  set_tests_properties(arm_swing_example PROPERTIES LABELS regression
+    PASS_REGULAR_EXPRESSION "arms held +1\\.0507 +3\\.3334 +0\\.5663 +0\\.6053.*arm swing +1\\.0569 +3\\.3803 +0\\.5824 +0\\.6275.*gain \\+0\\.0222 m: \\+0\\.0061 m \\(28%\\) from the take-off height, \\+0\\.0161 m \\(72%\\)")
+endif()

@@ -87,7 +87,6 @@ SquatAnalysis analyse_squat_at(const Scenario& sc) {
   return a;
 }
 
-
 template <int N>
 std::optional<ImpulseEstimate> estimate_impulse_at(const Scenario& sc) {
   const auto type = sc.energise.type;

@@ -14,11 +14,11 @@
 
 #include "cvode_state.hpp"
 #include "dense_lu.hpp"
-#include "vector_ops.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
 #include "saltus/jump/simulator.hpp"
+#include "vector_ops.hpp"
 
 namespace saltus {
 

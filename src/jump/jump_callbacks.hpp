@@ -89,7 +89,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
 /// from the same passes (nothing depends on the integrals, so their columns are zero).
 template <int N>
 SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
-                                    void* self, N_Vector, N_Vector, N_Vector) {
+                                            void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   Vec15 U, W;
@@ -131,7 +131,8 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-void JumpRun<N>::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg, void* self) {
+void JumpRun<N>::err_cb(int /*code*/, const char* /*module*/, const char* fn, char* msg,
+                        void* self) {
   auto* run = static_cast<JumpRun*>(self);
   run->cvode_message_ = std::string(fn) + ": " + msg;
 }

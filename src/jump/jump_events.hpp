@@ -158,7 +158,8 @@ constexpr int kMaxRoots = 6 + kMaxPoints;
 /// The root directions of a table followed by `points` touchdowns, for CVodeSetRootDirection;
 /// returns their number.
 template <std::size_t M, typename Entry>
-int root_directions(const std::array<Entry, M>& table, int points, std::array<int, kMaxRoots>& out) {
+int root_directions(const std::array<Entry, M>& table, int points,
+                    std::array<int, kMaxRoots>& out) {
   for (std::size_t i = 0; i < M; ++i) out[i] = table[i].direction;
   for (int k = 0; k < points; ++k) out[M + static_cast<std::size_t>(k)] = -1;
   return static_cast<int>(M) + points;

@@ -67,7 +67,8 @@ ControllerCommand JumpRun<N>::command(Phase p, double t) const {
     cmd.feedforward = PairTorques::Zero(3, P);
     const Eigen::Matrix<double, N, 1> values = sc_.energise.values;
     const Eigen::Matrix<double, N, 1> u =
-        type == EnergiseType::pulse_joint ? values : Eigen::Matrix<double, N, 1>(Ejinv_[kPitch] * values);
+        type == EnergiseType::pulse_joint ? values
+                                          : Eigen::Matrix<double, N, 1>(Ejinv_[kPitch] * values);
     cmd.feedforward.row(kPitch).template head<N>() = u.transpose();
   }
   return cmd;
@@ -159,7 +160,8 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
   const int roots = contact() ? root_directions(PhaseEvents<N>::kContact, watched, directions)
                               : root_directions(PhaseEvents<N>::kFlight, watched, directions);
   const int flag =
-      restart(mem_, t, y_, root_cb, std::span<const int>(directions.data(), static_cast<std::size_t>(roots)));
+      restart(mem_, t, y_, root_cb,
+              std::span<const int>(directions.data(), static_cast<std::size_t>(roots)));
   if (flag != CV_SUCCESS) {
     fail(flag, t);
     return;

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "body_count_ops.hpp"
 #include "cvode_session.hpp"
 #include "cvode_state.hpp"
-#include "body_count_ops.hpp"
 #include "jump_events.hpp"
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
@@ -314,7 +314,8 @@ Probe JumpRun<N>::probe_evaluated(double t) const {
   p.com_vz = com_velocity(model_, data_).z();
   p.foot_z = U_(2);
   p.foot_vz = W_(2);
-  for (std::size_t k = 0; k < points_.size(); ++k) p.point_z[k] = point_position(data_, points_[k]).z();
+  for (std::size_t k = 0; k < points_.size(); ++k)
+    p.point_z[k] = point_position(data_, points_[k]).z();
   p.contact = contact();
   p.gamma = data_.Gamma1;
   return p;

@@ -152,7 +152,7 @@ Errors check(const saltus::Model& model, const Vec& U, const Vec& W,
 
   // The overload that builds its own workspace gives the same matrix.
   Jac J2;
-  saltus::closed_loop_jacobian(model, muscles, U, W, cmd, contact, J2);
+  saltus::closed_loop_jacobian(model, saltus::MusclesTpl<N>(muscles), U, W, cmd, contact, J2);
   EXPECT_EQ((J2 - J).cwiseAbs().maxCoeff(), 0.0) << label;
 
   std::printf(

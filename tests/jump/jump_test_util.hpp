@@ -33,8 +33,7 @@ inline Scenario touchdown_scenario() {
 /// The lowest height of any chain point (toe, joints, head) over the samples, m.
 inline double lowest_point(const JumpResult& r) {
   double z = INFINITY;
-  for (const auto& s : r.trajectory)
-    z = std::min(z, s.points.row(2).minCoeff());
+  for (const auto& s : r.trajectory) z = std::min(z, s.points.row(2).minCoeff());
   return z;
 }
 

@@ -25,12 +25,19 @@ Scenario arms_flight_scenario() {
 /// energising: it must stand still.
 Scenario standing_chain(int n) {
   Model m = make_chain_model(n);
-  for (int i = 0; i < n; ++i) m.bodies[i].name = "link" + std::to_string(i + 1);
+  for (int i = 0; i < n; ++i) {
+    auto& b = m.bodies[static_cast<std::size_t>(i)];
+    b.name = "link" + std::to_string(i + 1);
+    b.inertia = Eigen::Vector3d(0.02, 0.02, 0.005);
+    b.r = Eigen::Vector3d(0, 0, -0.15);
+    b.s = Eigen::Vector3d(0, 0, 0.15);
+  }
   Scenario sc = default_scenario(m);
   sc.name = "chain";
   sc.energise.type = EnergiseType::none;
   sc.squat.duration = 0.2;
   sc.stop.time = 0.3;
+  sc.fall.com_below = sc.fall.trunk_below = 0.1;  // m: the short chains stand lower than a body
   return sc;
 }
 
@@ -69,6 +76,21 @@ TEST(TreeJump, ArmsPresetSquatIsAStableEquilibrium) {
   EXPECT_TRUE(squat_warnings(a).empty());
 }
 
+TEST(TreeJump, DefaultMusclesHoldTheSquat) {
+  // default_muscles() on the paper's body, the arms preset and a branched eight-body tree, each
+  // in its squat: the linearised squat is stable.
+  Scenario paper = paper_impulse_scenario(), arms = paper_arms_scenario();
+  Scenario eight = default_scenario(eight_body_tree());
+  eight.squat.pitch.head<6>() = arms.squat.pitch;
+  eight.squat.pitch.tail<2>().setConstant(arms.squat.pitch(3));
+  for (Scenario* sc : {&paper, &arms, &eight}) {
+    sc->control.muscles = default_muscles(sc->model);
+    const SquatAnalysis a = analyse_squat(*sc);
+    EXPECT_LT(a.max_real_part, 0.0) << sc->model.size() << " bodies";
+    EXPECT_LT(a.residual_acceleration, 1e-9);
+  }
+}
+
 TEST(TreeJump, ArmsPresetHasTheWholeBodyOfThePaper) {
   // The arms hang along the trunk in the squat: the body's mass and CoG are the paper's.
   const Scenario arms = paper_arms_scenario(), paper = paper_impulse_scenario();
@@ -91,8 +113,11 @@ TEST(TreeJump, ArmsFlightSamplesEveryBodyAndPointAndBalancesEnergy) {
     ASSERT_EQ(s.points.cols(), static_cast<Eigen::Index>(points.size()));
   }
   // The toe stays on the origin while pinned; every point stays above the ground.
-  for (const Sample& s : r.trajectory)
-    if (s.phase != Phase::airborne) ASSERT_LT(s.points.col(0).norm(), 1e-12) << "t = " << s.t;
+  for (const Sample& s : r.trajectory) {
+    if (s.phase != Phase::airborne) {
+      ASSERT_LT(s.points.col(0).norm(), 1e-12) << "t = " << s.t;
+    }
+  }
   EXPECT_GT(test::lowest_point(r), -1e-9);
   test::expect_energy_balance(r, 1e-7);
   // The vertical momentum gained over the contact is the contact impulse minus the weight's.
@@ -155,7 +180,8 @@ TEST(TreeJump, ATouchdownNamesTheModelsPoint) {
   ASSERT_EQ(r.summary.status, Status::touchdown) << r.summary.message;
   ASSERT_TRUE(r.summary.touchdown);
   bool named = false;
-  for (const BodyPoint& p : body_points(sc.model)) named = named || p.name == r.summary.touchdown->point;
+  for (const BodyPoint& p : body_points(sc.model))
+    named = named || p.name == r.summary.touchdown->point;
   EXPECT_TRUE(named) << r.summary.touchdown->point;
   EXPECT_NEAR(r.summary.touchdown->position.z(), 0.0, 1e-9);
   EXPECT_NE(r.summary.message.find(r.summary.touchdown->point), std::string::npos);
@@ -169,7 +195,7 @@ TEST(TreeJump, ListsOfAnotherLengthAreRefused) {
     FAIL() << "accepted";
   } catch (const ScenarioValueError& e) {
     EXPECT_NE(std::string(e.what()).find("squat.pitch"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("one entry per body (6)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(N = 6)"), std::string::npos) << e.what();
   }
   sc = paper_arms_scenario();
   sc.control.muscles = paper_muscles();  // four rows

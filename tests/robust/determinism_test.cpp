@@ -64,7 +64,9 @@ void expect_identical(const JumpResult& a, const JumpResult& b) {
     expect_bits(x.u_pitch, y.u_pitch, at + "u_pitch");
     expect_bits(x.joint_torque_pitch, y.joint_torque_pitch, at + "joint_torque_pitch");
     expect_bits(x.external_torque, y.external_torque, at + "external_torque");
-    for (int p = 0; p < 5; ++p) expect_bits(Eigen::Vector3d(x.points.col(p)), Eigen::Vector3d(y.points.col(p)), at + "points");
+    for (int p = 0; p < 5; ++p)
+      expect_bits(Eigen::Vector3d(x.points.col(p)), Eigen::Vector3d(y.points.col(p)),
+                  at + "points");
   }
   const Summary& s = a.summary;
   const Summary& t = b.summary;

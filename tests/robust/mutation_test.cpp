@@ -300,9 +300,7 @@ bool finite_sample(const Sample& s) {
       !s.com_v.allFinite() || !s.link_torque.allFinite() || !s.u_pitch.allFinite() ||
       !s.joint_torque_pitch.allFinite() || !s.external_torque.allFinite())
     return false;
-  for (const auto& p : s.points)
-    if (!p.allFinite()) return false;
-  return true;
+  return s.points.allFinite();
 }
 
 struct ClassStats {

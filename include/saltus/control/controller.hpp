@@ -214,10 +214,11 @@ void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>
 }
 
 /// Evaluates the controller at (U, W), whose kinematics data holds, building the command's
-/// plan for this call; callers that evaluate one command often keep a ControllerPlanTpl.
-template <typename MScalar, typename Scalar, int N>
+/// plan for this call; callers that evaluate one command often keep a ControllerPlanTpl. The
+/// muscles may be sized at run time (Muscles) or for N.
+template <typename MScalar, typename Scalar, int N, int M>
 void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
-                        const MusclesTpl<N>& muscles, const VectorU<Scalar, N>& U,
+                        const MusclesTpl<M>& muscles, const VectorU<Scalar, N>& U,
                         const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
                         ControllerOutputTpl<Scalar, N>& out) {
   controller_torques(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, out);
@@ -235,10 +236,10 @@ const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
   return solve_dynamics(model, data, out.N, contact);
 }
 
-/// The same, building the command's plan for this call.
-template <typename MScalar, typename Scalar, int N>
+/// The same, building the command's plan for this call (the muscles sized at run time or for N).
+template <typename MScalar, typename Scalar, int N, int M>
 const typename DataTpl<Scalar, N>::VectorW& closed_loop_dynamics(
-    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const MusclesTpl<N>& muscles,
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const MusclesTpl<M>& muscles,
     const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W, const ControllerCommand& cmd,
     Contact contact, ControllerOutputTpl<Scalar, N>& out) {
   return closed_loop_dynamics(model, data, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, out);

@@ -131,15 +131,15 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPl
 }
 
 /// The same for the command's plan, built for this call.
-template <int N>
-void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<N>& muscles,
+template <int N, int M>
+void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const MusclesTpl<M>& muscles,
                           const VectorU<double, N>& U, const VectorU<double, N>& W,
                           const ControllerCommand& cmd, Contact contact, ClosedLoopJacobian<N>& J) {
-  closed_loop_jacobian(ws, ControllerPlanTpl<N>(muscles, cmd), U, W, contact, J);
+  closed_loop_jacobian(ws, ControllerPlanTpl<N>(MusclesTpl<N>(muscles), cmd), U, W, contact, J);
 }
 
 /// The same with a workspace made for this call (one heap allocation); callers that evaluate
-/// often keep a ClosedLoopJacobianWorkspace instead.
+/// often keep a ClosedLoopJacobianWorkspace instead. The muscles' size gives N.
 template <int N>
 void closed_loop_jacobian(const ModelTpl<double>& model, const MusclesTpl<N>& muscles,
                           const VectorU<double, N>& U, const VectorU<double, N>& W,

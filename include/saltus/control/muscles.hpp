@@ -46,9 +46,7 @@ struct MusclesTpl {
   int bodies() const { return static_cast<int>(E[1].rows()); }
 
   /// K = E diag(gain) E' for one axis (N x N, N m/rad).
-  BodyMatrix K(int axis) const {
-    return E[axis] * gain[axis].asDiagonal() * E[axis].transpose();
-  }
+  BodyMatrix K(int axis) const { return E[axis] * gain[axis].asDiagonal() * E[axis].transpose(); }
 
   /// A pair whose moment arms do not sum to zero pushes on something outside the body (the
   /// ground, for the toe pair).
@@ -102,9 +100,11 @@ inline Muscles paper_muscles() {
 /// child, as the paper's ankle, knee and hip pairs), named after the joints. Gains, the same on
 /// every axis: for the joint of body c, the weight of the subtree rooted at c times the distance
 /// from the joint to that subtree's CoG with every body upright, at least 1 N m/rad (the stiffness
-/// at which the joint alone holds the subtree against gravity); for the toe pair, a tenth of the
-/// same for the whole body about the toe. With the gravity compensation Nc any positive gains hold
-/// a posture; these set the scale of the response by the weight each joint carries.
+/// at which the joint alone holds the subtree against gravity); for the toe pair, the same for the
+/// whole body about the toe. These set the scale of the response by the weight each joint
+/// carries. The toe pair must not be much weaker than the ankle's: the light foot between the two
+/// then has a fast out-of-plane mode that the velocity feedback destabilises (with the paper's
+/// squat and a toe pair at a tenth of this, the linearised squat grows at about 4000 1/s).
 inline Muscles default_muscles(const Model& model) {
   const int n = model.size();
   if (n < 1 || n > kMaxBodies) throw std::invalid_argument("default_muscles: too many bodies");
@@ -129,7 +129,7 @@ inline Muscles default_muscles(const Model& model) {
   Muscles::PairVector gain(n);
   const Eigen::Vector3d toe = model.bodies[0].r;
   E(0, 0) = 1;
-  gain(0) = std::max(1.0, 0.1 * mass(0) * g * (moment.col(0) / mass(0) - toe).norm());
+  gain(0) = std::max(1.0, mass(0) * g * (moment.col(0) / mass(0) - toe).norm());
   m.names[0] = "toes";
   for (int c = 1; c < n; ++c) {
     E(model.bodies[c].parent, c) = -1;

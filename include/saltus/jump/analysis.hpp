@@ -32,14 +32,15 @@ struct SquatAnalysis {
 /// The squat posture's positions: each body's CoG, the model's points (body_points()) and the
 /// whole-body CoG, with the toe pinned at the origin.
 struct SquatPosture {
-  BodyColumns body_com;  ///< m, a column per body
+  BodyColumns body_com;   ///< m, a column per body
   PointPositions points;  ///< m, a column per point
   Eigen::Vector3d com;    ///< m
 };
 SquatPosture squat_posture(const Scenario& scenario);
 
-/// The squat's points (body_points(): the contact point, the joints, the named points) and whole-body CoG that lie below the ground, as one
-/// sentence with their heights; empty when none does.
+/// The squat's points (body_points(): the contact point, the joints, the named points) and
+/// whole-body CoG that lie below the ground, as one sentence with their heights; empty when none
+/// does.
 std::string squat_below_ground(const Scenario& scenario);
 
 /// The whole-body CoG height of the scenario's body standing (standing_posture()), m: the

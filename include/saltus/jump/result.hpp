@@ -52,11 +52,11 @@ struct Sample {
   Eigen::Vector3d com, com_v;         ///< whole-body CoG, m, and its velocity, m/s
   double kinetic = 0, potential = 0;  ///< J
   double work = 0;                    ///< work done by the actuators since t = 0 (impulses too), J
-  BodyColumns link_torque;                                            ///< N_i, body frames, N m
+  BodyColumns link_torque;            ///< N_i, body frames, N m
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> u_pitch;  ///< pair torques, pitch, N m
-  BodyValues joint_torque_pitch;     ///< toe pair and joints: u = E_N^-1 N (pitch), N m
-  Eigen::Vector3d external_torque;   ///< net actuator torque from outside the body, N m
-  PointPositions points;             ///< the model's points (body_points()), m
+  BodyValues joint_torque_pitch;    ///< toe pair and joints: u = E_N^-1 N (pitch), N m
+  Eigen::Vector3d external_torque;  ///< net actuator torque from outside the body, N m
+  PointPositions points;            ///< the model's points (body_points()), m
 };
 
 /// CVODE statistics of one phase (or a whole run).
@@ -67,11 +67,11 @@ struct PhaseStats {
 };
 
 struct ImpulseReport {
-  Eigen::Vector3d gamma_d;      ///< impulsive contact force, N s
-  BodyValues nd_pitch;          ///< impulsive pitch link torques, N m s
-  Eigen::Vector3d v1;           ///< foot CoG velocity after the impulse, m/s
-  BodyValues pitch_rates;       ///< body-y angular velocities after the impulse, rad/s
-  double energy = 0;            ///< kinetic energy the impulse added, J
+  Eigen::Vector3d gamma_d;  ///< impulsive contact force, N s
+  BodyValues nd_pitch;      ///< impulsive pitch link torques, N m s
+  Eigen::Vector3d v1;       ///< foot CoG velocity after the impulse, m/s
+  BodyValues pitch_rates;   ///< body-y angular velocities after the impulse, rad/s
+  double energy = 0;        ///< kinetic energy the impulse added, J
 };
 
 /// Where and how the body first reached the ground from above (Status::touchdown).
