@@ -210,6 +210,45 @@ TEST(Cli, RunFolderReproducesItself) {
   }
 }
 
+// A tree given in full in the scenario file (a head and the arms on the trunk) through every
+// command: check, describe, run (with the figures), plot, the resolved scenario run again, sweep.
+TEST(Cli, ACustomTreeRunsThroughEveryCommand) {
+  const std::string file = scenario("custom-tree.yaml");
+  auto r = saltus("check " + file);
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("(stable)"), std::string::npos) << r.text;
+  r = saltus("describe " + file);
+  EXPECT_EQ(r.status, 0) << r.text;
+  for (const char* word : {"model: 6 bodies", "neck", "shoulders", "crown", "hands"})
+    EXPECT_NE(r.text.find(word), std::string::npos) << word << "\n" << r.text;
+
+  const fs::path out = fresh_dir("tree"), again = fresh_dir("tree-again");
+  r = saltus("run " + file + " --out " + shell_quoted(out.string()) + " --plot");
+  ASSERT_EQ(r.status, 0) << r.text;
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* column : {"pitch_6", "yaw_rate_6", "crown_z", "hands_x", "shoulders_z"})
+    EXPECT_NE(header.find(column), std::string::npos) << column << "\n" << header;
+  EXPECT_TRUE(fs::exists(out / "figures" / "stick_strip.png")) << r.text;
+  fs::remove_all(out / "figures");
+  r = saltus("plot " + shell_quoted(out.string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_TRUE(fs::exists(out / "figures" / "pitch_angles.png")) << r.text;
+  // The resolved scenario (model: custom, every body in full) runs the same jump.
+  r = saltus("run " + shell_quoted((out / "scenario.yaml").string()) + " --out " +
+             shell_quoted(again.string()));
+  ASSERT_EQ(r.status, 0) << r.text;
+  EXPECT_EQ(file_text(again / "trajectory.csv"), file_text(out / "trajectory.csv"));
+
+  const fs::path sweep = fresh_dir("tree-sweep");
+  r = saltus("sweep " + file + " --vary energise.pitch_rates.5=-3:0:3 --out " +
+             shell_quoted(sweep.string()));
+  EXPECT_EQ(r.status, 0) << r.text;
+  EXPECT_TRUE(fs::exists(sweep / "sweep.csv")) << r.text;
+  for (const fs::path& d : {out, again, sweep}) fs::remove_all(d);
+}
+
 // Figures of an older run never stay beside a new run's CSV.
 TEST(Cli, RunRemovesAnOlderRunsFigures) {
   const fs::path out = fresh_dir("figures");
