@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "jump_test_util.hpp"
+#include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/simulator.hpp"
 
@@ -123,6 +125,36 @@ TEST(TreeJump, ArmsFlightSamplesEveryBodyAndPointAndBalancesEnergy) {
   // The vertical momentum gained over the contact is the contact impulse minus the weight's.
   const Summary& s = r.summary;
   EXPECT_NEAR(s.contact_impulse_z, s.momentum_gain_z, 1e-6 * std::abs(s.momentum_gain_z));
+}
+
+TEST(TreeJump, InternalFlightConservesTheTreesAngularMomentum) {
+  // The arms jump made 3-D, with only internal torques in the air: no external torque, and the
+  // angular momentum about the CoG constant through the flight; in the paper's flight mode the
+  // pairs and Nc push on nothing.
+  Scenario sc = arms_flight_scenario();
+  sc.control.flight = FlightControl::internal;
+  sc.squat.omega(kRoll, 3) = 0.2;
+  sc.squat.omega(kYaw, 5) = -0.3;
+  const JumpResult r = simulate(sc);
+  ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
+  DataTpl<double, 6> data;
+  std::optional<Eigen::Vector3d> h0;
+  int airborne = 0;
+  for (const Sample& s : r.trajectory) {
+    if (s.phase != Phase::airborne) continue;
+    ++airborne;
+    EXPECT_LT(s.external_torque.norm(), 1e-9) << "t = " << s.t;
+    const VectorU<double, 6> U = s.U, W = s.W;
+    forward_kinematics(sc.model, data, U, W);
+    const Eigen::Vector3d h = angular_momentum(sc.model, data, center_of_mass(sc.model, data));
+    if (!h0) h0 = h;
+    EXPECT_LT((h - *h0).norm(), 1e-6 * std::max(1.0, h0->norm())) << "t = " << s.t;
+  }
+  EXPECT_GT(airborne, 100);
+  double paper_mode = 0;
+  for (const Sample& s : simulate(arms_flight_scenario()).trajectory)
+    if (s.phase == Phase::airborne) paper_mode = std::max(paper_mode, s.external_torque.norm());
+  EXPECT_GT(paper_mode, 1.0);
 }
 
 TEST(TreeJump, ExactJacobianAndDifferenceQuotientsGiveTheSameTreeJump) {
