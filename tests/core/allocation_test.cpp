@@ -133,27 +133,7 @@ TEST(Allocation, CoreAlgorithmsAllocateNothing) {
   EXPECT_NEAR(sum, 3 * warm, 1e-9 * std::abs(warm));
 }
 
-TEST(Allocation, EightBodyChainAllocatesNothing) {
-  constexpr int M = 8;
-  const auto model = saltus_test::make_chain<M>(5);
-  saltus::DataTpl<double, M> data;
-  saltus_test::StateGen gen(61);
-  auto U = gen.U<M>();
-  auto W = gen.W<M>();
-  const auto Ni = gen.torques<M>(5.0);
-  const Eigen::Matrix<double, 3 * M, 1> omega_plus = W.tail<3 * M>();
-  const double warm = run_all(model, data, U, W, Ni, omega_plus);
-  Window w;
-  w.open();
-  const double sum = run_all(model, data, U, W, Ni, omega_plus);
-  w.close();
-  EXPECT_EQ(w.news(), 0);
-  EXPECT_EQ(w.asserts(), 0);
-  EXPECT_NEAR(sum, warm, 1e-9 * std::abs(warm));
-}
-
-// The trees, where solve_dynamics runs the recursion: the paper's body with arms and a 12-body
-// tree with branches.
+/// Everything run_all() covers on `model` at a random state allocates nothing after warm-up.
 template <int M>
 void expect_no_allocation(const saltus::Model& model, unsigned seed) {
   saltus::DataTpl<double, M> data;
@@ -172,6 +152,12 @@ void expect_no_allocation(const saltus::Model& model, unsigned seed) {
   EXPECT_NEAR(sum, warm, 1e-9 * std::abs(warm));
 }
 
+TEST(Allocation, EightBodyChainAllocatesNothing) {
+  expect_no_allocation<8>(saltus_test::make_chain<8>(5), 61);
+}
+
+// The trees, where solve_dynamics runs the recursion: the paper's body with arms and a 12-body
+// tree with branches.
 TEST(Allocation, ArmsModelAllocatesNothing) {
   expect_no_allocation<6>(saltus::hemami_wyman_2012_arms(), 62);
 }
