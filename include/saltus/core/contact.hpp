@@ -1,0 +1,542 @@
+#pragma once
+/// Points of the bodies on the rigid ground z = 0 (normal +z), in the free coordinates of flight:
+/// W = [V_1; Omega_1; ...; Omega_N] with nothing pinned. A point c on body b moves with
+///   v_c = J_c W,   a_c = J_c dW/dt + b_c,
+/// J_c the point's Jacobian (the general form of Hd') and b_c its velocity-product acceleration
+/// (the general form of He, with the sign of an acceleration). The ground force Gamma_c on the
+/// point enters the equations of motion as M dW/dt = rhs + sum_c J_c' Gamma_c.
+///
+/// Each point in contact is in one of three modes:
+/// - stick: a_c = target_c (three equations; the target is zero, or the stabilisation below),
+///   with the force inside the cone Gamma_z >= 0, |Gamma_h| <= mu Gamma_z;
+/// - slide: a_cz = target_z, and the friction force Gamma_h = -mu Gamma_z t opposes the slip
+///   direction t (that of the point's horizontal velocity; of its horizontal acceleration while
+///   the slip speed is zero), Gamma_z >= 0;
+/// - free: Gamma_c = 0, and at the ground a_cz >= 0.
+///
+/// The same algebra holds an impact (impact.hpp) with velocities in place of accelerations, so
+/// both are written as one contact problem: the points' motion q (3 per point) responds to their
+/// forces f (3 per point) through the Delassus operator D = J M^-1 J',
+///   q = q0 + D f,
+/// and a choice of modes turns it into a small linear system for the unknown forces.
+/// choose_contact_modes() tries every choice for the points and keeps the consistent one.
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "saltus/core/dynamics.hpp"
+
+namespace saltus {
+
+/// How a point touches the ground.
+enum class ContactMode { free, stick, slide };
+
+/// The most points a contact problem holds at once.
+inline constexpr int kMaxContacts = 8;
+
+/// A point of a body on the ground and its mode.
+struct GroundPoint {
+  int body = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< in the body's frame, from its CoG, m
+  ContactMode mode = ContactMode::stick;
+  /// Where the point is held: a sticking point at anchor, a sliding one at anchor.z() = 0.
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+  /// The unit horizontal direction a slide takes while its slip speed is below kSlipAtRest (at
+  /// the start of a slide, when the horizontal velocity gives no direction).
+  Eigen::Vector3d slip_direction = Eigen::Vector3d::Zero();
+};
+
+/// m/s: a horizontal velocity below this gives no slip direction.
+inline constexpr double kSlipAtRest = 1e-9;
+
+/// The rigid ground's parameters.
+struct RigidGround {
+  std::optional<double> mu;  ///< Coulomb's friction coefficient; absent: unbounded
+  /// Baumgarte's stabilisation rate lambda (1/s): each held coordinate e of a point (its
+  /// distance from its anchor) obeys d2e/dt2 + 2 lambda de/dt + lambda^2 e = 0, so that the
+  /// integration's drift decays rather than grows. Zero holds the accelerations at zero.
+  double stabilization = 0.0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// A point's kinematics
+// ---------------------------------------------------------------------------------------------
+
+/// J_c (3 x (3 + 3N)): v_c = J_c W for the point `position` (body frame) of body b, in the free
+/// coordinates (needs position_kinematics). The rows of Ha for V_b (V_1 and the levers P_c of
+/// the bodies on the path from the root, Q_b), and -A_b p~ in body b's columns.
+template <typename MScalar, typename Scalar, int N>
+Eigen::Matrix<Scalar, 3, 3 + 3 * N> point_jacobian(const ModelTpl<MScalar>& model,
+                                                   const DataTpl<Scalar, N>& data, int b,
+                                                   const Eigen::Vector3d& position) {
+  Eigen::Matrix<Scalar, 3, 3 + 3 * N> J;
+  J.setZero();
+  J.template leftCols<3>().setIdentity();
+  for (int c = b; c > 0; c = model.bodies[c].parent)
+    J.template middleCols<3>(3 + 3 * model.bodies[c].parent) += data.P[c];
+  if (b > 0) J.template middleCols<3>(3 + 3 * b) += data.Q[b];
+  J.template middleCols<3>(3 + 3 * b) -= data.A[b] * skew(position).template cast<Scalar>();
+  return J;
+}
+
+/// b_c: the point's acceleration when dW/dt = 0, dV_b/dt's Hb_b plus A_b (Omega x (Omega x p))
+/// (needs forward_kinematics).
+template <typename Scalar, int N>
+Vector3<Scalar> point_bias_acceleration(const DataTpl<Scalar, N>& data, int b,
+                                        const Eigen::Vector3d& position) {
+  const Vector3<Scalar>& w = data.omega[b];
+  const Vector3<Scalar> p = position.template cast<Scalar>();
+  return data.Hb[b] + data.A[b] * w.cross(w.cross(p));
+}
+
+/// The point's position X_b + A_b p (needs position_kinematics).
+template <typename Scalar, int N>
+Vector3<Scalar> point_position(const DataTpl<Scalar, N>& data, int b,
+                               const Eigen::Vector3d& position) {
+  return data.X[b] + data.A[b] * position.template cast<Scalar>();
+}
+
+/// The point's velocity V_b + A_b (Omega_b x p) (needs forward_kinematics).
+template <typename Scalar, int N>
+Vector3<Scalar> point_velocity(const DataTpl<Scalar, N>& data, int b,
+                               const Eigen::Vector3d& position) {
+  return data.V[b] + data.A[b] * data.omega[b].cross(position.template cast<Scalar>());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The contact problem
+// ---------------------------------------------------------------------------------------------
+
+template <typename Scalar>
+using ContactMatrix =
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, 3 * kMaxContacts, 3 * kMaxContacts>;
+template <typename Scalar>
+using ContactVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 3 * kMaxContacts, 1>;
+
+/// q = q0 + D f for `count` points (3 rows each: x, y, z), with what their modes hold.
+template <typename Scalar>
+struct ContactProblemTpl {
+  int count = 0;
+  ContactMatrix<Scalar> D;       ///< the Delassus operator J M^-1 J'
+  ContactVector<Scalar> q0;      ///< the motion without contact forces
+  ContactVector<Scalar> target;  ///< what stick holds q at, and slide its z
+  /// Per point, the slip direction a slide keeps (unit, horizontal), or zero where the slide's
+  /// direction is that of the resulting horizontal motion (a slide from rest, an impact).
+  std::array<Vector3<Scalar>, kMaxContacts> slip;
+  std::optional<double> mu;
+};
+
+/// The forces f and motion q of a contact problem under a choice of modes.
+template <typename Scalar>
+struct ContactSolutionTpl {
+  ContactVector<Scalar> f, q;
+  std::array<Vector3<Scalar>, kMaxContacts> slip;  ///< the slip direction of each slide
+  bool converged = true;                           ///< a slide from rest found its direction
+};
+
+namespace detail {
+
+/// The value of a scalar, through automatic differentiation's layers.
+template <typename Scalar>
+double real_value(const Scalar& x) {
+  if constexpr (std::is_arithmetic_v<Scalar>)
+    return static_cast<double>(x);
+  else
+    return real_value(x.value());
+}
+
+inline void require_contacts(int count, const char* fn) {
+  if (count < 0 || count > kMaxContacts)
+    throw std::invalid_argument(std::string(fn) + ": a contact problem holds 0 to " +
+                                std::to_string(kMaxContacts) + " points (got " +
+                                std::to_string(count) + ")");
+}
+
+/// The unit horizontal direction of v, or zero below `floor`.
+template <typename Scalar>
+Vector3<Scalar> horizontal_direction(const Vector3<Scalar>& v, double floor) {
+  using std::sqrt;
+  const Scalar n2 = v(0) * v(0) + v(1) * v(1);
+  if (!(n2 > Scalar(floor * floor))) return Vector3<Scalar>::Zero();
+  const Scalar n = sqrt(n2);
+  return Vector3<Scalar>(v(0) / n, v(1) / n, Scalar(0));
+}
+
+/// Solves the contact problem for given modes and slip directions: the unknowns are the three
+/// components of each sticking force and the normal component of each sliding one; the
+/// equations hold each sticking point's q and each sliding point's q_z at their targets. A
+/// complete orthogonal decomposition gives the least-norm forces where the points' constraints
+/// are redundant (two points of one body sticking share the force along the line through them
+/// equally).
+template <typename Scalar>
+void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMode> modes,
+                 const std::array<Vector3<Scalar>, kMaxContacts>& slip,
+                 ContactSolutionTpl<Scalar>& out) {
+  const int k = pb.count;
+  const Scalar mu = pb.mu ? Scalar(*pb.mu) : Scalar(0);
+  // f = E x: the unknowns' directions; rows: the equations' rows of q.
+  int unknowns = 0;
+  for (int c = 0; c < k; ++c)
+    unknowns += modes[c] == ContactMode::stick ? 3 : modes[c] == ContactMode::slide ? 1 : 0;
+  ContactMatrix<Scalar> E = ContactMatrix<Scalar>::Zero(3 * k, unknowns);
+  std::array<int, 3 * kMaxContacts> rows{};
+  int u = 0;
+  for (int c = 0; c < k; ++c) {
+    if (modes[c] == ContactMode::stick) {
+      for (int a = 0; a < 3; ++a) {
+        E(3 * c + a, u) = Scalar(1);
+        rows[u++] = 3 * c + a;
+      }
+    } else if (modes[c] == ContactMode::slide) {
+      E(3 * c + 0, u) = -mu * slip[c](0);
+      E(3 * c + 1, u) = -mu * slip[c](1);
+      E(3 * c + 2, u) = Scalar(1);
+      rows[u++] = 3 * c + 2;
+    }
+  }
+  out.f = ContactVector<Scalar>::Zero(3 * k);
+  if (unknowns > 0) {
+    const ContactMatrix<Scalar> DE = pb.D * E;
+    ContactMatrix<Scalar> A(unknowns, unknowns);
+    ContactVector<Scalar> r(unknowns);
+    for (int i = 0; i < unknowns; ++i) {
+      A.row(i) = DE.row(rows[i]);
+      r(i) = pb.target(rows[i]) - pb.q0(rows[i]);
+    }
+    const ContactVector<Scalar> x =
+        Eigen::CompleteOrthogonalDecomposition<ContactMatrix<Scalar>>(A).solve(r);
+    out.f = E * x;
+  }
+  out.q = pb.q0 + pb.D * out.f;
+  out.slip = slip;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// The slip direction of slide c that its resulting horizontal motion follows, q_h = |q_h| t,
+/// the others' directions held: the roots of q_h x t over the angle of t, found by a scan of 72
+/// angles and bisection, the one nearest slip[c] (its start) kept. Returns whether there is one;
+/// out holds its solution.
+inline bool follow_by_angle(const ContactProblemTpl<double>& pb, std::span<const ContactMode> modes,
+                            std::array<Eigen::Vector3d, kMaxContacts>& slip, int c,
+                            ContactSolutionTpl<double>& out) {
+  const double start = std::atan2(slip[c].y(), slip[c].x());
+  // g: the motion's turn from t (q_h x t), h: its part along t.
+  const auto at = [&](double angle, double& g, double& h) {
+    slip[c] = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
+    solve_modes(pb, modes, slip, out);
+    const Eigen::Vector3d q = out.q.segment<3>(3 * c);
+    g = q.x() * slip[c].y() - q.y() * slip[c].x();
+    h = q.x() * slip[c].x() + q.y() * slip[c].y();
+  };
+  constexpr int kScan = 72;
+  constexpr double kStep = 2 * 3.14159265358979323846 / kScan;
+  double best = std::numeric_limits<double>::quiet_NaN(), distance = 1e300, largest = 0;
+  double g0, h0;
+  at(start, g0, h0);
+  largest = std::abs(g0) + std::abs(h0);
+  for (int i = 0; i < kScan; ++i) {
+    double a = start + i * kStep, b = a + kStep, ga = g0, ha = h0, gb, hb;
+    at(b, gb, hb);
+    largest = std::max(largest, std::abs(gb) + std::abs(hb));
+    g0 = gb;
+    h0 = hb;
+    if ((ga > 0) == (gb > 0) || ha + hb <= 0) continue;
+    for (int k = 0; k < 60; ++k) {  // bisection on the sign of g
+      const double m = 0.5 * (a + b);
+      double gm, hm;
+      at(m, gm, hm);
+      if ((gm > 0) == (ga > 0)) {
+        a = m;
+        ga = gm;
+      } else {
+        b = m;
+      }
+    }
+    const double root = 0.5 * (a + b);
+    const double d = std::min(root - start, 2 * 3.14159265358979323846 - (root - start));
+    if (d < distance) {
+      distance = d;
+      best = root;
+    }
+  }
+  if (largest == 0) best = start;  // no horizontal motion whatever the direction
+  if (std::isnan(best)) {
+    at(start, g0, h0);
+    return false;
+  }
+  at(best, g0, h0);
+  return h0 >= 0;
+}
+
+}  // namespace detail
+
+/// Solves the contact problem for the modes given, one per point. A slide whose problem gives no
+/// slip direction takes that of its resulting horizontal motion, searched from the opposite of
+/// the force that sticking would need there (else from q0's direction): over the angle for one
+/// such slide, by fixed-point iteration for several. out.converged says whether one was found.
+template <typename Scalar>
+ContactSolutionTpl<Scalar> solve_contact_problem(const ContactProblemTpl<Scalar>& pb,
+                                                 std::span<const ContactMode> modes) {
+  detail::require_contacts(pb.count, "solve_contact_problem");
+  if (static_cast<int>(modes.size()) != pb.count)
+    throw std::invalid_argument("solve_contact_problem: one mode per point");
+  ContactSolutionTpl<Scalar> out;
+  std::array<Vector3<Scalar>, kMaxContacts> slip = pb.slip;
+  std::array<bool, kMaxContacts> follows{};
+  bool any = false;
+  for (int c = 0; c < pb.count; ++c) {
+    follows[c] = modes[c] == ContactMode::slide && !(slip[c].squaredNorm() > Scalar(0));
+    any = any || follows[c];
+  }
+  if (!any) {
+    detail::solve_modes(pb, modes, slip, out);
+    return out;
+  }
+  // Start the slides from rest opposite to the force that sticking would need, else along q0.
+  {
+    std::array<ContactMode, kMaxContacts> stuck{};
+    for (int c = 0; c < pb.count; ++c) stuck[c] = follows[c] ? ContactMode::stick : modes[c];
+    ContactSolutionTpl<Scalar> s;
+    detail::solve_modes(pb, std::span<const ContactMode>(stuck.data(), pb.count), slip, s);
+    for (int c = 0; c < pb.count; ++c) {
+      if (!follows[c]) continue;
+      Vector3<Scalar> d = detail::horizontal_direction<Scalar>(-s.f.template segment<3>(3 * c), 0);
+      if (!(d.squaredNorm() > Scalar(0)))
+        d = detail::horizontal_direction<Scalar>(pb.q0.template segment<3>(3 * c), 0);
+      if (!(d.squaredNorm() > Scalar(0))) d = Vector3<Scalar>(Scalar(1), Scalar(0), Scalar(0));
+      slip[c] = d;
+    }
+  }
+  int followers = 0, follower = -1;
+  for (int c = 0; c < pb.count; ++c)
+    if (follows[c]) {
+      ++followers;
+      follower = c;
+    }
+  if constexpr (std::is_same_v<Scalar, double>) {
+    if (followers == 1) {
+      out.converged = detail::follow_by_angle(pb, modes, slip, follower, out);
+      return out;
+    }
+  }
+  // Several at once: the direction of the resulting motion, until it no longer moves.
+  out.converged = false;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    detail::solve_modes(pb, modes, slip, out);
+    double change = 0;
+    for (int c = 0; c < pb.count; ++c) {
+      if (!follows[c]) continue;
+      const Vector3<Scalar> d =
+          detail::horizontal_direction<Scalar>(out.q.template segment<3>(3 * c), 0);
+      if (!(d.squaredNorm() > Scalar(0))) continue;  // no motion: any direction holds
+      change = std::max(change, detail::real_value((d - slip[c]).norm()));
+      slip[c] = d;
+    }
+    if (change < 1e-12) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.slip = slip;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The consistent modes
+// ---------------------------------------------------------------------------------------------
+
+/// How far a solution may break its modes' conditions and still count as consistent.
+struct ContactTolerances {
+  double force = 1e-9;   ///< of the forces (or impulses)
+  double motion = 1e-9;  ///< of the motion (accelerations or velocities)
+};
+
+/// What choose_contact_modes() found.
+struct ContactModeChoice {
+  enum class Outcome {
+    unique,   ///< one consistent choice of modes (or several with the same motion)
+    none,     ///< no consistent choice (Painleve's paradox: the rigid model has no answer)
+    several,  ///< several consistent choices that move the body differently
+  };
+  Outcome outcome = Outcome::none;
+  std::array<ContactMode, kMaxContacts> modes{};
+  ContactSolutionTpl<double> solution;
+  int consistent = 0;  ///< the number of consistent choices
+};
+
+/// How far a solution keeps the conditions of its modes: the smallest of each point's margins
+/// (stick: Gamma_z and mu Gamma_z - |Gamma_h|; slide: Gamma_z, and along a slip direction it
+/// follows, the motion's agreement with it; free: q_z - target_z), each over its tolerance.
+/// Consistent when it is at least -1.
+inline double contact_margin(const ContactProblemTpl<double>& pb,
+                             std::span<const ContactMode> modes,
+                             const ContactSolutionTpl<double>& s, const ContactTolerances& tol) {
+  double margin = std::numeric_limits<double>::infinity();
+  const auto keep = [&margin](double value, double scale) {
+    margin = std::min(margin, value / scale);
+  };
+  for (int c = 0; c < pb.count; ++c) {
+    const Eigen::Vector3d f = s.f.segment<3>(3 * c), q = s.q.segment<3>(3 * c);
+    switch (modes[c]) {
+      case ContactMode::stick:
+        keep(f.z(), tol.force);
+        if (pb.mu) keep(*pb.mu * f.z() - f.head<2>().norm(), tol.force);
+        break;
+      case ContactMode::slide:
+        keep(f.z(), tol.force);
+        if (pb.slip[c].squaredNorm() == 0) {
+          // The motion follows the slip direction: q_h = |q_h| t.
+          if (!s.converged) keep(-2 * tol.motion, tol.motion);
+          const Eigen::Vector3d t = s.slip[c];
+          const double along = q.head<2>().dot(t.head<2>());
+          keep(along, tol.motion);
+          keep(-(q.head<2>() - along * t.head<2>()).norm(), tol.motion);
+        }
+        break;
+      case ContactMode::free:
+        keep(q.z() - pb.target(3 * c + 2), tol.motion);
+        break;
+    }
+  }
+  return margin;
+}
+
+/// Every choice of modes for the problem's points (stick, free, and slide where the friction is
+/// bounded; a point with a slip direction already cannot stick), solved and checked
+/// (contact_margin). One consistent choice is the answer. Several that give the same motion
+/// and forces within the tolerances are one answer, the one with the largest margin (at an
+/// event where a force has just reached zero, sticking and leaving agree). Otherwise the
+/// outcome says none or several.
+inline ContactModeChoice choose_contact_modes(const ContactProblemTpl<double>& pb,
+                                              const ContactTolerances& tol = {}) {
+  detail::require_contacts(pb.count, "choose_contact_modes");
+  ContactModeChoice best;
+  std::array<ContactMode, kMaxContacts> modes{};
+  double best_margin = -std::numeric_limits<double>::infinity();
+  bool differ = false;
+  int combinations = 1;
+  for (int c = 0; c < pb.count; ++c) combinations *= 3;
+  for (int index = 0; index < combinations; ++index) {
+    bool possible = true;
+    for (int c = 0, rest = index; c < pb.count; ++c, rest /= 3) {
+      modes[c] = static_cast<ContactMode>(rest % 3);
+      if (modes[c] == ContactMode::slide && !pb.mu) possible = false;
+      if (modes[c] == ContactMode::stick && pb.slip[c].squaredNorm() > 0) possible = false;
+    }
+    if (!possible) continue;
+    const std::span<const ContactMode> choice(modes.data(), static_cast<std::size_t>(pb.count));
+    const ContactSolutionTpl<double> s = solve_contact_problem(pb, choice);
+    const double margin = contact_margin(pb, choice, s, tol);
+    if (!(margin >= -1)) continue;
+    if (best.consistent > 0) {
+      const bool same = (s.q - best.solution.q).cwiseAbs().maxCoeff() <= 2 * tol.motion &&
+                        (s.f - best.solution.f).cwiseAbs().maxCoeff() <= 2 * tol.force;
+      differ = differ || !same;
+    }
+    ++best.consistent;
+    if (margin > best_margin) {
+      best_margin = margin;
+      best.modes = modes;
+      best.solution = s;
+    }
+  }
+  best.outcome = best.consistent == 0 ? ContactModeChoice::Outcome::none
+                 : differ             ? ContactModeChoice::Outcome::several
+                                      : ContactModeChoice::Outcome::unique;
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The dynamics with points on the rigid ground
+// ---------------------------------------------------------------------------------------------
+
+/// The contact forces of contact_dynamics(), ground on body, inertial frame (N).
+template <typename Scalar>
+struct ContactForcesTpl {
+  int count = 0;
+  std::array<Vector3<Scalar>, kMaxContacts> force;
+};
+
+/// The contact problem of the points at the acceleration level, for the state whose kinematics
+/// data holds (forward_kinematics), after mass_matrix() and data.llt.compute(data.M) and with
+/// Minv_rhs = M^-1 rhs. Fills JT with the points' J_c' (one block column each) and MinvJT with
+/// M^-1 JT. The targets hold the stabilised accelerations; a sliding point's slip direction is
+/// its horizontal velocity's (its slip_direction while the slip speed is below kSlipAtRest).
+template <typename MScalar, typename Scalar, int N>
+ContactProblemTpl<Scalar> acceleration_problem(
+    const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
+    std::span<const GroundPoint> points, const RigidGround& ground,
+    const VectorU<Scalar, N>& Minv_rhs,
+    Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts>& JT,
+    Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts>& MinvJT) {
+  const int k = static_cast<int>(points.size());
+  detail::require_contacts(k, "acceleration_problem");
+  ContactProblemTpl<Scalar> pb;
+  pb.count = k;
+  pb.mu = ground.mu;
+  pb.q0.resize(3 * k);
+  pb.target.resize(3 * k);
+  JT.resize(3 + 3 * N, 3 * k);
+  const double lambda = ground.stabilization;
+  for (int c = 0; c < k; ++c) {
+    const GroundPoint& gp = points[c];
+    const auto J = point_jacobian(model, data, gp.body, gp.position);
+    JT.template middleCols<3>(3 * c) = J.transpose();
+    pb.q0.template segment<3>(3 * c) =
+        J * Minv_rhs + point_bias_acceleration(data, gp.body, gp.position);
+    const Vector3<Scalar> v = point_velocity(data, gp.body, gp.position);
+    const Vector3<Scalar> e = point_position(data, gp.body, gp.position) - gp.anchor.cast<Scalar>();
+    pb.target.template segment<3>(3 * c) = -2 * lambda * v - lambda * lambda * e;
+    pb.slip[c] = Vector3<Scalar>::Zero();
+    if (gp.mode == ContactMode::slide) {
+      pb.slip[c] = detail::horizontal_direction<Scalar>(v, kSlipAtRest);
+      if (!(pb.slip[c].squaredNorm() > Scalar(0))) pb.slip[c] = gp.slip_direction.cast<Scalar>();
+    }
+  }
+  MinvJT = data.llt.solve(JT);
+  pb.D = JT.transpose() * MinvJT;
+  return pb;
+}
+
+/// dW/dt for the state whose kinematics data holds (forward_kinematics), under link torques N_i
+/// (3 x N, body frames), with the points on the ground in their modes (free points are left
+/// out of the solve) and the forces Gamma_c they take into `forces` (zero for a free point).
+/// Fills data.M, data.rhs and data.llt; returns data.Wdot.
+template <typename MScalar, typename Scalar, int N, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MScalar>& model,
+                                                             DataTpl<Scalar, N>& data,
+                                                             const Eigen::MatrixBase<DN>& Ni,
+                                                             std::span<const GroundPoint> points,
+                                                             const RigidGround& ground,
+                                                             ContactForcesTpl<Scalar>& forces) {
+  detail::require_bodies(model, N, "contact_dynamics");
+  const int k = static_cast<int>(points.size());
+  detail::require_contacts(k, "contact_dynamics");
+  mass_matrix(model, data);
+  generalized_forces(model, data, Ni);
+  data.llt.compute(data.M);
+  const VectorU<Scalar, N> Minv_rhs = data.llt.solve(data.rhs);
+  Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, MinvJT;
+  const ContactProblemTpl<Scalar> pb =
+      acceleration_problem(model, data, points, ground, Minv_rhs, JT, MinvJT);
+  std::array<ContactMode, kMaxContacts> modes{};
+  for (int c = 0; c < k; ++c) modes[c] = points[c].mode;
+  const ContactSolutionTpl<Scalar> s =
+      solve_contact_problem(pb, std::span<const ContactMode>(modes.data(), k));
+  data.Wdot = Minv_rhs + MinvJT * s.f;
+  forces.count = k;
+  for (int c = 0; c < k; ++c) forces.force[c] = s.f.template segment<3>(3 * c);
+  return data.Wdot;
+}
+
+}  // namespace saltus
