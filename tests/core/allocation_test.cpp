@@ -112,6 +112,19 @@ double run_all(const saltus::Model& model, saltus::DataTpl<double, M>& data,
          saltus::He_vector(model, data).sum() + saltus::chain_point(model, data, M).sum();
   sum += saltus::configuration_rates<double, M>(U, W).sum();
   sum += saltus::mass_matrix(model, data).sum() + saltus::generalized_forces(model, data, Ni).sum();
+  // Points on the ground: toe and heel sticking, sliding, in an impact and on compliant ground.
+  const Eigen::Vector3d toe = model.bodies[0].r;
+  std::array<saltus::GroundPoint, 2> feet{{{0, toe}, {0, toe + Eigen::Vector3d(-0.1, 0, 0.2)}}};
+  saltus::ContactForcesTpl<double> forces;
+  sum +=
+      saltus::contact_dynamics(model, data, Ni, feet, saltus::RigidGround{0.8, 30.0}, forces).sum();
+  feet[1].mode = saltus::ContactMode::slide;
+  sum +=
+      saltus::contact_dynamics(model, data, Ni, feet, saltus::RigidGround{0.8, 30.0}, forces).sum();
+  const auto hit = saltus::contact_impact(model, data, U, W, feet, saltus::ImpactLaw{0.8, 0.2});
+  sum += hit.W_plus.sum() + hit.energy_lost;
+  const saltus::CompliantGround soft{7e5, 1.5, 1.0, 0.8, 0.01};
+  sum += saltus::compliant_dynamics(model, data, Ni, feet, soft, forces).sum();
   return sum;
 }
 

@@ -58,11 +58,7 @@ const typename DataTpl<Scalar, N>::VectorW& compliant_dynamics(const ModelTpl<MS
                                                                std::span<const GroundPoint> points,
                                                                const CompliantGround& ground,
                                                                ContactForcesTpl<Scalar>& forces) {
-  detail::require_bodies(model, N, "compliant_dynamics");
-  const int k = static_cast<int>(points.size());
-  detail::require_contacts(k, "compliant_dynamics");
-  mass_matrix(model, data);
-  generalized_forces(model, data, Ni);
+  const int k = detail::factor_for_points(model, data, Ni, points, "compliant_dynamics");
   VectorU<Scalar, N> b = data.rhs;
   forces.count = k;
   for (int c = 0; c < k; ++c) {
@@ -74,7 +70,6 @@ const typename DataTpl<Scalar, N>::VectorW& compliant_dynamics(const ModelTpl<MS
     if (!(F.z() > Scalar(0))) continue;  // above the ground
     b.noalias() += point_jacobian(model, data, gp.body, gp.position).transpose() * F;
   }
-  data.llt.compute(data.M);
   data.Wdot = data.llt.solve(b);
   return data.Wdot;
 }

@@ -169,12 +169,30 @@ Vector3<Scalar> horizontal_direction(const Vector3<Scalar>& v, double floor) {
   return Vector3<Scalar>(v(0) / n, v(1) / n, Scalar(0));
 }
 
+/// The least-norm x with A x = r (A square, r in its range), without allocating: with the
+/// pivoted QR factorisation A' P = Q R of rank k, A = P R' Q', so x = Q [z; 0] with
+/// R_11' z = (P' r)_1..k. Rows of A that depend on others to 1e-10 of the largest pivot count as
+/// dependent.
+template <typename Scalar>
+void solve_least_norm(const ContactMatrix<Scalar>& A, const ContactVector<Scalar>& r,
+                      ContactVector<Scalar>& x) {
+  Eigen::ColPivHouseholderQR<ContactMatrix<Scalar>> qr(A.rows(), A.cols());
+  qr.setThreshold(1e-10);
+  qr.compute(A.transpose());
+  const Eigen::Index k = qr.rank();
+  const ContactVector<Scalar> pr = qr.colsPermutation().transpose() * r;
+  x = ContactVector<Scalar>::Zero(A.rows());
+  x.head(k) =
+      qr.matrixR().topLeftCorner(k, k).template triangularView<Eigen::Upper>().transpose().solve(
+          pr.head(k));
+  qr.householderQ().applyThisOnTheLeft(x);
+}
+
 /// Solves the contact problem for given modes and slip directions: the unknowns are the three
 /// components of each sticking force and the normal component of each sliding one; the
-/// equations hold each sticking point's q and each sliding point's q_z at their targets. A
-/// complete orthogonal decomposition gives the least-norm forces where the points' constraints
-/// are redundant (two points of one body sticking share the force along the line through them
-/// equally).
+/// equations hold each sticking point's q and each sliding point's q_z at their targets. Where
+/// the points' constraints are redundant the forces are the least-norm ones (two points of one
+/// body sticking share the force along the line through them equally).
 template <typename Scalar>
 void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMode> modes,
                  const std::array<Vector3<Scalar>, kMaxContacts>& slip,
@@ -210,8 +228,8 @@ void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMod
       A.row(i) = DE.row(rows[i]);
       r(i) = pb.target(rows[i]) - pb.q0(rows[i]);
     }
-    const ContactVector<Scalar> x =
-        Eigen::CompleteOrthogonalDecomposition<ContactMatrix<Scalar>>(A).solve(r);
+    ContactVector<Scalar> x;
+    solve_least_norm(A, r, x);
     out.f = E * x;
   }
   out.q = pb.q0 + pb.D * out.f;
@@ -244,6 +262,10 @@ inline bool follow_by_angle(const ContactProblemTpl<double>& pb, std::span<const
   double g0, h0;
   at(start, g0, h0);
   largest = std::abs(g0) + std::abs(h0);
+  // No horizontal motion in the direction it starts in (other points hold this one): a slide
+  // at zero speed, friction on the cone's edge.
+  const double still = 1e-12 * std::max(1.0, pb.q0.cwiseAbs().maxCoeff());
+  if (largest <= still) return true;
   for (int i = 0; i < kScan; ++i) {
     double a = start + i * kStep, b = a + kStep, ga = g0, ha = h0, gb, hb;
     at(b, gb, hb);
@@ -269,13 +291,12 @@ inline bool follow_by_angle(const ContactProblemTpl<double>& pb, std::span<const
       best = root;
     }
   }
-  if (largest == 0) best = start;  // no horizontal motion whatever the direction
   if (std::isnan(best)) {
     at(start, g0, h0);
     return false;
   }
   at(best, g0, h0);
-  return h0 >= 0;
+  return h0 >= -still;  // along t, or not moving
 }
 
 }  // namespace detail
@@ -508,6 +529,23 @@ ContactProblemTpl<Scalar> acceleration_problem(
   return pb;
 }
 
+namespace detail {
+/// What the dynamics with points on the ground share: the checks, M and rhs, and M's Cholesky
+/// factor in data.llt. Returns the number of points.
+template <typename MScalar, typename Scalar, int N, typename DN>
+int factor_for_points(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
+                      const Eigen::MatrixBase<DN>& Ni, std::span<const GroundPoint> points,
+                      const char* fn) {
+  require_bodies(model, N, fn);
+  const int k = static_cast<int>(points.size());
+  require_contacts(k, fn);
+  mass_matrix(model, data);
+  generalized_forces(model, data, Ni);
+  data.llt.compute(data.M);
+  return k;
+}
+}  // namespace detail
+
 /// dW/dt for the state whose kinematics data holds (forward_kinematics), under link torques N_i
 /// (3 x N, body frames), with the points on the ground in their modes (free points are left
 /// out of the solve) and the forces Gamma_c they take into `forces` (zero for a free point).
@@ -519,12 +557,7 @@ const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MSca
                                                              std::span<const GroundPoint> points,
                                                              const RigidGround& ground,
                                                              ContactForcesTpl<Scalar>& forces) {
-  detail::require_bodies(model, N, "contact_dynamics");
-  const int k = static_cast<int>(points.size());
-  detail::require_contacts(k, "contact_dynamics");
-  mass_matrix(model, data);
-  generalized_forces(model, data, Ni);
-  data.llt.compute(data.M);
+  const int k = detail::factor_for_points(model, data, Ni, points, "contact_dynamics");
   const VectorU<Scalar, N> Minv_rhs = data.llt.solve(data.rhs);
   Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, MinvJT;
   const ContactProblemTpl<Scalar> pb =
