@@ -23,6 +23,28 @@ option(SALTUS_NATIVE "Compile for this machine's CPU (-march=native), here and i
 option(SALTUS_RUNTIME_DISPATCH
        "Compile the integration's hot paths also for x86-64-v3, chosen at run time (GCC, x86-64 Linux)"
        ON)
+set(SALTUS_BODY_COUNTS "2;3;4;5;6;7;8;9;10;11;12" CACHE STRING
+    "Body counts the library compiles the jump for: a ;-list of 2 to 12 that holds 4 (default: all)")
+
+# SALTUS_BODY_COUNTS, checked: SALTUS_COMPILED_BODY_COUNTS, integers from 2 to 12 (kMaxBodies),
+# sorted, without repeats (src/ makes a jump_run_<N>.cpp of each). 4 is required: the paper's
+# body, the model of Scenario{} and of every preset scenario but the arms'.
+set(SALTUS_COMPILED_BODY_COUNTS)
+foreach(n IN LISTS SALTUS_BODY_COUNTS)
+  if(NOT n MATCHES "^[0-9]+$" OR n LESS 2 OR n GREATER 12)
+    message(FATAL_ERROR "SALTUS_BODY_COUNTS=\"${SALTUS_BODY_COUNTS}\": \"${n}\" is not a body "
+                        "count (an integer from 2 to 12)")
+  endif()
+  math(EXPR n "${n}")  # 04 -> 4
+  list(APPEND SALTUS_COMPILED_BODY_COUNTS ${n})
+endforeach()
+list(REMOVE_DUPLICATES SALTUS_COMPILED_BODY_COUNTS)
+list(SORT SALTUS_COMPILED_BODY_COUNTS COMPARE NATURAL)
+if(NOT 4 IN_LIST SALTUS_COMPILED_BODY_COUNTS)
+  message(FATAL_ERROR "SALTUS_BODY_COUNTS=\"${SALTUS_BODY_COUNTS}\" must hold 4, the paper's "
+                      "body (the model of the default scenario)")
+endif()
+message(STATUS "saltus: body counts = ${SALTUS_COMPILED_BODY_COUNTS}")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

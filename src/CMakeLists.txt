@@ -20,17 +20,21 @@ set(SALTUS_SOURCES
   jump/plausibility.cpp
 )
 
-# The jump run, one translation unit per body count (from jump/jump_run_instance.cpp.in).
-foreach(bodies RANGE 2 12)
+# The jump run, one translation unit per body count (from jump/jump_run_instance.cpp.in), and
+# the list for the library's code (jump/compiled_body_counts.hpp, from its .in).
+foreach(bodies IN LISTS SALTUS_COMPILED_BODY_COUNTS)
   set(SALTUS_BODIES ${bodies})
   configure_file(jump/jump_run_instance.cpp.in jump_run_${bodies}.cpp @ONLY)
   list(APPEND SALTUS_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/jump_run_${bodies}.cpp)
 endforeach()
+list(JOIN SALTUS_COMPILED_BODY_COUNTS ", " SALTUS_BODY_COUNTS_LIST)
+configure_file(jump/compiled_body_counts.hpp.in jump/compiled_body_counts.hpp @ONLY)
 
 # Static unless BUILD_SHARED_LIBS is on.
 add_library(saltus ${SALTUS_SOURCES})
 add_library(saltus::saltus ALIAS saltus)
-target_include_directories(saltus PRIVATE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_include_directories(saltus PRIVATE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 set_target_properties(saltus PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   EXPORT_NAME saltus

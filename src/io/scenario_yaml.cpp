@@ -26,6 +26,7 @@
 #include "saltus/core/body_count.hpp"
 #include "saltus/jump/analysis.hpp"
 #include "saltus/jump/plausibility.hpp"
+#include "saltus/jump/simulator.hpp"
 #include "scenario_keys.hpp"
 #include "scenario_tree.hpp"
 
@@ -1226,7 +1227,9 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   if (auto* x = get(fs, "squat")) {
     read_squat(*x, s.squat);
     // A squat that puts the body below the ground: the simulator's rule, at the squat's line.
-    if (sink_.errors() == errors_before_model && sink_.errors() == errors_before_squat) {
+    // Not for a body count this build does not compile: simulate() and `check` refuse those.
+    if (sink_.errors() == errors_before_model && sink_.errors() == errors_before_squat &&
+        body_count_compiled(n)) {
       const std::string below = squat_below_ground(s);
       if (!below.empty()) sink_.error(x->key_at, "squat", below);
     }

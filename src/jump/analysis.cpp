@@ -28,7 +28,8 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
 }
 
 SquatPosture squat_posture(const Scenario& sc) {
-  return with_body_count(sc.model.size(), [&]<int N>() { return detail::squat_posture_at<N>(sc); });
+  return detail::with_compiled_body_count(sc.model.size(),
+                                          [&]<int N>() { return detail::squat_posture_at<N>(sc); });
 }
 
 std::string squat_below_ground(const Scenario& sc) {
@@ -51,12 +52,13 @@ std::string squat_below_ground(const Scenario& sc) {
 }
 
 double standing_com_height(const Model& model) {
-  return with_body_count(model.size(),
-                         [&]<int N>() { return detail::standing_com_height_at<N>(model); });
+  return detail::with_compiled_body_count(
+      model.size(), [&]<int N>() { return detail::standing_com_height_at<N>(model); });
 }
 
 SquatAnalysis analyse_squat(const Scenario& sc) {
-  return with_body_count(sc.model.size(), [&]<int N>() { return detail::analyse_squat_at<N>(sc); });
+  return detail::with_compiled_body_count(sc.model.size(),
+                                          [&]<int N>() { return detail::analyse_squat_at<N>(sc); });
 }
 
 std::vector<std::string> squat_warnings(const SquatAnalysis& a) {

@@ -11,8 +11,8 @@ namespace saltus {
 std::optional<ImpulseEstimate> estimate_impulse(const Scenario& sc) {
   const auto type = sc.energise.type;
   if (!is_impulse(type)) return std::nullopt;
-  return with_body_count(sc.model.size(),
-                         [&]<int N>() { return detail::estimate_impulse_at<N>(sc); });
+  return detail::with_compiled_body_count(
+      sc.model.size(), [&]<int N>() { return detail::estimate_impulse_at<N>(sc); });
 }
 
 std::vector<std::string> run_plausibility_warnings(const Scenario& sc, const Summary& s) {

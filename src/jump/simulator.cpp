@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "cvode_session.hpp"
@@ -21,7 +22,17 @@ void clear_keeping_storage(JumpResult& r) {
   r.trajectory = std::move(trajectory);
 }
 
+void throw_body_count_not_compiled(int n) {
+  with_body_count(n, []<int>() {});  // throws its ModelError for n outside 2..kMaxBodies
+  const std::string bodies = std::to_string(n);
+  throw ModelError(std::string("this saltus was built for body counts ") + kCompiledBodyCountsText +
+                   " (SALTUS_BODY_COUNTS); a model of " + bodies +
+                   " bodies needs a build that includes " + bodies);
+}
+
 }  // namespace detail
+
+bool body_count_compiled(int n) { return detail::compiled_body_count(n); }
 
 Simulator::Simulator() : ws_(std::make_unique<Workspace>()) {}
 Simulator::~Simulator() = default;
@@ -38,7 +49,7 @@ void Simulator::simulate(const Scenario& scenario, const SimulateOptions& option
                          JumpResult& result) {
   if (!ws_) throw std::logic_error("saltus::Simulator used after a move");
   std::vector<std::string> warnings = validate(scenario);
-  with_body_count(scenario.model.size(), [&]<int N>() {
+  detail::with_compiled_body_count(scenario.model.size(), [&]<int N>() {
     detail::run_jump<N>(scenario, options, *ws_, result, std::move(warnings));
   });
 }

@@ -63,6 +63,12 @@ class Simulator {
   std::unique_ptr<Workspace> ws_;
 };
 
+/// Whether this build of the library compiles the jump for models of n bodies: CMake option
+/// SALTUS_BODY_COUNTS, by default every n from 2 to kMaxBodies. For a model of another size,
+/// simulate(), analyse_squat(), squat_posture(), standing_com_height() and estimate_impulse()
+/// throw ModelError.
+bool body_count_compiled(int n);
+
 /// Runs one jump. Integration failures do not throw: they end the run with Status::error and a
 /// message naming the CVODE flag, the time and the phase; the trajectory up to the last good
 /// state is kept. Calls validate(scenario) first.
