@@ -83,9 +83,15 @@ saltus_add_test(NAME analysis_test SOURCES jump/analysis_test.cpp LABELS unit)
 saltus_add_test(NAME simulate_options_test SOURCES jump/simulate_options_test.cpp
                 LABELS regression)
 saltus_add_test(NAME cvode_adapters_test SOURCES jump/cvode_adapters_test.cpp LABELS unit)
+# The body counts the library compiles, against the checked list (SALTUS_BODY_COUNTS_CSV,
+# "4,6,8"; cli_test has it too).
+list(JOIN SALTUS_COMPILED_BODY_COUNTS "," _saltus_counts_csv)
+saltus_add_test(NAME body_counts_test SOURCES jump/body_counts_test.cpp LABELS unit)
+target_compile_definitions(body_counts_test PRIVATE
+  SALTUS_BODY_COUNTS_CSV="${_saltus_counts_csv}")
 saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli)
 target_compile_definitions(cli_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
-  SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SALTUS_BODY_COUNTS_CSV="${_saltus_counts_csv}")
 add_dependencies(cli_test saltus_cli)
 # --- end jump tests -----------------------------------------------------------
 
@@ -178,4 +184,9 @@ if(TARGET arm_swing)
            COMMAND arm_swing ${PROJECT_SOURCE_DIR}/scenarios/arm-swing.yaml)
   set_tests_properties(arm_swing_example PROPERTIES LABELS regression
     PASS_REGULAR_EXPRESSION "arms held +1\\.0507 +3\\.3334 +0\\.5663 +0\\.6053.*arm swing +1\\.0569 +3\\.3803 +0\\.5824 +0\\.6275.*gain \\+0\\.0222 m: \\+0\\.0061 m \\(28%\\) from the take-off height, \\+0\\.0161 m \\(72%\\)")
+  # A build without the arms preset's 6 bodies refuses the scenario: skipped, saying so.
+  if(NOT 6 IN_LIST SALTUS_COMPILED_BODY_COUNTS)
+    set_tests_properties(arm_swing_example PROPERTIES
+      SKIP_REGULAR_EXPRESSION "a model of 6 bodies needs a build that includes 6")
+  endif()
 endif()

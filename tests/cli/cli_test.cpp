@@ -55,6 +55,15 @@ std::string scenario(const std::string& name) {
   return shell_quoted(path);
 }
 
+/// Whether the command's library compiles the jump for n bodies: SALTUS_BODY_COUNTS, as "4,6,8"
+/// (this test of the command as a user runs it includes none of the library's headers).
+bool body_count_compiled(int n) {
+  std::stringstream in(SALTUS_BODY_COUNTS_CSV);
+  for (std::string item; std::getline(in, item, ',');)
+    if (std::stoi(item) == n) return true;
+  return false;
+}
+
 std::string write_file(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return shell_quoted(p.string());
@@ -212,8 +221,22 @@ TEST(Cli, RunFolderReproducesItself) {
 
 // A tree given in full in the scenario file (a head and the arms on the trunk) through every
 // command: check, describe, run (with the figures), plot, the resolved scenario run again, sweep.
+// A build without its 6 bodies refuses it, naming the build's body counts.
 TEST(Cli, ACustomTreeRunsThroughEveryCommand) {
   const std::string file = scenario("custom-tree.yaml");
+  if (!body_count_compiled(6)) {
+    for (const char* command : {"check ", "run --out /nonexistent/tree "}) {
+      std::string args = command;  // += : see shell_quoted()
+      args += file;
+      const Output r = saltus(args);
+      EXPECT_EQ(r.status, 2) << r.text;
+      EXPECT_NE(r.text.find("(SALTUS_BODY_COUNTS); a model of 6 bodies needs a build that "
+                            "includes 6"),
+                std::string::npos)
+          << r.text;
+    }
+    GTEST_SKIP() << "needs 6 bodies, which this build does not compile (SALTUS_BODY_COUNTS)";
+  }
   auto r = saltus("check " + file);
   EXPECT_EQ(r.status, 0) << r.text;
   EXPECT_NE(r.text.find("(stable)"), std::string::npos) << r.text;

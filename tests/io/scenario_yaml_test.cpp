@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../body_counts.hpp"
 #include "saltus/core/anthropometry.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "saltus/jump/simulator.hpp"
@@ -1151,6 +1152,7 @@ TEST(AnyTree, TheIssuesExampleReadsAndValidates) {
   expect_same(s, ref);
   EXPECT_EQ(s.squat.pitch.size(), 6);
   EXPECT_EQ(s.control.muscles.E[saltus::kPitch].rows(), 6);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
   EXPECT_NO_THROW(saltus::validate(s));
 }
 
@@ -1169,6 +1171,7 @@ TEST(AnyTree, ABranchedTreeWithJointsAndPoints) {
   EXPECT_EQ(m.joint_name(5), "trunk_right_arm");
   EXPECT_EQ(m.bodies[5].points[0].name, "right hand");
   EXPECT_EQ(s.energise.values.size(), 6);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
   EXPECT_NO_THROW(saltus::validate(s));
 }
 
@@ -1182,6 +1185,7 @@ TEST(AnyTree, TheShippedCustomTreeReadsAndValidates) {
   EXPECT_EQ(s.model.bodies[5].parent, 3);
   EXPECT_EQ(s.energise.type, saltus::EnergiseType::impulse_rates);
   EXPECT_EQ(s.energise.values.size(), 6);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
   EXPECT_NO_THROW(saltus::validate(s));
 }
 
@@ -1192,12 +1196,13 @@ TEST(AnyTree, TheArmsPresetDefaultsAreThePaperArmsScenario) {
   expect_same(s, ref);
   EXPECT_EQ(s.squat.pitch, saltus::BodyValues(saltus::paper_arms_squat_pitch()));
   EXPECT_EQ(s.control.muscles.pairs(), 8);
-  EXPECT_NO_THROW(saltus::validate(s));
   // The four-body presets keep Scenario{}'s.
   Scenario four;
   four.name.clear();
   four.model = saltus::hemami_wyman_2012_physical();
   expect_same(read_ok("model: hemami_wyman_2012_physical\n"), four);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
+  EXPECT_NO_THROW(saltus::validate(s));
 }
 
 TEST(AnyTree, PresetBodiesAreOverriddenByNameOrIndex) {
@@ -1315,6 +1320,7 @@ TEST(AnyTree, PerBodyListsHoldNEntriesInBodyOrder) {
   EXPECT_EQ(s.control.muscles.pairs(), 7);
   EXPECT_EQ(s.control.muscles.names[6], "pair7");
   EXPECT_EQ(s.squat.yaw(5), 0.1);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
   EXPECT_NO_THROW(saltus::validate(s));
 }
 
@@ -1396,11 +1402,12 @@ TEST(AnyTree, ScaleOnTheArmsPreset) {
   EXPECT_EQ(s.model.bodies[5].points[0].position, ref.bodies[5].points[0].position);
   EXPECT_NEAR(s.model.total_mass(), 82.0, 1e-12);
   EXPECT_EQ(s.model.stature, 1.86);
-  EXPECT_NO_THROW(saltus::validate(s));
   // A custom model scales from the height of its highest point standing.
   const Scenario c = read_ok(std::string(kChainWithArm) + "scale: {height: 2}\n");
   EXPECT_EQ(c.model.stature, 2.0);
   const saltus::Model unscaled = read_ok(kChainWithArm).model;
   const saltus::Model c_ref = saltus::scaled<6>(unscaled, unscaled.total_mass(), 2.0);
   EXPECT_EQ(c.model.bodies[3].s, c_ref.bodies[3].s);
+  SALTUS_SKIP_UNLESS_COMPILED(6);  // validate() takes the squat's posture
+  EXPECT_NO_THROW(saltus::validate(s));
 }

@@ -1,11 +1,13 @@
 // The jump of bodies other than the paper's four: the arms preset, chains and trees of 2 to 12
-// bodies, through the same simulator (one instantiation per body count).
+// bodies, through the same simulator (one instantiation per body count; a count the build does
+// not compile, SALTUS_BODY_COUNTS, skips its tests).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <optional>
 #include <string>
 
+#include "../body_counts.hpp"
 #include "jump_test_util.hpp"
 #include "saltus/core.hpp"
 #include "saltus/jump/analysis.hpp"
@@ -70,6 +72,7 @@ Model eight_body_tree() {
 }
 
 TEST(TreeJump, ArmsPresetSquatIsAStableEquilibrium) {
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   const SquatAnalysis a = analyse_squat(paper_arms_scenario());
   EXPECT_TRUE(a.com_over_base);
   EXPECT_LT(a.residual_acceleration, 1e-9);
@@ -81,6 +84,8 @@ TEST(TreeJump, ArmsPresetSquatIsAStableEquilibrium) {
 TEST(TreeJump, DefaultMusclesHoldTheSquat) {
   // default_muscles() on the paper's body, the arms preset and a branched eight-body tree, each
   // in its squat: the linearised squat is stable.
+  SALTUS_SKIP_UNLESS_COMPILED(6);
+  SALTUS_SKIP_UNLESS_COMPILED(8);
   Scenario paper = paper_impulse_scenario(), arms = paper_arms_scenario();
   Scenario eight = default_scenario(eight_body_tree());
   eight.squat.pitch.head<6>() = arms.squat.pitch;
@@ -95,6 +100,7 @@ TEST(TreeJump, DefaultMusclesHoldTheSquat) {
 
 TEST(TreeJump, ArmsPresetHasTheWholeBodyOfThePaper) {
   // The arms hang along the trunk in the squat: the body's mass and CoG are the paper's.
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   const Scenario arms = paper_arms_scenario(), paper = paper_impulse_scenario();
   EXPECT_NEAR(arms.model.total_mass(), paper.model.total_mass(), 1e-12);
   EXPECT_NEAR(standing_com_height(arms.model), standing_com_height(paper.model), 1e-12);
@@ -105,6 +111,7 @@ TEST(TreeJump, ArmsPresetHasTheWholeBodyOfThePaper) {
 }
 
 TEST(TreeJump, ArmsFlightSamplesEveryBodyAndPointAndBalancesEnergy) {
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   const JumpResult r = simulate(arms_flight_scenario());
   ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
   const auto points = body_points(paper_arms_scenario().model);
@@ -131,6 +138,7 @@ TEST(TreeJump, InternalFlightConservesTheTreesAngularMomentum) {
   // The arms jump made 3-D, with only internal torques in the air: no external torque, and the
   // angular momentum about the CoG constant through the flight; in the paper's flight mode the
   // pairs and Nc push on nothing.
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   Scenario sc = arms_flight_scenario();
   sc.control.flight = FlightControl::internal;
   sc.squat.omega(kRoll, 3) = 0.2;
@@ -160,6 +168,8 @@ TEST(TreeJump, InternalFlightConservesTheTreesAngularMomentum) {
 TEST(TreeJump, ExactJacobianAndDifferenceQuotientsGiveTheSameTreeJump) {
   // Six and eight bodies: the AD Jacobian runs in passes there (and the work and contact
   // impulse rows come from every pass).
+  SALTUS_SKIP_UNLESS_COMPILED(6);
+  SALTUS_SKIP_UNLESS_COMPILED(8);
   Scenario eight = default_scenario(eight_body_tree());
   eight.squat.pitch.head<6>() = paper_arms_scenario().squat.pitch;
   eight.squat.pitch.tail<2>().setConstant(eight.squat.pitch(3));
@@ -191,8 +201,14 @@ TEST(TreeJump, ExactJacobianAndDifferenceQuotientsGiveTheSameTreeJump) {
 }
 
 TEST(TreeJump, ChainsOfTwoToTwelveBodiesStandStill) {
+  // The counts the build compiles; the test is skipped after them if it leaves any out.
+  std::string skipped;
   for (int n = 2; n <= kMaxBodies; ++n) {
     SCOPED_TRACE(n);
+    if (!body_count_compiled(n)) {
+      skipped += (skipped.empty() ? "" : ", ") + std::to_string(n);
+      continue;
+    }
     const JumpResult r = simulate(standing_chain(n));
     EXPECT_EQ(r.summary.status, Status::no_liftoff) << r.summary.message;
     const auto& U0 = r.trajectory.front().U;
@@ -202,10 +218,14 @@ TEST(TreeJump, ChainsOfTwoToTwelveBodiesStandStill) {
       ASSERT_NEAR(s.gamma1.z(), n * 9.81, 1e-8);
     }
   }
+  if (!skipped.empty())
+    GTEST_SKIP() << "not run: the chains of " << skipped
+                 << " bodies, which this build does not compile (SALTUS_BODY_COUNTS)";
 }
 
 TEST(TreeJump, ATouchdownNamesTheModelsPoint) {
   // The arms flight, run on past its apex: some point of the model comes down first.
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   Scenario sc = arms_flight_scenario();
   sc.stop.time = 1.5;
   const JumpResult r = simulate(sc);
@@ -231,11 +251,13 @@ TEST(TreeJump, ListsOfAnotherLengthAreRefused) {
   }
   sc = paper_arms_scenario();
   sc.control.muscles = paper_muscles();  // four rows
+  SALTUS_SKIP_UNLESS_COMPILED(6);        // validate() reaches the squat's posture first
   EXPECT_THROW(validate(sc), ScenarioValueError);
 }
 
 TEST(TreeJump, OneSimulatorRunsBodyCountsOneAfterAnother) {
   // The workspace is resized between runs of different body counts; each run is the fresh one.
+  SALTUS_SKIP_UNLESS_COMPILED(6);
   Simulator sim;
   const Scenario paper = test::flight_scenario(), arms = arms_flight_scenario();
   const JumpResult paper_fresh = simulate(paper), arms_fresh = simulate(arms);
