@@ -28,7 +28,8 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
 # The library alone (no tests, examples or command) built shared in a tree of its own from these
-# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers.
+# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers. Only
+# the paper's body count: the consumer runs no other (tests/consumer/main.cpp).
 add_test(NAME install_consumer_shared
   COMMAND ${CMAKE_COMMAND}
     -DSHARED_FROM=${PROJECT_SOURCE_DIR}
@@ -36,6 +37,7 @@ add_test(NAME install_consumer_shared
     -DSALTUS_WERROR=${SALTUS_WERROR}
     -DSALTUS_NATIVE=${SALTUS_NATIVE}
     -DSALTUS_RUNTIME_DISPATCH=${SALTUS_RUNTIME_DISPATCH}
+    -DSALTUS_BODY_COUNTS=4
     -DSALTUS_BUILD_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/saltus
     -DSALTUS_PREFIX=${PROJECT_BINARY_DIR}/consumer-test-shared/prefix
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer

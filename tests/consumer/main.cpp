@@ -31,7 +31,9 @@ int main() {
   const double err = (got - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();
   std::printf("saltus consumer: compiled forward dynamics within %.1e of the template\n", err);
   if (!(err < 1e-12)) return 1;
-  // An impulse jump to its apex, through the library's CVODE callbacks.
+  // An impulse jump to its apex, through the library's CVODE callbacks (the paper's four bodies,
+  // which every build compiles).
+  if (!saltus::body_count_compiled(4)) return 1;
   saltus::Scenario sc = saltus::impulse_flight_scenario();
   sc.stop.at = saltus::StopAt::apex;
   const saltus::Summary s = saltus::simulate(sc, {.trajectory = false}).summary;

@@ -4,7 +4,8 @@
 #   -DEXPECTED_VERSION=<x.y.z>  [-DBUILD_TYPE=<cfg>] [-DCXX_COMPILER=<path>] [-DSALTUS_SANITIZE=ON]
 #   [-DLIBRARY_TYPE=<STATIC_LIBRARY|SHARED_LIBRARY, of the built tree>]
 #   [-DSHARED_FROM=<saltus source dir> -DGENERATOR=<gen>
-#    -DSALTUS_WERROR=... -DSALTUS_NATIVE=... -DSALTUS_RUNTIME_DISPATCH=... (for its build)]
+#    -DSALTUS_WERROR=... -DSALTUS_NATIVE=... -DSALTUS_RUNTIME_DISPATCH=...
+#    -DSALTUS_BODY_COUNTS=... (for its build)]
 # Without SHARED_FROM it installs the already-built SALTUS_BUILD_DIR, then builds and runs the
 # consumer against saltus::saltus and, with SUNDIALS and yaml-cpp hidden from it, a consumer of
 # saltus::core alone. With SHARED_FROM it first configures and builds the library alone, shared,
@@ -73,7 +74,7 @@ if(SHARED_FROM)
   file(REMOVE_RECURSE "${SALTUS_BUILD_DIR}")
   set(args -S "${SHARED_FROM}" -B "${SALTUS_BUILD_DIR}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
            -DBUILD_SHARED_LIBS=ON -DSALTUS_BUILD_TESTS=OFF -DSALTUS_BUILD_EXAMPLES=OFF)
-  foreach(option SALTUS_WERROR SALTUS_NATIVE SALTUS_RUNTIME_DISPATCH)
+  foreach(option SALTUS_WERROR SALTUS_NATIVE SALTUS_RUNTIME_DISPATCH SALTUS_BODY_COUNTS)
     if(DEFINED ${option})
       list(APPEND args "-D${option}=${${option}}")
     endif()
