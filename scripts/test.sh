@@ -10,7 +10,8 @@ cd "$ROOT"
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 "$@"
 
-# -O1 without debug information: enough for the sanitizers, and quicker to build than -O2 -g.
+# -O0 without debug information: the sanitizers need no optimisation, and Eigen's templates
+# build in half the time they take at -O1.
 # Warnings are errors in the release build above only: with the sanitizers' instrumentation GCC
 # 12 reports -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function).
 # Without the runtime dispatch: the release build above runs the clones this CPU picks, this one
@@ -20,7 +21,7 @@ ctest --test-dir build --output-on-failure -j2 "$@"
 # threshold, several AD passes) and tree_jump_test's eight-body tree; the other chains of
 # tree_jump_test's 2 to 12 are skipped.
 labels=(unit invariants fuzz)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -DNDEBUG" \
   -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF -DSALTUS_RUNTIME_DISPATCH=OFF \
   -DSALTUS_BODY_COUNTS="4;6;8" \
   -DSALTUS_BUILD_EXAMPLES=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Simbody=ON
