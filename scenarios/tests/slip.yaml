@@ -1,5 +1,5 @@
 # Jump test: the paper impulse (section 4.1) with Coulomb friction mu = 0.3 at the toe,
-# low enough that the toe should slip.
+# low enough that the toe should slip; the run stops there (stop.at: slip).
 name: slip
 model: hemami_wyman_2012
 squat:
@@ -15,7 +15,7 @@ control:
   velocity_gain_ratio: 0.25
   flight: paper
 stop:
-  at: end
+  at: slip
   time: 0.75                                  # s
 integrator:
   method: adams_bdf

@@ -1,5 +1,5 @@
 # Jump test: an impulse after which the body lifts off, flies and comes down: the toe reaches
-# the ground at about t = 0.663 s (status "touchdown"). Runs to 0.75 s.
+# the ground at about t = 0.663 s, where the run stops (stop.at: touchdown, status "touchdown").
 name: touchdown
 model: hemami_wyman_2012
 squat:
@@ -15,7 +15,7 @@ control:
   velocity_gain_ratio: 0.25
   flight: paper
 stop:
-  at: end
+  at: touchdown
   time: 0.75                                  # s
 integrator:
   method: adams_bdf

@@ -123,6 +123,17 @@ void print_summary(const Scenario& sc, const JumpResult& r, bool paper) {
         "(59.6840, -84.1700, 74.9272, -45.9776)");
     row("energy of the impulse (J)", num(i.energy, "%.2f"), "-");
   }
+  if (s.touchdown)
+    row("touchdown at (s), point", num(s.touchdown->time) + ", " + s.touchdown->point);
+  if (s.landing) {
+    const auto& l = *s.landing;
+    row("impact impulse (N s), energy lost (J)",
+        vec(l.impact_impulse) + ", " + num(l.impact_energy_lost, "%.2f"));
+    row("peak landing Gamma_z (N, body weights)",
+        num(l.peak_gamma_z, "%.1f") + ", " + num(l.peak_gamma_z_bw, "%.2f"));
+    row("lowest CoG after touchdown (m)", opt(l.lowest_com_z));
+    row("touchdown to rest (s)", opt(l.time_to_rest));
+  }
   row("max |Gamma_h|/Gamma_z in contact", num(s.max_friction_ratio, "%.3f"));
   row("|Gamma_h| first exceeds Gamma_z at (s)", opt(s.friction_ratio_above_1_time));
   row("CVODE steps, rhs evaluations",

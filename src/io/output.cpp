@@ -520,6 +520,24 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   } else {
     w.null();
   }
+  // The landing after the touchdown: its impact, its peak force, how deep and how long.
+  w.key("landing");
+  if (s.landing) {
+    const LandingReport& l = *s.landing;
+    w.begin_object();
+    w.array_member("impact_impulse", l.impact_impulse);
+    w.member("impact_energy_lost", l.impact_energy_lost);
+    w.member("impacts", static_cast<double>(l.impacts));
+    w.member("peak_gamma_z", l.peak_gamma_z);
+    w.member("peak_gamma_z_bw", l.peak_gamma_z_bw);
+    w.member("peak_gamma_z_after_touchdown", l.peak_gamma_z_after);
+    w.member("lowest_com_z", l.lowest_com_z);
+    w.member("max_knee_flexion", l.max_knee_flexion);
+    w.member("time_to_rest", l.time_to_rest);
+    w.end_object();
+  } else {
+    w.null();
+  }
   w.key("friction");
   w.begin_object();
   w.member("max_ratio", s.max_friction_ratio);
@@ -535,7 +553,7 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   write_stats(w, s.stats);
   w.key("phases");
   w.begin_object();
-  for (Phase p : {Phase::squat, Phase::liftoff, Phase::airborne}) {
+  for (Phase p : {Phase::squat, Phase::liftoff, Phase::airborne, Phase::contact}) {
     w.key(to_string(p));
     w.begin_object();
     write_stats(w, s.phase_stats[static_cast<std::size_t>(p)]);

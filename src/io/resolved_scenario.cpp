@@ -44,6 +44,8 @@ class ResolvedWalk {
              {"energise", [&](auto k) { map(k, false, [&] { energise(s.energise); }); }},
              {"control", [&](auto k) { map(k, false, [&] { control(s.control); }); }},
              {"friction", [&](auto k) { map(k, true, [&] { friction(s.friction); }); }},
+             {"ground", [&](auto k) { map(k, false, [&] { ground(s.ground); }); }},
+             {"landing", [&](auto k) { map(k, false, [&] { landing(s); }); }},
              {"fall", [&](auto k) { map(k, false, [&] { fall(s.fall); }); }},
              {"stop", [&](auto k) { map(k, false, [&] { stop(s.stop); }); }},
              {"integrator", [&](auto k) { map(k, false, [&] { integrator(s.integrator); }); }}});
@@ -197,6 +199,23 @@ class ResolvedWalk {
     section(kFrictionKeys,
             {{"mu", f.mu ? std::function<void(std::string_view)>([&](auto k) { number(k, *f.mu); })
                          : nullptr}});
+  }
+
+  void ground(const GroundSpec& g) {
+    section(kGroundKeys, {{"restitution", [&](auto k) { number(k, g.restitution); }},
+                          {"stabilization", [&](auto k) { number(k, g.stabilization); }}});
+  }
+
+  void landing(const Scenario& s) {
+    const LandingSpec& l = s.landing;
+    using Write = std::function<void(std::string_view)>;
+    section(
+        kLandingKeys,
+        {{"posture",
+          l.posture ? Write([&](auto k) { map(k, false, [&] { axes(*l.posture); }); }) : nullptr},
+         {"gain_scale", [&](auto k) { number(k, l.gain_scale); }},
+         {"rest_speed", [&](auto k) { number(k, l.rest_speed); }},
+         {"rest_time", [&](auto k) { number(k, l.rest_time); }}});
   }
 
   void fall(const FallSpec& f) {

@@ -15,9 +15,9 @@ namespace saltus::detail::keys {
 template <typename E>
 using Choices = std::span<const std::pair<std::string_view, E>>;
 
-inline constexpr std::string_view kTopKeys[] = {"name",     "model", "bodies",   "scale",
-                                                "gravity",  "squat", "energise", "control",
-                                                "friction", "fall",  "stop",     "integrator"};
+inline constexpr std::string_view kTopKeys[] = {
+    "name",    "model",    "bodies", "scale",   "gravity", "squat", "energise",
+    "control", "friction", "ground", "landing", "fall",    "stop",  "integrator"};
 inline constexpr std::string_view kBodyKeys[] = {"name",    "parent", "at", "joint", "mass",
                                                  "inertia", "r",      "s",  "points"};
 inline constexpr std::string_view kScaleKeys[] = {"mass", "height"};
@@ -35,6 +35,9 @@ inline constexpr std::string_view kAxisKeys[] = {"roll", "pitch",
                                                  "yaw"};  // rows kRoll, kPitch, kYaw
 inline constexpr std::string_view kMusclesKeys[] = {"E", "gains", "names"};
 inline constexpr std::string_view kFrictionKeys[] = {"mu"};
+inline constexpr std::string_view kGroundKeys[] = {"restitution", "stabilization"};
+inline constexpr std::string_view kLandingKeys[] = {"posture", "gain_scale", "rest_speed",
+                                                    "rest_time"};
 inline constexpr std::string_view kFallKeys[] = {"com_below", "trunk_below"};
 inline constexpr std::string_view kStopKeys[] = {"at", "time"};
 inline constexpr std::string_view kIntegratorKeys[] = {
@@ -54,7 +57,10 @@ inline constexpr std::pair<std::string_view, GravityCompensation> kGravityCompen
 inline constexpr std::pair<std::string_view, FlightControl> kFlightControls[] = {
     {"paper", FlightControl::paper}, {"internal", FlightControl::internal}};
 inline constexpr std::pair<std::string_view, StopAt> kStopAts[] = {{"end", StopAt::end},
-                                                                   {"apex", StopAt::apex}};
+                                                                   {"apex", StopAt::apex},
+                                                                   {"rest", StopAt::rest},
+                                                                   {"touchdown", StopAt::touchdown},
+                                                                   {"slip", StopAt::slip}};
 inline constexpr std::pair<std::string_view, IntegratorMethod> kIntegratorMethods[] = {
     {"bdf", IntegratorMethod::bdf},
     {"adams", IntegratorMethod::adams},

@@ -1245,6 +1245,30 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
       if (number(*mu, "friction.mu", v)) s.friction.mu = v;
     }
   }
+  if (auto* x = get(fs, "ground")) {
+    const Fields gf = fields(*x, kGroundKeys);
+    if (auto* y = get(gf, "restitution")) number(*y, "ground.restitution", s.ground.restitution);
+    if (auto* y = get(gf, "stabilization"))
+      number(*y, "ground.stabilization", s.ground.stabilization);
+  }
+  if (auto* x = get(fs, "landing")) {
+    const Fields lf = fields(*x, kLandingKeys);
+    if (auto* y = get(lf, "posture")) {
+      // Each axis a per-body list; an axis not given is the squat's.
+      BodyColumns posture = s.squat.angles();
+      const Fields pf = fields(*y, kAxisKeys);
+      for (int a = 0; a < 3; ++a) {
+        const std::string key = "landing.posture." + std::string(kAxisKeys[a]);
+        BodyValues v;
+        if (auto* d = get(pf, kAxisKeys[a]); d && body_list(*d, detail::body_list_rule(key), v))
+          posture.row(a) = v.transpose();
+      }
+      s.landing.posture = posture;
+    }
+    if (auto* y = get(lf, "gain_scale")) number(*y, "landing.gain_scale", s.landing.gain_scale);
+    if (auto* y = get(lf, "rest_speed")) number(*y, "landing.rest_speed", s.landing.rest_speed);
+    if (auto* y = get(lf, "rest_time")) number(*y, "landing.rest_time", s.landing.rest_time);
+  }
   if (auto* x = get(fs, "fall")) {
     const Fields ff = fields(*x, kFallKeys);
     if (auto* y = get(ff, "com_below")) number(*y, any(), "m", s.fall.com_below);

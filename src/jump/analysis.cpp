@@ -20,6 +20,10 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
   if (phase == Phase::squat) {
     cmd.gain_scale = c.gain_scale_squat;
     cmd.desired = sc.squat.angles();
+  } else if (phase == Phase::contact) {
+    cmd.gain_scale = sc.landing.gain_scale;
+    // Without landing.posture the simulator holds the posture of the touchdown.
+    cmd.desired = sc.landing.posture ? *sc.landing.posture : sc.squat.angles();
   } else {
     cmd.gain_scale = c.gain_scale_after_squat;
     cmd.desired = c.desired_after_squat;

@@ -25,7 +25,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector y
   if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
   put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
-  if (!run->contact())  // the CoG: d/dt (c, v_c) = (v_c, g)
+  if (run->airborne())  // the CoG: d/dt (c, v_c) = (v_c, g)
     for (int k = 0; k < 3; ++k) {
       dv[kX1 + k] = yv[kV1 + k];
       dv[kV1 + k] = run->model_.gravity(k);
@@ -34,7 +34,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector y
   for (int i = 0; i < N; ++i) power += run->data_.omega[i].dot(run->ctl_.N.col(i));
   dv[kWork] = power;
   const Eigen::Vector3d net =
-      run->contact()
+      !run->airborne()
           ? Eigen::Vector3d(run->data_.Gamma1 + run->model_.total_mass() * run->model_.gravity)
           : Eigen::Vector3d::Zero();
   Eigen::Map<Eigen::Vector3d>(dv + kImpulse) = net;
@@ -50,11 +50,16 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   bool step_end = true;
-  if (run->contact()) {
+  if (run->pinned()) {
     // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
     step_end = run->contact_step_end(t, yv);
     if (!step_end && !run->evaluate(yv)) return 1;
+  } else if (run->contact_modes()) {
+    // Each point's force from the dynamics, which the landing's roots read.
+    if (!run->evaluate(yv)) return 1;
+    double tn = 0;
+    step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
   } else {
     run->flight_positions(yv);  // in the air every root function needs only these
     double tn = 0;
@@ -66,17 +71,37 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
   if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
   const RootInputs<N> in{run->sc_, run->model_, run->data_, com, run->weight_, run->trunk_};
   std::size_t roots = 0;
-  if (run->contact()) {
+  const auto& points = run->points_;
+  const auto height = [&](std::size_t k) {  // with its margin while it leaves the ground
+    return point_position(run->data_, points[k]).z() + run->ground_margin_[k];
+  };
+  if (run->contact_modes()) {
+    // The table, then two roots per foot point by its mode, then the other points' heights.
+    evaluate_roots<LandingEvents<N>::kTable>(in, g);
+    roots = LandingEvents<N>::kTable.size();
+    for (int c = 0; c < run->feet_; ++c) {
+      const GroundPoint& gp = run->ground_points_[static_cast<std::size_t>(c)];
+      const auto k = static_cast<std::size_t>(run->foot_points_[static_cast<std::size_t>(c)]);
+      const PointRootInputs pin{height(k), point_velocity(run->data_, points[k]),
+                                run->forces_.force[static_cast<std::size_t>(c)], gp.slip_direction,
+                                run->ground_.mu};
+      for (const PointEventEntry& e : LandingEvents<N>::kPointEvents[std::size_t(gp.mode)])
+        g[roots++] = e.g(pin);
+    }
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (run->foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
+    return 0;
+  }
+  if (run->pinned()) {
     evaluate_roots<PhaseEvents<N>::kContact>(in, g);
     roots = PhaseEvents<N>::kContact.size();
   } else {
     evaluate_roots<PhaseEvents<N>::kFlight>(in, g);
     roots = PhaseEvents<N>::kFlight.size();
   }
-  // Then each watched point's height (with its margin while it leaves the ground).
-  const auto& points = run->points_;
+  // Then each watched point's height.
   for (std::size_t k = static_cast<std::size_t>(run->first_watched_point()); k < points.size(); ++k)
-    g[roots++] = point_position(run->data_, points[k]).z() + run->ground_margin_[k];
+    g[roots++] = height(k);
   return 0;
 }
 
@@ -95,7 +120,8 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /
   Vec15 U, W;
   get_state(yv, U, W);
   auto& ws = *run->jws_;
-  const Contact contact = run->contact() ? Contact::pinned : Contact::flight;
+  // (The landing's Jacobian is CVODE's difference quotients: enter_phase() sets none there.)
+  const Contact contact = run->pinned() ? Contact::pinned : Contact::flight;
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
   // The rows of the two integrals, from each pass's gradients (over the AD variables: the angles
   // U(3..) then the rates W(3..)): the power as rhs_cb computes it, and Gamma_1 + m g.

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <utility>
 
 #include "saltus/core.hpp"
@@ -61,6 +62,19 @@ using RootFn = double (*)(const RootInputs<N>& in);
 inline int fall_watch_body(const Model& model) {
   const int trunk = model.find("trunk");
   return trunk >= 0 ? trunk : model.size() - 1;
+}
+
+/// Whether a point of the model (body_points()) is one of the feet's, which can land and stand:
+/// the root body's contact point and named points (not the joints placed on it).
+inline bool is_foot_point(const BodyPoint& p) {
+  return p.body == 0 && p.kind != BodyPoint::Kind::joint;
+}
+
+/// The body below the joint named "knee" (the thigh of the paper's body), or -1.
+inline int knee_body(const Model& model) {
+  for (int i = 1; i < model.size(); ++i)
+    if (model.joint_name(i) == "knee") return i;
+  return -1;
 }
 
 /// The CoG above its fall bound.
@@ -114,11 +128,14 @@ double com_rising(const RootInputs<N>& in) {
 enum class Outcome {
   singular,   ///< the run ends: the angles reached the singularity
   fall,       ///< the run ends: the body fell below a bound
-  touchdown,  ///< the run ends if the point is moving down (a root while it rises is not one)
-  release,    ///< lift-off if the toe, freed, would not accelerate into the ground
-  friction,   ///< with friction.mu a slip; without, the time |Gamma_h| / Gamma_z first passed 1
-  apex,       ///< the apex time; the run ends there with stop.at = apex
-  none,       ///< nothing: the root only ends a step there (the extrema's window)
+  touchdown,  ///< a point moving down reached the ground (a root while it rises is not one)
+  /// in the landing, a point on the ground reached the end of its mode: the modes are chosen
+  /// again there
+  contact_change,
+  release,   ///< lift-off if the toe, freed, would not accelerate into the ground
+  friction,  ///< with friction.mu a slip; without, the time |Gamma_h| / Gamma_z first passed 1
+  apex,      ///< the apex time; the run ends there with stop.at = apex
+  none,      ///< nothing: the root only ends a step there (the extrema's window)
 };
 
 template <int N>
@@ -152,8 +169,63 @@ struct PhaseEvents {
   }};
 };
 
+/// What a root function of a foot's point in the landing reads: the point's height, velocity and
+/// ground force at the root's time, and its mode's slip direction at the segment's start.
+struct PointRootInputs {
+  double z = 0;  ///< m, with the point's margin while it leaves the ground
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d slip = Eigen::Vector3d::Zero();  ///< unit, horizontal; zero unless sliding
+  std::optional<double> mu;
+};
+using PointRootFn = double (*)(const PointRootInputs& in);
+
+/// A free point's height.
+inline double point_height(const PointRootInputs& in) { return in.z; }
+/// A point's vertical ground force Gamma_z: zero where it would leave the ground.
+inline double point_normal_force(const PointRootInputs& in) { return in.force.z(); }
+/// A sticking point's distance inside the friction cone, mu Gamma_z - |Gamma_h| (with unbounded
+/// friction, a constant).
+inline double point_inside_cone(const PointRootInputs& in) {
+  return in.mu ? *in.mu * in.force.z() - in.force.head<2>().norm() : 1.0;
+}
+/// A sliding point's speed along the slip direction it started with: zero where the slip stops
+/// (or turns).
+inline double point_slip_speed(const PointRootInputs& in) {
+  return in.velocity.head<2>().dot(in.slip.head<2>());
+}
+inline double no_event(const PointRootInputs&) { return 1.0; }
+
+struct PointEventEntry {
+  const char* name = "";
+  int direction = -1;
+  PointRootFn g = nullptr;
+  Outcome outcome = Outcome::none;
+  ContactMode next = ContactMode::free;  ///< the mode the point is asked to take at the root
+};
+
+/// The landing's events: the table's, then two per foot point, by the point's mode
+/// (kPointEvents[mode]), then a touchdown per other watched point (a fall).
+template <int N>
+struct LandingEvents {
+  static constexpr std::array<EventEntry<N>, 3> kTable{{
+      {"fall_com", -1, com_above_bound<N>, Outcome::fall},
+      {"fall_trunk", -1, trunk_above_bound<N>, Outcome::fall},
+      {"singular", -1, regularity<N>, Outcome::singular},
+  }};
+  static constexpr int kPerPoint = 2;
+  /// Indexed by ContactMode: free, stick, slide.
+  static constexpr std::array<std::array<PointEventEntry, kPerPoint>, 3> kPointEvents{{
+      {{{"touchdown", -1, point_height, Outcome::touchdown, ContactMode::stick},
+        {"", -1, no_event, Outcome::none}}},
+      {{{"release", -1, point_normal_force, Outcome::contact_change, ContactMode::free},
+        {"slip", -1, point_inside_cone, Outcome::contact_change, ContactMode::slide}}},
+      {{{"release", -1, point_normal_force, Outcome::contact_change, ContactMode::free},
+        {"stop_slip", -1, point_slip_speed, Outcome::contact_change, ContactMode::stick}}},
+  }};
+};
+
 /// The largest number of roots of a phase: its table and the points.
-constexpr int kMaxRoots = 6 + kMaxPoints;
+constexpr int kMaxRoots = 6 + kMaxPoints + 2 * kMaxContacts;
 
 /// The root directions of a table followed by `points` touchdowns, for CVodeSetRootDirection;
 /// returns their number.

@@ -1,7 +1,9 @@
 #pragma once
 // The phase machine of a jump: squat (toe pinned, held) -> energise (impulse or pulse) ->
-// push-off (toe pinned until Gamma_z = 0) -> flight, each phase integrated up to the first of
-// its events (jump_events.hpp) and CVODE restarted at every phase boundary and pulse edge.
+// push-off (toe pinned until Gamma_z = 0) -> flight -> landing (an impact, then the feet's
+// points on the ground in their contact modes, chosen again at every change, jump_landing.hpp),
+// each phase integrated up to the first of its events (jump_events.hpp) and CVODE restarted at
+// every phase boundary, contact change and pulse edge.
 // Included by the translation units that instantiate JumpRun<N>. Not installed.
 #include <algorithm>
 #include <cstdio>
@@ -28,6 +30,7 @@ JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::
       model_(sc.model),
       points_(body_points(sc.model)),
       trunk_(fall_watch_body(sc.model)),
+      knee_(knee_body(sc.model)),
       muscles_(sc.control.muscles),
       ws_(ws),
       result_(result) {
@@ -36,6 +39,15 @@ JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::
   result_.warnings = std::move(warnings);
   for (int c = 0; c < 3; ++c) Ejinv_[c] = muscles_.single_joint_block(c).inverse();
   weight_ = model_.weight();
+  for (std::size_t k = 0; k < points_.size(); ++k)
+    if (is_foot_point(points_[k]) && feet_ < kMaxContacts) {
+      foot_points_[static_cast<std::size_t>(feet_)] = static_cast<int>(k);
+      ground_points_[static_cast<std::size_t>(feet_)] = {points_[k].body, points_[k].position,
+                                                         ContactMode::free};
+      ++feet_;
+    }
+  ground_.mu = sc.friction.mu;
+  ground_.stabilization = sc.ground.stabilization;
 }
 
 template <int N>
@@ -60,7 +72,18 @@ std::string JumpRun<N>::where(double t) const {
 template <int N>
 ControllerCommand JumpRun<N>::command(Phase p, double t) const {
   const auto& c = sc_.control;
-  ControllerCommand cmd = phase_command(sc_, p);
+  // After a touchdown every phase (a bounce in the air too) has the landing's command, holding
+  // landing.posture or else the posture of the touchdown. Before one, contact is a push-off
+  // whose toe slides: the push-off's command.
+  const auto& touchdown = result_.summary.touchdown;
+  ControllerCommand cmd = phase_command(sc_, touchdown             ? Phase::contact
+                                             : p == Phase::contact ? Phase::liftoff
+                                                                   : p);
+  if (touchdown) {
+    cmd.internal_only = p == Phase::airborne && c.flight == FlightControl::internal;
+    if (!sc_.landing.posture)
+      for (int i = 0; i < N; ++i) cmd.desired.col(i) = touchdown->U.template segment<3>(3 + 3 * i);
+  }
   const auto type = sc_.energise.type;
   if (is_pulse(type) && energised_ && t < t_pulse_end_) {
     const int P = c.muscles.pairs();
@@ -81,7 +104,7 @@ ControllerCommand JumpRun<N>::command(Phase p, double t) const {
 
 template <int N>
 void JumpRun<N>::read_state(const double* y, Vec15& U, Vec15& W) {
-  if (contact()) {
+  if (!airborne()) {
     get_state(y, U, W);
     return;
   }
@@ -93,7 +116,7 @@ void JumpRun<N>::read_state(const double* y, Vec15& U, Vec15& W) {
 template <int N>
 void JumpRun<N>::write_state(const Vec15& U, const Vec15& W, double* y) {
   put_state(U, W, y);
-  if (contact()) return;
+  if (!airborne()) return;
   position_kinematics(model_, data_, U, W);
   Eigen::Map<Eigen::Vector3d>(y + kX1) = center_of_mass(model_, data_);
   Eigen::Map<Eigen::Vector3d>(y + kV1) = com_velocity(model_, data_);
@@ -148,17 +171,34 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
   double* y = N_VGetArrayPointer(y_);
   Vec15 U, W;
   read_state(y, U, W);
-  if (contact()) pin_toe(model_, U, W);
+  if (pinned()) pin_toe(model_, U, W);
   phase_ = p;
-  if (contact()) pin_toe(model_, U, W);
+  if (pinned()) pin_toe(model_, U, W);
   write_state(U, W, y);
   plan_.build(muscles_, command(t));
-  if (!contact() && !air_mem_) air_mem_ = cvode(CV_BDF);
-  mem_ = contact() ? ground_mem_ : air_mem_;
+  if (!pinned() && !air_mem_) air_mem_ = cvode(CV_BDF);
+  mem_ = pinned() ? ground_mem_ : air_mem_;
+  // The landing's Jacobian is CVODE's difference quotients; the other phases' the closed loop's
+  // (integrator.jacobian).
+  if (jws_ && CVodeSetJacFn(mem_, contact_modes() ? nullptr : jac_cb) != CV_SUCCESS) {
+    fail(CV_ILL_INPUT, t);
+    return;
+  }
   std::array<int, kMaxRoots> directions{};
-  const int watched = static_cast<int>(points_.size()) - first_watched_point();
-  const int roots = contact() ? root_directions(PhaseEvents<N>::kContact, watched, directions)
-                              : root_directions(PhaseEvents<N>::kFlight, watched, directions);
+  int roots = 0;
+  if (contact_modes()) {
+    roots = root_directions(LandingEvents<N>::kTable, 0, directions);
+    for (int c = 0; c < feet_; ++c)
+      for (const PointEventEntry& e :
+           LandingEvents<N>::kPointEvents[std::size_t(ground_points_[std::size_t(c)].mode)])
+        directions[static_cast<std::size_t>(roots++)] = e.direction;
+    for (int k = feet_; k < static_cast<int>(points_.size()); ++k)
+      directions[static_cast<std::size_t>(roots++)] = -1;
+  } else {
+    const int watched = static_cast<int>(points_.size()) - first_watched_point();
+    roots = pinned() ? root_directions(PhaseEvents<N>::kContact, watched, directions)
+                     : root_directions(PhaseEvents<N>::kFlight, watched, directions);
+  }
   const int flag =
       restart(mem_, t, y_, root_cb,
               std::span<const int>(directions.data(), static_cast<std::size_t>(roots)));
@@ -284,6 +324,7 @@ Event JumpRun<N>::advance(double t_target) {
     const bool reached = flag == CV_TSTOP_RETURN || t >= t_target;
     if (!record_grid(t, /*through=*/!reached)) return Event::failed;
     if (reached) return record_once(t) ? Event::reached : Event::failed;
+    if (contact_modes() && at_rest(t)) return record_once(t) ? Event::rest : Event::failed;
     // One step a call: CVODE's step limit (per call) is the run's, per phase.
     long steps = 0;
     if (CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS && steps >= sc_.integrator.max_steps) {
@@ -296,9 +337,10 @@ Event JumpRun<N>::advance(double t_target) {
 
 template <int N>
 std::optional<Event> JumpRun<N>::on_roots(const int* found, double t) {
+  if (contact_modes()) return on_landing_roots(found, t);
   const std::span<const EventEntry<N>> table =
-      contact() ? std::span<const EventEntry<N>>(PhaseEvents<N>::kContact)
-                : std::span<const EventEntry<N>>(PhaseEvents<N>::kFlight);
+      pinned() ? std::span<const EventEntry<N>>(PhaseEvents<N>::kContact)
+               : std::span<const EventEntry<N>>(PhaseEvents<N>::kFlight);
   const int first = first_watched_point(), points = static_cast<int>(points_.size());
   for (int o = 0; o <= static_cast<int>(Outcome::none); ++o) {
     for (std::size_t i = 0; i < table.size(); ++i)
@@ -318,7 +360,8 @@ bool JumpRun<N>::touchdown(int k, double t) {
   // A point reaching the ground from above; a root where it is rising is the integration's
   // error about a point that has just left the ground, not an arrival.
   if (point_velocity(data_, points_[static_cast<std::size_t>(k)]).z() >= 0) return false;
-  report_touchdown(k, t);
+  if (!result_.summary.touchdown) report_touchdown(k, t);
+  touchdown_point_ = k;
   return true;
 }
 
@@ -330,7 +373,8 @@ std::optional<Event> JumpRun<N>::on_root(Outcome outcome, double t) {
       return Event::singular;
     case Outcome::fall:
       return Event::fall;
-    case Outcome::touchdown:  // the points' (touchdown())
+    case Outcome::touchdown:       // the points' (touchdown())
+    case Outcome::contact_change:  // the landing's (on_landing_roots())
       return std::nullopt;
     case Outcome::release:
       return release(t);
@@ -355,7 +399,7 @@ Event JumpRun<N>::start_segment(double t, bool new_sample) {
   if (!(new_sample ? record(t) : record_once(t))) return Event::failed;
   if (last_com_z_ < sc_.fall.com_below || data_.X[trunk_].z() < sc_.fall.trunk_below)
     return Event::fall;
-  if (!contact()) return Event::reached;
+  if (!pinned()) return Event::reached;
   const double gz = data_.Gamma1.z(), gh = data_.Gamma1.template head<2>().norm();
   if (gz <= 0.0) return release(t);
   if (sc_.friction.mu && gh > *sc_.friction.mu * gz) return Event::slip;
@@ -390,7 +434,6 @@ Event JumpRun<N>::release(double t) {
 
 template <int N>
 void JumpRun<N>::report_touchdown(int k, double t) {
-  touchdown_point_ = k;
   TouchdownReport td;
   td.time = t;
   const BodyPoint& point = points_[static_cast<std::size_t>(k)];
@@ -459,16 +502,48 @@ void JumpRun<N>::run() {
     }
   };
   integrate_phase();
-  close_momentum_balance();
-  if (ev == Event::liftoff) {
+  // The phases after the push-off, each from the event that ended the last: a lift-off into the
+  // air; a slip of the pinned toe, a touchdown of a foot's point (after its impact) or the end
+  // of a point's mode into contact, with the modes chosen there (choose_modes(), which gives a
+  // lift-off when every point leaves the ground). Any other point on the ground is a fall.
+  while (!stop_requested_) {
     t = s.final_time;
-    s.liftoff_time = t;
-    s.com_takeoff_velocity = last_com_v_;
-    com_liftoff_z_ = last_com_z_;
-    enter_phase(Phase::airborne, t);
-    ev = start_segment(t, false);
+    const bool touched = ev == Event::touchdown && sc_.stop.at != StopAt::touchdown;
+    if (touched && foot_index(touchdown_point_) < 0) {
+      ev = Event::fall;
+      fallen_point_ = touchdown_point_;
+      break;
+    }
+    if (touched) {
+      ev = impact(t);
+    } else if (ev == Event::contact_change ||
+               (ev == Event::slip && pinned() && sc_.stop.at != StopAt::slip)) {
+      // The pinned toe leaving its cone slides, from rest, against the force that held it.
+      if (ev == Event::slip)
+        pending_change_ = {foot_index(0), ContactMode::slide,
+                           horizontal_direction(Eigen::Vector3d(-data_.Gamma1), kSlipAtRest)};
+      ev = choose_modes(t);
+    } else if (ev != Event::liftoff) {
+      break;
+    }
+    if (ev == Event::liftoff) {
+      if (!s.liftoff_time) {
+        close_momentum_balance();
+        s.liftoff_time = t;
+        s.com_takeoff_velocity = last_com_v_;
+        com_liftoff_z_ = last_com_z_;
+      }
+      enter_phase(Phase::airborne, t);
+      ev = start_segment(t, /*new_sample=*/touched);  // after an impact, the state after it
+    } else if (ev == Event::reached) {
+      enter_phase(Phase::contact, t);
+      ev = start_segment(t, /*new_sample=*/touched);
+    } else {
+      break;
+    }
     integrate_phase();
   }
+  if (!s.liftoff_time) close_momentum_balance();
   collect_stats();
   finish(ev);
 }
@@ -493,7 +568,18 @@ void JumpRun<N>::finish(Event ev) {
       break;
     case Event::fall:
       s.status = Status::fall;
-      s.message = "the body fell below the bound " + where(s.final_time);
+      s.message = fallen_point_ >= 0
+                      ? "the " + points_[static_cast<std::size_t>(fallen_point_)].name +
+                            " reached the ground " + where(s.final_time)
+                      : "the body fell below the bound " + where(s.final_time);
+      break;
+    case Event::rest:
+      s.status = Status::rest;
+      s.message = "at rest after the landing " + where(s.final_time);
+      break;
+    case Event::ambiguous:
+      s.status = Status::contact_ambiguous;
+      s.message = inconsistency_;
       break;
     case Event::touchdown:
       s.status = Status::touchdown;
@@ -512,9 +598,10 @@ void JumpRun<N>::finish(Event ev) {
           where(s.final_time);
       break;
     default:
-      if (phase_ == Phase::airborne) {
+      if (s.liftoff_time) {
         s.status = Status::end;
-        s.message = "end time reached in the air";
+        s.message = std::string("end time reached ") +
+                    (phase_ == Phase::airborne ? "in the air" : "in the landing");
       } else {
         s.status = Status::no_liftoff;
         s.message = "end time reached without lift-off";

@@ -11,7 +11,9 @@
 #include <nvector/nvector_serial.h>
 
 #include <array>
+#include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,7 +38,10 @@ enum class Event {
   slip,
   fall,
   touchdown,
-  inconsistent,  ///< Gamma_z = 0, but the freed toe would accelerate into the ground
+  inconsistent,    ///< no consistent contact state (inconsistency_ says why)
+  ambiguous,       ///< several contact states, each consistent (inconsistency_ says which)
+  contact_change,  ///< in the landing, a point on the ground reached the end of its mode
+  rest,
   singular,
   failed
 };
@@ -48,7 +53,10 @@ struct Probe {
   double t = 0;
   double com_z = 0, com_vz = 0, foot_z = 0, foot_vz = 0;
   std::array<double, kMaxPoints> point_z{};  ///< heights of the model's points (body_points())
-  bool contact = false, has_rate = false;
+  bool contact = false;                      ///< with the toe pinned (the push-off's extrema)
+  bool landing = false;                      ///< in the landing (the landing's extrema)
+  bool has_rate = false;
+  double knee_flexion = 0;  ///< rad, when the model has a knee
   Eigen::Vector3d gamma = Eigen::Vector3d::Zero(), gamma_rate = Eigen::Vector3d::Zero();
 };
 
@@ -86,7 +94,10 @@ class JumpRun {
 
  private:
   // --- evaluation (inline, below) ---
-  bool contact() const { return phase_ != Phase::airborne; }
+  /// The toe pinned: the squat and the push-off.
+  bool pinned() const { return phase_ == Phase::squat || phase_ == Phase::liftoff; }
+  bool contact_modes() const { return phase_ == Phase::contact; }
+  bool airborne() const { return phase_ == Phase::airborne; }
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
   /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
   /// sample records no acceleration, and Gamma_1 is zero there): data_.Wdot is then stale.
@@ -127,6 +138,8 @@ class JumpRun {
   /// phase's table): the outcomes in Outcome's order, each found entry's in table order, until
   /// one ends the segment. Nothing if none does.
   std::optional<Event> on_roots(const int* found, double t);
+  /// The same in the landing, whose roots are LandingEvents' (jump_landing.hpp).
+  std::optional<Event> on_landing_roots(const int* found, double t);
   /// What a found entry of the phase's table does at t (its Outcome); nothing if the segment
   /// goes on.
   std::optional<Event> on_root(Outcome outcome, double t);
@@ -142,6 +155,29 @@ class JumpRun {
   Event release(double t);
   /// The summary's touchdown report for point k (points_) at t, from the evaluated state.
   void report_touchdown(int k, double t);
+
+  // --- the landing (jump_landing.hpp) ---
+  /// The feet's points (foot_points_) that touch or rest on the ground at the state y_ (at t):
+  /// those in contact and those within kImpactGap of the ground; `moving_down` keeps only those
+  /// of the latter approaching it.
+  int touching_feet(bool moving_down, std::array<int, kMaxContacts>& which) const;
+  /// The impact of a foot's point reaching the ground at t, with every foot point touching it
+  /// then: the velocities jump (contact_impact), the landing report takes the first impact's
+  /// impulse and energy; then the contact modes are chosen (choose_modes()).
+  Event impact(double t);
+  /// The contact modes of the feet's points at the state y_ (at t), from the acceleration-level
+  /// contact problem of those on the ground (choose_contact_modes()); the landing's segment then
+  /// starts with them. No consistent choice, or several, end the run.
+  Event choose_modes(double t);
+  /// The landing's rest check at the end of a step at t: rest once every velocity has stayed
+  /// below landing.rest_speed for landing.rest_time.
+  bool at_rest(double t);
+  /// The landing's extrema at one probe.
+  void track_landing(const Probe& p);
+  /// In the landing, at U_ and W_: the kinematics, the controller and the dynamics with the
+  /// feet's points in their modes (forces_); data_.Gamma1 holds the total ground force. Not
+  /// inlined into the flattened callbacks: the landing runs the plain code.
+  [[gnu::noinline]] void landing_dynamics();
   /// The summary's status, message and derived figures (flight time, jump height) for the
   /// event that ended the run.
   void finish(Event ev);
@@ -184,13 +220,34 @@ class JumpRun {
   static void put_state(const Vec15& U, const Vec15& W, double* y) { Layout::put_state(U, W, y); }
   /// The points watched in the current phase: all in the air, all but the contact point (the
   /// first) with the toe pinned.
-  int first_watched_point() const { return contact() ? 1 : 0; }
+  int first_watched_point() const { return pinned() ? 1 : 0; }
+  /// Whether point k (points_) is one of the feet's (foot_points_).
+  int foot_index(int k) const;
 
   const Scenario& sc_;
   const SimulateOptions opts_;
   Model model_;
   std::vector<BodyPoint> points_;  ///< the model's points (body_points()), sampled and watched
   int trunk_ = 0;                  ///< the body fall.trunk_below watches
+  int knee_ = -1;                  ///< the body below the joint named "knee", or -1
+  /// The feet's points, which can land and stand (the root body's contact point and its named
+  /// points), as indices into points_; in the landing each has a mode in ground_points_.
+  std::array<int, kMaxContacts> foot_points_{};
+  int feet_ = 0;
+  std::array<GroundPoint, kMaxContacts> ground_points_{};
+  ContactForcesTpl<double> forces_;  ///< the feet's ground forces at the evaluated state
+  RigidGround ground_;
+  std::optional<double> slow_since_;  ///< since when every velocity is below rest_speed
+  int fallen_point_ = -1;  ///< the point (points_), not a foot's, whose touchdown is a fall
+  /// The change of mode an event asks for (the foot point whose mode ended, and its next mode),
+  /// which choose_modes() takes where it is consistent: at the event the old mode still holds
+  /// to the tolerance, and keeping it would step past its end.
+  struct ModeChange {
+    int point = -1;  ///< in foot_points_; -1: none
+    ContactMode to = ContactMode::free;
+    Eigen::Vector3d slip = Eigen::Vector3d::Zero();  ///< a slide's direction from rest
+  };
+  ModeChange pending_change_;
   MusclesTpl<N> muscles_;
   Data data_;
   ControllerOutputTpl<double, N> ctl_;
@@ -249,9 +306,11 @@ class JumpRun {
 template <int N>
 bool JumpRun<N>::evaluate(const double* y, bool accelerations) {
   get_state(y, U_, W_);
-  if (contact()) {
+  if (pinned()) {
     pin_toe(model_, U_, W_);
     closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::pinned, ctl_);
+  } else if (contact_modes()) {
+    landing_dynamics();
   } else {
     // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
     // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
@@ -316,8 +375,13 @@ Probe JumpRun<N>::probe_evaluated(double t) const {
   p.foot_vz = W_(2);
   for (std::size_t k = 0; k < points_.size(); ++k)
     p.point_z[k] = point_position(data_, points_[k]).z();
-  p.contact = contact();
+  p.contact = pinned();
+  p.landing = contact_modes();
   p.gamma = data_.Gamma1;
+  if (knee_ >= 0) {
+    const int above = model_.bodies[knee_].parent;
+    p.knee_flexion = std::abs(U_(3 + 3 * knee_ + kPitch) - U_(3 + 3 * above + kPitch));
+  }
   return p;
 }
 

@@ -55,15 +55,15 @@ template <int N>
 bool JumpRun<N>::probe_polynomial(double t, Probe& p) {
   if (CVodeGetDky(mem_, t, 0, ws_.sample) != CV_SUCCESS) return false;
   const double* y = N_VGetArrayPointer(ws_.sample);
-  if (contact()) {
-    get_state(y, U_, W_);
-    pin_toe(model_, U_, W_);
-    position_kinematics(model_, data_, U_, W_);
-  } else {
+  if (airborne()) {
     flight_positions(y);
+  } else {
+    get_state(y, U_, W_);
+    if (pinned()) pin_toe(model_, U_, W_);
+    position_kinematics(model_, data_, U_, W_);
   }
   p = probe_evaluated(t);
-  return !contact() || polynomial_force(t, p);
+  return airborne() || polynomial_force(t, p);
 }
 
 template <int N>
@@ -91,13 +91,13 @@ bool JumpRun<N>::track_step(double t0, double t1) {
   Probe end;
   if (step_end_valid_ && step_end_probe_.t == t1) {
     end = step_end_probe_;
-    if (contact() && !polynomial_force(t1, end)) return false;
+    if (!airborne() && !polynomial_force(t1, end)) return false;
   } else if (!probe_polynomial(t1, end)) {
     return false;
   }
-  // In contact, Gamma_1 and its rate at t0 along this step's polynomial.
+  // On the ground, Gamma_1 and its rate at t0 along this step's polynomial.
   Probe start = last_probe_;
-  if (contact() && !polynomial_force(t0, start)) return false;
+  if (!airborne() && !polynomial_force(t0, start)) return false;
   track(end);
   for (std::size_t k = 0; k < points_.size(); ++k)
     if (end.point_z[k] > kOnGround) ground_margin_[k] = 0;
@@ -107,7 +107,12 @@ bool JumpRun<N>::track_step(double t0, double t1) {
   int n_rates = 0;
   rates[n_rates++] = [](const Probe& p) { return p.com_vz; };
   rates[n_rates++] = [](const Probe& p) { return p.foot_vz; };
-  if (contact() && start.has_rate && end.has_rate) {
+  if (contact_modes() && start.has_rate && end.has_rate) {
+    // The landing's peak vertical force and lowest CoG.
+    rates[n_rates++] = [](const Probe& p) { return p.gamma_rate.z(); };
+    rates[n_rates++] = [](const Probe& p) { return -p.com_vz; };
+  }
+  if (pinned() && start.has_rate && end.has_rate) {
     rates[n_rates++] = [](const Probe& p) {
       return p.gamma.x() < 0 ? -p.gamma_rate.x() : p.gamma_rate.x();
     };
@@ -142,6 +147,10 @@ void JumpRun<N>::track(const Probe& p) {
   s.foot_rise = std::max(s.foot_rise, p.foot_z - foot_z0_);
   s.com_apex = tracked_ ? std::max(s.com_apex, p.com_z) : p.com_z;
   tracked_ = true;
+  if (p.landing) {
+    track_landing(p);
+    return;
+  }
   if (!p.contact) {
     com_apex_air_ = com_apex_air_ ? std::max(*com_apex_air_, p.com_z) : p.com_z;
     return;

@@ -10,6 +10,8 @@ const char* to_string(Phase p) {
       return "liftoff";
     case Phase::airborne:
       return "airborne";
+    case Phase::contact:
+      return "contact";
   }
   return "unknown";
 }
@@ -30,6 +32,10 @@ const char* to_string(Status s) {
       return "touchdown";
     case Status::contact_inconsistent:
       return "contact_inconsistent";
+    case Status::contact_ambiguous:
+      return "contact_ambiguous";
+    case Status::rest:
+      return "rest";
     case Status::error:
       return "error";
   }

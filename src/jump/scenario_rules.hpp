@@ -61,6 +61,11 @@ inline constexpr NumberRule kNumberRules[] = {
     {"control.gain_scale_after_squat", closed(0, 100), ""},
     {"control.velocity_gain_ratio", closed(0, 100), "s"},
     {"friction.mu", open_closed(0, 100), ""},
+    {"ground.restitution", closed(0, 1), ""},
+    {"ground.stabilization", closed(0, 1e4), "1/s"},
+    {"landing.gain_scale", closed(0, 100), ""},
+    {"landing.rest_speed", open_closed(0, 100), "m/s and rad/s"},
+    {"landing.rest_time", open_closed(0, 100), "s"},
     {"stop.time", open_closed(0, 1000), "s"},
     {"integrator.rtol", closed(1e-14, 1e-2), ""},
     {"integrator.atol", closed(1e-16, 1), ""},
@@ -111,6 +116,9 @@ inline constexpr BodyListRule kBodyListRules[] = {
     {"control.desired_after_squat.roll", abs_le(10), "rad", "", true},
     {"control.desired_after_squat.pitch", abs_le(10), "rad", "", true},
     {"control.desired_after_squat.yaw", abs_le(10), "rad", "", true},
+    {"landing.posture.roll", abs_le(10), "rad", "", true},
+    {"landing.posture.pitch", abs_le(10), "rad", "", true},
+    {"landing.posture.yaw", abs_le(10), "rad", "", true},
 };
 
 /// The per-body list rule of `key` (the first, for energise.torques); std::logic_error if none.

@@ -99,6 +99,19 @@ std::vector<std::string> validate(const Scenario& sc) {
   }
   // The contact, the fall bounds and the end.
   if (sc.friction.mu) require_rule("friction.mu", *sc.friction.mu);
+  require_rule("ground.restitution", sc.ground.restitution);
+  require_rule("ground.stabilization", sc.ground.stabilization);
+  // The landing.
+  const auto& land = sc.landing;
+  if (land.posture) {
+    for (int a = 0; a < 3; ++a)
+      require_list(detail::body_list_rule(std::string("landing.posture.") + axes[a]),
+                   land.posture->row(a), n);
+    require_finite(*land.posture, "landing.posture");
+  }
+  require_rule("landing.gain_scale", land.gain_scale);
+  require_rule("landing.rest_speed", land.rest_speed);
+  require_rule("landing.rest_time", land.rest_time);
   require(std::isfinite(sc.fall.com_below) && std::isfinite(sc.fall.trunk_below), "fall",
           "bounds must be finite");
   require_rule("stop.time", sc.stop.time);

@@ -170,7 +170,8 @@ TEST(Cli, EventScenariosEndWithTheirStatus) {
   const std::pair<const char*, const char*> cases[] = {
       {"tests/apex.yaml", "apex"},           {"tests/slip.yaml", "slip"},
       {"tests/fall.yaml", "fall"},           {"tests/no-liftoff.yaml", "no_liftoff"},
-      {"tests/touchdown.yaml", "touchdown"}, {"paper-impulse.yaml", "contact_inconsistent"}};
+      {"tests/touchdown.yaml", "touchdown"}, {"paper-impulse.yaml", "contact_inconsistent"},
+      {"jump-and-land.yaml", "rest"},        {"paper-impulse-mu.yaml", "end"}};
   for (const auto& [file, status] : cases) {
     const fs::path out = fresh_dir("event");
     const auto r = saltus("run " + scenario(file) + " --out " + shell_quoted(out.string()));

@@ -331,10 +331,10 @@ TEST(TreeModel, PointsAreNamedFromTheModel) {
     return out;
   };
   EXPECT_EQ(names(saltus::hemami_wyman_2012()),
-            (std::vector<std::string>{"toe", "ankle", "knee", "hip", "head"}));
+            (std::vector<std::string>{"toe", "ankle", "knee", "hip", "heel", "head"}));
   EXPECT_EQ(names(saltus::hemami_wyman_2012_arms()),
-            (std::vector<std::string>{"toe", "ankle", "knee", "hip", "shoulder", "elbow", "head",
-                                      "hand"}));
+            (std::vector<std::string>{"toe", "ankle", "knee", "hip", "shoulder", "elbow", "heel",
+                                      "head", "hand"}));
   // chain_point k and the body points agree on the paper's body
   const saltus::Model m = saltus::hemami_wyman_2012();
   saltus::Data data;
@@ -342,9 +342,10 @@ TEST(TreeModel, PointsAreNamedFromTheModel) {
   saltus::position_kinematics(m, data, gen.U<4>(), gen.W<4>());
   const auto pts = saltus::body_points(m);
   for (int k = 0; k <= 4; ++k) {
-    EXPECT_EIGEN_NEAR(saltus::point_position(data, pts[k]), saltus::chain_point(m, data, k), 0.0);
-    EXPECT_EIGEN_NEAR(saltus::point_velocity(data, pts[k]),
-                      saltus::chain_point_velocity(m, data, k), 1e-15);
+    const auto& p = pts[static_cast<std::size_t>(k < 4 ? k : 5)];  // the heel is before the head
+    EXPECT_EIGEN_NEAR(saltus::point_position(data, p), saltus::chain_point(m, data, k), 0.0);
+    EXPECT_EIGEN_NEAR(saltus::point_velocity(data, p), saltus::chain_point_velocity(m, data, k),
+                      1e-15);
   }
 }
 

@@ -30,11 +30,11 @@ using namespace saltus;
 namespace {
 
 constexpr int kPairs = 6;                      // paper_muscles()
-constexpr std::size_t kColumns = 68 + kPairs;  // see expected_header()
+constexpr std::size_t kColumns = 71 + kPairs;  // see expected_header()
 
 /// Sample r (0, 1, 2) of a run of `bodies` bodies with `points` points and `pairs` pairs, with
 /// a distinct, known number in every field.
-Sample make_sample(int r, int bodies = 4, int points = 5, int pairs = kPairs) {
+Sample make_sample(int r, int bodies = 4, int points = 6, int pairs = kPairs) {
   Sample s;
   s.t = 0.001 * r;
   s.phase = r == 0 ? Phase::squat : (r == 1 ? Phase::liftoff : Phase::airborne);
@@ -163,7 +163,7 @@ std::vector<std::string> expected_header(int pairs) {
   for (const char* n : {"external_torque_x", "external_torque_y", "external_torque_z"}) {
     h.push_back(n);
   }
-  for (const char* p : {"toe", "ankle", "knee", "hip", "head"}) {
+  for (const char* p : {"toe", "ankle", "knee", "hip", "heel", "head"}) {
     for (const char* a : {"_x", "_y", "_z"}) h.push_back(std::string(p) + a);
   }
   return h;
@@ -303,6 +303,10 @@ TEST(ResultStrings, PhaseAndStatusNames) {
   EXPECT_STREQ(to_string(Phase::squat), "squat");
   EXPECT_STREQ(to_string(Phase::liftoff), "liftoff");
   EXPECT_STREQ(to_string(Phase::airborne), "airborne");
+  EXPECT_STREQ(to_string(Phase::contact), "contact");
+  EXPECT_STREQ(to_string(Status::rest), "rest");
+  EXPECT_STREQ(to_string(Status::touchdown), "touchdown");
+  EXPECT_STREQ(to_string(Status::contact_ambiguous), "contact_ambiguous");
   EXPECT_STREQ(to_string(Status::apex), "apex");
   EXPECT_STREQ(to_string(Status::end), "end");
   EXPECT_STREQ(to_string(Status::slip), "slip");
@@ -337,8 +341,8 @@ TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
   EXPECT_EQ(cols[11], "pitch_1");
   EXPECT_EQ(cols.back(), "head_z");
   EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size()) << "unique";
-  EXPECT_EQ(trajectory_columns(0).size(), 68u);
-  EXPECT_EQ(trajectory_columns(kMaxPairs).size(), 68u + kMaxPairs);
+  EXPECT_EQ(trajectory_columns(0).size(), 71u);
+  EXPECT_EQ(trajectory_columns(kMaxPairs).size(), 71u + kMaxPairs);
   EXPECT_THROW(trajectory_columns(-1), std::invalid_argument);
   EXPECT_THROW(trajectory_columns(kMaxPairs + 1), std::invalid_argument);
 }
@@ -441,6 +445,7 @@ TEST(TrajectoryColumns, PaperShapeIsTheChain) {
   EXPECT_EQ(shape.points, std::vector<std::string>(kPointNames.begin(), kPointNames.end()));
   EXPECT_EQ(named_segments(shape),
             (std::vector<std::vector<std::string>>{{"foot", "toe", "ankle"},
+                                                   {"foot", "toe", "heel"},
                                                    {"leg", "ankle", "knee"},
                                                    {"thigh", "knee", "hip"},
                                                    {"trunk", "hip", "head"}}));
@@ -459,9 +464,10 @@ TEST(TrajectoryColumns, ArmsModel) {
   EXPECT_EQ(shape.joints,
             (std::vector<std::string>{"toes", "ankle", "knee", "hip", "shoulder", "elbow"}));
   EXPECT_EQ(shape.points, (std::vector<std::string>{"toe", "ankle", "knee", "hip", "shoulder",
-                                                    "elbow", "head", "hand"}));
+                                                    "elbow", "heel", "head", "hand"}));
   EXPECT_EQ(named_segments(shape),
             (std::vector<std::vector<std::string>>{{"foot", "toe", "ankle"},
+                                                   {"foot", "toe", "heel"},
                                                    {"leg", "ankle", "knee"},
                                                    {"thigh", "knee", "hip"},
                                                    {"trunk", "hip", "shoulder"},
@@ -471,7 +477,7 @@ TEST(TrajectoryColumns, ArmsModel) {
 
   // The header: the paper's, with six bodies, eight pairs, two more joints and three more points.
   const std::vector<std::string> cols = trajectory_columns(arms, 8);
-  EXPECT_EQ(cols.size(), 11u + 6 * 6 + 7 + 8 + 6 + 6 + 3 + 3 * 8);
+  EXPECT_EQ(cols.size(), 11u + 6 * 6 + 7 + 8 + 6 + 6 + 3 + 3 * 9);
   const auto index = [&cols](const std::string& name) {
     return std::find(cols.begin(), cols.end(), name) - cols.begin();
   };
@@ -549,8 +555,9 @@ TEST(TrajectoryCsv, ArmsModelRows) {
   EXPECT_DOUBLE_EQ(at("joint_torque_elbow"), s.joint_torque_pitch(5));
   EXPECT_DOUBLE_EQ(at("n_pitch_6"), s.link_torque(1, 5));
   EXPECT_DOUBLE_EQ(at("shoulder_x"), s.points(0, 4));
-  EXPECT_DOUBLE_EQ(at("head_z"), s.points(2, 6));
-  EXPECT_DOUBLE_EQ(at("hand_z"), s.points(2, 7));
+  EXPECT_DOUBLE_EQ(at("heel_z"), s.points(2, 6));
+  EXPECT_DOUBLE_EQ(at("head_z"), s.points(2, 7));
+  EXPECT_DOUBLE_EQ(at("hand_z"), s.points(2, 8));
 
   // Samples of another body are refused, naming what does not fit.
   std::ostringstream paper;
@@ -562,12 +569,12 @@ TEST(TrajectoryCsv, ArmsModelRows) {
   }
   EXPECT_TRUE(paper.str().empty());
   JumpResult short_points = res;
-  short_points.trajectory[1].points.resize(3, 7);
+  short_points.trajectory[1].points.resize(3, 8);
   try {
     write_trajectory_csv(paper, short_points, arms, muscles);
     FAIL() << "no OutputError";
   } catch (const OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("7 points, expected 8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("8 points, expected 9"), std::string::npos) << e.what();
   }
 }
 
@@ -632,7 +639,8 @@ TEST(TrajectoryCsv, SpotChecksByName) {
   EXPECT_DOUBLE_EQ(at(row, "n_pitch_2"), s.link_torque(1, 1));
   EXPECT_DOUBLE_EQ(at(row, "external_torque_z"), -1e-7);
   EXPECT_DOUBLE_EQ(at(row, "knee_x"), 0.2);
-  EXPECT_DOUBLE_EQ(at(row, "head_z"), 1.002);
+  EXPECT_DOUBLE_EQ(at(row, "heel_z"), 1.002);
+  EXPECT_DOUBLE_EQ(at(row, "head_z"), 1.252);
   // 10 significant digits, default float format
   const auto fields = split(lines[1], ',');
   const auto work = std::find(cols.begin(), cols.end(), "work") - cols.begin();
@@ -967,7 +975,7 @@ TEST(SummaryJson, ModelShapeForAnyBodyButThePapers) {
                    model),
             std::string::npos);
   EXPECT_NE(j.find("\"points\": [\"toe\", \"ankle\", \"knee\", \"hip\", \"shoulder\", "
-                   "\"elbow\", \"head\", \"hand\"]",
+                   "\"elbow\", \"heel\", \"head\", \"hand\"]",
                    model),
             std::string::npos);
   EXPECT_NE(j.find("[\"trunk\", \"hip\", \"head\"]", model), std::string::npos) << j;

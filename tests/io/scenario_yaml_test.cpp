@@ -487,7 +487,8 @@ TEST(ScenarioYaml, TheReaderAndValidateApplyOneRule) {
 }
 
 TEST(ScenarioYaml, Choices) {
-  expect_single_error("stop: {at: top}\n", "stop.at", 1, "must be one of end, apex (got top)");
+  expect_single_error("stop: {at: top}\n", "stop.at", 1,
+                      "must be one of end, apex, rest, touchdown, slip (got top)");
   expect_single_error("model: hemami\n", "model", 1,
                       "must be one of hemami_wyman_2012, hemami_wyman_2012_physical");
   expect_single_error("control:\n  flight: air\n", "control.flight", 2, "paper, internal");

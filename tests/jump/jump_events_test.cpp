@@ -37,6 +37,7 @@ TEST(JumpEvents, LiftOffWhenTheVerticalForceReachesZero) {
 TEST(JumpEvents, SlipWhenTheFrictionConeIsLeft) {
   auto sc = paper_impulse_scenario();
   sc.friction.mu = 0.3;
+  sc.stop.at = StopAt::slip;
   const auto r = simulate(sc);
   EXPECT_EQ(r.summary.status, Status::slip);
   const auto& g = r.trajectory.back().gamma1;

@@ -160,7 +160,8 @@ TEST(JumpInvariants, FlightCoGIsAParabolaAndTheStateIsContinuousAtLiftOff) {
   Data data;
   const Eigen::Vector3d g = model.gravity;
   double worst_x = 0, worst_v = 0;
-  for (std::size_t k = k0; k < r.trajectory.size(); ++k) {
+  for (std::size_t k = k0; k < r.trajectory.size() && r.trajectory[k].phase == Phase::airborne;
+       ++k) {
     const Sample& s = r.trajectory[k];
     const double dt = s.t - after.t;
     const Eigen::Vector3d c = after.com + dt * after.com_v + 0.5 * dt * dt * g;

@@ -22,10 +22,11 @@ inline Scenario pulse_flight_scenario() {
 }
 
 /// As flight_scenario() with the rates (2, 2, 6, -2.7) rad/s: the toe comes down again and
-/// reaches the ground at about t = 0.663 s.
+/// reaches the ground at about t = 0.663 s, where the run stops (stop.at: touchdown).
 inline Scenario touchdown_scenario() {
   Scenario sc = flight_scenario();
   sc.name = "touchdown";
+  sc.stop.at = StopAt::touchdown;
   sc.energise.values = Eigen::Vector4d(2.0, 2.0, 6.0, -2.70);
   return sc;
 }

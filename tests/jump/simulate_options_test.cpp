@@ -65,6 +65,7 @@ TEST(SimulateOptions, SummaryOnlyRunReportsEarlyEnds) {
   EXPECT_EQ(a.summary.status, Status::apex);
   EXPECT_NEAR(a.summary.final_time, b.summary.final_time, 1e-9);
   sc.friction.mu = 0.5;
+  sc.stop.at = StopAt::slip;
   const auto c = simulate(sc, summary_only), d = simulate(sc);
   EXPECT_EQ(c.summary.status, Status::slip);
   EXPECT_EQ(d.summary.status, Status::slip);

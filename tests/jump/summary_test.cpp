@@ -27,6 +27,7 @@ void expect_same_extrema(const Summary& a, const Summary& b, double rel) {
 Scenario pulse_with_friction(double mu) {
   Scenario sc = paper_pulse_scenario();
   sc.friction.mu = mu;
+  sc.stop.at = StopAt::slip;
   return sc;
 }
 

@@ -123,7 +123,7 @@ TEST(TreeJump, ArmsFlightSamplesEveryBodyAndPointAndBalancesEnergy) {
   }
   // The toe stays on the origin while pinned; every point stays above the ground.
   for (const Sample& s : r.trajectory) {
-    if (s.phase != Phase::airborne) {
+    if (s.phase == Phase::squat || s.phase == Phase::liftoff) {
       ASSERT_LT(s.points.col(0).norm(), 1e-12) << "t = " << s.t;
     }
   }
@@ -228,6 +228,7 @@ TEST(TreeJump, ATouchdownNamesTheModelsPoint) {
   SALTUS_SKIP_UNLESS_COMPILED(6);
   Scenario sc = arms_flight_scenario();
   sc.stop.time = 1.5;
+  sc.stop.at = StopAt::touchdown;
   const JumpResult r = simulate(sc);
   ASSERT_EQ(r.summary.status, Status::touchdown) << r.summary.message;
   ASSERT_TRUE(r.summary.touchdown);

@@ -26,8 +26,10 @@ DriftReport check_chain(const Scenario& sc, const JumpResult& r) {
     EXPECT_LT(s.points.col(0).norm(), 1e-8) << "toe drifted, t = " << s.t;
     forward_kinematics(sc.model, data, s.U, s.W);
     EXPECT_LT(toe_position(sc.model, data).norm(), 1e-8) << "toe from U, t = " << s.t;
+    // The chain's points toe, ankle, knee, hip and head; the samples hold the heel before the
+    // head (kPointNames).
     for (int k = 0; k <= 4; ++k) {
-      const double e = (chain_point(sc.model, data, k) - s.points.col(k)).norm();
+      const double e = (chain_point(sc.model, data, k) - s.points.col(k < 4 ? k : 5)).norm();
       d.points = std::max(d.points, e);
       EXPECT_LT(e, 1e-12) << "point " << k << ", t = " << s.t;
     }

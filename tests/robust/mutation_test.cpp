@@ -417,7 +417,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     cs.statuses[to_string(st)]++;
     EXPECT_TRUE(st == Status::apex || st == Status::end || st == Status::slip ||
                 st == Status::fall || st == Status::no_liftoff || st == Status::touchdown ||
-                st == Status::contact_inconsistent || st == Status::error)
+                st == Status::contact_inconsistent || st == Status::contact_ambiguous ||
+                st == Status::rest || st == Status::error)
         << label << ": status " << static_cast<int>(st);
     EXPECT_FALSE(r.trajectory.empty()) << label;
     bool finite = true;
@@ -443,7 +444,13 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     const bool energy_checkable =
         sc.integrator.rtol <= 1e-7 && sc.integrator.atol <= 1e-8 && max_angle <= 100.0;
     if (!energy_checkable) ++cs.energy_unchecked;
-    if (finite && energy_checkable && st != Status::error && !r.trajectory.empty()) {
+    // Impacts and sliding dissipate energy that `work` does not hold: the balance is checked on
+    // runs without impacts and contact phases.
+    const bool has_contact =
+        r.summary.landing || std::any_of(r.trajectory.begin(), r.trajectory.end(),
+                                         [](const Sample& s) { return s.phase == Phase::contact; });
+    if (finite && energy_checkable && !has_contact && st != Status::error &&
+        !r.trajectory.empty()) {
       // Relative to the energy scale of the run: the first sample's total energy, or the largest
       // kinetic / potential / work seen if that is larger (a mutated posture or gain can make
       // the actuators do far more work than the body starts with; the integrator's error then

@@ -116,6 +116,7 @@ TEST(NumericalTrouble, ASquatThatCannotBeHeldFalls) {
 
 TEST(NumericalTrouble, APulseThatPullsTheToeUpLeavesTheGroundAtOnce) {
   Scenario sc = paper_pulse_scenario();
+  sc.stop.at = StopAt::touchdown;
   sc.energise.values *= -5.0;  // reversed and five times stronger: the toe would have to pull
   const JumpResult r = simulate(sc);
   ASSERT_TRUE(r.summary.liftoff_time);

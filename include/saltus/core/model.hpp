@@ -203,7 +203,12 @@ inline std::vector<std::string> validate(const Model& model) {
 }
 
 /// Table 1 of Hemami & Wyman (2012): feet, legs, thighs, trunk, a chain joined at the ankle, knee
-/// and hip; named points toe (r_1) and head (the top of the trunk, s_4).
+/// and hip; named points toe (r_1), heel and head (the top of the trunk, s_4).
+/// The paper's foot is the segment from the toe to the ankle; its heel (which the paper does not
+/// give) is placed 6 cm below that line and 2 cm behind the ankle, at (-0.06, 0, 0.17) in the
+/// foot's frame: 0.33 m from the toe, about the 0.152 H of Winter's foot length, and flat on the
+/// ground, with the toe, at a foot pitch of atan2(-0.32, 0.06) = -79.4 deg. In the paper's squat
+/// (foot pitch -67.5 deg) it is 6.7 cm above the ground.
 inline Model hemami_wyman_2012() {
   Model m = make_chain_model(4);
   m.stature = 1.955;  // the legs' 0.96 m at Winter's 0.491 H (leg 0.246 H, thigh 0.245 H)
@@ -220,7 +225,7 @@ inline Model hemami_wyman_2012() {
   set(1, "leg", "ankle", 6, {0.2411, 0.21, 0.567}, -0.27, 0.24);
   set(2, "thigh", "knee", 16, {0.2963, 0.18, 0.1735}, -0.25, 0.20);
   set(3, "trunk", "hip", 46, {2.35, 0.900, 0.4570}, -0.28, 0.28);
-  m.bodies[0].points = {{"toe", m.bodies[0].r}};
+  m.bodies[0].points = {{"toe", m.bodies[0].r}, {"heel", Vector3<double>(-0.06, 0, 0.17)}};
   m.bodies[3].points = {{"head", m.bodies[3].s}};
   return m;
 }

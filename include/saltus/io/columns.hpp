@@ -77,8 +77,8 @@ struct TrajectoryShape {
 TrajectoryShape model_shape(const Model& model, int pairs);
 
 /// The shape of the paper's four-body chain, model_shape(hemami_wyman_2012(), pairs): joints
-/// kJointNames, points kPointNames, segments toe-ankle (foot), ankle-knee (leg), knee-hip (thigh)
-/// and hip-head (trunk).
+/// kJointNames, points kPointNames, segments toe-ankle and toe-heel (foot), ankle-knee (leg),
+/// knee-hip (thigh) and hip-head (trunk).
 TrajectoryShape chain_shape(int pairs);
 
 /// One column: what it holds, which body, pair, joint or point (from 0) and which axis (x, y, z

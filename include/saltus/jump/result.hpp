@@ -12,27 +12,37 @@
 
 namespace saltus {
 
-enum class Phase { squat, liftoff, airborne };
+/// The phases of a run: the squat and the push-off with the toe pinned, the flight, and contact:
+/// the feet's points on the ground in their contact modes (stick, slide or free), after the
+/// pinned toe leaves its friction cone or after a touchdown (the landing).
+enum class Phase { squat, liftoff, airborne, contact };
+/// The number of phases.
+inline constexpr int kPhases = 4;
 const char* to_string(Phase p);
 
 /// How a run ended.
 enum class Status {
   apex,        ///< the CoG's vertical velocity reached zero in the air (stop.at: apex)
-  end,         ///< the end time was reached in the air
+  end,         ///< the end time was reached in the air or in the landing
   slip,        ///< the contact force left the friction cone (friction.mu)
-  fall,        ///< the CoG or the trunk dropped below its bound
+  fall,        ///< the CoG or the trunk dropped below its bound, or a point not a foot's touched
   no_liftoff,  ///< the end time was reached with the toe on the ground
-  touchdown,   ///< a point of the body reached the ground from above
+  touchdown,   ///< a point of the body reached the ground from above (stop.at: touchdown)
   /// the vertical contact force reached zero, but the freed toe would accelerate into the
   /// ground: the pinned toe has no consistent contact state there (it must slide)
   contact_inconsistent,
+  /// in the landing, several choices of contact modes are consistent and move the body
+  /// differently (Painleve's ambiguity): the rigid model does not say which happens
+  contact_ambiguous,
+  rest,  ///< landed and at rest: every velocity below landing.rest_speed for 0.1 s
   error,
 };
 const char* to_string(Status s);
 
 /// The points of the paper's body that Sample::points holds, toe to head: body_points() of its
 /// model, in that order.
-inline constexpr std::array<const char*, 5> kPointNames = {"toe", "ankle", "knee", "hip", "head"};
+inline constexpr std::array<const char*, 6> kPointNames = {"toe", "ankle", "knee",
+                                                           "hip", "heel",  "head"};
 
 /// The paper body's joints whose pitch torques Sample::joint_torque_pitch holds, toe to hip: the
 /// toe pair and the joints of bodies 2..N.
@@ -74,13 +84,30 @@ struct ImpulseReport {
   double energy = 0;        ///< kinetic energy the impulse added, J
 };
 
-/// Where and how the body first reached the ground from above (Status::touchdown).
+/// Where and how the body first reached the ground from above.
 struct TouchdownReport {
   double time = 0;
   std::string point;         ///< the point's name (toe, ankle, knee, hip, head, ...)
   Eigen::Vector3d position;  ///< the point, m (z = 0)
   Eigen::Vector3d velocity;  ///< the point's velocity, m/s
   StateValues U, W;          ///< the body's state there
+};
+
+/// The landing after the first touchdown: its impact and what followed it.
+struct LandingReport {
+  /// The impact at the touchdown: the impulse of the ground on the body (N s, the sum over the
+  /// touching points) and the kinetic energy it took (J, >= 0).
+  Eigen::Vector3d impact_impulse = Eigen::Vector3d::Zero();
+  double impact_energy_lost = 0;
+  double peak_gamma_z = 0;             ///< largest vertical ground force after the touchdown, N
+  double peak_gamma_z_bw = 0;          ///< the same in body weights
+  double peak_gamma_z_after = 0;       ///< its time after the touchdown, s
+  std::optional<double> lowest_com_z;  ///< lowest CoG height after the touchdown, m
+  /// Largest knee flexion after the touchdown (rad): |pitch of the body below the joint named
+  /// "knee" minus that of the body above|; absent for a model without a knee.
+  std::optional<double> max_knee_flexion;
+  std::optional<double> time_to_rest;  ///< touchdown to rest (Status::rest), s
+  int impacts = 0;                     ///< impacts in the landing, the first included
 };
 
 struct Summary {
@@ -97,6 +124,7 @@ struct Summary {
   /// CoG apex minus the CoG height of the same body standing (standing_com_height()), m
   double jump_height = 0;
   std::optional<TouchdownReport> touchdown;
+  std::optional<LandingReport> landing;  ///< after a touchdown of a foot's point
   Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();  ///< max |Gamma_1| per axis, N
   std::optional<ImpulseReport> impulse;
   /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z >= 5% of the weight (the end of
@@ -107,8 +135,8 @@ struct Summary {
   /// Vertical momentum balance over contact: integral (Gamma_z - weight) dt, and the vertical
   /// momentum at lift-off minus that at t = 0 (N s).
   double contact_impulse_z = 0, momentum_gain_z = 0;
-  std::array<PhaseStats, 3> phase_stats;  ///< per Phase
-  PhaseStats stats;                       ///< total
+  std::array<PhaseStats, kPhases> phase_stats;  ///< per Phase
+  PhaseStats stats;                             ///< total
 };
 
 struct JumpResult {

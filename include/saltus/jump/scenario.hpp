@@ -44,7 +44,10 @@ constexpr bool is_pulse(EnergiseType type) {
   return type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
 }
 
-enum class StopAt { apex, end };
+/// Where a run stops before stop.time: at the apex of its flight, at its first touchdown, at
+/// rest after its landing, where the pinned toe would start to slide (slip: the force leaves
+/// the friction cone of friction.mu), or only at stop.time (end).
+enum class StopAt { apex, end, rest, touchdown, slip };
 
 /// CVODE's linear multistep method.
 enum class IntegratorMethod {
@@ -101,6 +104,26 @@ struct FrictionSpec {
   std::optional<double> mu;  ///< Coulomb coefficient; unset = unbounded friction (the paper)
 };
 
+/// The rigid ground's laws beyond friction (friction.mu, which also holds in the landing).
+struct GroundSpec {
+  /// Poisson's coefficient of restitution of an impact, in [0, 1]: 0 (the default) is perfectly
+  /// inelastic.
+  double restitution = 0.0;
+  /// Baumgarte's rate (1/s) that returns a point on the ground to where it is held, so that the
+  /// integration's drift decays (RigidGround::stabilization).
+  double stabilization = 200.0;
+};
+
+/// The landing after a touchdown: the controller's landing mode and the rest it ends in.
+struct LandingSpec {
+  /// The posture the controller holds after a touchdown (rad), columns per body [roll, pitch,
+  /// yaw]; absent: the posture at the touchdown.
+  std::optional<BodyColumns> posture;
+  double gain_scale = 1.0;   ///< the co-activation gains' scale in the landing
+  double rest_speed = 0.01;  ///< m/s and rad/s: at rest when every velocity is below this ...
+  double rest_time = 0.1;    ///< s: ... for this long
+};
+
 struct FallSpec {
   double com_below = 0.35;    ///< m: the run ends with status "fall" if the CoG drops below
   double trunk_below = 0.25;  ///< m: ... or the trunk's CoG does
@@ -128,6 +151,8 @@ struct Scenario {
   EnergiseSpec energise;
   ControlSpec control;
   FrictionSpec friction;
+  GroundSpec ground;
+  LandingSpec landing;
   FallSpec fall;
   StopSpec stop;
   IntegratorSpec integrator;

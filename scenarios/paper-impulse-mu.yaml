@@ -1,0 +1,28 @@
+# The paper's impulse jump (section 4.1, scenarios/paper-impulse.yaml) with Coulomb friction
+# mu = 0.8 at the toe. Where the pinned toe's force leaves the friction cone the toe slides,
+# backward, and then lifts off; with unbounded friction (the paper's) the pinned toe cannot lift
+# off. Run to 0.75 s.
+name: paper-impulse-mu
+model: hemami_wyman_2012
+squat:
+  pitch: [-3*pi/8, pi/4, -pi/3, pi/3]       # rad, foot..trunk
+  duration: 0.14                              # s
+energise:
+  type: impulse
+  pitch_rates: [2.70, -2.70, 3.6, -2.70]      # rad/s after the impulse
+control:
+  gravity_compensation: pinned
+  gain_scale_squat: 1.0
+  gain_scale_after_squat: 0.5
+  velocity_gain_ratio: 0.25
+  flight: paper
+friction:
+  mu: 0.8
+stop:
+  at: end
+  time: 0.75                                  # s
+integrator:
+  method: adams_bdf
+  rtol: 3.0e-11
+  atol: 3.0e-13
+  output_step: 0.001                          # s

@@ -1,0 +1,179 @@
+// The landing: after a foot's touchdown an impact, then the feet's points on the rigid ground in
+// their contact modes, until the body stands at rest. Every check is on the run's own samples
+// against the laws of contact, computed here from the core apart from the simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "jump_test_util.hpp"
+#include "saltus/core.hpp"
+
+namespace saltus {
+namespace {
+
+using test::lowest_point;
+
+/// scenarios/jump-and-land.yaml: the paper's body jumping nearly straight up, landing with
+/// friction 0.8 and standing.
+Scenario jump_and_land() {
+  Scenario sc = test::flight_scenario();
+  sc.name = "jump-and-land";
+  sc.energise.values = Eigen::Vector4d(2.0, -2.0, 4.0, -2.70);
+  sc.friction.mu = 0.8;
+  sc.stop.at = StopAt::rest;
+  sc.stop.time = 4.0;
+  return sc;
+}
+
+/// The samples of the landing: in contact after the touchdown's impact.
+std::vector<Sample> landing_samples(const JumpResult& r) {
+  std::vector<Sample> out;
+  if (!r.summary.touchdown) return out;
+  for (const auto& s : r.trajectory)
+    if (s.phase == Phase::contact && s.t >= r.summary.touchdown->time) out.push_back(s);
+  return out;
+}
+
+TEST(Landing, TheBodyLandsAndComesToRest) {
+  const Scenario sc = jump_and_land();
+  const JumpResult r = simulate(sc);
+  const Summary& s = r.summary;
+  ASSERT_EQ(s.status, Status::rest) << s.message;
+  ASSERT_TRUE(s.liftoff_time && s.touchdown && s.landing);
+  EXPECT_GT(s.touchdown->time, *s.liftoff_time);
+  ASSERT_TRUE(s.landing->time_to_rest);
+  EXPECT_GT(*s.landing->time_to_rest, 0.0);
+  EXPECT_GE(s.landing->impacts, 1);
+  // At rest: the last sample's velocities are below the threshold.
+  EXPECT_LT(r.trajectory.back().W.cwiseAbs().maxCoeff(), sc.landing.rest_speed);
+  // The landing's force holds the body up: at rest it carries the weight.
+  EXPECT_NEAR(r.trajectory.back().gamma1.z(), sc.model.weight(), 1e-3 * sc.model.weight());
+  EXPECT_GT(s.landing->peak_gamma_z_bw, 1.0);
+  ASSERT_TRUE(s.landing->lowest_com_z);
+  EXPECT_LT(*s.landing->lowest_com_z, s.com_apex);
+}
+
+TEST(Landing, NoPointPassesBelowTheGround) {
+  const JumpResult r = simulate(jump_and_land());
+  ASSERT_EQ(r.summary.status, Status::rest) << r.summary.message;
+  EXPECT_GE(lowest_point(r), -1e-9);
+}
+
+TEST(Landing, TheGroundForceStaysInItsCone) {
+  const Scenario sc = jump_and_land();
+  const JumpResult r = simulate(sc);
+  const std::vector<Sample> landing = landing_samples(r);
+  ASSERT_GT(landing.size(), 10u);
+  const double tol = 1e-6 * sc.model.weight();
+  for (const Sample& smp : landing) {
+    EXPECT_GE(smp.gamma1.z(), -tol) << "t = " << smp.t;
+    EXPECT_LE(smp.gamma1.head<2>().norm(), *sc.friction.mu * smp.gamma1.z() + tol)
+        << "t = " << smp.t;
+  }
+}
+
+TEST(Landing, TheImpactLosesEnergyAndKeepsTheAngularMomentumAboutThePoint) {
+  const Scenario sc = jump_and_land();
+  const JumpResult r = simulate(sc);
+  const Summary& s = r.summary;
+  ASSERT_TRUE(s.touchdown && s.landing) << s.message;
+  // The samples just before and just after the impact, at the touchdown's time.
+  const Sample *before = nullptr, *after = nullptr;
+  for (const Sample& smp : r.trajectory)
+    if (smp.t == s.touchdown->time) (smp.phase == Phase::airborne ? before : after) = &smp;
+  ASSERT_TRUE(before && after);
+  EXPECT_TRUE(before->U.isApprox(after->U, 1e-14));
+  Data d0, d1;
+  forward_kinematics(sc.model, d0, before->U, before->W);
+  forward_kinematics(sc.model, d1, after->U, after->W);
+  const double lost = kinetic_energy(sc.model, d0) - kinetic_energy(sc.model, d1);
+  EXPECT_GT(lost, 0.0);
+  EXPECT_NEAR(lost, s.landing->impact_energy_lost, 1e-9 * kinetic_energy(sc.model, d0));
+  // One point touches: the impulse passes through it, so the angular momentum about it is kept,
+  // and the linear momentum changes by the impulse.
+  ASSERT_EQ(s.touchdown->point, "toe");
+  const Eigen::Vector3d p = s.touchdown->position;
+  const Eigen::Vector3d h0 = angular_momentum(sc.model, d0, p),
+                        h1 = angular_momentum(sc.model, d1, p);
+  EXPECT_LT((h1 - h0).norm(), 1e-9 * std::max(1.0, h0.norm()));
+  const Eigen::Vector3d dp = linear_momentum(sc.model, d1) - linear_momentum(sc.model, d0);
+  EXPECT_LT((dp - s.landing->impact_impulse).norm(), 1e-9 * s.landing->impact_impulse.norm());
+  EXPECT_GT(s.landing->impact_impulse.z(), 0.0);  // the ground pushes up
+}
+
+TEST(Landing, StopAtTouchdownEndsTheRunThere) {
+  Scenario sc = jump_and_land();
+  sc.stop.at = StopAt::touchdown;
+  const JumpResult r = simulate(sc);
+  ASSERT_EQ(r.summary.status, Status::touchdown) << r.summary.message;
+  EXPECT_FALSE(r.summary.landing);
+  EXPECT_EQ(r.trajectory.back().phase, Phase::airborne);
+}
+
+TEST(Landing, WithoutStopAtRestTheRunStandsToItsEnd) {
+  Scenario sc = jump_and_land();
+  sc.stop.at = StopAt::end;
+  sc.stop.time = 3.5;  // past the rest, at 3.11 s
+  const JumpResult r = simulate(sc);
+  ASSERT_EQ(r.summary.status, Status::end) << r.summary.message;
+  EXPECT_EQ(r.trajectory.back().phase, Phase::contact);
+  EXPECT_DOUBLE_EQ(r.summary.final_time, 3.5);
+  ASSERT_TRUE(r.summary.landing && r.summary.landing->time_to_rest);
+}
+
+TEST(Landing, RestitutionAddsNoEnergy) {
+  // A bouncier ground: the impact returns part of the compression's energy, never more.
+  for (const double e : {0.0, 0.5, 1.0}) {
+    Scenario sc = jump_and_land();
+    sc.ground.restitution = e;
+    sc.stop.at = StopAt::end;
+    sc.stop.time = 1.2;
+    const JumpResult r = simulate(sc);
+    ASSERT_TRUE(r.summary.landing) << "e = " << e << ": " << r.summary.message;
+    EXPECT_GE(r.summary.landing->impact_energy_lost, -1e-9) << "e = " << e;
+  }
+}
+
+TEST(Landing, StandingOnAStickingToeKeepsEnergyMinusWork) {
+  // After the impact the toe sticks (a workless constraint): the mechanical energy changes only
+  // by the actuators' work.
+  const Scenario sc = jump_and_land();
+  const JumpResult r = simulate(sc);
+  const std::vector<Sample> landing = landing_samples(r);
+  ASSERT_GT(landing.size(), 100u);
+  const auto balance = [](const Sample& s) { return s.kinetic + s.potential - s.work; };
+  const double b0 = balance(landing.front());
+  double worst = 0;
+  for (const Sample& smp : landing) worst = std::max(worst, std::abs(balance(smp) - b0));
+  EXPECT_LT(worst, 1e-6 * std::abs(landing.front().potential)) << worst << " J";
+}
+
+TEST(SlidingPushOff, ThePaperImpulseWithFrictionSlidesThenLiftsOff) {
+  // The paper's impulse with mu = 0.8 (scenarios/paper-impulse-mu.yaml): the pinned toe leaves
+  // its cone, slides against friction mu Gamma_z, and then leaves the ground.
+  Scenario sc = paper_impulse_scenario();
+  sc.friction.mu = 0.8;
+  const JumpResult r = simulate(sc);
+  ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
+  EXPECT_EQ(r.summary.status, Status::end) << r.summary.message;
+  EXPECT_GE(lowest_point(r), -1e-9);
+  int sliding = 0;
+  Data data;
+  for (const Sample& smp : r.trajectory) {
+    if (smp.phase != Phase::contact) continue;
+    forward_kinematics(sc.model, data, smp.U, smp.W);
+    const Eigen::Vector3d v = toe_velocity(sc.model, data);
+    const double gz = smp.gamma1.z(), gh = smp.gamma1.head<2>().norm();
+    EXPECT_GE(gz, -1e-9) << "t = " << smp.t;
+    EXPECT_NEAR(gh, 0.8 * gz, 1e-9 * (1 + gz)) << "t = " << smp.t;  // on the cone's edge
+    if (v.head<2>().norm() < 1e-6 || gz < 1e-3 * sc.model.weight()) continue;
+    ++sliding;
+    // Friction opposes the slip.
+    EXPECT_LT(smp.gamma1.head<2>().dot(v.head<2>()), 0.0) << "t = " << smp.t;
+    EXPECT_GT(smp.gamma1.head<2>().normalized().dot(-v.head<2>().normalized()), 1 - 1e-9);
+  }
+  EXPECT_GT(sliding, 3);
+}
+
+}  // namespace
+}  // namespace saltus
