@@ -1,11 +1,12 @@
 #pragma once
-// The landing of a jump run: the impact at a foot's touchdown, the choice of the feet's contact
-// modes after it and at every change of mode, the landing's roots, its rest and its extrema.
+// Contact with the feet's points in their modes (a sliding push-off, or the landing): the impact
+// at a foot's touchdown, the choice of the points' modes after it and at every change of mode,
+// the phase's dynamics and roots, and the landing's rest and extrema.
 // Included by the translation units that instantiate JumpRun<N>. Not installed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <string>
 
 #include "jump_run.hpp"
 
@@ -48,16 +49,26 @@ int JumpRun<N>::touching_feet(bool moving_down, std::array<int, kMaxContacts>& w
   return n;
 }
 
-namespace landing {
-/// The names of the feet's points `which` (n of them), for messages: "toe and heel".
-template <typename Names>
-std::string point_list(const std::array<int, kMaxContacts>& which, int n, Names&& name) {
+template <int N>
+std::string JumpRun<N>::point_list(const std::array<int, kMaxContacts>& which, int n) const {
   std::string out;
-  for (int i = 0; i < n; ++i)
-    out += (i == 0 ? "" : i + 1 == n ? " and " : ", ") + name(which[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < n; ++i) {
+    const int k = foot_points_[static_cast<std::size_t>(which[static_cast<std::size_t>(i)])];
+    out += (i == 0 ? "" : i + 1 == n ? " and " : ", ") + points_[static_cast<std::size_t>(k)].name;
+  }
   return out;
 }
-}  // namespace landing
+
+template <int N>
+Event JumpRun<N>::no_unique_modes(ContactModeChoice::Outcome outcome, const std::string& what,
+                                  double t) {
+  const bool none = outcome == ContactModeChoice::Outcome::none;
+  inconsistency_ = what + " " + where(t) +
+                   (none ? ": no choice of contact modes (stick, slide or leave) is consistent"
+                         : ": several choices of contact modes (stick, slide or leave) are "
+                           "consistent and move the body differently");
+  return none ? Event::inconsistent : Event::ambiguous;
+}
 
 template <int N>
 Event JumpRun<N>::impact(double t) {
@@ -69,9 +80,6 @@ Event JumpRun<N>::impact(double t) {
   // Every foot point on the ground or arriving with this one.
   std::array<int, kMaxContacts> which{};
   const int n = touching_feet(/*moving_down=*/true, which);
-  const auto name = [&](int c) {
-    return points_[static_cast<std::size_t>(foot_points_[static_cast<std::size_t>(c)])].name;
-  };
   std::array<GroundPoint, kMaxContacts> touching{};
   for (int i = 0; i < n; ++i)
     touching[static_cast<std::size_t>(i)] = ground_points_[std::size_t(which[std::size_t(i)])];
@@ -80,16 +88,8 @@ Event JumpRun<N>::impact(double t) {
   const ContactTolerances tol{1e-8 * mass, 1e-8};  // N s (per m/s) and m/s
   const ContactImpactTpl<N> imp = contact_impact(
       model_, data_, U, W, std::span<const GroundPoint>(touching.data(), std::size_t(n)), law, tol);
-  if (imp.outcome != ContactModeChoice::Outcome::unique) {
-    std::ostringstream os;
-    os << "the impact of the " << landing::point_list(which, n, name) << " " << where(t)
-       << (imp.outcome == ContactModeChoice::Outcome::none
-               ? " has no consistent choice of contact modes"
-               : " has several consistent choices of contact modes that move the body "
-                 "differently");
-    inconsistency_ = os.str();
-    return imp.outcome == ContactModeChoice::Outcome::none ? Event::inconsistent : Event::ambiguous;
-  }
+  if (imp.outcome != ContactModeChoice::Outcome::unique)
+    return no_unique_modes(imp.outcome, "the impact of the " + point_list(which, n), t);
   // The velocities after it; the ground's impulse enters the contact impulse's integral.
   W = imp.W_plus;
   write_state(U, W, y);
@@ -174,20 +174,8 @@ Event JumpRun<N>::choose_modes(double t) {
     }
   }
   if (!asked_holds) choice = choose_contact_modes(pb, tol);
-  if (choice.outcome != ContactModeChoice::Outcome::unique) {
-    const auto name = [&](int c) {
-      return points_[static_cast<std::size_t>(foot_points_[static_cast<std::size_t>(c)])].name;
-    };
-    std::ostringstream os;
-    os << "the " << landing::point_list(which, n, name) << " on the ground " << where(t)
-       << (choice.outcome == ContactModeChoice::Outcome::none
-               ? " have no consistent choice of contact modes (stick, slide or leave)"
-               : " have several consistent choices of contact modes (stick, slide or leave) "
-                 "that move the body differently");
-    inconsistency_ = os.str();
-    return choice.outcome == ContactModeChoice::Outcome::none ? Event::inconsistent
-                                                              : Event::ambiguous;
-  }
+  if (choice.outcome != ContactModeChoice::Outcome::unique)
+    return no_unique_modes(choice.outcome, "the " + point_list(which, n) + " on the ground", t);
   for (int i = 0; i < n; ++i) {
     GroundPoint gp = candidates[static_cast<std::size_t>(i)];
     gp.mode = choice.modes[static_cast<std::size_t>(i)];

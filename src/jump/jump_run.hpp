@@ -174,6 +174,10 @@ class JumpRun {
   bool at_rest(double t);
   /// The landing's extrema at one probe.
   void track_landing(const Probe& p);
+  /// The feet's points `which` (n of them), for messages: "toe and heel".
+  std::string point_list(const std::array<int, kMaxContacts>& which, int n) const;
+  /// Ends the run where a choice of modes for `what` at t gave none or several (outcome).
+  Event no_unique_modes(ContactModeChoice::Outcome outcome, const std::string& what, double t);
   /// In the landing, at U_ and W_: the kinematics, the controller and the dynamics with the
   /// feet's points in their modes (forces_); data_.Gamma1 holds the total ground force. Not
   /// inlined into the flattened callbacks: the landing runs the plain code.
