@@ -4,7 +4,7 @@
 // Jacobian and with difference quotients; and BM_JumpSimulator, the default method's runs on one
 // kept saltus::Simulator into one kept saltus::JumpResult (summary only, as a sweep's worker runs
 // them, and with the trajectory, whose storage is then reused). Counters: CVODE steps and rhs
-// evaluations of one run.
+// evaluations of one run. BM_JumpAndLand: a whole jump to rest.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -49,6 +49,36 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   state.counters["root_evals"] = static_cast<double>(stats.root_evals);
   state.counters["jac_evals"] = static_cast<double>(stats.jac_evals);
 }
+
+/// scenarios/jump-and-land.yaml (a whole jump to rest on the rigid ground, friction 0.8) at
+/// rtol 1e-8 (atol 1e-10), summary only, on one kept simulator.
+void BM_JumpAndLand(benchmark::State& state) {
+  saltus::Scenario sc = saltus::impulse_flight_scenario();
+  sc.energise.values = Eigen::Vector4d(2.0, -2.0, 4.0, -2.70);
+  sc.friction.mu = 0.8;
+  sc.stop.at = saltus::StopAt::rest;
+  sc.stop.time = 4.0;
+  sc.integrator.rtol = 1e-8;
+  sc.integrator.atol = 1e-10;
+  saltus::SimulateOptions opts;
+  opts.trajectory = false;
+  saltus::Simulator simulator;
+  saltus::JumpResult r;
+  for (auto _ : state) {
+    simulator.simulate(sc, opts, r);
+    if (r.summary.status != saltus::Status::rest) {
+      state.SkipWithError(("not at rest: " + r.summary.message).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(r.summary.final_time);
+  }
+  const auto& contact = r.summary.phase_stats[static_cast<int>(saltus::Phase::contact)];
+  state.counters["steps"] = static_cast<double>(r.summary.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(r.summary.stats.rhs_evals);
+  state.counters["contact_steps"] = static_cast<double>(contact.steps);
+  state.counters["contact_rhs_evals"] = static_cast<double>(contact.rhs_evals);
+}
+BENCHMARK(BM_JumpAndLand)->Unit(benchmark::kMillisecond);
 
 // Arguments: -log10(rtol); 1 to keep the trajectory; 1 for the exact (AD) Jacobian, 0 for
 // CVODE's difference quotients. Names: BM_Jump/<scenario>_<method>/<arguments>.
