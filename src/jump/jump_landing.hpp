@@ -150,14 +150,12 @@ Event JumpRun<N>::choose_modes(double t) {
   const ControllerPlanTpl<N> plan(muscles_, command(Phase::contact, t));
   ControllerOutputTpl<double, N> out;
   controller_torques(model_, data_, plan, U, W, out);
-  mass_matrix(model_, data_);
-  generalized_forces(model_, data_, out.N);
-  data_.llt.compute(data_.M);
+  const std::span<const GroundPoint> on_ground(candidates.data(), std::size_t(n));
+  detail::factor_for_points(model_, data_, out.N, on_ground, "choose_modes");
   const Vec15 Minv_rhs = data_.llt.solve(data_.rhs);
   Eigen::Matrix<double, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, MinvJT;
-  const ContactProblemTpl<double> pb = acceleration_problem(
-      model_, data_, std::span<const GroundPoint>(candidates.data(), std::size_t(n)), ground_,
-      Minv_rhs, JT, MinvJT);
+  const ContactProblemTpl<double> pb =
+      acceleration_problem(model_, data_, on_ground, ground_, Minv_rhs, JT, MinvJT);
   const ContactTolerances tol{1e-8 * weight_, 1e-8 * model_.gravity.norm()};
   // The asked change if it is consistent; otherwise every choice (choose_contact_modes()).
   ContactModeChoice choice;
