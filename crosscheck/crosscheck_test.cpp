@@ -1,9 +1,11 @@
 // saltus against an independent Simbody model of the same bodies (crosscheck/simbody_model.hpp):
-// the paper's four-body chain, and (at the end) trees: the chain again, the arms model and a
-// 12-body tree with branches and joints off the parents' s.
+// the paper's four-body chain; trees: the chain again, the arms model and a 12-body tree with
+// branches and joints off the parents' s; and (at the end) the chain's foot flat on the ground,
+// toe and heel sticking.
 //
 // Tolerance: every compared quantity (CoG of each body and of the whole body, each body's
-// rotation matrix, the contact force Gamma_1) must agree to 1e-6 relative:
+// rotation matrix, the contact force Gamma_1; for the flat foot the total ground force and its
+// moment about the toe) must agree to 1e-6 relative:
 //   |a_simbody - a_saltus| <= 1e-6 * max(|a_saltus|, 1)
 // i.e. relative to the norm of the value, and absolute 1e-6 for values near zero (norm < 1 in
 // SI units). Both engines integrate at tight tolerances (saltus: fixed-step RK4 at dt = 1e-5, or
@@ -12,8 +14,12 @@
 // printed.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -553,5 +559,253 @@ void run_tree_segment(bool pinned) {
 
 TYPED_TEST(CrosscheckTree, SegmentPinned) { run_tree_segment<TypeParam::value>(true); }
 TYPED_TEST(CrosscheckTree, SegmentFlight) { run_tree_segment<TypeParam::value>(false); }
+
+// ---------------------------------------------------------------------------------------------
+// The foot flat on the ground, toe and heel sticking (saltus::contact_dynamics), against the
+// chain with the foot on a pin joint to Ground about the toe-heel line. The two points' six
+// constraint rows have rank five (the foot can roll about their line), so the split of the
+// force along that line between them is indeterminate (saltus takes the least-norm, equal
+// split): compared are the motion, the total ground force and its moment about the toe (which
+// fixes the heel's force across the line), not the points' own forces.
+
+/// The foot's named point `name` (foot frame, from its CoG).
+Eigen::Vector3d foot_point(const Model& model, const std::string& name) {
+  for (const auto& p : model.bodies[0].points)
+    if (p.name == name) return p.position;
+  throw std::invalid_argument("no foot point " + name);
+}
+
+/// The foot on the ground at its toe and heel: roll = yaw = 0 and the pitch p at which
+/// Ry(p) (heel - toe) has no z (-d_x sin p + d_z cos p = 0), the heel behind the toe.
+struct FlatFoot {
+  explicit FlatFoot(const Model& m, const Eigen::Vector3d& toe_on_ground = Eigen::Vector3d::Zero())
+      : toe(m.bodies[0].r), heel(foot_point(m, "heel")) {
+    const Eigen::Vector3d d = heel - toe;
+    pitch = std::atan2(-d.z(), -d.x());
+    rotation = attitude_matrix(Eigen::Vector3d(0, pitch, 0));
+    cog = toe_on_ground - rotation * toe;
+    axis = d.normalized();
+  }
+  Eigen::Vector3d toe, heel;  ///< foot frame
+  double pitch = 0;
+  Eigen::Matrix3d rotation;  ///< the foot's A_1
+  Eigen::Vector3d cog;       ///< the foot's X_1
+  Eigen::Vector3d axis;      ///< toe -> heel, unit, foot frame
+
+  Eigen::Vector3d on_ground(const Eigen::Vector3d& p) const { return cog + rotation * p; }
+  /// Both points sticking where they are.
+  std::array<GroundPoint, 2> points() const {
+    return {{{0, toe, ContactMode::stick, on_ground(toe)},
+             {0, heel, ContactMode::stick, on_ground(heel)}}};
+  }
+  RootPin pin() const { return {toe, heel, cog, rotation}; }
+  /// A state with the foot in this pose rolling about the toe-heel line, the other bodies'
+  /// angles and rates random.
+  void state(saltus_test::StateGen& gen, double rate_scale, Vec15& U, Vec15& W) const {
+    U = gen.U<4>();
+    W = gen.W<4>(rate_scale);
+    U.head<3>() = cog;
+    U.segment<3>(3) << 0, pitch, 0;
+    const Eigen::Vector3d omega = gen.uniform(-rate_scale, rate_scale) * axis;
+    W.head<3>() = -rotation * omega.cross(toe);  // the toe at rest
+    W.segment<3>(3) = omega;
+  }
+};
+
+/// saltus's ground force on the flat foot: the total and its moment about the toe.
+struct GroundForce {
+  Eigen::Vector3d total, moment;
+};
+GroundForce ground_force(const FlatFoot& foot, const ContactForcesTpl<double>& forces) {
+  const Eigen::Vector3d lever = foot.on_ground(foot.heel) - foot.on_ground(foot.toe);
+  return {forces.force[0] + forces.force[1], lever.cross(forces.force[1])};
+}
+
+TEST(CrosscheckFlatFoot, PitchPutsToeAndHeelOnTheGround) {
+  const Model model = hemami_wyman_2012_physical();
+  const FlatFoot foot(model);
+  std::printf("flat foot pitch %.6f rad = %.4f deg\n", foot.pitch,
+              foot.pitch * 180 / std::numbers::pi);
+  EXPECT_NEAR(foot.pitch, std::atan2(-0.32, 0.06), 1e-15);  // the model's documentation
+  EXPECT_LE(std::abs(foot.on_ground(foot.toe).z()), 1e-15);
+  EXPECT_LE(std::abs(foot.on_ground(foot.heel).z()), 1e-15);
+  EXPECT_LT(foot.on_ground(foot.heel).x(), -0.3);  // 0.33 m behind the toe
+  EXPECT_GT(foot.cog.z(), 0.0);
+}
+
+TEST(CrosscheckFlatFoot, InstantaneousAccelerationsAndGroundForce) {
+  const Model model = hemami_wyman_2012_physical();
+  saltus_test::StateGen gen(2468u);
+  Data d;
+  double e_state = 0, e_kin = 0, e_wd = 0, e_f = 0, e_m = 0, e_hold = 0;
+  double wd_norm = 0, f_norm = 0, m_norm = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Vector3d toe_on_ground(gen.uniform(-0.1, 0.1), gen.uniform(-0.1, 0.1), 0);
+    const FlatFoot foot(model, toe_on_ground);
+    Vec15 U, W;
+    foot.state(gen, 2.0, U, W);
+    const LinkTorques<double, 4> Ni = gen.torques<4>(torque_scale<4>());
+    const auto points = foot.points();
+    forward_kinematics(model, d, U, W);
+    ContactForcesTpl<double> forces;
+    const Vec15 Wd = contact_dynamics(model, d, Ni, points, RigidGround{std::nullopt, 0.0}, forces);
+    const GroundForce g = ground_force(foot, forces);
+    const std::string where = "flat foot trial " + std::to_string(trial);
+    // the rank-deficient solve is finite and holds both points
+    ASSERT_TRUE(Wd.allFinite() && forces.force[0].allFinite() && forces.force[1].allFinite())
+        << where;
+    for (const GroundPoint& gp : points)
+      e_hold = std::max(e_hold, (point_jacobian(model, d, gp.body, gp.position) * Wd +
+                                 point_bias_acceleration(d, gp.body, gp.position))
+                                    .norm());
+    SimbodyOptions opt;
+    opt.tree_torques = constant_torques(Ni);
+    opt.root_pin = foot.pin();
+    SimbodyTree tree(tree_params(model), opt);
+    tree.reset(U, W, false);
+    Eigen::VectorXd U2, W2, Wd2;
+    tree.to_saltus(U2, W2);
+    e_state = std::max({e_state, (U2 - U).cwiseAbs().maxCoeff(), (W2 - W).cwiseAbs().maxCoeff()});
+    for (int i = 0; i < 4; ++i)
+      e_kin = std::max({e_kin, (tree.body_cog(i) - d.X[i]).norm(),
+                        (tree.body_cog_velocity(i) - d.V[i]).norm(),
+                        (tree.body_rotation(i) - d.A[i]).norm()});
+    tree.accelerations(Wd2);
+    const double ewd = rel_diff(Wd2, Wd), ef = rel_diff(tree.pin_force(), g.total),
+                 em = rel_diff(tree.pin_moment(), g.moment);
+    e_wd = std::max(e_wd, ewd);
+    e_f = std::max(e_f, ef);
+    e_m = std::max(e_m, em);
+    wd_norm = std::max(wd_norm, Wd.norm());
+    f_norm = std::max(f_norm, g.total.norm());
+    m_norm = std::max(m_norm, g.moment.norm());
+    EXPECT_LE(ewd, kTol) << where << ": dW/dt\nsimbody " << Wd2.transpose() << "\nsaltus  "
+                         << Wd.transpose();
+    EXPECT_LE(ef, kTol) << where << ": ground force simbody " << tree.pin_force().transpose()
+                        << " saltus " << g.total.transpose();
+    EXPECT_LE(em, kTol) << where << ": moment about the toe simbody "
+                        << tree.pin_moment().transpose() << " saltus " << g.moment.transpose();
+    EXPECT_GT(g.moment.norm(), 1.0) << where;  // the heel carries a share
+  }
+  EXPECT_LE(e_state, 1e-12);
+  EXPECT_LE(e_kin, 1e-12);
+  EXPECT_LE(e_hold, 1e-9);
+  std::printf(
+      "[flat foot, instantaneous] max differences: state %.2e, kinematics %.2e, dW/dt %.3e "
+      "(|dW/dt| up to %.3g), ground force %.3e (up to %.3g N), moment about the toe %.3e (up to "
+      "%.3g N m); saltus's toe and heel accelerations %.2e\n",
+      e_state, e_kin, e_wd, wd_norm, e_f, f_norm, e_m, m_norm, e_hold);
+}
+
+/// saltus's contact dynamics of the chain with sticking points under constant link torques,
+/// classical RK4 in the free coordinates.
+class SaltusContactRk4 {
+ public:
+  SaltusContactRk4(const Model& m, std::span<const GroundPoint> points, RigidGround ground,
+                   const LinkTorques<double, 4>& Ni)
+      : model_(m), points_(points.begin(), points.end()), ground_(ground), Ni_(Ni) {}
+  void step(Vec15& U, Vec15& W, double h) {
+    Vec15 k1u, k1w, k2u, k2w, k3u, k3w, k4u, k4w;
+    f(U, W, k1u, k1w);
+    f(U + 0.5 * h * k1u, W + 0.5 * h * k1w, k2u, k2w);
+    f(U + 0.5 * h * k2u, W + 0.5 * h * k2w, k3u, k3w);
+    f(U + h * k3u, W + h * k3w, k4u, k4w);
+    U += h / 6.0 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    W += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+  }
+  /// Fills the data (kinematics, dW/dt) and the forces at (U, W).
+  const Data& eval(const Vec15& U, const Vec15& W) {
+    forward_kinematics(model_, data_, U, W);
+    contact_dynamics(model_, data_, Ni_, points_, ground_, forces_);
+    return data_;
+  }
+  const ContactForcesTpl<double>& forces() const { return forces_; }
+
+ private:
+  void f(const Vec15& U, const Vec15& W, Vec15& dU, Vec15& dW) {
+    eval(U, W);
+    dU = configuration_rates<double, 4>(U, W);
+    dW = data_.Wdot;
+  }
+  const Model& model_;
+  std::vector<GroundPoint> points_;
+  RigidGround ground_;
+  LinkTorques<double, 4> Ni_;
+  Data data_;
+  ContactForcesTpl<double> forces_;
+};
+
+TEST(CrosscheckFlatFoot, Segment) {
+  const Model model = hemami_wyman_2012_physical();
+  saltus_test::StateGen gen(1357u);
+  const FlatFoot foot(model);
+  Vec15 U, W;
+  foot.state(gen, 1.0, U, W);
+  const LinkTorques<double, 4> Ni = gen.torques<4>(torque_scale<4>());
+  const auto points = foot.points();
+  // No stabilisation: RK4 at 1e-5 s keeps both points on their anchors to ~1e-15 m (printed).
+  SaltusContactRk4 rk4(model, points, RigidGround{std::nullopt, 0.0}, Ni);
+  SimbodyOptions opt;
+  opt.tree_torques = constant_torques(Ni);
+  opt.root_pin = foot.pin();
+  SimbodyTree tree(tree_params(model), opt);
+  tree.reset(U, W, false);
+  MaxDiff md;
+  double e_w = 0, e_m = 0, drift = 0, max_roll = 0;
+  auto check = [&](const std::string& where) {
+    const Data& d = rk4.eval(U, W);
+    for (int i = 0; i < 4; ++i) {
+      const double e_cog = rel_diff(tree.body_cog(i), d.X[i]);
+      const double e_rot = rel_diff(tree.body_rotation(i), d.A[i]);
+      md.cog = std::max(md.cog, e_cog);
+      md.rot = std::max(md.rot, e_rot);
+      EXPECT_LE(e_cog, kTol) << where << " body " << i + 1 << " CoG";
+      EXPECT_LE(e_rot, kTol) << where << " body " << i + 1 << " rotation";
+    }
+    const double e_com = rel_diff(tree.system_cog(), center_of_mass(model, d));
+    md.com = std::max(md.com, e_com);
+    EXPECT_LE(e_com, kTol) << where << " whole-body CoG";
+    Eigen::VectorXd U2, W2;
+    tree.to_saltus(U2, W2);
+    const double ew = rel_diff(W2, W);
+    e_w = std::max(e_w, ew);
+    EXPECT_LE(ew, kTol) << where << " W";
+    const GroundForce g = ground_force(foot, rk4.forces());
+    const double ef = rel_diff(tree.pin_force(), g.total),
+                 em = rel_diff(tree.pin_moment(), g.moment);
+    md.gamma = std::max(md.gamma, ef);
+    e_m = std::max(e_m, em);
+    EXPECT_LE(ef, kTol) << where << " ground force: simbody " << tree.pin_force().transpose()
+                        << " saltus " << g.total.transpose();
+    EXPECT_LE(em, kTol) << where << " moment about the toe: simbody "
+                        << tree.pin_moment().transpose() << " saltus " << g.moment.transpose();
+    for (const GroundPoint& gp : points)
+      drift = std::max(drift, (point_position(d, gp.body, gp.position) - gp.anchor).norm());
+  };
+  check("flat foot t=0");
+  const Eigen::Matrix3d A0 = tree.body_rotation(0);
+  const double h = 1e-5, t_end = 0.3;
+  long step = 0;
+  for (int k = 1; k <= 6; ++k) {
+    const double t = t_end * k / 6;
+    const long n = std::lround(t / h);
+    for (; step < n; ++step) {
+      rk4.step(U, W, h);
+      for (int i = 0; i < 4; ++i) max_roll = std::max(max_roll, std::abs(U(3 + 3 * i + kRoll)));
+    }
+    tree.step_to(t);
+    ASSERT_NEAR(tree.time(), t, 1e-14);
+    check("flat foot t=" + std::to_string(t));
+  }
+  // the foot rolls visibly about the toe-heel line, every body away from roll = +-pi/2
+  const double foot_roll = Eigen::AngleAxisd(A0.transpose() * tree.body_rotation(0)).angle();
+  EXPECT_GT(foot_roll, 0.05);
+  EXPECT_LT(max_roll, 1.4);
+  std::printf(
+      "[flat foot segment] max differences: body CoG %.3e, whole CoG %.3e, rotation %.3e, W "
+      "%.3e, ground force %.3e, moment about the toe %.3e; foot rolled %.3f rad, max |roll| %.3f "
+      "rad; saltus's toe and heel off their anchors by up to %.2e m; Simbody: %ld steps\n",
+      md.cog, md.com, md.rot, e_w, md.gamma, e_m, foot_roll, max_roll, drift, tree.steps_taken());
+}
 
 }  // namespace

@@ -66,15 +66,19 @@ struct SimbodyTree::Impl {
   void set_state(State& state, const Eigen::VectorXd& U, const Eigen::VectorXd& W) const {
     std::vector<Eigen::Matrix3d> A(n());
     for (int i = 0; i < n(); ++i) A[i] = attitude(U.segment<3>(3 + 3 * i));
-    bodies[0].setQToFitTransform(
-        state, Transform(Rotation(mat_to_simtk(A[0]), true), to_simtk(U.head<3>())));
+    // The root's mobilizer frames: identity for the free joint, the pin's otherwise.
+    const Transform& X_GF = bodies[0].getDefaultInboardFrame();
+    const Transform& X_BM = bodies[0].getDefaultOutboardFrame();
+    const Transform X_GB(Rotation(mat_to_simtk(A[0]), true), to_simtk(U.head<3>()));
+    bodies[0].setQToFitTransform(state, ~X_GF * X_GB * X_BM);
     for (int i = 1; i < n(); ++i) {
       const Eigen::Matrix3d R_FM = A[parent(i)].transpose() * A[i];
       bodies[i].setQToFitRotation(state, Rotation(mat_to_simtk(R_FM), true));
     }
     system.realize(state, Stage::Position);
-    const Eigen::Vector3d w1 = A[0] * W.segment<3>(3);
-    bodies[0].setUToFitVelocity(state, SpatialVec(to_simtk(w1), to_simtk(W.head<3>())));
+    const Vec3 w1 = to_simtk(Eigen::Vector3d(A[0] * W.segment<3>(3)));
+    const Vec3 v_M = to_simtk(Eigen::Vector3d(W.head<3>())) + w1 % (X_GB.R() * X_BM.p());
+    bodies[0].setUToFitVelocity(state, SpatialVec(~X_GF.R() * w1, ~X_GF.R() * v_M));
     for (int i = 1; i < n(); ++i) {
       // w_FM in F (= parent axes): A_p' (A_c Omega_c) - Omega_p.
       const int p = parent(i);
@@ -129,6 +133,16 @@ struct SimbodyTree::Impl {
   // getBallReactionForceOnBody2 has the opposite sign to Gamma_1 (SPEC section 1; checked
   // against the static squat in crosscheck_test).
   Eigen::Vector3d gamma1(const State& s) const { return -raw_reaction_ground(s); }
+
+  /// The root pin's reaction on the root at its M frame's origin (the point a), in Ground:
+  /// [moment; force].
+  SpatialVec pin_reaction(const State& s) const {
+    if (!options.root_pin) return SpatialVec(Vec3(0), Vec3(0));
+    system.realize(s, Stage::Acceleration);
+    Vector_<SpatialVec> reactions;
+    matter.calcMobilizerReactionForces(s, reactions);
+    return reactions[bodies[0].getMobilizedBodyIndex()];
+  }
 };
 
 namespace {
@@ -219,7 +233,17 @@ SimbodyTree::SimbodyTree(const TreeParams& params, SimbodyOptions options)
     return Body::Rigid(MassProperties(params.bodies[i].mass, Vec3(0), Inertia(I(0), I(1), I(2))));
   };
   m.bodies.reserve(n);
-  m.bodies.push_back(MobilizedBody::Free(m.matter.Ground(), Transform(), body_of(0), Transform()));
+  if (const auto& pin = m.options.root_pin) {
+    // M at a on the root with z along the line a -> b; F where the reference pose puts M.
+    const Eigen::Vector3d line = pin->b - pin->a;
+    if (!(line.norm() > 0)) throw std::invalid_argument("SimbodyTree: the root pin's a = b");
+    const Transform X_BM(Rotation(UnitVec3(to_simtk(line)), ZAxis), to_simtk(pin->a));
+    const Transform X_GB(Rotation(mat_to_simtk(pin->rotation), true), to_simtk(pin->cog));
+    m.bodies.push_back(MobilizedBody::Pin(m.matter.Ground(), X_GB * X_BM, body_of(0), X_BM));
+  } else {
+    m.bodies.push_back(
+        MobilizedBody::Free(m.matter.Ground(), Transform(), body_of(0), Transform()));
+  }
   for (int i = 1; i < n; ++i) {
     const BodyParams& b = params.bodies[i];
     m.bodies.push_back(MobilizedBody::Ball(m.bodies[b.parent], Transform(to_simtk(b.at)),
@@ -239,6 +263,8 @@ void SimbodyTree::reset(const Eigen::VectorXd& U, const Eigen::VectorXd& W, bool
   if (U.size() != 3 + 3 * size() || W.size() != 3 + 3 * size())
     throw std::invalid_argument("SimbodyTree::reset: U and W have 3 + 3N entries");
   Impl& m = *impl_;
+  if (contact && m.options.root_pin)
+    throw std::invalid_argument("SimbodyTree::reset: the root pin holds the root; no contact");
   State state = m.system.getDefaultState();
   if (contact)
     m.contact.enable(state);
@@ -287,6 +313,12 @@ Eigen::Matrix3d SimbodyTree::body_rotation(int i) const {
   return impl_->rotation(impl_->integ->getState(), i);
 }
 Eigen::Vector3d SimbodyTree::gamma1() const { return impl_->gamma1(impl_->integ->getState()); }
+Eigen::Vector3d SimbodyTree::pin_force() const {
+  return to_eigen(impl_->pin_reaction(impl_->integ->getState())[1]);
+}
+Eigen::Vector3d SimbodyTree::pin_moment() const {
+  return to_eigen(impl_->pin_reaction(impl_->integ->getState())[0]);
+}
 Eigen::Vector3d SimbodyTree::raw_reaction_on_foot_ground() const {
   return impl_->raw_reaction_ground(impl_->integ->getState());
 }

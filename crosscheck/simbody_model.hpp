@@ -3,8 +3,9 @@
 /// Wyman (2012), its arms model, any tree saltus takes), for cross-checking saltus
 /// (crosscheck/). Built only when Simbody is found.
 ///
-/// Bodies, parent first as in saltus: the root (the foot) on a MobilizedBody::Free from Ground,
-/// every other body on a MobilizedBody::Ball from its parent (inboard frame at the joint point
+/// Bodies, parent first as in saltus: the root (the foot) on a MobilizedBody::Free from Ground
+/// (or on a MobilizedBody::Pin, SimbodyOptions::root_pin: the foot flat on the ground), every
+/// other body on a MobilizedBody::Ball from its parent (inboard frame at the joint point
 /// `at` on the parent, outboard at r_i of the child, both axis-aligned with the body frames).
 /// Every body frame is the body's principal axes at its CoG, as in saltus. Contact is a
 /// Constraint::Ball between Ground at the origin and the root at r_1, enabled in contact and
@@ -19,6 +20,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace saltus::crosscheck {
@@ -67,6 +69,16 @@ Eigen::Vector3d angles_from_rotation(const Eigen::Matrix3d& A);
 
 enum class SimbodyIntegrator { runge_kutta_merson, cpodes };
 
+/// The root on a pin (revolute) joint to Ground instead of the free joint: about the line
+/// through its points a and b (body frame, from its CoG), held where the reference pose (root
+/// CoG `cog`, rotation `rotation`) puts them. A foot held on the ground at two sticking points.
+struct RootPin {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d cog = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+};
+
 struct SimbodyOptions {
   TorqueFn torques;            ///< four-body chains only; empty: passive
   TreeTorqueFn tree_torques;   ///< any tree (not with `torques`); empty: passive
@@ -75,6 +87,7 @@ struct SimbodyOptions {
   double accuracy = 1e-12;
   double constraint_tolerance = 1e-12;
   bool allow_interpolation = false;  ///< false: the integrator stops exactly at stepTo times
+  std::optional<RootPin> root_pin;   ///< empty: the root on a free joint
 };
 
 /// The Simbody model of a tree of any size; states are saltus's (U, W), 3 + 3N entries each.
@@ -91,7 +104,8 @@ class SimbodyTree {
   int size() const;  ///< N, the number of bodies
 
   /// Sets the state to saltus's (U, W) at time t (contact enabled or disabled) and initializes
-  /// the integrator from it. (U, W) should satisfy the pin when contact (saltus::pin_toe).
+  /// the integrator from it. (U, W) should satisfy the pin when contact (saltus::pin_toe), and
+  /// the root pin when there is one (then contact must be false: throws std::invalid_argument).
   void reset(const Eigen::VectorXd& U, const Eigen::VectorXd& W, bool contact, double t = 0);
   /// Integrates to t (events handled by a SimTK::TimeStepper).
   void step_to(double t);
@@ -111,6 +125,10 @@ class SimbodyTree {
   Eigen::Matrix3d body_rotation(int i) const;
   /// Gamma_1: force of the ground on the toe, inertial, N (zero when the contact is disabled).
   Eigen::Vector3d gamma1() const;
+  /// With a root pin: the ground's force on the root through it (inertial, N) and its moment
+  /// about the pin's point a (N m); zero without one.
+  Eigen::Vector3d pin_force() const;
+  Eigen::Vector3d pin_moment() const;
   /// Constraint::Ball::getBallReactionForceOnBody2, re-expressed in Ground (zero if disabled).
   Eigen::Vector3d raw_reaction_on_foot_ground() const;
   Eigen::Vector3d contact_position_error() const;
