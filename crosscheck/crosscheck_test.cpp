@@ -564,9 +564,9 @@ TYPED_TEST(CrosscheckTree, SegmentFlight) { run_tree_segment<TypeParam::value>(f
 // The foot flat on the ground, toe and heel sticking (saltus::contact_dynamics), against the
 // chain with the foot on a pin joint to Ground about the toe-heel line. The two points' six
 // constraint rows have rank five (the foot can roll about their line), so the split of the
-// force along that line between them is indeterminate (saltus takes the least-norm, equal
-// split): compared are the motion, the total ground force and its moment about the toe (which
-// fixes the heel's force across the line), not the points' own forces.
+// force along that line between them is indeterminate (saltus takes the split that keeps both
+// points furthest inside their cones): compared are the motion, the total ground force and its
+// moment about the toe (which fixes the heel's force across the line), not the points' own forces.
 
 /// The foot's named point `name` (foot frame, from its CoG).
 Eigen::Vector3d foot_point(const Model& model, const std::string& name) {

@@ -176,11 +176,17 @@ TYPED_TEST(RigidContact, TwoStickingPointsOfOneBodyShareTheForceAlongTheirLine) 
           saltus::point_jacobian(s.model, s.data, points[c].body, points[c].position).transpose() *
           forces.force[c];
     EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-9);
-    // The force along the toe-heel line is split equally (least norm).
+    // The split of the force along the toe-heel line keeps the smaller Gamma_z largest: a shift
+    // of the split either way lowers it (or, where the line is level, changes nothing).
     const Vector3d line = (saltus::point_position(s.data, 0, points[1].position) -
                            saltus::point_position(s.data, 0, points[0].position))
                               .normalized();
-    EXPECT_NEAR(forces.force[0].dot(line), forces.force[1].dot(line), 1e-8);
+    const auto smaller_z = [&](double shift) {
+      return std::min(forces.force[0].z() + shift * line.z(),
+                      forces.force[1].z() - shift * line.z());
+    };
+    for (const double shift : {-1.0, -1e-3, 1e-3, 1.0})
+      EXPECT_LE(smaller_z(shift), smaller_z(0) + 1e-9) << "shift " << shift;
     // The same motion as the toe held with the heel held across the line only (5 independent
     // rows), by LU.
     constexpr int D = 3 + 3 * N;
@@ -203,6 +209,79 @@ TYPED_TEST(RigidContact, TwoStickingPointsOfOneBodyShareTheForceAlongTheirLine) 
     const Eigen::VectorXd x = K.partialPivLu().solve(r);
     EXPECT_EIGEN_NEAR(Wd, x.head(D), 1e-9);
   }
+}
+
+// A flat foot on toe and heel with bounded friction: the equal split of the force along their
+// line would leave a cone, but another split holds both, so the foot sticks.
+TEST(RigidContactFlatFoot, SticksWhereSomeSplitOfTheForceLiesInsideBothCones) {
+  const saltus::Model model = saltus::hemami_wyman_2012_physical();
+  const Vector3d toe = model.bodies[0].r, heel(-0.06, 0, 0.17), along = heel - toe;
+  const double pitch = std::atan2(-along.z(), -along.x());  // both on the ground
+  const Eigen::Matrix3d A0 = saltus::attitude_matrix(Vector3d(0, pitch, 0));
+  const Vector3d cog = -A0 * toe, axis = along.normalized();
+  const Vector3d line = A0 * axis;  // horizontal
+  saltus_test::StateGen gen(2468u);
+  saltus::Data data;
+  int tested = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    saltus::VectorU<double, 4> U = gen.U<4>(), W = gen.W<4>(2.0);
+    U.head<3>() = cog;
+    U.segment<3>(3) << 0, pitch, 0;
+    const Vector3d omega = gen.uniform(-2, 2) * axis;  // the foot rolls about the line at most
+    W.head<3>() = -A0 * omega.cross(toe);
+    W.segment<3>(3) = omega;
+    const auto Ni = gen.torques<4>(5.0);
+    const std::array<GroundPoint, 2> points{{{0, toe, ContactMode::stick, cog + A0 * toe},
+                                             {0, heel, ContactMode::stick, cog + A0 * heel}}};
+    // The forces of the equal split, from unbounded friction along the level line.
+    saltus::ContactForcesTpl<double> forces;
+    saltus::forward_kinematics(model, data, U, W);
+    saltus::contact_dynamics(model, data, Ni, std::span(points), saltus::RigidGround{}, forces);
+    const Vector3d f0 = forces.force[0], f1 = forces.force[1];
+    if (!(f0.z() > 0 && f1.z() > 0)) continue;
+    // The friction each split needs, and the least over the splits (a fine scan).
+    const double total = f0.dot(line) + f1.dot(line);
+    const auto needed = [&](double toe_share) {
+      const Vector3d t = f0 + (toe_share * total - f0.dot(line)) * line;
+      const Vector3d h = f1 + ((1 - toe_share) * total - f1.dot(line)) * line;
+      return std::max(t.head<2>().norm() / t.z(), h.head<2>().norm() / h.z());
+    };
+    double least = needed(0.5);
+    for (int i = -4000; i <= 4000; ++i) least = std::min(least, needed(0.5 + i * 1e-3));
+    if (!(least < 0.95 * needed(0.5))) continue;
+    ++tested;
+    // Between the two, sticking is the one consistent choice, and both forces are inside.
+    saltus::RigidGround ground;
+    ground.mu = 0.5 * (least + needed(0.5));
+    saltus::forward_kinematics(model, data, U, W);
+    saltus::mass_matrix(model, data);
+    saltus::generalized_forces(model, data, Ni);
+    data.llt.compute(data.M);
+    const saltus::VectorU<double, 4> Minv_rhs = data.llt.solve(data.rhs);
+    Eigen::Matrix<double, 15, Eigen::Dynamic, 0, 15, 3 * saltus::kMaxContacts> JT, MinvJT;
+    const auto pb =
+        saltus::acceleration_problem(model, data, std::span(points), ground, Minv_rhs, JT, MinvJT);
+    const saltus::ContactModeChoice choice = saltus::choose_contact_modes(pb);
+    ASSERT_EQ(choice.outcome, saltus::ContactModeChoice::Outcome::unique) << "trial " << trial;
+    EXPECT_EQ(choice.modes[0], ContactMode::stick) << "trial " << trial;
+    EXPECT_EQ(choice.modes[1], ContactMode::stick) << "trial " << trial;
+    for (int c = 0; c < 2; ++c) {
+      const Vector3d f = choice.solution.f.segment<3>(3 * c);
+      EXPECT_LE(f.head<2>().norm(), *ground.mu * f.z() + 1e-9) << "trial " << trial;
+    }
+    // The same motion as the equal split's: the split moves nothing.
+    saltus::ContactForcesTpl<double> bounded;
+    saltus::forward_kinematics(model, data, U, W);
+    const saltus::VectorU<double, 4> Wd =
+        saltus::contact_dynamics(model, data, Ni, std::span(points), ground, bounded);
+    saltus::forward_kinematics(model, data, U, W);
+    const saltus::VectorU<double, 4> Wd_equal =
+        saltus::contact_dynamics(model, data, Ni, std::span(points), saltus::RigidGround{}, forces);
+    EXPECT_LT((Wd - Wd_equal).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((bounded.force[0] + bounded.force[1] - forces.force[0] - forces.force[1]).norm(),
+              1e-9);
+  }
+  EXPECT_GE(tested, 3);
 }
 
 TYPED_TEST(RigidContact, ASlidingPointFollowsCoulombsLaw) {

@@ -172,10 +172,10 @@ Vector3<Scalar> horizontal_direction(const Vector3<Scalar>& v, double floor) {
 /// The least-norm x with A x = r (A square, r in its range), without allocating: with the
 /// pivoted QR factorisation A' P = Q R of rank k, A = P R' Q', so x = Q [z; 0] with
 /// R_11' z = (P' r)_1..k. Rows of A that depend on others to 1e-10 of the largest pivot count as
-/// dependent.
+/// dependent. With `null`, also a basis of A's null space there: Q's last columns.
 template <typename Scalar>
 void solve_least_norm(const ContactMatrix<Scalar>& A, const ContactVector<Scalar>& r,
-                      ContactVector<Scalar>& x) {
+                      ContactVector<Scalar>& x, ContactMatrix<Scalar>* null = nullptr) {
   Eigen::ColPivHouseholderQR<ContactMatrix<Scalar>> qr(A.rows(), A.cols());
   qr.setThreshold(1e-10);
   qr.compute(A.transpose());
@@ -186,13 +186,82 @@ void solve_least_norm(const ContactMatrix<Scalar>& A, const ContactVector<Scalar
       qr.matrixR().topLeftCorner(k, k).template triangularView<Eigen::Upper>().transpose().solve(
           pr.head(k));
   qr.householderQ().applyThisOnTheLeft(x);
+  if (null && k < A.rows()) {
+    const ContactMatrix<Scalar> Q = qr.householderQ();
+    *null = Q.rightCols(A.rows() - k);
+  } else if (null) {
+    null->resize(A.rows(), 0);
+  }
+}
+
+/// The smallest of the points' margins under forces f: every point on the ground its Gamma_z, a
+/// sticking one with bounded friction also mu Gamma_z - |Gamma_h|.
+inline double smallest_force_margin(const ContactProblemTpl<double>& pb,
+                                    std::span<const ContactMode> modes,
+                                    const ContactVector<double>& f) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < pb.count; ++c) {
+    if (modes[c] == ContactMode::free) continue;
+    const Eigen::Vector3d fc = f.segment<3>(3 * c);
+    margin = std::min(margin, fc.z());
+    if (modes[c] == ContactMode::stick && pb.mu)
+      margin = std::min(margin, *pb.mu * fc.z() - fc.head<2>().norm());
+  }
+  return margin;
+}
+
+/// Where the points' constraints are redundant (two points of one body sticking), the forces
+/// along the null space of the unknowns' equations (`null`) change no motion: of those splits,
+/// the one with the largest smallest margin (smallest_force_margin(), concave in the split),
+/// each basis direction maximised in turn by golden-section search. Among equal margins the
+/// search keeps the split nearest x's. So sticking holds wherever some split of the forces lies
+/// inside every cone, not only the least-norm one.
+inline void best_split(const ContactProblemTpl<double>& pb, std::span<const ContactMode> modes,
+                       const ContactMatrix<double>& E, const ContactMatrix<double>& null,
+                       ContactVector<double>& x) {
+  const double size = (E * x).cwiseAbs().maxCoeff() + 1.0;
+  const double reach = 4 * (1 + pb.mu.value_or(0.0)) * size;  // beyond it the cones are left
+  const double lean = 1e-12;  // per unit of split: the tie-break towards x
+  const double d_scale = pb.D.cwiseAbs().maxCoeff() + 1e-300;
+  const int sweeps = null.cols() == 1 ? 1 : 4;
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+    for (Eigen::Index j = 0; j < null.cols(); ++j) {
+      const ContactVector<double> n = null.col(j);
+      if ((pb.D * (E * n)).cwiseAbs().maxCoeff() > 1e-9 * d_scale) continue;  // moves the body
+      const ContactVector<double> x0 = x;
+      const auto value = [&](double a) {
+        return smallest_force_margin(pb, modes, E * (x0 + a * n)) - lean * size * std::abs(a);
+      };
+      constexpr double kGolden = 0.6180339887498949;
+      double lo = -reach, hi = reach;
+      double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
+      double fa = value(a), fb = value(b);
+      for (int it = 0; it < 100 && hi - lo > 1e-14 * reach; ++it) {
+        if (fa < fb) {
+          lo = a;
+          a = b;
+          fa = fb;
+          b = lo + kGolden * (hi - lo);
+          fb = value(b);
+        } else {
+          hi = b;
+          b = a;
+          fb = fa;
+          a = hi - kGolden * (hi - lo);
+          fa = value(a);
+        }
+      }
+      const double best = 0.5 * (lo + hi);
+      if (value(best) > value(0.0)) x = x0 + best * n;
+    }
 }
 
 /// Solves the contact problem for given modes and slip directions: the unknowns are the three
 /// components of each sticking force and the normal component of each sliding one; the
 /// equations hold each sticking point's q and each sliding point's q_z at their targets. Where
-/// the points' constraints are redundant the forces are the least-norm ones (two points of one
-/// body sticking share the force along the line through them equally).
+/// the points' constraints are redundant (two points of one body sticking share the force along
+/// the line through them in any split) the split is best_split()'s in double, and the least-norm
+/// one in other scalars (the Jacobian's: the motion is the same).
 template <typename Scalar>
 void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMode> modes,
                  const std::array<Vector3<Scalar>, kMaxContacts>& slip,
@@ -229,7 +298,15 @@ void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMod
       r(i) = pb.target(rows[i]) - pb.q0(rows[i]);
     }
     ContactVector<Scalar> x;
-    solve_least_norm(A, r, x);
+    if constexpr (std::is_same_v<Scalar, double>) {
+      // The motion does not depend on how redundant points share their forces; the events
+      // (each point's cone and release) take the split that keeps them inside.
+      ContactMatrix<double> null;
+      solve_least_norm(A, r, x, &null);
+      if (null.cols() > 0) best_split(pb, modes, E, null, x);
+    } else {
+      solve_least_norm(A, r, x);
+    }
     out.f = E * x;
   }
   out.q = pb.q0 + pb.D * out.f;
@@ -435,9 +512,10 @@ inline double contact_margin(const ContactProblemTpl<double>& pb,
 /// Every choice of modes for the problem's points (stick, free, and slide where the friction is
 /// bounded; a point with a slip direction already cannot stick), solved and checked
 /// (contact_margin). One consistent choice is the answer. Several that give the same motion
-/// and forces within the tolerances are one answer, the one with the largest margin (at an
-/// event where a force has just reached zero, sticking and leaving agree). Otherwise the
-/// outcome says none or several.
+/// within the tolerances are one answer, the one with the largest margin (at an event where a
+/// force has just reached zero, sticking and leaving agree; a flat foot sticking, or with a point
+/// on its cone's edge, differ only in how its points share the force). Otherwise the outcome
+/// says none or several.
 inline ContactModeChoice choose_contact_modes(const ContactProblemTpl<double>& pb,
                                               const ContactTolerances& tol = {}) {
   detail::require_contacts(pb.count, "choose_contact_modes");
@@ -460,8 +538,9 @@ inline ContactModeChoice choose_contact_modes(const ContactProblemTpl<double>& p
     const double margin = contact_margin(pb, choice, s, tol);
     if (!(margin >= -1)) continue;
     if (best.consistent > 0) {
-      const bool same = (s.q - best.solution.q).cwiseAbs().maxCoeff() <= 2 * tol.motion &&
-                        (s.f - best.solution.f).cwiseAbs().maxCoeff() <= 2 * tol.force;
+      // The same motion of the points is the same motion of the body (D df = 0 gives J' df = 0),
+      // whatever the split of the forces of redundant points.
+      const bool same = (s.q - best.solution.q).cwiseAbs().maxCoeff() <= 2 * tol.motion;
       differ = differ || !same;
     }
     ++best.consistent;
