@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "../core/test_util.hpp"
+#include "saltus/core/compliant.hpp"
 
 namespace {
 
@@ -185,6 +186,118 @@ TEST(ClosedLoopJacobian, RandomStatesMatchFiniteDifferences) {
     check(model, U, W, feedback_command(), Contact::pinned, "contact random");
     check(model, U, W, pulse_command(), Contact::flight, "flight random");
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Points on the ground: state_jacobian over all of [U; W], X_1 and V_1 too
+// ---------------------------------------------------------------------------------------------
+
+/// dy/dt with the feet's points on the ground, rigid (each point in its mode) or compliant.
+template <typename Dynamics>
+State ground_rhs(const State& y, Dynamics&& dynamics) {
+  saltus::Data data;
+  const Vec U = y.head<D>(), W = y.tail<D>();
+  State f;
+  f.head<D>() = saltus::configuration_rates<double, N>(U, W);
+  f.tail<D>() = dynamics(data, U, W);
+  return f;
+}
+
+/// The toe and the heel of the paper's foot, near the ground at a general state: the state's X_1
+/// puts the lower of the two `depth` below the ground.
+struct FootOnGround {
+  saltus::Model model = saltus::hemami_wyman_2012();
+  saltus::Muscles muscles = saltus::paper_muscles();
+  std::array<saltus::GroundPoint, 2> points;
+  Vec U = saltus_test::general_U4(), W = saltus_test::general_W4();
+  explicit FootOnGround(double depth) {
+    saltus::Data data;
+    saltus::forward_kinematics(model, data, U, W);
+    const Eigen::Vector3d toe = model.bodies[0].r, heel(-0.06, 0, 0.17);
+    points[0] = {0, toe};
+    points[1] = {0, heel};
+    const double low = std::min(saltus::point_position(data, 0, toe).z(),
+                                saltus::point_position(data, 0, heel).z());
+    U(2) -= low + depth;
+    saltus::forward_kinematics(model, data, U, W);
+    for (auto& p : points) {
+      p.anchor = saltus::point_position(data, p.body, p.position) + Eigen::Vector3d(1e-3, 0, 2e-3);
+      p.anchor.z() = 0;
+    }
+  }
+};
+
+/// The AD Jacobian of `dynamics` (in any scalar) against central differences of it in double.
+template <typename Dynamics>
+void check_ground_jacobian(const FootOnGround& foot, Dynamics&& dynamics, const char* label) {
+  using Ws = saltus::ClosedLoopJacobianWorkspace<N, true>;
+  Ws ws(foot.model);
+  Jac J;
+  saltus::state_jacobian(
+      ws, foot.U, foot.W, [&](Ws & w) -> const auto& { return dynamics(w.data, w.U, w.W); }, J);
+  const auto in_double = [&](saltus::Data& data, const Vec& U, const Vec& W) {
+    return typename saltus::Data::VectorW(dynamics(data, U, W));
+  };
+  const State y = stack(foot.U, foot.W);
+  Jac fd;
+  for (int j = 0; j < S; ++j) {
+    State yp = y, ym = y;
+    const double h = 1e-6 * std::max(1.0, std::abs(y(j)));
+    yp(j) += h;
+    ym(j) -= h;
+    fd.col(j) = (ground_rhs(yp, in_double) - ground_rhs(ym, in_double)) / (yp(j) - ym(j));
+  }
+  const State f = ground_rhs(y, in_double);
+  EXPECT_LT((ws.f - f).cwiseAbs().maxCoeff(), kValueTol * f.cwiseAbs().maxCoeff()) << label;
+  EXPECT_LT(scaled_err(J, fd), kJacTol) << label;
+  EXPECT_LT(block_err(J, fd), kJacTol) << label;
+  // The points make X_1 and V_1 matter.
+  EXPECT_GT(fd.middleCols<3>(0).cwiseAbs().maxCoeff(), 1.0) << label;
+  EXPECT_GT(fd.middleCols<3>(D).cwiseAbs().maxCoeff(), 1.0) << label;
+  std::printf("%-24s max|J| %.3g: rel err J %.2g, per block %.2g\n", label,
+              fd.cwiseAbs().maxCoeff(), scaled_err(J, fd), block_err(J, fd));
+}
+
+TEST(StateJacobian, RigidGroundPointsMatchFiniteDifferences) {
+  FootOnGround foot(0.0);
+  const saltus::RigidGround ground{0.8, 50.0};
+  const saltus::ControllerCommand cmd = feedback_command();
+  const saltus::ControllerPlanTpl<N> plan(saltus::MusclesTpl<N>(foot.muscles), cmd);
+  // Toe and heel sticking; then the toe sticking and the heel sliding along its velocity.
+  for (const auto heel : {saltus::ContactMode::stick, saltus::ContactMode::slide}) {
+    foot.points[0].mode = saltus::ContactMode::stick;
+    foot.points[1].mode = heel;
+    const auto dynamics = [&](auto& data, const auto& U, const auto& W) -> const auto& {
+      using Scalar = typename std::decay_t<decltype(U)>::Scalar;
+      saltus::ControllerOutputTpl<Scalar, N> out;
+      saltus::ContactForcesTpl<Scalar> forces;
+      saltus::forward_kinematics(foot.model, data, U, W);
+      saltus::controller_torques(foot.model, data, plan, U, W, out);
+      return saltus::contact_dynamics(foot.model, data, out.N, std::span(foot.points), ground,
+                                      forces);
+    };
+    check_ground_jacobian(foot, dynamics,
+                          heel == saltus::ContactMode::stick ? "toe, heel stick" : "heel slides");
+  }
+}
+
+TEST(StateJacobian, CompliantGroundPointsMatchFiniteDifferences) {
+  const FootOnGround foot(0.004);
+  saltus::CompliantGround ground;
+  ground.stiffness = 2e6;
+  ground.dissipation = 1.0;
+  const saltus::ControllerCommand cmd = feedback_command();
+  const saltus::ControllerPlanTpl<N> plan(saltus::MusclesTpl<N>(foot.muscles), cmd);
+  const auto dynamics = [&](auto& data, const auto& U, const auto& W) -> const auto& {
+    using Scalar = typename std::decay_t<decltype(U)>::Scalar;
+    saltus::ControllerOutputTpl<Scalar, N> out;
+    saltus::ContactForcesTpl<Scalar> forces;
+    saltus::forward_kinematics(foot.model, data, U, W);
+    saltus::controller_torques(foot.model, data, plan, U, W, out);
+    return saltus::compliant_dynamics(foot.model, data, out.N, std::span(foot.points), ground,
+                                      forces);
+  };
+  check_ground_jacobian(foot, dynamics, "compliant toe and heel");
 }
 
 // A pair whose torque is zero at the state still has a non-zero derivative: the foot's pitch at

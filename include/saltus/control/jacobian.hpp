@@ -12,14 +12,19 @@
 /// Eigen::AutoDiffScalar carrying a fixed-size gradient, so nothing is allocated per call: one
 /// pass of all 6N for N <= 5, and for larger trees as many passes as keep the AD buffers within
 /// Eigen's fixed-size limit.
+/// With points on the ground (state_jacobian() with kTranslations) f depends on X_1 and V_1
+/// through the points' heights and velocities: all 6 + 6N columns are AD variables.
 /// The model stays in double: products with masses, lengths and inertias scale a gradient
 /// instead of combining two.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <unsupported/Eigen/AutoDiff>
+#include <utility>
 
 #include "saltus/control/controller.hpp"
+#include "saltus/core/contact.hpp"  // kMaxContacts
 
 namespace saltus {
 
@@ -28,15 +33,14 @@ template <int N>
 using ClosedLoopJacobian = Eigen::Matrix<double, 2 * (3 + 3 * N), 2 * (3 + 3 * N)>;
 
 namespace detail {
-/// The AD gradient's width for N bodies: all 6N variables in one pass where the AD mass matrix
-/// fits Eigen's fixed-size limit (N <= 5), else the widest even split of the 6N variables into
-/// passes that fits it.
-template <int N>
+/// The AD gradient's width for `vars` variables where the largest fixed-size AD matrix has
+/// `entries` entries: all of them in one pass where it fits Eigen's fixed-size limit, else the
+/// widest even split of them into passes that fits it.
+template <int vars, int entries>
 constexpr int jacobian_chunk() {
-  constexpr int entries = (3 + 3 * N) * (3 + 3 * N);
-  for (int passes = 1; passes <= 6 * N; ++passes) {
-    if ((6 * N) % passes != 0) continue;
-    const int width = 6 * N / passes;
+  for (int passes = 1; passes <= vars; ++passes) {
+    if (vars % passes != 0) continue;
+    const int width = vars / passes;
     const int bytes = ((8 * (width + 1) + 15) / 16) * 16;  // sizeof(AutoDiffScalar), aligned
     if (entries * bytes <= EIGEN_STACK_ALLOCATION_LIMIT) return width;
   }
@@ -45,14 +49,23 @@ constexpr int jacobian_chunk() {
 }  // namespace detail
 
 /// What closed_loop_jacobian needs besides its arguments: the model and the kinematics and
-/// dynamics buffers in the AD scalar. Build once per model and thread, then reuse.
-template <int N>
+/// dynamics buffers in the AD scalar. Build once per model and thread, then reuse. With
+/// `kTranslations` the AD variables are all of U and W, X_1 and V_1 too (for dynamics that
+/// depend on where the body is, such as points on the ground); without, the angles and rates.
+template <int N, bool kTranslations = false>
 struct ClosedLoopJacobianWorkspace {
   static constexpr int kDof = 3 + 3 * N;    ///< size of U and W
   static constexpr int kStates = 2 * kDof;  ///< size of y = [U; W]
-  static constexpr int kVars = 6 * N;       ///< AD variables: Theta_1..Theta_N, Omega_1..Omega_N
-  /// Variables per forward pass (kVars for N <= 5: one pass).
-  static constexpr int kChunk = detail::jacobian_chunk<N>();
+  /// The first coordinate of U (and of W) that is an AD variable.
+  static constexpr int kFirstVaried = kTranslations ? 0 : 3;
+  /// AD variables: U(kFirstVaried..), then W(kFirstVaried..).
+  static constexpr int kVars = 2 * (kDof - kFirstVaried);
+  /// The largest fixed-size AD matrix: the mass matrix, and with points on the ground the
+  /// contact problem's (3 kMaxContacts square).
+  static constexpr int kLargestMatrix =
+      kTranslations ? std::max(kDof * kDof, 9 * kMaxContacts * kMaxContacts) : kDof * kDof;
+  /// Variables per forward pass (all of them for N <= 5 without kTranslations: one pass).
+  static constexpr int kChunk = detail::jacobian_chunk<kVars, kLargestMatrix>();
   static constexpr int kPasses = kVars / kChunk;
   using Gradient = Eigen::Matrix<double, kChunk, 1>;
   using AD = Eigen::AutoDiffScalar<Gradient>;
@@ -63,14 +76,20 @@ struct ClosedLoopJacobianWorkspace {
   /// Replaces the model (the parameters are constants of the pass, kept in double).
   void set_model(const ModelTpl<double>& m) { model = m; }
 
+  /// The column of y = [U; W] that AD variable `var` is.
+  static constexpr int column(int var) {
+    constexpr int half = kVars / 2;
+    return var < half ? kFirstVaried + var : kDof + kFirstVaried + (var - half);
+  }
+
   ModelTpl<double> model;
   /// After a call, data and out hold the AD evaluation at the (pinned) state of the last pass,
-  /// values and gradients along that pass's variables (all of (Theta, Omega) when kPasses = 1):
-  /// e.g. data.Gamma1 for dGamma_1, out.N for the link torques'.
+  /// values and gradients along that pass's variables (all of them when kPasses = 1): e.g.
+  /// data.Gamma1 for dGamma_1, out.N for the link torques'.
   DataTpl<AD, N> data;
   ControllerOutputTpl<AD, N> out;
   VectorU<AD, N> U, W;  ///< the seeded state, X_1 and V_1 pinned in contact
-  /// f(y) at the last closed_loop_jacobian call: [dU/dt; dW/dt] as the simulator computes it.
+  /// f(y) at the last call: [dU/dt; dW/dt] as the simulator computes it.
   StateVector f;
 };
 
@@ -80,39 +99,37 @@ struct NoPassHook {
 };
 }  // namespace detail
 
-/// J = df/dy at y = [U; W] (see the top of this file) for the toe pinned or free, with the model
-/// held by ws. The command (gains, Theta_desired, feed-forward) is constant. Also stores f(y) in
-/// ws.f. After each forward pass, on_pass(first) may read the gradients of anything else the
-/// pass evaluated (ws.data, ws.out) along its variables first..first+kChunk-1 (the angles U(3..)
-/// then the rates W(3..)). No heap allocation.
-template <int N, typename OnPass = detail::NoPassHook>
-void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPlanTpl<N>& plan,
-                          const VectorU<double, N>& U, const VectorU<double, N>& W, Contact contact,
-                          ClosedLoopJacobian<N>& J, OnPass&& on_pass = {}) {
-  using Ws = ClosedLoopJacobianWorkspace<N>;
+/// J = df/dy at y = [U; W] for f = [dU/dt; dW/dt], with dW/dt = dynamics(ws) evaluated in the AD
+/// scalar on the seeded ws.U and ws.W (which it may change first, as a pin does; it fills ws.data
+/// and ws.out). The columns of the variables come from forward-mode passes; the others (X_1 and
+/// V_1 without kTranslations) are left zero. Also stores f(y) in ws.f. After each forward pass,
+/// on_pass(first) may read the gradients of anything else the pass evaluated along its variables
+/// first..first+kChunk-1 (ClosedLoopJacobianWorkspace::column gives their columns of y). No heap
+/// allocation.
+template <int N, bool kTranslations, typename Dynamics, typename OnPass = detail::NoPassHook>
+void state_jacobian(ClosedLoopJacobianWorkspace<N, kTranslations>& ws, const VectorU<double, N>& U,
+                    const VectorU<double, N>& W, Dynamics&& dynamics, ClosedLoopJacobian<N>& J,
+                    OnPass&& on_pass = {}) {
+  using Ws = ClosedLoopJacobianWorkspace<N, kTranslations>;
   using AD = typename Ws::AD;
-  constexpr int D = Ws::kDof, V = 3 * N, K = Ws::kChunk;
+  constexpr int D = Ws::kDof, F = Ws::kFirstVaried, H = Ws::kVars / 2, K = Ws::kChunk;
   J.setZero();
-  // Variables 0..3N-1: the angles U(3..), 3N..6N-1: the rates W(3..). X_1, V_1 are constants.
   // Pass p seeds variables pK..pK+K-1; the others are constants in it.
   for (int pass = 0; pass < Ws::kPasses; ++pass) {
     const int first = pass * K;
     const auto seed = [&](double value, int var) {
       return var >= first && var < first + K ? AD(value, K, var - first) : AD(value);
     };
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < F; ++k) {
       ws.U(k) = AD(U(k));
       ws.W(k) = AD(W(k));
     }
-    for (int k = 0; k < V; ++k) {
-      ws.U(3 + k) = seed(U(3 + k), k);
-      ws.W(3 + k) = seed(W(3 + k), V + k);
+    for (int k = 0; k < H; ++k) {
+      ws.U(F + k) = seed(U(F + k), k);
+      ws.W(F + k) = seed(W(F + k), H + k);
     }
-    if (contact == Contact::pinned) pin_toe(ws.model, ws.U, ws.W);
+    const auto& dW = dynamics(ws);
     const VectorU<AD, N> dU = configuration_rates<AD, N>(ws.U, ws.W);
-    const auto& dW = closed_loop_dynamics(ws.model, ws.data, plan, ws.U, ws.W, contact, ws.out);
-    // Variable v is column 3 + v of U's block (v < 3N) or D + 3 + (v - 3N) of W's.
-    const auto column = [&](int var) { return var < V ? 3 + var : D + 3 + (var - V); };
     for (int r = 0; r < D; ++r) {
       if (pass == 0) {
         ws.f(r) = dU(r).value();
@@ -121,13 +138,28 @@ void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPl
       const auto& gu = dU(r).derivatives();
       const auto& gw = dW(r).derivatives();
       for (int j = 0; j < K; ++j) {
-        J(r, column(first + j)) = gu(j);
-        J(D + r, column(first + j)) = gw(j);
+        J(r, Ws::column(first + j)) = gu(j);
+        J(D + r, Ws::column(first + j)) = gw(j);
       }
     }
     on_pass(first);
   }
-  if (contact == Contact::flight) J.template block<3, 3>(0, D).setIdentity();  // dX_1/dt = V_1
+}
+
+/// The Jacobian of the closed loop that the simulator integrates with the toe pinned or free
+/// (see the top of this file), with the model held by ws. The command (gains, Theta_desired,
+/// feed-forward) is constant. on_pass as for state_jacobian().
+template <int N, typename OnPass = detail::NoPassHook>
+void closed_loop_jacobian(ClosedLoopJacobianWorkspace<N>& ws, const ControllerPlanTpl<N>& plan,
+                          const VectorU<double, N>& U, const VectorU<double, N>& W, Contact contact,
+                          ClosedLoopJacobian<N>& J, OnPass&& on_pass = {}) {
+  using Ws = ClosedLoopJacobianWorkspace<N>;
+  const auto dynamics = [&](Ws & w) -> const auto& {
+    if (contact == Contact::pinned) pin_toe(w.model, w.U, w.W);
+    return closed_loop_dynamics(w.model, w.data, plan, w.U, w.W, contact, w.out);
+  };
+  state_jacobian(ws, U, W, dynamics, J, std::forward<OnPass>(on_pass));
+  if (contact == Contact::flight) J.template block<3, 3>(0, Ws::kDof).setIdentity();  // V_1
 }
 
 /// The same for the command's plan, built for this call.
