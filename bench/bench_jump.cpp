@@ -4,7 +4,7 @@
 // Jacobian and with difference quotients; and BM_JumpSimulator, the default method's runs on one
 // kept saltus::Simulator into one kept saltus::JumpResult (summary only, as a sweep's worker runs
 // them, and with the trajectory, whose storage is then reused). Counters: CVODE steps and rhs
-// evaluations of one run. BM_JumpAndLand: a whole jump to rest.
+// evaluations of one run. BM_JumpAndLand: a whole jump to rest, on rigid and on compliant ground.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -50,10 +50,12 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   state.counters["jac_evals"] = static_cast<double>(stats.jac_evals);
 }
 
-/// scenarios/jump-and-land.yaml (a whole jump to rest on the rigid ground, friction 0.8) at
-/// rtol 1e-8 (atol 1e-10), summary only, on one kept simulator.
+/// scenarios/jump-and-land.yaml (a whole jump to rest, friction 0.8) at rtol 1e-8 (atol 1e-10),
+/// summary only, on one kept simulator: on the rigid ground (argument 0) and on the compliant
+/// ground of scenarios/jump-and-land-compliant.yaml (1).
 void BM_JumpAndLand(benchmark::State& state) {
   saltus::Scenario sc = saltus::impulse_flight_scenario();
+  if (state.range(0) != 0) sc.ground.model = saltus::GroundModel::compliant;
   sc.energise.values = Eigen::Vector4d(2.0, -2.0, 4.0, -2.70);
   sc.friction.mu = 0.8;
   sc.stop.at = saltus::StopAt::rest;
@@ -77,8 +79,9 @@ void BM_JumpAndLand(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(r.summary.stats.rhs_evals);
   state.counters["contact_steps"] = static_cast<double>(contact.steps);
   state.counters["contact_rhs_evals"] = static_cast<double>(contact.rhs_evals);
+  state.counters["jac_evals"] = static_cast<double>(r.summary.stats.jac_evals);
 }
-BENCHMARK(BM_JumpAndLand)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JumpAndLand)->ArgName("compliant")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Arguments: -log10(rtol); 1 to keep the trajectory; 1 for the exact (AD) Jacobian, 0 for
 // CVODE's difference quotients. Names: BM_Jump/<scenario>_<method>/<arguments>.

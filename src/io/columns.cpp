@@ -35,14 +35,20 @@ constexpr QuantityInfo kQuantities[] = {
     {"potential", ColumnKind::scalar},
     {"energy", ColumnKind::scalar},
     {"work", ColumnKind::scalar},
+    {"ground_work", ColumnKind::scalar},
+    {"ground_energy", ColumnKind::scalar},
+    {"dissipated", ColumnKind::scalar},
     {"u_pitch", ColumnKind::per_pair},
     {"joint_torque_", ColumnKind::per_joint},
     {"n_pitch", ColumnKind::per_body},
     {"external_torque_", ColumnKind::vector},
     {"", ColumnKind::per_point},
+    {"_v", ColumnKind::per_contact_point},
+    {"gamma_", ColumnKind::per_contact_point},
+    {"_state", ColumnKind::per_contact_state},
 };
 constexpr int kQuantityCount = static_cast<int>(std::size(kQuantities));
-static_assert(static_cast<int>(Quantity::point) + 1 == kQuantityCount,
+static_assert(static_cast<int>(Quantity::contact_state) + 1 == kQuantityCount,
               "kQuantities lists every Quantity");
 
 const char* const kAxes[3] = {"x", "y", "z"};
@@ -90,6 +96,7 @@ TrajectoryShape model_shape(const Model& model, int pairs) {
   int child = 1;
   for (std::size_t k = 0; k < points.size(); ++k) {
     shape.points.push_back(points[k].name);
+    if (is_foot_point(points[k])) shape.contact_points.push_back(points[k].name);
     if (points[k].kind == BodyPoint::Kind::contact) base[0] = static_cast<int>(k);
     if (points[k].kind == BodyPoint::Kind::joint)
       base[static_cast<std::size_t>(child++)] = static_cast<int>(k);
@@ -126,6 +133,17 @@ std::string joint_column(std::string_view joint) {
 
 std::string point_column(std::string_view point, int axis) {
   return std::string(point) + "_" + axis_name(axis);
+}
+
+std::string contact_point_column(Quantity q, std::string_view point, int axis) {
+  const std::string s = stem(q, ColumnKind::per_contact_point, "contact_point_column");
+  // A velocity follows the point's name, a force precedes it.
+  if (q == Quantity::contact_velocity) return std::string(point) + s + axis_name(axis);
+  return s + std::string(point) + "_" + axis_name(axis);
+}
+
+std::string contact_state_column(std::string_view point) {
+  return std::string(point) + info(Quantity::contact_state).stem;
 }
 
 std::vector<std::string> body_columns(Quantity q, int bodies) {
@@ -168,6 +186,15 @@ std::vector<TrajectoryColumn> trajectory_layout(const TrajectoryShape& shape) {
         for (std::size_t i = 0; i < shape.points.size(); ++i)
           for (int a = 0; a < 3; ++a)
             add(q, static_cast<int>(i), a, point_column(shape.points[i], a));
+        break;
+      case ColumnKind::per_contact_point:
+        for (std::size_t i = 0; i < shape.contact_points.size(); ++i)
+          for (int a = 0; a < 3; ++a)
+            add(q, static_cast<int>(i), a, contact_point_column(q, shape.contact_points[i], a));
+        break;
+      case ColumnKind::per_contact_state:
+        for (std::size_t i = 0; i < shape.contact_points.size(); ++i)
+          add(q, static_cast<int>(i), 0, contact_state_column(shape.contact_points[i]));
         break;
     }
   }

@@ -117,6 +117,12 @@ double value(const Sample& s, const TrajectoryColumn& c) {
       return s.kinetic + s.potential;
     case Quantity::work:
       return s.work;
+    case Quantity::ground_work:
+      return s.ground_work;
+    case Quantity::ground_energy:
+      return s.ground_energy;
+    case Quantity::dissipated:
+      return s.dissipated;
     case Quantity::u_pitch:
       return s.u_pitch(i);
     case Quantity::joint_torque:
@@ -127,16 +133,26 @@ double value(const Sample& s, const TrajectoryColumn& c) {
       return s.external_torque(a);
     case Quantity::point:
       return s.points(a, i);
+    case Quantity::contact_velocity:
+      return s.contact_velocity(a, i);
+    case Quantity::contact_force:
+      return s.contact_force(a, i);
+    case Quantity::contact_state:
+      break;
   }
   throw std::logic_error("trajectory: column '" + c.name + "' holds no number");
 }
 
-/// The numeric columns: all but t and phase.
+/// Whether a column holds words (the phase, the feet's points' states), not numbers.
+bool word_column(const TrajectoryColumn& c) {
+  return c.quantity == Quantity::phase || c.quantity == Quantity::contact_state;
+}
+
+/// The numeric columns: all but t and the words.
 std::vector<TrajectoryColumn> numeric_columns(std::vector<TrajectoryColumn> layout) {
   layout.erase(std::remove_if(layout.begin(), layout.end(),
                               [](const TrajectoryColumn& c) {
-                                return c.quantity == Quantity::time ||
-                                       c.quantity == Quantity::phase;
+                                return c.quantity == Quantity::time || word_column(c);
                               }),
                layout.end());
   return layout;
@@ -168,6 +184,10 @@ void check_trajectory(const JumpResult& result, const TrajectoryShape& shape,
     sized("link torques", s.link_torque.cols(), n, "one a body");
     sized("joint torques", s.joint_torque_pitch.size(), shape.joints.size(), "one a joint");
     sized("points", s.points.cols(), shape.points.size(), "the model's points");
+    sized("foot point velocities", s.contact_velocity.cols(), shape.contact_points.size(),
+          "the feet's points");
+    sized("foot point forces", s.contact_force.cols(), shape.contact_points.size(),
+          "the feet's points");
     for (const TrajectoryColumn& c : cols) {
       const double v = value(s, c);
       if (!std::isfinite(v)) {
@@ -433,8 +453,8 @@ void write_stats(JsonWriter& w, const PhaseStats& s) {
   w.member("nonlinear_failures", s.nonlinear_failures);
 }
 
-/// The figures' shape of a model: its bodies, joints and points by name, and the stick figure's
-/// segments as [body, from point, to point].
+/// The figures' shape of a model: its bodies, joints, points and feet's points by name, and the
+/// stick figure's segments as [body, from point, to point].
 void write_shape(JsonWriter& w, const TrajectoryShape& shape) {
   const auto names = [&w](const char* key, const std::vector<std::string>& list) {
     w.key(key);
@@ -447,6 +467,7 @@ void write_shape(JsonWriter& w, const TrajectoryShape& shape) {
   names("bodies", shape.body_names);
   names("joints", shape.joints);
   names("points", shape.points);
+  names("contact_points", shape.contact_points);
   w.key("segments");
   w.begin_array(false);
   for (const StickSegment& g : shape.segments) {
@@ -648,9 +669,17 @@ void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Mode
   for (std::size_t k = 0; k < layout.size(); ++k) os << (k ? "," : "") << layout[k].name;
   os << '\n';
   for (const Sample& s : result.trajectory) {
-    os << s.t << ',' << to_string(s.phase);
-    for (const TrajectoryColumn& c : cols)
-      os << ',' << value(s, c) + 0.0;  // + 0.0: -0 is written 0
+    os << s.t;
+    for (std::size_t k = 1; k < layout.size(); ++k) {
+      const TrajectoryColumn& c = layout[k];
+      os << ',';
+      if (c.quantity == Quantity::phase)
+        os << to_string(s.phase);
+      else if (c.quantity == Quantity::contact_state)
+        os << to_string(s.contact_state[static_cast<std::size_t>(c.index)]);
+      else
+        os << value(s, c) + 0.0;  // + 0.0: -0 is written 0
+    }
     os << '\n';
   }
 }

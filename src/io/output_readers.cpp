@@ -285,6 +285,7 @@ TrajectoryShape read_shape(const SummaryReader& s, const fs::path& file) {
   shape.bodies = static_cast<int>(shape.body_names.size());
   shape.joints = s.texts("model.joints");
   shape.points = s.texts("model.points");
+  shape.contact_points = s.texts("model.contact_points");
   if (shape.bodies == 0 || shape.points.empty())
     throw PlotError(file.string() + ": model lists no bodies or no points");
   for (const std::vector<std::string>& row : s.rows("model.segments")) {
@@ -402,6 +403,7 @@ RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
     if (const auto t = s.number("pulse_end_time")) info.events.push_back({"pulse end", *t});
     if (const auto t = s.number("liftoff_time")) info.events.push_back({"lift-off", *t});
     if (const auto t = s.number("apex_time")) info.events.push_back({"apex", *t});
+    if (const auto t = s.number("touchdown.time")) info.events.push_back({"touchdown", *t});
     const std::string name = s.text("scenario");
     const std::string status = s.text("status");
     info.title = (name.empty() ? dir.filename().string() : name) +

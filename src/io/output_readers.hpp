@@ -57,8 +57,8 @@ struct Event {
 
 /// What summary.json says about a run, for the figures (as written, not yet escaped).
 struct RunInfo {
-  std::string title;                    ///< the scenario's name and "(status)"
-  std::vector<Event> events;            ///< energise, pulse end, lift-off, apex: those it has
+  std::string title;          ///< the scenario's name and "(status)"
+  std::vector<Event> events;  ///< energise, pulse end, lift-off, apex, touchdown: those it has
   std::vector<std::string> pair_names;  ///< in the order of u_pitch_1..P; may be empty
   TrajectoryShape shape;                ///< the model's (its pairs left 0)
 };

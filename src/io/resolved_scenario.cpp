@@ -202,8 +202,14 @@ class ResolvedWalk {
   }
 
   void ground(const GroundSpec& g) {
-    section(kGroundKeys, {{"restitution", [&](auto k) { number(k, g.restitution); }},
-                          {"stabilization", [&](auto k) { number(k, g.stabilization); }}});
+    section(kGroundKeys,
+            {{"model", [&](auto k) { choice<GroundModel>(k, kGroundModels, g.model); }},
+             {"restitution", [&](auto k) { number(k, g.restitution); }},
+             {"stabilization", [&](auto k) { number(k, g.stabilization); }},
+             {"stiffness", [&](auto k) { number(k, g.stiffness); }},
+             {"exponent", [&](auto k) { number(k, g.exponent); }},
+             {"dissipation", [&](auto k) { number(k, g.dissipation); }},
+             {"transition_speed", [&](auto k) { number(k, g.transition_speed); }}});
   }
 
   void landing(const Scenario& s) {

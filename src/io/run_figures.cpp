@@ -60,6 +60,9 @@ class DataFile {
     names_.push_back(std::move(name));
     cols_.push_back(std::move(values));
   }
+  bool has(const std::string& name) const {
+    return std::find(names_.begin(), names_.end(), name) != names_.end();
+  }
   int col(const std::string& name) const {
     for (std::size_t k = 0; k < names_.size(); ++k)
       if (names_[k] == name) return static_cast<int>(k) + 1;
@@ -252,6 +255,14 @@ class ScriptBuilder {
     }
     for (Quantity q : {Quantity::kinetic, Quantity::potential, Quantity::energy, Quantity::work})
       copy(scalar_column(q));
+    // The ground's work and what it dissipated, and each foot point's force (older run folders
+    // have neither).
+    for (Quantity q : {Quantity::ground_work, Quantity::dissipated})
+      if (tr_.has(scalar_column(q))) copy(scalar_column(q));
+    for (const std::string& p : shape_.contact_points)
+      for (int a : {0, 2})
+        if (tr_.has(contact_point_column(Quantity::contact_force, p, a)))
+          copy(contact_point_column(Quantity::contact_force, p, a));
     for (int i = 0; i < shape_.bodies; ++i) {
       copy(body_column(Quantity::pitch, i));
       copy(body_column(Quantity::pitch_rate, i));
@@ -260,9 +271,13 @@ class ScriptBuilder {
     for (Quantity q : {Quantity::roll, Quantity::yaw})
       for (const std::string& n : present(q)) copy(n);
     while (tr_.has(pair_column(shape_.pairs))) copy(pair_column(shape_.pairs++));
-    // Energy balance: total - work, and its drift from the start.
+    // Energy balance: total - work - the ground's work, and its drift from the start.
     const auto& e = tr_.get(scalar_column(Quantity::energy));
-    const auto& w = tr_.get(scalar_column(Quantity::work));
+    std::vector<double> w = tr_.get(scalar_column(Quantity::work));
+    if (tr_.has(scalar_column(Quantity::ground_work))) {
+      const auto& gw = tr_.get(scalar_column(Quantity::ground_work));
+      for (std::size_t r = 0; r < w.size(); ++r) w[r] += gw[r];
+    }
     std::vector<double> bal(e.size()), drift(e.size());
     for (std::size_t r = 0; r < e.size(); ++r) {
       bal[r] = e[r] - w[r];
@@ -278,10 +293,31 @@ class ScriptBuilder {
 
   // -- figures against time ---------------------------------------------------
 
+  /// The feet's points whose forces series.dat holds.
+  std::vector<std::string> force_points() const {
+    std::vector<std::string> out;
+    for (const std::string& p : shape_.contact_points)
+      if (d_.has(contact_point_column(Quantity::contact_force, p, 2))) out.push_back(p);
+    return out;
+  }
+
+  /// The ground's force: the total Gamma_1 and, with more than one foot point, each point's.
   void contact_forces() {
-    time_figure("contact_forces.png", 1000, 760, 2, 1, "Ground force on the toe Γ_1");
-    panel("Fore-aft force Γ_x", "Γ_x (N)", {{axis_column(Quantity::gamma, 0), "Γ_x"}}, false);
-    panel("Vertical force Γ_z", "Γ_z (N)", {{axis_column(Quantity::gamma, 2), "Γ_z"}}, false);
+    const std::vector<std::string> points = force_points();
+    const bool each = points.size() > 1;
+    time_figure("contact_forces.png", 1000, 760, 2, 1,
+                each ? "Ground force Γ_1 and its share at each of the feet's points"
+                     : "Ground force on the toe Γ_1");
+    for (int a : {0, 2}) {
+      const std::string axis = a == 0 ? "x" : "z";
+      std::vector<std::pair<std::string, std::string>> curves{
+          {axis_column(Quantity::gamma, a), "Γ_" + axis + (each ? " (total)" : "")}};
+      if (each)
+        for (const std::string& p : points)
+          curves.push_back({contact_point_column(Quantity::contact_force, p, a), literal_text(p)});
+      panel(a == 0 ? "Fore-aft force Γ_x" : "Vertical force Γ_z", "Γ_" + axis + " (N)", curves,
+            each);
+    }
     end();
   }
 
@@ -330,12 +366,18 @@ class ScriptBuilder {
   void energy() {
     time_figure("energy.png", 1000, 860, 2, 1, "Energy", 0.80);
     s_ << "set key outside right top\n";
-    panel("Energies and muscle work", "energy (J)",
-          {{scalar_column(Quantity::kinetic), "kinetic"},
-           {scalar_column(Quantity::potential), "potential"},
-           {scalar_column(Quantity::energy), "total"},
-           {scalar_column(Quantity::work), "muscle work"},
-           {"balance", "total − work"}});
+    const bool ground = d_.has(scalar_column(Quantity::ground_work));
+    std::vector<std::pair<std::string, std::string>> curves{
+        {scalar_column(Quantity::kinetic), "kinetic"},
+        {scalar_column(Quantity::potential), "potential"},
+        {scalar_column(Quantity::energy), "total"},
+        {scalar_column(Quantity::work), "muscle work"}};
+    if (ground) {
+      curves.push_back({scalar_column(Quantity::ground_work), "ground's work"});
+      curves.push_back({scalar_column(Quantity::dissipated), "dissipated by the ground"});
+    }
+    curves.push_back({"balance", ground ? "total − work − ground's work" : "total − work"});
+    panel("Energies and work", "energy (J)", curves);
     // Drift panel: the axis spans the drift itself, but not less than the energies' rounding
     // in trajectory.csv (10 significant digits), so that rounding noise shows as such.
     const double resolution = kCsvResolution * std::max(energy_scale_, 1.0);
@@ -345,9 +387,10 @@ class ScriptBuilder {
     hi += pad;
     s_ << "set yrange [" << num(lo) << ":" << num(hi) << "]\n"
        << "set format y '% h'\n";
-    panel("Energy balance: (total − work) − its value at t = 0;  max |drift| = " +
+    const std::string balance = ground ? "(total − work − ground's work)" : "(total − work)";
+    panel("Energy balance: " + balance + " − its value at t = 0;  max |drift| = " +
               num(std::max(std::abs(min_drift_), std::abs(max_drift_)), 3) + " J",
-          "drift (J)", {{"drift", "(total − work) drift"}}, false);
+          "drift (J)", {{"drift", balance + " drift"}}, false);
     end();
   }
 
@@ -421,10 +464,10 @@ class ScriptBuilder {
     if (te) f.push_back({"energise", row_at(*te)});
     if (te && tl) f.push_back({"mid lift-off", row_at(0.5 * (*te + *tl))});
     if (tl) f.push_back({"lift-off", row_at(*tl)});
-    if (ta)
-      f.push_back({"apex", row_at(*ta)});
-    else
-      f.push_back({"end", t_.size() - 1});
+    const auto td = event("touchdown");
+    if (ta) f.push_back({"apex", row_at(*ta)});
+    if (td) f.push_back({"touchdown", row_at(*td)});
+    if (!ta || td) f.push_back({"end", t_.size() - 1});
     return f;
   }
 
@@ -443,6 +486,24 @@ class ScriptBuilder {
       os << num(h0) << ' ' << num(z0) << ' ' << num(h1 - h0) << ' ' << num(z1 - z0) << ' '
          << (g.body + 1) << '\n';
     }
+  }
+
+  /// Rows "h z" for sample r, shifted by dx: the feet's points the ground pushes there.
+  void contacts(std::ostream& os, const Points& p, std::size_t r, double dx, bool frontal) const {
+    for (const std::string& name : force_points()) {
+      const auto it = std::find(shape_.points.begin(), shape_.points.end(), name);
+      if (it == shape_.points.end()) continue;
+      const auto k = static_cast<std::size_t>(it - shape_.points.begin());
+      if (tr_.get(contact_point_column(Quantity::contact_force, name, 2))[r] > 0)
+        os << num(h(p, k, frontal)[r] + dx) << ' ' << num((*p.z[k])[r]) << '\n';
+    }
+  }
+
+  /// The plot clause of a contacts data file (block `index`), with `title` in the key.
+  std::string contact_plot(const std::string& file, const std::string& index,
+                           const std::string& title) const {
+    return gq(work_ / file) + (index.empty() ? "" : " index " + index) +
+           " using 1:2 with points pt 5 ps 1.4 lc rgb '#d62728' title " + dq(title);
   }
 
   void stick_styles() {
@@ -475,7 +536,7 @@ class ScriptBuilder {
     const double gap = 0.3;
 
     // Each frame shifted right of the one before, with the CoG's path up to it.
-    std::ostringstream sticks, path, now, labels;
+    std::ostringstream sticks, path, now, labels, touching;
     double right = 0, zmax = 0, hmin = 0, hmax = 0;
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const std::size_t r = frames[f].row;
@@ -489,6 +550,7 @@ class ScriptBuilder {
       right = b.hi + dx;
       hmax = right;
       segments(sticks, p, r, dx, frontal);
+      contacts(touching, p, r, dx, frontal);
       for (std::size_t q = 0; q <= r; ++q) path << num(ch[q] + dx) << ' ' << num(cz[q]) << '\n';
       path << "\n";
       now << num(ch[r] + dx) << ' ' << num(cz[r]) << '\n';
@@ -499,6 +561,8 @@ class ScriptBuilder {
     write_text_file(work_ / (base + "_sticks.dat"), sticks.str());
     write_text_file(work_ / (base + "_path.dat"), path.str());
     write_text_file(work_ / (base + "_now.dat"), now.str());
+    const bool touches = !touching.str().empty();
+    if (touches) write_text_file(work_ / (base + "_contacts.dat"), touching.str());
 
     // The labels above the highest frame.
     const double ztop = zmax + 0.45;
@@ -532,6 +596,8 @@ class ScriptBuilder {
        << gq(work_ / (base + "_now.dat"))
        << " using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb '#000000' title 'CoG', \\\n     "
        << stick_plot(base + "_sticks.dat", "") << ", \\\n"
+       << (touches ? "     " + contact_plot(base + "_contacts.dat", "", "on the ground") + ", \\\n"
+                   : std::string())
        << "     keyentry with lines lw 2 lc rgb '#7f6a4f' title 'ground'\n";
     end();
   }
@@ -584,12 +650,21 @@ class ScriptBuilder {
     const double xlo = b.lo - 0.15, xhi = b.hi + 0.15;
     const double ztop = b.top + 0.15;
 
-    std::ostringstream sticks;
+    // The frames' sticks, and a block of contacts for each frame that has some.
+    std::ostringstream sticks, touching;
+    std::vector<int> contact_block(rows.size(), -1);
+    int blocks = 0;
     for (std::size_t f = 0; f < rows.size(); ++f) {
       if (f) sticks << "\n\n";
       segments(sticks, p, rows[f], 0.0, false);
+      std::ostringstream frame;
+      contacts(frame, p, rows[f], 0.0, false);
+      if (frame.str().empty()) continue;
+      touching << (blocks ? "\n\n" : "") << frame.str();
+      contact_block[f] = blocks++;
     }
     write_text_file(work_ / "anim_sticks.dat", sticks.str());
+    if (blocks) write_text_file(work_ / "anim_contacts.dat", touching.str());
 
     const int ph = 640;
     const int pw =
@@ -623,7 +698,11 @@ class ScriptBuilder {
          << " with lines lw 1.2 dt 3 lc rgb '#000000' title 'CoG path', \\\n     " << series()
          << " every ::" << r << "::" << r << cols
          << " with points pt 6 ps 1.5 lw 1.5 lc rgb '#000000' title 'CoG', \\\n     "
-         << stick_plot("anim_sticks.dat", std::to_string(f)) << "\n";
+         << stick_plot("anim_sticks.dat", std::to_string(f));
+      if (contact_block[f] >= 0)
+        s_ << ", \\\n     "
+           << contact_plot("anim_contacts.dat", std::to_string(contact_block[f]), "on the ground");
+      s_ << "\n";
     }
     s_ << "set output\n";
   }

@@ -35,7 +35,9 @@ inline constexpr std::string_view kAxisKeys[] = {"roll", "pitch",
                                                  "yaw"};  // rows kRoll, kPitch, kYaw
 inline constexpr std::string_view kMusclesKeys[] = {"E", "gains", "names"};
 inline constexpr std::string_view kFrictionKeys[] = {"mu"};
-inline constexpr std::string_view kGroundKeys[] = {"restitution", "stabilization"};
+inline constexpr std::string_view kGroundKeys[] = {
+    "model",    "restitution", "stabilization",   "stiffness",
+    "exponent", "dissipation", "transition_speed"};
 inline constexpr std::string_view kLandingKeys[] = {"posture", "gain_scale", "rest_speed",
                                                     "rest_time"};
 inline constexpr std::string_view kFallKeys[] = {"com_below", "trunk_below"};
@@ -61,6 +63,8 @@ inline constexpr std::pair<std::string_view, StopAt> kStopAts[] = {{"end", StopA
                                                                    {"rest", StopAt::rest},
                                                                    {"touchdown", StopAt::touchdown},
                                                                    {"slip", StopAt::slip}};
+inline constexpr std::pair<std::string_view, GroundModel> kGroundModels[] = {
+    {"rigid", GroundModel::rigid}, {"compliant", GroundModel::compliant}};
 inline constexpr std::pair<std::string_view, IntegratorMethod> kIntegratorMethods[] = {
     {"bdf", IntegratorMethod::bdf},
     {"adams", IntegratorMethod::adams},

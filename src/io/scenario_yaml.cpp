@@ -1247,9 +1247,15 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   }
   if (auto* x = get(fs, "ground")) {
     const Fields gf = fields(*x, kGroundKeys);
-    if (auto* y = get(gf, "restitution")) number(*y, "ground.restitution", s.ground.restitution);
-    if (auto* y = get(gf, "stabilization"))
-      number(*y, "ground.stabilization", s.ground.stabilization);
+    GroundSpec& g = s.ground;
+    if (auto* y = get(gf, "model")) choice<GroundModel>(*y, kGroundModels, g.model);
+    if (auto* y = get(gf, "restitution")) number(*y, "ground.restitution", g.restitution);
+    if (auto* y = get(gf, "stabilization")) number(*y, "ground.stabilization", g.stabilization);
+    if (auto* y = get(gf, "stiffness")) number(*y, "ground.stiffness", g.stiffness);
+    if (auto* y = get(gf, "exponent")) number(*y, "ground.exponent", g.exponent);
+    if (auto* y = get(gf, "dissipation")) number(*y, "ground.dissipation", g.dissipation);
+    if (auto* y = get(gf, "transition_speed"))
+      number(*y, "ground.transition_speed", g.transition_speed);
   }
   if (auto* x = get(fs, "landing")) {
     const Fields lf = fields(*x, kLandingKeys);

@@ -23,14 +23,20 @@
 namespace saltus {
 
 namespace detail {
-/// The exact Jacobian's AD workspace of some body count (SizedJacobianWorkspace<N>).
+/// The exact Jacobian's AD workspaces of some body count (SizedJacobianWorkspace<N>).
 struct AnyJacobianWorkspace {
   virtual ~AnyJacobianWorkspace() = default;
 };
 template <int N>
 struct SizedJacobianWorkspace final : AnyJacobianWorkspace {
-  explicit SizedJacobianWorkspace(const Model& model) : ws(model) {}
-  ClosedLoopJacobianWorkspace<N> ws;
+  explicit SizedJacobianWorkspace(const Model& model) : ws(model), contact(model) {}
+  void set_model(const Model& model) {
+    ws.set_model(model);
+    contact.set_model(model);
+  }
+  ClosedLoopJacobianWorkspace<N> ws;  ///< the toe pinned and in the air
+  /// With the feet's points on the ground, where X_1 and V_1 are variables too.
+  ClosedLoopJacobianWorkspace<N, true> contact;
 };
 }  // namespace detail
 

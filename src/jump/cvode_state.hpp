@@ -15,12 +15,12 @@ namespace saltus::detail {
 /// the callbacks as the build compiles them.
 constexpr int kTunedBodies = 4;
 
-// y: the angles of U (3N), the angle rates of W (3N), X_1 (3), V_1 (3), the actuator work (1)
-// and the integral of (Gamma_1 + m g) over contact (3). The order is the Newton solver's
-// (make_chain_newton_lu): the kinematic rows, the dynamic rows, then the states nothing depends
-// on. In the air the X_1 and V_1 slots hold the whole-body CoG and its velocity instead: their
-// motion is a parabola, which the integrator follows exactly, so only the internal motion limits
-// the step; X_1 and V_1 follow from them and the angles and rates.
+// y: the angles of U (3N), the angle rates of W (3N), X_1 (3), V_1 (3), the actuator work (1),
+// the integral of (Gamma_1 + m g) over contact (3) and the ground's work on the feet's points (1).
+// The order is the Newton solver's (make_chain_newton_lu): the kinematic rows, the dynamic rows,
+// then the states nothing depends on. In the air the X_1 and V_1 slots hold the whole-body CoG and
+// its velocity instead: their motion is a parabola, which the integrator follows exactly, so only
+// the internal motion limits the step; X_1 and V_1 follow from them and the angles and rates.
 template <int N>
 struct StateLayout {
   static constexpr int kN = N;
@@ -31,7 +31,8 @@ struct StateLayout {
   static constexpr int kV1 = kX1 + 3;
   static constexpr int kWork = kV1 + 3;
   static constexpr int kImpulse = kWork + 1;
-  static constexpr int kStates = kImpulse + 3;
+  static constexpr int kGroundWork = kImpulse + 3;
+  static constexpr int kStates = kGroundWork + 1;
 
   using Vec15 = VectorU<double, N>;  ///< U or W (15 entries for the paper's four bodies)
   using VecA = Eigen::Matrix<double, 3 * N, 1>;

@@ -38,6 +38,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector y
           ? Eigen::Vector3d(run->data_.Gamma1 + run->model_.total_mass() * run->model_.gravity)
           : Eigen::Vector3d::Zero();
   Eigen::Map<Eigen::Vector3d>(dv + kImpulse) = net;
+  dv[kGroundWork] = run->feet_on_ground() ? run->ground_power() : 0.0;
   return std::isfinite(power) && U.allFinite() ? 0 : 1;
 }
 
@@ -55,7 +56,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
     step_end = run->contact_step_end(t, yv);
     if (!step_end && !run->evaluate(yv)) return 1;
-  } else if (run->contact_modes()) {
+  } else if (run->feet_on_ground()) {
     // Each point's force from the dynamics, which the landing's roots read.
     if (!run->evaluate(yv)) return 1;
     double tn = 0;
@@ -69,12 +70,26 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
   // CVODE evaluates the roots first at every step's end: keep what the extrema need there.
   run->step_end_valid_ = step_end;
   if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
-  const RootInputs<N> in{run->sc_, run->model_, run->data_, com, run->weight_, run->trunk_};
+  const RootInputs<N> in{run->sc_,
+                         run->model_,
+                         run->data_,
+                         com,
+                         run->weight_,
+                         run->trunk_,
+                         run->compliant_contact() ? run->lowest_foot() : 0.0};
   std::size_t roots = 0;
   const auto& points = run->points_;
   const auto height = [&](std::size_t k) {  // with its margin while it leaves the ground
     return point_position(run->data_, points[k]).z() + run->ground_margin_[k];
   };
+  if (run->compliant_contact()) {
+    // The table, then the heights of the points that are not the feet's.
+    evaluate_roots<CompliantEvents<N>::kTable>(in, g);
+    roots = CompliantEvents<N>::kTable.size();
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (run->foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
+    return 0;
+  }
   if (run->contact_modes()) {
     // The table, then two roots per foot point by its mode, then the other points' heights.
     evaluate_roots<LandingEvents<N>::kTable>(in, g);
@@ -110,8 +125,9 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
 // ---------------------------------------------------------------------------------------------
 
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
-/// and the rows of the two integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
-/// from the same passes (nothing depends on the integrals, so their columns are zero).
+/// and the rows of the integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
+/// from the same passes (nothing depends on the integrals, so their columns are zero). With the
+/// toe pinned or in the air the ground does no work: its row is zero.
 template <int N>
 SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
                                             void* self, N_Vector, N_Vector, N_Vector) {
@@ -119,8 +135,8 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /
   const double* yv = N_VGetArrayPointer(y);
   Vec15 U, W;
   get_state(yv, U, W);
+  if (run->feet_on_ground()) return run->landing_jacobian(U, W, SUNDenseMatrix_Data(J)) ? 0 : 1;
   auto& ws = *run->jws_;
-  // (The landing's Jacobian is CVODE's difference quotients: enter_phase() sets none there.)
   const Contact contact = run->pinned() ? Contact::pinned : Contact::flight;
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
   // The rows of the two integrals, from each pass's gradients (over the AD variables: the angles

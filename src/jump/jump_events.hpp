@@ -52,6 +52,7 @@ struct RootInputs {
   const Eigen::Vector3d& com;  ///< the whole-body CoG
   double weight;               ///< N
   int trunk;                   ///< the body fall.trunk_below watches (fall_watch_body())
+  double lowest_foot = 0;      ///< m, on compliant ground: the lowest of the feet's points
 };
 
 /// A root function: zero at the event.
@@ -62,12 +63,6 @@ using RootFn = double (*)(const RootInputs<N>& in);
 inline int fall_watch_body(const Model& model) {
   const int trunk = model.find("trunk");
   return trunk >= 0 ? trunk : model.size() - 1;
-}
-
-/// Whether a point of the model (body_points()) is one of the feet's, which can land and stand:
-/// the root body's contact point and named points (not the joints placed on it).
-inline bool is_foot_point(const BodyPoint& p) {
-  return p.body == 0 && p.kind != BodyPoint::Kind::joint;
 }
 
 /// The body below the joint named "knee" (the thigh of the paper's body), or -1.
@@ -112,6 +107,12 @@ template <int N>
 double above_friction_window(const RootInputs<N>& in) {
   return in.data.Gamma1.z() - kFrictionWindow * in.weight;
 }
+/// On compliant ground, the lowest foot point's height above kOnGround: zero (rising) where the
+/// last of the feet's points leaves the ground.
+template <int N>
+double feet_above_ground(const RootInputs<N>& in) {
+  return in.lowest_foot - kOnGround;
+}
 /// The CoG's vertical velocity.
 template <int N>
 double com_rising(const RootInputs<N>& in) {
@@ -133,6 +134,7 @@ enum class Outcome {
   /// again there
   contact_change,
   release,   ///< lift-off if the toe, freed, would not accelerate into the ground
+  leave,     ///< on compliant ground, the last of the feet's points left it: lift-off
   friction,  ///< with friction.mu a slip; without, the time |Gamma_h| / Gamma_z first passed 1
   apex,      ///< the apex time; the run ends there with stop.at = apex
   none,      ///< nothing: the root only ends a step there (the extrema's window)
@@ -221,6 +223,19 @@ struct LandingEvents {
         {"slip", -1, point_inside_cone, Outcome::contact_change, ContactMode::slide}}},
       {{{"release", -1, point_normal_force, Outcome::contact_change, ContactMode::free},
         {"stop_slip", -1, point_slip_speed, Outcome::contact_change, ContactMode::stick}}},
+  }};
+};
+
+/// The events on compliant ground (the squat, the push-off and the landing): the table's, then a
+/// touchdown per watched point that is not a foot's (a fall). The feet's points touch and leave
+/// the ground without events; the last one leaving it is a lift-off.
+template <int N>
+struct CompliantEvents {
+  static constexpr std::array<EventEntry<N>, 4> kTable{{
+      {"fall_com", -1, com_above_bound<N>, Outcome::fall},
+      {"fall_trunk", -1, trunk_above_bound<N>, Outcome::fall},
+      {"singular", -1, regularity<N>, Outcome::singular},
+      {"liftoff", +1, feet_above_ground<N>, Outcome::leave},
   }};
 };
 

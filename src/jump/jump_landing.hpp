@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "jump_run.hpp"
@@ -22,11 +23,115 @@ template <int N>
 void JumpRun<N>::landing_dynamics() {
   forward_kinematics(model_, data_, U_, W_);
   controller_torques(model_, data_, plan_, U_, W_, ctl_);
-  contact_dynamics(model_, data_, ctl_.N,
-                   std::span<const GroundPoint>(ground_points_.data(), std::size_t(feet_)), ground_,
-                   forces_);
+  const std::span<const GroundPoint> points(ground_points_.data(), std::size_t(feet_));
+  if (compliant_)
+    compliant_dynamics(model_, data_, ctl_.N, points, compliant_ground_, forces_);
+  else
+    contact_dynamics(model_, data_, ctl_.N, points, ground_, forces_);
   data_.Gamma1.setZero();
   for (int c = 0; c < feet_; ++c) data_.Gamma1 += forces_.force[static_cast<std::size_t>(c)];
+}
+
+template <int N>
+bool JumpRun<N>::landing_jacobian(const Vec15& U, const Vec15& W, double* J) {
+  using Ws = ClosedLoopJacobianWorkspace<N, true>;
+  using AD = typename Ws::AD;
+  Ws& ws = *contact_jws_;
+  ContactForcesTpl<AD> forces;
+  const std::span<const GroundPoint> points(ground_points_.data(), std::size_t(feet_));
+  const auto dynamics = [&](Ws & w) -> const auto& {
+    forward_kinematics(w.model, w.data, w.U, w.W);
+    controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
+    if (compliant_)
+      return compliant_dynamics(w.model, w.data, w.out.N, points, compliant_ground_, forces);
+    return contact_dynamics(w.model, w.data, w.out.N, points, ground_, forces);
+  };
+  Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(J);
+  Jm.setZero();
+  // The rows of the two integrals from each pass's gradients: the power as rhs_cb computes it,
+  // the total ground force (its rate is that plus m g), and the ground's power.
+  const auto put_row = [&](int row, int first, const typename Ws::Gradient& g) {
+    for (int j = 0; j < Ws::kChunk; ++j) Jm(row, Layout::state_index(Ws::column(first + j))) = g(j);
+  };
+  const auto integral_rows = [&](int first) {
+    AD power(0.0, Ws::Gradient::Zero());
+    for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+    put_row(kWork, first, power.derivatives());
+    for (int a = 0; a < 3; ++a) {
+      AD total(0.0, Ws::Gradient::Zero());
+      for (int c = 0; c < feet_; ++c) total += forces.force[static_cast<std::size_t>(c)](a);
+      put_row(kImpulse + a, first, total.derivatives());
+    }
+    AD ground(0.0, Ws::Gradient::Zero());
+    for (int c = 0; c < feet_; ++c) {
+      const GroundPoint& gp = ground_points_[static_cast<std::size_t>(c)];
+      ground += forces.force[static_cast<std::size_t>(c)].dot(
+          point_velocity(ws.data, gp.body, gp.position));
+    }
+    put_row(kGroundWork, first, ground.derivatives());
+  };
+  state_jacobian(ws, U, W, dynamics, jac_closed_loop_, integral_rows);
+  for (int c = 0; c < 2 * kDof; ++c)
+    for (int r = 0; r < 2 * kDof; ++r)
+      Jm(Layout::state_index(r), Layout::state_index(c)) = jac_closed_loop_(r, c);
+  return ws.f.allFinite() && Jm.allFinite();
+}
+
+template <int N>
+double JumpRun<N>::lowest_foot() const {
+  double low = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < feet_; ++c) {
+    const GroundPoint& gp = ground_points_[static_cast<std::size_t>(c)];
+    low = std::min(low, point_position(data_, gp.body, gp.position).z());
+  }
+  return low;
+}
+
+template <int N>
+double JumpRun<N>::ground_power() const {
+  double power = 0;
+  for (int c = 0; c < feet_; ++c) {
+    const GroundPoint& gp = ground_points_[static_cast<std::size_t>(c)];
+    power +=
+        forces_.force[static_cast<std::size_t>(c)].dot(point_velocity(data_, gp.body, gp.position));
+  }
+  return power;
+}
+
+template <int N>
+double JumpRun<N>::ground_energy() const {
+  if (!compliant_) return 0.0;
+  const CompliantGround& g = compliant_ground_;
+  double energy = 0;
+  for (int c = 0; c < feet_; ++c) {
+    const GroundPoint& gp = ground_points_[static_cast<std::size_t>(c)];
+    const double depth = -point_position(data_, gp.body, gp.position).z();
+    if (depth > 0) energy += g.stiffness * std::pow(depth, g.exponent + 1) / (g.exponent + 1);
+  }
+  return energy;
+}
+
+template <int N>
+std::optional<Event> JumpRun<N>::on_compliant_roots(const int* found, double t) {
+  // In Outcome's order: the table's singularity and falls, a point not a foot's touching (a
+  // fall), then the feet leaving the ground (a lift-off).
+  const auto& table = CompliantEvents<N>::kTable;
+  for (const Outcome o : {Outcome::singular, Outcome::fall})
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (found[i] && table[i].outcome == o)
+        return o == Outcome::singular ? Event::singular : Event::fall;
+  std::size_t r = table.size();
+  for (std::size_t k = 0; k < points_.size(); ++k) {
+    if (foot_index(static_cast<int>(k)) >= 0) continue;
+    if (found[r++] && point_velocity(data_, points_[k]).z() < 0) {
+      fallen_point_ = static_cast<int>(k);
+      return Event::fall;
+    }
+  }
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (found[i] && table[i].outcome == Outcome::leave) return Event::liftoff;
+  (void)t;
+  return std::nullopt;
 }
 
 template <int N>
@@ -76,7 +181,14 @@ Event JumpRun<N>::impact(double t) {
   double* y = N_VGetArrayPointer(y_);
   Vec15 U, W;
   read_state(y, U, W);
+  if (pinned()) pin_toe(model_, U, W);
   forward_kinematics(model_, data_, U, W);
+  // A pinned toe is on the ground, held where it is: it takes part in the impact.
+  if (pinned()) {
+    GroundPoint& toe = ground_points_[static_cast<std::size_t>(foot_index(0))];
+    toe.mode = ContactMode::stick;
+    toe.anchor = point_position(data_, toe.body, toe.position);
+  }
   // Every foot point on the ground or arriving with this one.
   std::array<int, kMaxContacts> which{};
   const int n = touching_feet(/*moving_down=*/true, which);
@@ -96,6 +208,7 @@ Event JumpRun<N>::impact(double t) {
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) impulse += imp.impulse[static_cast<std::size_t>(i)];
   Eigen::Map<Eigen::Vector3d>(y + kImpulse) += impulse;
+  y[kGroundWork] -= imp.energy_lost;  // the ground's impulse does that work
   if (!s.landing) {
     s.landing.emplace();
     s.landing->impact_impulse = impulse;
@@ -110,6 +223,7 @@ Event JumpRun<N>::choose_modes(double t) {
   double* y = N_VGetArrayPointer(y_);
   Vec15 U, W;
   read_state(y, U, W);
+  if (pinned()) pin_toe(model_, U, W);
   forward_kinematics(model_, data_, U, W);
   // The candidates: the feet's points on the ground and not leaving it. A candidate moving
   // along the ground can only slide (or leave).

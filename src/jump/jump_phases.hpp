@@ -48,6 +48,10 @@ JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::
     }
   ground_.mu = sc.friction.mu;
   ground_.stabilization = sc.ground.stabilization;
+  compliant_ = sc.ground.model == GroundModel::compliant;
+  if (compliant_)
+    compliant_ground_ = {sc.ground.stiffness, sc.ground.exponent, sc.ground.dissipation,
+                         sc.friction.mu.value_or(0.0), sc.ground.transition_speed};
 }
 
 template <int N>
@@ -133,14 +137,11 @@ void JumpRun<N>::init_cvode() {
   N_VConst(0.0, y_);  // every run starts its integrals (work, contact impulse) at zero
   if (sc_.integrator.jacobian == JacobianKind::exact) {
     // The workspace holds one of this body count: size_workspace() dropped any other.
-    if (ws_.jws) {
-      jws_ = &static_cast<SizedJacobianWorkspace<N>&>(*ws_.jws).ws;
-      jws_->set_model(model_);
-    } else {
-      auto made = std::make_unique<SizedJacobianWorkspace<N>>(model_);
-      jws_ = &made->ws;
-      ws_.jws = std::move(made);
-    }
+    if (!ws_.jws) ws_.jws = std::make_unique<SizedJacobianWorkspace<N>>(model_);
+    auto& sized = static_cast<SizedJacobianWorkspace<N>&>(*ws_.jws);
+    sized.set_model(model_);
+    jws_ = &sized.ws;
+    contact_jws_ = &sized.contact;
   }
   const IntegratorMethod m = sc_.integrator.method;
   ground_mem_ = cvode(m == IntegratorMethod::bdf ? CV_BDF : CV_ADAMS);
@@ -178,15 +179,13 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
   plan_.build(muscles_, command(t));
   if (!pinned() && !air_mem_) air_mem_ = cvode(CV_BDF);
   mem_ = pinned() ? ground_mem_ : air_mem_;
-  // The landing's Jacobian is CVODE's difference quotients; the other phases' the closed loop's
-  // (integrator.jacobian).
-  if (jws_ && CVodeSetJacFn(mem_, contact_modes() ? nullptr : jac_cb) != CV_SUCCESS) {
-    fail(CV_ILL_INPUT, t);
-    return;
-  }
   std::array<int, kMaxRoots> directions{};
   int roots = 0;
-  if (contact_modes()) {
+  if (compliant_contact()) {
+    roots = root_directions(CompliantEvents<N>::kTable, 0, directions);
+    for (int k = feet_; k < static_cast<int>(points_.size()); ++k)
+      directions[static_cast<std::size_t>(roots++)] = -1;
+  } else if (contact_modes()) {
     roots = root_directions(LandingEvents<N>::kTable, 0, directions);
     for (int c = 0; c < feet_; ++c)
       for (const PointEventEntry& e :
@@ -324,7 +323,7 @@ Event JumpRun<N>::advance(double t_target) {
     const bool reached = flag == CV_TSTOP_RETURN || t >= t_target;
     if (!record_grid(t, /*through=*/!reached)) return Event::failed;
     if (reached) return record_once(t) ? Event::reached : Event::failed;
-    if (contact_modes() && at_rest(t)) return record_once(t) ? Event::rest : Event::failed;
+    if (phase_ == Phase::contact && at_rest(t)) return record_once(t) ? Event::rest : Event::failed;
     // One step a call: CVODE's step limit (per call) is the run's, per phase.
     long steps = 0;
     if (CVodeGetNumSteps(mem_, &steps) == CV_SUCCESS && steps >= sc_.integrator.max_steps) {
@@ -337,6 +336,7 @@ Event JumpRun<N>::advance(double t_target) {
 
 template <int N>
 std::optional<Event> JumpRun<N>::on_roots(const int* found, double t) {
+  if (compliant_contact()) return on_compliant_roots(found, t);
   if (contact_modes()) return on_landing_roots(found, t);
   const std::span<const EventEntry<N>> table =
       pinned() ? std::span<const EventEntry<N>>(PhaseEvents<N>::kContact)
@@ -378,6 +378,8 @@ std::optional<Event> JumpRun<N>::on_root(Outcome outcome, double t) {
       return std::nullopt;
     case Outcome::release:
       return release(t);
+    case Outcome::leave:  // compliant ground's (on_compliant_roots())
+      return Event::liftoff;
     case Outcome::friction:
       if (sc_.friction.mu) return Event::slip;
       if (!s.friction_ratio_above_1_time && in_friction_window(data_.Gamma1.z(), weight_))
@@ -470,6 +472,9 @@ void JumpRun<N>::run() {
     Vec15 U = pinned_posture<N>(model_, sc_.squat.angles()), W = Vec15::Zero();
     for (int i = 0; i < N; ++i) W.template segment<3>(3 + 3 * i) = sc_.squat.omega.col(i);
     pin_toe(model_, U, W);
+    // On compliant ground the toe sinks to where the ground carries the weight.
+    if (compliant_)
+      U(2) -= std::pow(weight_ / compliant_ground_.stiffness, 1.0 / compliant_ground_.exponent);
     put_state(U, W, y);
     foot_z0_ = U(2);
   }
@@ -514,7 +519,10 @@ void JumpRun<N>::run() {
       fallen_point_ = touchdown_point_;
       break;
     }
-    if (touched) {
+    if (touched && compliant_) {
+      ev = Event::reached;  // the compliant ground's force takes the point: no impact
+      if (!s.landing) s.landing.emplace();
+    } else if (touched) {
       ev = impact(t);
     } else if (ev == Event::contact_change ||
                (ev == Event::slip && pinned() && sc_.stop.at != StopAt::slip)) {
@@ -537,7 +545,7 @@ void JumpRun<N>::run() {
       ev = start_segment(t, /*new_sample=*/touched);  // after an impact, the state after it
     } else if (ev == Event::reached) {
       enter_phase(Phase::contact, t);
-      ev = start_segment(t, /*new_sample=*/touched);
+      ev = start_segment(t, /*new_sample=*/touched && !compliant_);
     } else {
       break;
     }

@@ -24,6 +24,7 @@
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"
+#include "saltus/core/compliant.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
 #include "saltus/jump/simulator.hpp"
@@ -70,7 +71,8 @@ class JumpRun {
   static constexpr int kN = N;
   static constexpr int kDof = Layout::kDof, kAngles = Layout::kAngles, kRates = Layout::kRates;
   static constexpr int kX1 = Layout::kX1, kV1 = Layout::kV1, kWork = Layout::kWork;
-  static constexpr int kImpulse = Layout::kImpulse, kStates = Layout::kStates;
+  static constexpr int kImpulse = Layout::kImpulse, kGroundWork = Layout::kGroundWork;
+  static constexpr int kStates = Layout::kStates;
   using Vec15 = typename Layout::Vec15;
   using Data = DataTpl<double, N>;
 
@@ -94,9 +96,16 @@ class JumpRun {
 
  private:
   // --- evaluation (inline, below) ---
-  /// The toe pinned: the squat and the push-off.
-  bool pinned() const { return phase_ == Phase::squat || phase_ == Phase::liftoff; }
-  bool contact_modes() const { return phase_ == Phase::contact; }
+  /// The squat and the push-off, before the first lift-off (or slip).
+  bool pushing_off() const { return phase_ == Phase::squat || phase_ == Phase::liftoff; }
+  /// On rigid ground, the toe pinned: the squat and the push-off.
+  bool pinned() const { return !compliant_ && pushing_off(); }
+  /// On rigid ground, the feet's points in their modes (a sliding push-off, the landing).
+  bool contact_modes() const { return !compliant_ && phase_ == Phase::contact; }
+  /// On compliant ground, every phase but the air's: the feet's points pushed by the ground.
+  bool compliant_contact() const { return compliant_ && !airborne(); }
+  /// The dynamics with the feet's points on the ground, rigid or compliant (landing_dynamics()).
+  bool feet_on_ground() const { return contact_modes() || compliant_contact(); }
   bool airborne() const { return phase_ == Phase::airborne; }
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
   /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
@@ -140,6 +149,15 @@ class JumpRun {
   std::optional<Event> on_roots(const int* found, double t);
   /// The same in the landing, whose roots are LandingEvents' (jump_landing.hpp).
   std::optional<Event> on_landing_roots(const int* found, double t);
+  /// The same on compliant ground, whose roots are CompliantEvents' (jump_landing.hpp).
+  std::optional<Event> on_compliant_roots(const int* found, double t);
+  /// m: the lowest of the feet's points at the evaluated state (data_).
+  double lowest_foot() const;
+  /// W: the power of the ground's forces on the feet's points (forces_) at the evaluated state.
+  double ground_power() const;
+  /// J: the compliant ground's elastic energy, sum of k d^(n+1) / (n+1) over the feet's points
+  /// at depth d, at the evaluated state (zero on rigid ground).
+  double ground_energy() const;
   /// What a found entry of the phase's table does at t (its Outcome); nothing if the segment
   /// goes on.
   std::optional<Event> on_root(Outcome outcome, double t);
@@ -162,8 +180,9 @@ class JumpRun {
   /// of the latter approaching it.
   int touching_feet(bool moving_down, std::array<int, kMaxContacts>& which) const;
   /// The impact of a foot's point reaching the ground at t, with every foot point touching it
-  /// then: the velocities jump (contact_impact), the landing report takes the first impact's
-  /// impulse and energy; then the contact modes are chosen (choose_modes()).
+  /// then (a pinned toe among them, sticking): the velocities jump (contact_impact), the landing
+  /// report takes the first impact's impulse and energy; then the contact modes are chosen
+  /// (choose_modes()).
   Event impact(double t);
   /// The contact modes of the feet's points at the state y_ (at t), from the acceleration-level
   /// contact problem of those on the ground (choose_contact_modes()); the landing's segment then
@@ -178,10 +197,16 @@ class JumpRun {
   std::string point_list(const std::array<int, kMaxContacts>& which, int n) const;
   /// Ends the run where a choice of modes for `what` at t gave none or several (outcome).
   Event no_unique_modes(ContactModeChoice::Outcome outcome, const std::string& what, double t);
-  /// In the landing, at U_ and W_: the kinematics, the controller and the dynamics with the
-  /// feet's points in their modes (forces_); data_.Gamma1 holds the total ground force. Not
-  /// inlined into the flattened callbacks: the landing runs the plain code.
+  /// With the feet's points on the ground, at U_ and W_: the kinematics, the controller and the
+  /// dynamics with the points in their modes on rigid ground, or pushed by the compliant ground
+  /// (forces_); data_.Gamma1 holds the total ground force. Not inlined into the flattened
+  /// callbacks: the landing runs the plain code.
   [[gnu::noinline]] void landing_dynamics();
+  /// With the feet's points on the ground, df/dy of the whole CVODE state at U and W into J
+  /// (column-major, kStates square): the [U; W] block by automatic differentiation over X_1 and V_1
+  /// too (the points' heights and speeds depend on them), and the rows of the power and of the
+  /// total ground force plus m g. False if it is not finite. Not inlined, as landing_dynamics().
+  [[gnu::noinline]] bool landing_jacobian(const Vec15& U, const Vec15& W, double* J);
   /// The summary's status, message and derived figures (flight time, jump height) for the
   /// event that ended the run.
   void finish(Event ev);
@@ -241,6 +266,8 @@ class JumpRun {
   std::array<GroundPoint, kMaxContacts> ground_points_{};
   ContactForcesTpl<double> forces_;  ///< the feet's ground forces at the evaluated state
   RigidGround ground_;
+  bool compliant_ = false;  ///< ground.model compliant: compliant_ground_, no contact events
+  CompliantGround compliant_ground_;
   std::optional<double> slow_since_;  ///< since when every velocity is below rest_speed
   int fallen_point_ = -1;  ///< the point (points_), not a foot's, whose touchdown is a fall
   /// The change of mode an event asks for (the foot point whose mode ended, and its next mode),
@@ -266,6 +293,7 @@ class JumpRun {
   /// The exact Jacobian's AD workspace (the workspace's; null unless integrator.jacobian =
   /// exact) and result.
   ClosedLoopJacobianWorkspace<N>* jws_ = nullptr;
+  ClosedLoopJacobianWorkspace<N, true>* contact_jws_ = nullptr;  ///< the landing's
   ClosedLoopJacobian<N> jac_closed_loop_;
   double weight_ = 0;
 
@@ -301,6 +329,7 @@ class JumpRun {
   Phase last_phase_ = Phase::squat;
   Eigen::Vector3d last_com_v_ = Eigen::Vector3d::Zero();
   double last_com_z_ = 0;
+  double ground_energy0_ = 0;  ///< J: ground_energy() at t = 0
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -313,7 +342,7 @@ bool JumpRun<N>::evaluate(const double* y, bool accelerations) {
   if (pinned()) {
     pin_toe(model_, U_, W_);
     closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::pinned, ctl_);
-  } else if (contact_modes()) {
+  } else if (feet_on_ground()) {
     landing_dynamics();
   } else {
     // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
@@ -379,8 +408,8 @@ Probe JumpRun<N>::probe_evaluated(double t) const {
   p.foot_vz = W_(2);
   for (std::size_t k = 0; k < points_.size(); ++k)
     p.point_z[k] = point_position(data_, points_[k]).z();
-  p.contact = pinned();
-  p.landing = contact_modes();
+  p.contact = pushing_off();
+  p.landing = phase_ == Phase::contact;
   p.gamma = data_.Gamma1;
   if (knee_ >= 0) {
     const int above = model_.bodies[knee_].parent;

@@ -107,12 +107,12 @@ bool JumpRun<N>::track_step(double t0, double t1) {
   int n_rates = 0;
   rates[n_rates++] = [](const Probe& p) { return p.com_vz; };
   rates[n_rates++] = [](const Probe& p) { return p.foot_vz; };
-  if (contact_modes() && start.has_rate && end.has_rate) {
+  if (phase_ == Phase::contact && start.has_rate && end.has_rate) {
     // The landing's peak vertical force and lowest CoG.
     rates[n_rates++] = [](const Probe& p) { return p.gamma_rate.z(); };
     rates[n_rates++] = [](const Probe& p) { return -p.com_vz; };
   }
-  if (pinned() && start.has_rate && end.has_rate) {
+  if (pushing_off() && start.has_rate && end.has_rate) {
     rates[n_rates++] = [](const Probe& p) {
       return p.gamma.x() < 0 ? -p.gamma_rate.x() : p.gamma_rate.x();
     };
@@ -178,7 +178,10 @@ SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
     return false;
   }
   const Eigen::Vector3d com = center_of_mass(model_, data_), com_v = com_velocity(model_, data_);
-  if (!recorded_) pz0_ = linear_momentum(model_, data_).z();
+  if (!recorded_) {
+    pz0_ = linear_momentum(model_, data_).z();
+    ground_energy0_ = ground_energy();
+  }
   recorded_ = true;
   last_t_ = t;
   last_phase_ = phase_;
@@ -199,6 +202,9 @@ SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   smp.kinetic = kinetic_energy(model_, data_);
   smp.potential = potential_energy(model_, data_);
   smp.work = y[kWork];
+  smp.ground_work = y[kGroundWork];
+  smp.ground_energy = ground_energy();
+  smp.dissipated = ground_energy0_ - smp.ground_energy - smp.ground_work;
   smp.link_torque = ctl_.N;
   // Nc is not a pair torque: attribute its pitch part to the single-joint pairs.
   smp.u_pitch = ctl_.u.row(kPitch).transpose();
@@ -209,6 +215,27 @@ SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   smp.points.resize(3, static_cast<Eigen::Index>(points_.size()));
   for (std::size_t k = 0; k < points_.size(); ++k)
     smp.points.col(static_cast<Eigen::Index>(k)) = point_position(data_, points_[k]);
+  // The feet's points: the pinned toe carries Gamma_1; in contact each its own force.
+  smp.contact_velocity.resize(3, feet_);
+  smp.contact_force.setZero(3, feet_);
+  for (int c = 0; c < feet_; ++c) {
+    const auto i = static_cast<std::size_t>(c);
+    const BodyPoint& p = points_[static_cast<std::size_t>(foot_points_[i])];
+    smp.contact_velocity.col(c) = point_velocity(data_, p);
+    PointState& state = smp.contact_state[i];
+    state = PointState::free;
+    if (pinned() && foot_points_[i] == 0) {
+      smp.contact_force.col(c) = data_.Gamma1;
+      state = PointState::stick;
+    } else if (feet_on_ground()) {
+      smp.contact_force.col(c) = forces_.force[i];
+      const ContactMode mode = ground_points_[i].mode;
+      state = compliant_ ? (forces_.force[i].z() > 0 ? PointState::pressed : PointState::free)
+              : mode == ContactMode::stick ? PointState::stick
+              : mode == ContactMode::slide ? PointState::slide
+                                           : PointState::free;
+    }
+  }
   result_.trajectory.push_back(std::move(smp));
   return true;
 }

@@ -2,6 +2,20 @@
 
 namespace saltus {
 
+const char* to_string(PointState s) {
+  switch (s) {
+    case PointState::free:
+      return "free";
+    case PointState::stick:
+      return "stick";
+    case PointState::slide:
+      return "slide";
+    case PointState::pressed:
+      return "pressed";
+  }
+  return "unknown";
+}
+
 const char* to_string(Phase p) {
   switch (p) {
     case Phase::squat:

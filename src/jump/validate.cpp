@@ -2,6 +2,7 @@
 // bounds are the scenario rules the YAML reader also applies (scenario_rules.hpp).
 #include <Eigen/LU>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "jump_events.hpp"
@@ -12,6 +13,9 @@
 
 namespace saltus {
 namespace {
+
+/// m: the deepest a compliant ground may carry the body's weight on one point.
+constexpr double kMaxStandingDepth = 0.1;
 
 template <typename Derived>
 void require_finite(const Eigen::MatrixBase<Derived>& v, const char* key) {
@@ -101,6 +105,25 @@ std::vector<std::string> validate(const Scenario& sc) {
   if (sc.friction.mu) require_rule("friction.mu", *sc.friction.mu);
   require_rule("ground.restitution", sc.ground.restitution);
   require_rule("ground.stabilization", sc.ground.stabilization);
+  require_rule("ground.stiffness", sc.ground.stiffness);
+  require_rule("ground.exponent", sc.ground.exponent);
+  require_rule("ground.dissipation", sc.ground.dissipation);
+  require_rule("ground.transition_speed", sc.ground.transition_speed);
+  if (sc.ground.model == GroundModel::compliant) {
+    if (!sc.friction.mu)
+      throw ScenarioValueError(
+          "ground.model: compliant needs friction.mu (its friction is Coulomb's, regularised)");
+    // The ground carries the weight on one point at a depth a foot can stand at.
+    const double weight = sc.model.weight(), n = sc.ground.exponent;
+    const double depth = std::pow(weight / sc.ground.stiffness, 1 / n);
+    if (!(depth <= kMaxStandingDepth)) {
+      std::ostringstream os;
+      os << "ground.stiffness: the compliant ground carries the body's weight (" << weight
+         << " N) on one point " << depth << " m deep; it must be at most " << kMaxStandingDepth
+         << " m, so k >= " << weight / std::pow(kMaxStandingDepth, n) << " N/m^" << n;
+      throw ScenarioValueError(os.str());
+    }
+  }
   // The landing.
   const auto& land = sc.landing;
   if (land.posture) {

@@ -29,12 +29,13 @@ using namespace saltus;
 
 namespace {
 
-constexpr int kPairs = 6;                      // paper_muscles()
-constexpr std::size_t kColumns = 71 + kPairs;  // see expected_header()
+constexpr int kPairs = 6;               // paper_muscles()
+constexpr std::size_t kBase = 74 + 14;  // see expected_header(): 14 for toe and heel
+constexpr std::size_t kColumns = kBase + kPairs;
 
-/// Sample r (0, 1, 2) of a run of `bodies` bodies with `points` points and `pairs` pairs, with
-/// a distinct, known number in every field.
-Sample make_sample(int r, int bodies = 4, int points = 6, int pairs = kPairs) {
+/// Sample r (0, 1, 2) of a run of `bodies` bodies with `points` points (`contacts` of them the
+/// feet's) and `pairs` pairs, with a distinct, known number in every field.
+Sample make_sample(int r, int bodies = 4, int points = 6, int pairs = kPairs, int contacts = 2) {
   Sample s;
   s.t = 0.001 * r;
   s.phase = r == 0 ? Phase::squat : (r == 1 ? Phase::liftoff : Phase::airborne);
@@ -49,6 +50,9 @@ Sample make_sample(int r, int bodies = 4, int points = 6, int pairs = kPairs) {
   s.kinetic = 12.5 + r;
   s.potential = 700.125 - r;
   s.work = 3.0 / 7.0 + r;  // not a short decimal: round-trips to 10 digits only
+  s.ground_work = -2.5 * r;
+  s.ground_energy = 0.125 * r;
+  s.dissipated = 2.375 * r;
   s.link_torque.resize(3, bodies);
   for (int c = 0; c < bodies; ++c) {
     for (int a = 0; a < 3; ++a) s.link_torque(a, c) = 100.0 * a + c + 0.5 * r;
@@ -61,6 +65,13 @@ Sample make_sample(int r, int bodies = 4, int points = 6, int pairs = kPairs) {
   s.points.resize(3, points);
   for (int p = 0; p < points; ++p)
     s.points.col(p) = Eigen::Vector3d(0.1 * p, -0.05 * p, 0.25 * p + 0.001 * r);
+  s.contact_velocity.resize(3, contacts);
+  s.contact_force.resize(3, contacts);
+  for (int c = 0; c < contacts; ++c) {
+    s.contact_velocity.col(c) = Eigen::Vector3d(0.5 + c, -0.25 * c, 0.125 * r);
+    s.contact_force.col(c) = Eigen::Vector3d(3.0 * c + r, 1.0 + c, 600.0 - 100.0 * c);
+    s.contact_state[static_cast<std::size_t>(c)] = static_cast<PointState>((c + r) % 4);
+  }
   return s;
 }
 
@@ -95,7 +106,9 @@ Model branched_tree() {
 JumpResult result_for(const Model& model, int pairs) {
   JumpResult res;
   const int points = static_cast<int>(body_points(model).size());
-  for (int r = 0; r < 3; ++r) res.trajectory.push_back(make_sample(r, model.size(), points, pairs));
+  const int contacts = static_cast<int>(model_shape(model, pairs).contact_points.size());
+  for (int r = 0; r < 3; ++r)
+    res.trajectory.push_back(make_sample(r, model.size(), points, pairs, contacts));
   res.summary.final_time = 0.002;
   return res;
 }
@@ -150,8 +163,8 @@ std::vector<std::string> expected_header(int pairs) {
   for (const char* g : {"pitch", "pitch_rate", "roll", "yaw", "roll_rate", "yaw_rate"}) {
     for (int i = 1; i <= 4; ++i) h.push_back(std::string(g) + "_" + std::to_string(i));
   }
-  for (const char* n :
-       {"gamma_x", "gamma_y", "gamma_z", "kinetic", "potential", "energy", "work"}) {
+  for (const char* n : {"gamma_x", "gamma_y", "gamma_z", "kinetic", "potential", "energy", "work",
+                        "ground_work", "ground_energy", "dissipated"}) {
     h.push_back(n);
   }
   for (int k = 1; k <= pairs; ++k) h.push_back("u_pitch_" + std::to_string(k));
@@ -166,6 +179,11 @@ std::vector<std::string> expected_header(int pairs) {
   for (const char* p : {"toe", "ankle", "knee", "hip", "heel", "head"}) {
     for (const char* a : {"_x", "_y", "_z"}) h.push_back(std::string(p) + a);
   }
+  for (const char* p : {"toe", "heel"})
+    for (const char* a : {"_vx", "_vy", "_vz"}) h.push_back(std::string(p) + a);
+  for (const char* p : {"toe", "heel"})
+    for (const char* a : {"_x", "_y", "_z"}) h.push_back("gamma_" + std::string(p) + a);
+  for (const char* p : {"toe", "heel"}) h.push_back(std::string(p) + "_state");
   return h;
 }
 
@@ -186,6 +204,9 @@ std::vector<double> expected_values(const Sample& s) {
   v.push_back(s.potential);
   v.push_back(s.kinetic + s.potential);
   v.push_back(s.work);
+  v.push_back(s.ground_work);
+  v.push_back(s.ground_energy);
+  v.push_back(s.dissipated);
   for (int k = 0; k < s.u_pitch.size(); ++k) v.push_back(s.u_pitch(k));
   for (int i = 0; i < 4; ++i) v.push_back(s.joint_torque_pitch(i));
   for (int i = 0; i < 4; ++i) v.push_back(s.link_torque(1, i));
@@ -193,6 +214,10 @@ std::vector<double> expected_values(const Sample& s) {
   for (int p = 0; p < s.points.cols(); ++p) {
     for (int a = 0; a < 3; ++a) v.push_back(s.points(a, p));
   }
+  for (int c = 0; c < s.contact_velocity.cols(); ++c)
+    for (int a = 0; a < 3; ++a) v.push_back(s.contact_velocity(a, c));
+  for (int c = 0; c < s.contact_force.cols(); ++c)
+    for (int a = 0; a < 3; ++a) v.push_back(s.contact_force(a, c));
   return v;
 }
 
@@ -339,16 +364,16 @@ TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
   EXPECT_EQ(cols.front(), "t");
   EXPECT_EQ(cols[1], "phase");
   EXPECT_EQ(cols[11], "pitch_1");
-  EXPECT_EQ(cols.back(), "head_z");
+  EXPECT_EQ(cols.back(), "heel_state");
   EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size()) << "unique";
-  EXPECT_EQ(trajectory_columns(0).size(), 71u);
-  EXPECT_EQ(trajectory_columns(kMaxPairs).size(), 71u + kMaxPairs);
+  EXPECT_EQ(trajectory_columns(0).size(), kBase);
+  EXPECT_EQ(trajectory_columns(kMaxPairs).size(), kBase + kMaxPairs);
   EXPECT_THROW(trajectory_columns(-1), std::invalid_argument);
   EXPECT_THROW(trajectory_columns(kMaxPairs + 1), std::invalid_argument);
 }
 
 TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
-  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1, {}, {}};
+  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1, {}, {}, {}};
   std::vector<std::string> names;
   for (const TrajectoryColumn& c : trajectory_layout(shape)) names.push_back(c.name);
   const std::vector<std::string> expected = {"t",
@@ -381,6 +406,9 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
                                              "potential",
                                              "energy",
                                              "work",
+                                             "ground_work",
+                                             "ground_energy",
+                                             "dissipated",
                                              "u_pitch_1",
                                              "joint_torque_ankle",
                                              "joint_torque_hip",
@@ -424,6 +452,12 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
       case ColumnKind::per_point:
         name = point_column(kPointNames[static_cast<std::size_t>(c.index)], c.axis);
         break;
+      case ColumnKind::per_contact_point:
+        name = contact_point_column(c.quantity, c.index == 0 ? "toe" : "heel", c.axis);
+        break;
+      case ColumnKind::per_contact_state:
+        name = contact_state_column(c.index == 0 ? "toe" : "heel");
+        break;
     }
     EXPECT_EQ(name, c.name);
   }
@@ -432,7 +466,8 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
   EXPECT_THROW(body_column(Quantity::gamma, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::pitch, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::com, 3), std::invalid_argument);
-  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0, {}, {}, {}}),
+               std::invalid_argument);
 }
 
 // The paper's body: its shape is the chain's, drawn toe to head.
@@ -475,9 +510,10 @@ TEST(TrajectoryColumns, ArmsModel) {
                                                    {"upper_arm", "shoulder", "elbow"},
                                                    {"forearm", "elbow", "hand"}}));
 
-  // The header: the paper's, with six bodies, eight pairs, two more joints and three more points.
+  // The header: the paper's, with six bodies, eight pairs, two more joints and three more points
+  // (the feet's two with 7 columns each).
   const std::vector<std::string> cols = trajectory_columns(arms, 8);
-  EXPECT_EQ(cols.size(), 11u + 6 * 6 + 7 + 8 + 6 + 6 + 3 + 3 * 9);
+  EXPECT_EQ(cols.size(), 11u + 6 * 6 + 7 + 8 + 6 + 6 + 3 + 3 * 9 + 3 + 2 * 7);
   const auto index = [&cols](const std::string& name) {
     return std::find(cols.begin(), cols.end(), name) - cols.begin();
   };
@@ -488,7 +524,8 @@ TEST(TrajectoryColumns, ArmsModel) {
   EXPECT_EQ(index("n_pitch_6") + 1, index("external_torque_x"));
   EXPECT_EQ(index("external_torque_z") + 1, index("toe_x"));
   EXPECT_EQ(index("shoulder_x"), index("hip_z") + 1);
-  EXPECT_EQ(cols.back(), "hand_z");
+  EXPECT_EQ(index("hand_z") + 1, index("toe_vx"));
+  EXPECT_EQ(cols.back(), "heel_state");
   EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size()) << "unique";
 }
 
@@ -522,7 +559,7 @@ TEST(TrajectoryColumns, BranchedTree) {
   for (std::size_t k = 1; k < ends.size(); ++k) EXPECT_EQ(ends[k], 1) << shape.points[k];
 
   const std::vector<std::string> cols = trajectory_columns(branched_tree(), 0);
-  EXPECT_EQ(cols.size(), 11u + 6 * 7 + 7 + 7 + 7 + 3 + 3 * 12);
+  EXPECT_EQ(cols.size(), 11u + 6 * 7 + 7 + 7 + 7 + 3 + 3 * 12 + 3 + 2 * 7);
   EXPECT_NE(std::find(cols.begin(), cols.end(), "joint_torque_trunk_head"), cols.end());
   EXPECT_NE(std::find(cols.begin(), cols.end(), "right_arm_tip_y"), cols.end());
   EXPECT_THROW(model_shape(Model{}, 0), std::invalid_argument);
@@ -602,8 +639,10 @@ TEST(TrajectoryCsv, HeaderRowsAndValuesRoundTrip) {
     ASSERT_EQ(fields.size(), kColumns) << "row " << r;
     EXPECT_EQ(fields[1], phases[r]);
     const auto expected = expected_values(res.trajectory[r]);
-    ASSERT_EQ(expected.size() + 1, kColumns);
-    for (std::size_t c = 0, e = 0; c < fields.size(); ++c) {
+    ASSERT_EQ(expected.size() + 3, kColumns);  // the words: phase, toe_state, heel_state
+    EXPECT_EQ(fields[kColumns - 2], to_string(res.trajectory[r].contact_state[0]));
+    EXPECT_EQ(fields[kColumns - 1], to_string(res.trajectory[r].contact_state[1]));
+    for (std::size_t c = 0, e = 0; c + 2 < fields.size(); ++c) {
       if (c == 1) continue;  // phase
       const double x = expected[e++];
       const double parsed = std::stod(fields[c]);
@@ -641,6 +680,9 @@ TEST(TrajectoryCsv, SpotChecksByName) {
   EXPECT_DOUBLE_EQ(at(row, "knee_x"), 0.2);
   EXPECT_DOUBLE_EQ(at(row, "heel_z"), 1.002);
   EXPECT_DOUBLE_EQ(at(row, "head_z"), 1.252);
+  EXPECT_DOUBLE_EQ(at(row, "heel_vx"), 1.5);
+  EXPECT_DOUBLE_EQ(at(row, "gamma_heel_x"), 5.0);
+  EXPECT_DOUBLE_EQ(at(row, "gamma_toe_z"), 600.0);
   // 10 significant digits, default float format
   const auto fields = split(lines[1], ',');
   const auto work = std::find(cols.begin(), cols.end(), "work") - cols.begin();

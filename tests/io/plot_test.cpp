@@ -108,6 +108,12 @@ JumpResult synthetic_run(const Scenario& scenario) {
     s.points.resize(3, points);
     for (int k = 0; k < points; ++k)
       s.points.col(k) = Eigen::Vector3d(0.02 * k + 0.003 * r, 0.0, 0.15 * k + 0.002 * r);
+    // The feet's points share the ground's force.
+    const auto feet = static_cast<int>(model_shape(model, 0).contact_points.size());
+    s.contact_velocity = ContactColumns::Zero(3, feet);
+    s.contact_force = ContactColumns::Zero(3, feet);
+    if (feet > 0) s.contact_force.col(0) = s.gamma1;
+    s.contact_state[0] = r < 10 ? PointState::stick : PointState::free;
     res.trajectory.push_back(s);
   }
   res.summary.status = Status::end;

@@ -54,12 +54,22 @@ double max_abs(const JumpResult& r, double t0, double t1, F f) {
   return m;
 }
 
-/// Energy balance: kinetic + potential - actuator work (impulses included) stays within rel of
-/// its value at the first sample.
+/// Energy balance: kinetic + potential - actuator work (impulses included) - the ground's work
+/// (impacts included) stays within rel of its value at the first sample.
 inline void expect_energy_balance(const JumpResult& r, double rel) {
   const double e0 = r.trajectory.front().kinetic + r.trajectory.front().potential;
   for (const auto& s : r.trajectory)
-    ASSERT_NEAR(s.kinetic + s.potential - s.work, e0, rel * e0) << "t = " << s.t;
+    ASSERT_NEAR(s.kinetic + s.potential - s.work - s.ground_work, e0, rel * e0) << "t = " << s.t;
+}
+
+/// What the ground dissipates never decreases (beyond `tol`, J) and starts at zero.
+inline void expect_dissipation_grows(const JumpResult& r, double tol) {
+  double last = 0;
+  for (const auto& s : r.trajectory) {
+    ASSERT_GE(s.dissipated, last - tol) << "t = " << s.t;
+    last = std::max(last, s.dissipated);
+  }
+  EXPECT_NEAR(r.trajectory.front().dissipated, 0.0, tol);
 }
 
 }  // namespace saltus::test

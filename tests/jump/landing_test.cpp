@@ -101,6 +101,27 @@ TEST(Landing, TheImpactLosesEnergyAndKeepsTheAngularMomentumAboutThePoint) {
   EXPECT_GT(s.landing->impact_impulse.z(), 0.0);  // the ground pushes up
 }
 
+// Across the whole jump and landing: energy - work - the ground's work is constant, and what the
+// ground dissipated (the impacts, the sliding friction) only grows; the impact's share is its
+// energy lost.
+TEST(Landing, EnergyMinusWorkMinusTheGroundsWorkIsConstant) {
+  for (const bool slide_off : {false, true}) {
+    Scenario sc = slide_off ? paper_impulse_scenario() : jump_and_land();
+    sc.friction.mu = 0.8;
+    const JumpResult r = simulate(sc);
+    ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
+    test::expect_energy_balance(r, 1e-7);
+    test::expect_dissipation_grows(r, 1e-6);
+    if (!slide_off) {
+      ASSERT_TRUE(r.summary.landing);
+      EXPECT_GE(r.trajectory.back().dissipated, r.summary.landing->impact_energy_lost - 1e-6);
+    } else {
+      EXPECT_GT(r.trajectory.back().dissipated, 0.0);  // the slide's friction
+    }
+    EXPECT_EQ(r.trajectory.back().ground_energy, 0.0);  // rigid
+  }
+}
+
 TEST(Landing, StopAtTouchdownEndsTheRunThere) {
   Scenario sc = jump_and_land();
   sc.stop.at = StopAt::touchdown;
@@ -173,6 +194,73 @@ TEST(SlidingPushOff, ThePaperImpulseWithFrictionSlidesThenLiftsOff) {
     EXPECT_GT(smp.gamma1.head<2>().normalized().dot(-v.head<2>().normalized()), 1 - 1e-9);
   }
   EXPECT_GT(sliding, 3);
+}
+
+// The sliding push-off for mu from 0.6 to 2.5: the toe slides on the ground without leaving it
+// (no drift beyond 1e-9 m), and lifts off.
+TEST(SlidingPushOff, EveryFrictionCoefficientSlidesOnTheGroundThenLiftsOff) {
+  for (const double mu : {0.6, 1.0, 1.5, 2.5}) {
+    Scenario sc = paper_impulse_scenario();
+    sc.friction.mu = mu;
+    const JumpResult r = simulate(sc);
+    ASSERT_EQ(r.summary.status, Status::end) << "mu " << mu << ": " << r.summary.message;
+    ASSERT_TRUE(r.summary.liftoff_time) << "mu " << mu;
+    int contact = 0;
+    for (const Sample& smp : r.trajectory) {
+      if (smp.phase != Phase::contact) continue;
+      ++contact;
+      EXPECT_LT(std::abs(smp.points(2, 0)), 1e-9) << "mu " << mu << ", t = " << smp.t;
+      EXPECT_EQ(smp.contact_state[0], PointState::slide) << "mu " << mu << ", t = " << smp.t;
+    }
+    EXPECT_GT(contact, 0) << "mu " << mu;
+  }
+}
+
+// The feet's points' columns at every sample of the whole jump: their forces add up to Gamma_1,
+// each pushes (Gamma_z >= 0) inside its cone, a free point carries none, a sliding one's friction
+// is mu Gamma_z against its slip, and a sticking one does not move.
+TEST(Landing, EachFootPointsForceKeepsItsModesLaw) {
+  for (const bool slide_off : {false, true}) {
+    Scenario sc = slide_off ? paper_impulse_scenario() : jump_and_land();
+    sc.friction.mu = 0.8;
+    const JumpResult r = simulate(sc);
+    ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
+    const double mu = *sc.friction.mu, tol = 1e-6 * sc.model.weight();
+    int sliding = 0, sticking = 0;
+    for (const Sample& smp : r.trajectory) {
+      ASSERT_EQ(smp.contact_force.cols(), 2);  // toe and heel
+      EXPECT_LT((smp.contact_force.rowwise().sum() - smp.gamma1).norm(), tol) << "t = " << smp.t;
+      for (int c = 0; c < 2; ++c) {
+        const Eigen::Vector3d f = smp.contact_force.col(c), v = smp.contact_velocity.col(c);
+        const std::string at = "point " + std::to_string(c) + ", t = " + std::to_string(smp.t);
+        switch (smp.contact_state[static_cast<std::size_t>(c)]) {
+          case PointState::free:
+            EXPECT_EQ(f.norm(), 0.0) << at;
+            break;
+          case PointState::stick:
+            ++sticking;
+            EXPECT_GE(f.z(), -tol) << at;
+            EXPECT_LE(f.head<2>().norm(), mu * f.z() + tol) << at;
+            EXPECT_LT(v.norm(), 1e-6) << at;
+            break;
+          case PointState::slide:
+            EXPECT_GE(f.z(), -tol) << at;
+            EXPECT_NEAR(f.head<2>().norm(), mu * f.z(), tol) << at;
+            if (v.head<2>().norm() > 1e-6 && f.z() > tol) {
+              ++sliding;
+              EXPECT_GT(f.head<2>().normalized().dot(-v.head<2>().normalized()), 1 - 1e-9) << at;
+            }
+            break;
+          case PointState::pressed:
+            ADD_FAILURE() << "rigid ground: " << at;
+        }
+      }
+    }
+    EXPECT_GT(sticking, 100);
+    if (slide_off) {
+      EXPECT_GT(sliding, 3);
+    }
+  }
 }
 
 }  // namespace

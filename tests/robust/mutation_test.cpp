@@ -444,24 +444,20 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
     const bool energy_checkable =
         sc.integrator.rtol <= 1e-7 && sc.integrator.atol <= 1e-8 && max_angle <= 100.0;
     if (!energy_checkable) ++cs.energy_unchecked;
-    // Impacts and sliding dissipate energy that `work` does not hold: the balance is checked on
-    // runs without impacts and contact phases.
-    const bool has_contact =
-        r.summary.landing || std::any_of(r.trajectory.begin(), r.trajectory.end(),
-                                         [](const Sample& s) { return s.phase == Phase::contact; });
-    if (finite && energy_checkable && !has_contact && st != Status::error &&
-        !r.trajectory.empty()) {
+    // The ground's work holds what impacts, sliding and a compliant ground take.
+    if (finite && energy_checkable && st != Status::error && !r.trajectory.empty()) {
       // Relative to the energy scale of the run: the first sample's total energy, or the largest
       // kinetic / potential / work seen if that is larger (a mutated posture or gain can make
       // the actuators do far more work than the body starts with; the integrator's error then
       // scales with that work, not with E0).
       const auto& f = r.trajectory.front();
-      const double e0 = f.kinetic + f.potential - f.work;
+      const double e0 = f.kinetic + f.potential - f.work - f.ground_work;
       double scale = std::abs(e0);
       for (const auto& s : r.trajectory)
-        scale = std::max({scale, std::abs(s.kinetic), std::abs(s.potential), std::abs(s.work)});
+        scale = std::max({scale, std::abs(s.kinetic), std::abs(s.potential), std::abs(s.work),
+                          std::abs(s.ground_work)});
       for (const auto& s : r.trajectory) {
-        const double e = s.kinetic + s.potential - s.work;
+        const double e = s.kinetic + s.potential - s.work - s.ground_work;
         if (!(std::abs(e - e0) <= 1e-5 * scale)) {
           ADD_FAILURE() << label << ": energy balance broken at t = " << s.t << ": " << e << " vs "
                         << e0 << " (scale " << scale << ", status " << to_string(st)

@@ -48,6 +48,12 @@ inline std::vector<BodyPoint> body_points(const Model& model) {
   return out;
 }
 
+/// Whether a point (body_points()) is one of the feet's, which can stand on the ground: the root
+/// body's contact point and named points (not the joints placed on it).
+inline bool is_foot_point(const BodyPoint& p) {
+  return p.body == 0 && p.kind != BodyPoint::Kind::joint;
+}
+
 /// Position of point p (inertial, m): X_b + A_b p (needs position_kinematics).
 template <typename Scalar, int N>
 Vector3<Scalar> point_position(const DataTpl<Scalar, N>& data, const BodyPoint& p) {

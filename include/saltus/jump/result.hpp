@@ -3,18 +3,22 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "saltus/control/muscles.hpp"
+#include "saltus/core/contact.hpp"
 #include "saltus/core/data.hpp"
 
 namespace saltus {
 
 /// The phases of a run: the squat and the push-off with the toe pinned, the flight, and contact:
 /// the feet's points on the ground in their contact modes (stick, slide or free), after the
-/// pinned toe leaves its friction cone or after a touchdown (the landing).
+/// pinned toe leaves its friction cone or after a touchdown (the landing). On compliant ground
+/// the squat and the push-off have the feet's points pushed by the ground instead of the pin,
+/// and contact is the landing.
 enum class Phase { squat, liftoff, airborne, contact };
 /// The number of phases.
 inline constexpr int kPhases = 4;
@@ -53,6 +57,14 @@ inline constexpr int kMaxPoints = 32;
 /// The positions of a model's points (body_points() order), a column each.
 using PointPositions = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxPoints>;
 
+/// What a foot's point does at a sample: free (off the ground, or leaving it), sticking or sliding
+/// on the rigid ground (the pinned toe sticks), or pressed into the compliant ground.
+enum class PointState : std::uint8_t { free, stick, slide, pressed };
+const char* to_string(PointState s);
+
+/// The feet's points' (is_foot_point(), body_points() order) vectors, a column each.
+using ContactColumns = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxContacts>;
+
 /// One output sample (every output step and every event).
 struct Sample {
   double t = 0;
@@ -62,11 +74,20 @@ struct Sample {
   Eigen::Vector3d com, com_v;         ///< whole-body CoG, m, and its velocity, m/s
   double kinetic = 0, potential = 0;  ///< J
   double work = 0;                    ///< work done by the actuators since t = 0 (impulses too), J
-  BodyColumns link_torque;            ///< N_i, body frames, N m
+  /// J since t = 0: the ground's work on the feet's points (impacts too); the compliant
+  /// ground's elastic energy; and what the ground dissipated, the elastic energy's loss less the
+  /// work (impacts, sliding friction, the compliant ground's damping). kinetic + potential - work
+  /// - ground_work is constant.
+  double ground_work = 0, ground_energy = 0, dissipated = 0;
+  BodyColumns link_torque;                                            ///< N_i, body frames, N m
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairs, 1> u_pitch;  ///< pair torques, pitch, N m
   BodyValues joint_torque_pitch;    ///< toe pair and joints: u = E_N^-1 N (pitch), N m
   Eigen::Vector3d external_torque;  ///< net actuator torque from outside the body, N m
   PointPositions points;            ///< the model's points (body_points()), m
+  /// The feet's points: their velocities (m/s), the ground's forces on them (N; their sum is
+  /// gamma1) and their states.
+  ContactColumns contact_velocity, contact_force;
+  std::array<PointState, kMaxContacts> contact_state{};
 };
 
 /// CVODE statistics of one phase (or a whole run).

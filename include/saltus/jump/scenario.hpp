@@ -105,13 +105,27 @@ struct FrictionSpec {
 };
 
 /// The rigid ground's laws beyond friction (friction.mu, which also holds in the landing).
+/// The ground's model: rigid (points stick, slide or leave, with impacts) or compliant.
+enum class GroundModel { rigid, compliant };
+
 struct GroundSpec {
+  GroundModel model = GroundModel::rigid;
   /// Poisson's coefficient of restitution of an impact, in [0, 1]: 0 (the default) is perfectly
   /// inelastic.
   double restitution = 0.0;
   /// Baumgarte's rate (1/s) that returns a point on the ground to where it is held, so that the
   /// integration's drift decays (RigidGround::stabilization).
   double stabilization = 200.0;
+  /// The compliant ground (CompliantGround; its friction coefficient is friction.mu): Hunt and
+  /// Crossley's k (N/m^n), n and c (s/m), and the regularised friction's transition speed
+  /// (m/s). k = 1e6 N/m^1.5 is 1000 N at 1 cm depth, about 1.5 body weights of the paper's body
+  /// per point, on the scale of a body weight per cm common in jump models; n = 1.5 is Hertz's
+  /// sphere, and c = 2 s/m the dissipation of the foot's contact spheres of Falisse et al. (J. R.
+  /// Soc. Interface 16, 2019).
+  double stiffness = 1e6;
+  double exponent = 1.5;
+  double dissipation = 2.0;
+  double transition_speed = 0.01;
 };
 
 /// The landing after a touchdown: the controller's landing mode and the rest it ends in.
