@@ -22,8 +22,10 @@
 /// choose_contact_modes() tries every choice for the points and keeps the consistent one.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <optional>
 #include <span>
@@ -169,29 +171,85 @@ Vector3<Scalar> horizontal_direction(const Vector3<Scalar>& v, double floor) {
   return Vector3<Scalar>(v(0) / n, v(1) / n, Scalar(0));
 }
 
-/// The least-norm x with A x = r (A square, r in its range), without allocating: with the
-/// pivoted QR factorisation A' P = Q R of rank k, A = P R' Q', so x = Q [z; 0] with
-/// R_11' z = (P' r)_1..k. Rows of A that depend on others to 1e-10 of the largest pivot count as
-/// dependent. With `null`, also a basis of A's null space there: Q's last columns.
-template <typename Scalar>
-void solve_least_norm(const ContactMatrix<Scalar>& A, const ContactVector<Scalar>& r,
-                      ContactVector<Scalar>& x, ContactMatrix<Scalar>* null = nullptr) {
-  Eigen::ColPivHouseholderQR<ContactMatrix<Scalar>> qr(A.rows(), A.cols());
+/// The pivoted QR factorisation A' P = Q R of a square A of rank k, so that A = P R' Q'. Rows of
+/// A that depend on others to 1e-10 of the largest pivot count as dependent.
+inline void factor_least_norm(const ContactMatrix<double>& A,
+                              Eigen::ColPivHouseholderQR<ContactMatrix<double>>& qr) {
   qr.setThreshold(1e-10);
   qr.compute(A.transpose());
+}
+
+/// The least-norm x with A x = r for each column r of `rhs` (in A's range), from A's
+/// factor_least_norm(): x = Q [z; 0] with R_11' z = (P' r)_1..k. No allocation for fixed-size
+/// columns.
+template <typename Rhs>
+Rhs solve_least_norm(const Eigen::ColPivHouseholderQR<ContactMatrix<double>>& qr, const Rhs& rhs) {
   const Eigen::Index k = qr.rank();
-  const ContactVector<Scalar> pr = qr.colsPermutation().transpose() * r;
-  x = ContactVector<Scalar>::Zero(A.rows());
-  x.head(k) =
+  const Rhs pr = qr.colsPermutation().transpose() * rhs;
+  Rhs x = Rhs::Zero(rhs.rows(), rhs.cols());
+  x.topRows(k) =
       qr.matrixR().topLeftCorner(k, k).template triangularView<Eigen::Upper>().transpose().solve(
-          pr.head(k));
+          pr.topRows(k));
   qr.householderQ().applyThisOnTheLeft(x);
-  if (null && k < A.rows()) {
-    const ContactMatrix<Scalar> Q = qr.householderQ();
-    *null = Q.rightCols(A.rows() - k);
-  } else if (null) {
-    null->resize(A.rows(), 0);
+  return x;
+}
+
+/// A basis of the null space of A from its factor_least_norm(): Q's last columns.
+inline ContactMatrix<double> null_space(
+    const Eigen::ColPivHouseholderQR<ContactMatrix<double>>& qr) {
+  const Eigen::Index n = qr.rows(), k = qr.rank();
+  if (k == n) return ContactMatrix<double>(n, 0);
+  const ContactMatrix<double> Q = qr.householderQ();
+  return Q.rightCols(n - k);
+}
+
+/// A forward-mode automatic differentiation scalar over double (Eigen::AutoDiffScalar).
+template <typename Scalar>
+concept FirstOrderAD = requires(const Scalar& x) {
+  { x.value() } -> std::same_as<const double&>;
+  x.derivatives();
+};
+
+/// The least-norm x with A x = r in a first-order AD scalar, without factorising in it: the
+/// values from the solve in double, the derivatives from differentiating A x = r,
+///   A dx = dr - dA x,
+/// solved for every derivative at once with the same factorisation. Where A is singular (the
+/// points' constraints redundant) dx is the least-norm one: the motion's derivatives do not
+/// depend on how the points share their forces.
+template <FirstOrderAD Scalar>
+ContactVector<Scalar> solve_least_norm_ad(const ContactMatrix<Scalar>& A,
+                                          const ContactVector<Scalar>& r) {
+  using Derivatives = std::remove_cvref_t<decltype(r(0).derivatives())>;
+  constexpr int K = Derivatives::RowsAtCompileTime;
+  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, K, 0, 3 * kMaxContacts, K>;
+  const Eigen::Index n = A.rows();
+  // The widest gradient among the entries: a constant's may be empty where it is dynamic.
+  Eigen::Index width = K == Eigen::Dynamic ? 0 : K;
+  if constexpr (K == Eigen::Dynamic)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      width = std::max(width, r(i).derivatives().size());
+      for (Eigen::Index j = 0; j < n; ++j) width = std::max(width, A(i, j).derivatives().size());
+    }
+  ContactMatrix<double> Av(n, n);
+  ContactVector<double> rv(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    rv(i) = r(i).value();
+    for (Eigen::Index j = 0; j < n; ++j) Av(i, j) = A(i, j).value();
   }
+  Eigen::ColPivHouseholderQR<ContactMatrix<double>> qr(n, n);
+  factor_least_norm(Av, qr);
+  const ContactVector<double> xv = solve_least_norm(qr, rv);
+  // dr - dA x, one column per derivative.
+  Rhs rhs = Rhs::Zero(n, width);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (r(i).derivatives().size() > 0) rhs.row(i) += r(i).derivatives().transpose();
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (A(i, j).derivatives().size() > 0) rhs.row(i) -= xv(j) * A(i, j).derivatives().transpose();
+  }
+  const Rhs dx = solve_least_norm(qr, rhs);
+  ContactVector<Scalar> x(n);
+  for (Eigen::Index i = 0; i < n; ++i) x(i) = Scalar(xv(i), dx.row(i).transpose());
+  return x;
 }
 
 /// The smallest of the points' margins under forces f: every point on the ground its Gamma_z, a
@@ -261,7 +319,7 @@ inline void best_split(const ContactProblemTpl<double>& pb, std::span<const Cont
 /// equations hold each sticking point's q and each sliding point's q_z at their targets. Where
 /// the points' constraints are redundant (two points of one body sticking share the force along
 /// the line through them in any split) the split is best_split()'s in double, and the least-norm
-/// one in other scalars (the Jacobian's: the motion is the same).
+/// one in AD scalars (the Jacobian's: the motion is the same).
 template <typename Scalar>
 void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMode> modes,
                  const std::array<Vector3<Scalar>, kMaxContacts>& slip,
@@ -297,17 +355,18 @@ void solve_modes(const ContactProblemTpl<Scalar>& pb, std::span<const ContactMod
       A.row(i) = DE.row(rows[i]);
       r(i) = pb.target(rows[i]) - pb.q0(rows[i]);
     }
-    ContactVector<Scalar> x;
     if constexpr (std::is_same_v<Scalar, double>) {
       // The motion does not depend on how redundant points share their forces; the events
       // (each point's cone and release) take the split that keeps them inside.
-      ContactMatrix<double> null;
-      solve_least_norm(A, r, x, &null);
+      Eigen::ColPivHouseholderQR<ContactMatrix<double>> qr(unknowns, unknowns);
+      factor_least_norm(A, qr);
+      ContactVector<double> x = solve_least_norm(qr, r);
+      const ContactMatrix<double> null = null_space(qr);
       if (null.cols() > 0) best_split(pb, modes, E, null, x);
+      out.f = E * x;
     } else {
-      solve_least_norm(A, r, x);
+      out.f = E * solve_least_norm_ad(A, r);
     }
-    out.f = E * x;
   }
   out.q = pb.q0 + pb.D * out.f;
   out.slip = slip;
@@ -603,8 +662,11 @@ ContactProblemTpl<Scalar> acceleration_problem(
       if (!(pb.slip[c].squaredNorm() > Scalar(0))) pb.slip[c] = gp.slip_direction.cast<Scalar>();
     }
   }
-  MinvJT = data.llt.solve(JT);
-  pb.D = JT.transpose() * MinvJT;
+  // M^-1 J' a column at a time, and D by coefficients: for a few points' columns a blocked
+  // matrix solve and product cost more than they save.
+  MinvJT.resize(3 + 3 * N, 3 * k);
+  for (int j = 0; j < 3 * k; ++j) MinvJT.col(j) = data.llt.solve(JT.col(j));
+  pb.D.noalias() = JT.transpose().lazyProduct(MinvJT);
   return pb;
 }
 
