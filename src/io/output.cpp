@@ -663,7 +663,8 @@ void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Mode
                           const Muscles& muscles) {
   const std::vector<TrajectoryColumn> layout = layout_for(model, muscles.pairs());
   const std::vector<TrajectoryColumn> cols = numeric_columns(layout);
-  check_trajectory(result, model_shape(model, muscles.pairs()), cols);
+  const TrajectoryShape shape = model_shape(model, muscles.pairs());
+  check_trajectory(result, shape, cols);
 
   const StreamFormat format(os, 10);
   for (std::size_t k = 0; k < layout.size(); ++k) os << (k ? "," : "") << layout[k].name;
@@ -674,7 +675,7 @@ void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Mode
       const TrajectoryColumn& c = layout[k];
       os << ',';
       if (c.quantity == Quantity::phase)
-        os << to_string(s.phase);
+        os << phase_name(s, shape.contact_points);
       else if (c.quantity == Quantity::contact_state)
         os << to_string(s.contact_state[static_cast<std::size_t>(c.index)]);
       else

@@ -30,6 +30,19 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
+std::string phase_name(const Sample& s, const std::vector<std::string>& contact_points) {
+  std::string name = to_string(s.phase);
+  if (s.phase != Phase::contact) return name;
+  char separator = ':';
+  for (std::size_t c = 0; c < contact_points.size() && c < s.contact_state.size(); ++c) {
+    if (s.contact_state[c] == PointState::free) continue;
+    name += separator;
+    name += contact_points[c];
+    separator = '+';
+  }
+  return name;
+}
+
 const char* to_string(Status s) {
   switch (s) {
     case Status::apex:

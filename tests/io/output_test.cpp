@@ -340,6 +340,26 @@ TEST(ResultStrings, PhaseAndStatusNames) {
   EXPECT_STREQ(to_string(Status::error), "error");
 }
 
+// In contact the phase's name lists the feet's points on the ground; elsewhere it is the phase's.
+TEST(ResultStrings, PhaseNameListsThePointsOnTheGround) {
+  const std::vector<std::string> points{"toe", "heel"};
+  Sample s;
+  s.phase = Phase::contact;
+  s.contact_state[0] = PointState::stick;
+  s.contact_state[1] = PointState::slide;
+  EXPECT_EQ(phase_name(s, points), "contact:toe+heel");
+  s.contact_state[0] = PointState::free;
+  EXPECT_EQ(phase_name(s, points), "contact:heel");
+  s.contact_state[0] = PointState::pressed;
+  s.contact_state[1] = PointState::free;
+  EXPECT_EQ(phase_name(s, points), "contact:toe");
+  s.phase = Phase::liftoff;
+  EXPECT_EQ(phase_name(s, points), "liftoff");
+  s.phase = Phase::airborne;
+  s.contact_state[0] = PointState::free;
+  EXPECT_EQ(phase_name(s, points), "airborne");
+}
+
 TEST(ResultStrings, PhaseStatsAccumulate) {
   PhaseStats a{1, 2, 3, 4, 5, 6};
   const PhaseStats b{10, 20, 30, 40, 50, 60};
@@ -650,6 +670,19 @@ TEST(TrajectoryCsv, HeaderRowsAndValuesRoundTrip) {
           << "row " << r << " column " << lines[0] << " #" << c << " = " << fields[c];
     }
   }
+}
+
+// A contact sample's phase cell names the points on the ground, in the state columns' order.
+TEST(TrajectoryCsv, ContactPhaseNamesThePointsOnTheGround) {
+  JumpResult res = make_result();
+  Sample& s = res.trajectory[2];
+  s.phase = Phase::contact;
+  s.contact_state[0] = PointState::free;
+  s.contact_state[1] = PointState::stick;
+  const auto lines = lines_of(csv_of(res));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(split(lines[3], ',')[1], "contact:heel");
+  EXPECT_EQ(split(lines[2], ',')[1], "liftoff");
 }
 
 TEST(TrajectoryCsv, SpotChecksByName) {

@@ -90,6 +90,11 @@ struct Sample {
   std::array<PointState, kMaxContacts> contact_state{};
 };
 
+/// The name of a sample's phase in the trajectory: to_string(phase), and in contact the feet's
+/// points on the ground (`contact_points`: their names, contact_state's order) after a colon,
+/// joined by '+': `contact:toe+heel`, `contact:heel`.
+std::string phase_name(const Sample& s, const std::vector<std::string>& contact_points);
+
 /// CVODE statistics of one phase (or a whole run).
 struct PhaseStats {
   long steps = 0, rhs_evals = 0, root_evals = 0, jac_evals = 0, error_test_failures = 0,
