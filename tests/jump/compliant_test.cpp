@@ -51,9 +51,15 @@ Eigen::Vector3d feet_force(const Scenario& sc, const Sample& smp) {
   return total;
 }
 
+/// The run of jump_and_land(compliant), simulated once for the tests that only read it.
+const JumpResult& compliant_landing() {
+  static const JumpResult run = simulate(jump_and_land(GroundModel::compliant));
+  return run;
+}
+
 TEST(CompliantGround, TheJumpLandsAndComesToRest) {
   const Scenario sc = jump_and_land(GroundModel::compliant);
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = compliant_landing();
   const Summary& s = r.summary;
   ASSERT_EQ(s.status, Status::rest) << s.message;
   ASSERT_TRUE(s.liftoff_time && s.touchdown && s.landing);
@@ -102,7 +108,7 @@ TEST(CompliantGround, AGroundThatCannotCarryTheBodyOrHasNoFrictionIsAnError) {
 
 TEST(CompliantGround, TheForceIsTheGroundsLawAtEverySample) {
   const Scenario sc = jump_and_land(GroundModel::compliant);
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = compliant_landing();
   ASSERT_EQ(r.summary.status, Status::rest) << r.summary.message;
   const double weight = sc.model.weight();
   int in_contact = 0;
@@ -122,8 +128,7 @@ TEST(CompliantGround, TheForceIsTheGroundsLawAtEverySample) {
 }
 
 TEST(CompliantGround, EnergyMinusWorkMinusTheGroundsWorkIsConstant) {
-  const Scenario sc = jump_and_land(GroundModel::compliant);
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = compliant_landing();
   ASSERT_EQ(r.summary.status, Status::rest) << r.summary.message;
   test::expect_energy_balance(r, 1e-7);
   // The ground stores energy elastically and dissipates the rest; at rest it has dissipated the

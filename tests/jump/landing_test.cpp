@@ -25,6 +25,22 @@ Scenario jump_and_land() {
   return sc;
 }
 
+/// The runs that several tests only read, each simulated once: jump_and_land(), and the paper's
+/// impulse with mu = 0.8 (scenarios/paper-impulse-mu.yaml), which slides before it lifts off.
+const JumpResult& landing_run() {
+  static const JumpResult run = simulate(jump_and_land());
+  return run;
+}
+Scenario sliding_push_off() {
+  Scenario sc = paper_impulse_scenario();
+  sc.friction.mu = 0.8;
+  return sc;
+}
+const JumpResult& sliding_run() {
+  static const JumpResult run = simulate(sliding_push_off());
+  return run;
+}
+
 /// The samples of the landing: in contact after the touchdown's impact.
 std::vector<Sample> landing_samples(const JumpResult& r) {
   std::vector<Sample> out;
@@ -36,7 +52,7 @@ std::vector<Sample> landing_samples(const JumpResult& r) {
 
 TEST(Landing, TheBodyLandsAndComesToRest) {
   const Scenario sc = jump_and_land();
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = landing_run();
   const Summary& s = r.summary;
   ASSERT_EQ(s.status, Status::rest) << s.message;
   ASSERT_TRUE(s.liftoff_time && s.touchdown && s.landing);
@@ -54,14 +70,14 @@ TEST(Landing, TheBodyLandsAndComesToRest) {
 }
 
 TEST(Landing, NoPointPassesBelowTheGround) {
-  const JumpResult r = simulate(jump_and_land());
+  const JumpResult& r = landing_run();
   ASSERT_EQ(r.summary.status, Status::rest) << r.summary.message;
   EXPECT_GE(lowest_point(r), -1e-9);
 }
 
 TEST(Landing, TheGroundForceStaysInItsCone) {
   const Scenario sc = jump_and_land();
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = landing_run();
   const std::vector<Sample> landing = landing_samples(r);
   ASSERT_GT(landing.size(), 10u);
   const double tol = 1e-6 * sc.model.weight();
@@ -74,7 +90,7 @@ TEST(Landing, TheGroundForceStaysInItsCone) {
 
 TEST(Landing, TheImpactLosesEnergyAndKeepsTheAngularMomentumAboutThePoint) {
   const Scenario sc = jump_and_land();
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = landing_run();
   const Summary& s = r.summary;
   ASSERT_TRUE(s.touchdown && s.landing) << s.message;
   // The samples just before and just after the impact, at the touchdown's time.
@@ -106,9 +122,7 @@ TEST(Landing, TheImpactLosesEnergyAndKeepsTheAngularMomentumAboutThePoint) {
 // energy lost.
 TEST(Landing, EnergyMinusWorkMinusTheGroundsWorkIsConstant) {
   for (const bool slide_off : {false, true}) {
-    Scenario sc = slide_off ? paper_impulse_scenario() : jump_and_land();
-    sc.friction.mu = 0.8;
-    const JumpResult r = simulate(sc);
+    const JumpResult& r = slide_off ? sliding_run() : landing_run();
     ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
     test::expect_energy_balance(r, 1e-7);
     test::expect_dissipation_grows(r, 1e-6);
@@ -158,8 +172,7 @@ TEST(Landing, RestitutionAddsNoEnergy) {
 TEST(Landing, StandingOnAStickingToeKeepsEnergyMinusWork) {
   // After the impact the toe sticks (a workless constraint): the mechanical energy changes only
   // by the actuators' work.
-  const Scenario sc = jump_and_land();
-  const JumpResult r = simulate(sc);
+  const JumpResult& r = landing_run();
   const std::vector<Sample> landing = landing_samples(r);
   ASSERT_GT(landing.size(), 100u);
   const auto balance = [](const Sample& s) { return s.kinetic + s.potential - s.work; };
@@ -172,9 +185,8 @@ TEST(Landing, StandingOnAStickingToeKeepsEnergyMinusWork) {
 TEST(SlidingPushOff, ThePaperImpulseWithFrictionSlidesThenLiftsOff) {
   // The paper's impulse with mu = 0.8 (scenarios/paper-impulse-mu.yaml): the pinned toe leaves
   // its cone, slides against friction mu Gamma_z, and then leaves the ground.
-  Scenario sc = paper_impulse_scenario();
-  sc.friction.mu = 0.8;
-  const JumpResult r = simulate(sc);
+  const Scenario sc = sliding_push_off();
+  const JumpResult& r = sliding_run();
   ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
   EXPECT_EQ(r.summary.status, Status::end) << r.summary.message;
   EXPECT_GE(lowest_point(r), -1e-9);
@@ -221,9 +233,8 @@ TEST(SlidingPushOff, EveryFrictionCoefficientSlidesOnTheGroundThenLiftsOff) {
 // is mu Gamma_z against its slip, and a sticking one does not move.
 TEST(Landing, EachFootPointsForceKeepsItsModesLaw) {
   for (const bool slide_off : {false, true}) {
-    Scenario sc = slide_off ? paper_impulse_scenario() : jump_and_land();
-    sc.friction.mu = 0.8;
-    const JumpResult r = simulate(sc);
+    const Scenario sc = slide_off ? sliding_push_off() : jump_and_land();
+    const JumpResult& r = slide_off ? sliding_run() : landing_run();
     ASSERT_TRUE(r.summary.liftoff_time) << r.summary.message;
     const double mu = *sc.friction.mu, tol = 1e-6 * sc.model.weight();
     int sliding = 0, sticking = 0;
