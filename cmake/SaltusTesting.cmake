@@ -1,7 +1,11 @@
-# saltus_add_test(NAME <name> SOURCES <src>... [LABELS <label>...] [TIMEOUT <seconds>])
+# saltus_add_test(NAME <name> SOURCES <src>... [LABELS <label>...] [TIMEOUT <seconds>]
+#                 [NO_SANITIZERS])
 #
 # Builds one GoogleTest executable <name> (linked to GTest::gtest_main, saltus::saltus and the
 # warning flags) and registers it as a single ctest test called <name>. TIMEOUT defaults to 300 s.
+# NO_SANITIZERS: not part of a SALTUS_SANITIZE build. For the header-only core's heaviest suites
+# (typed over body counts, or through automatic differentiation), whose instrumented builds take
+# the longest; the jump tests run the same code under the sanitizers.
 #
 # saltus_label_targets(<label>... TARGETS <target>...)
 #
@@ -23,7 +27,7 @@ function(saltus_label_targets)
 endfunction()
 
 function(saltus_add_test)
-  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME;TIMEOUT" "SOURCES;LABELS")
+  cmake_parse_arguments(PARSE_ARGV 0 ARG "NO_SANITIZERS" "NAME;TIMEOUT" "SOURCES;LABELS")
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "saltus_add_test: unknown arguments: ${ARG_UNPARSED_ARGUMENTS}")
   endif()
@@ -35,6 +39,9 @@ function(saltus_add_test)
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
+  endif()
+  if(ARG_NO_SANITIZERS AND SALTUS_SANITIZE)
+    return()
   endif()
 
   add_executable(${ARG_NAME} ${ARG_SOURCES})

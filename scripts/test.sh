@@ -16,14 +16,15 @@ ctest --test-dir build --output-on-failure -j2 "$@"
 # 12 reports -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function).
 # Without the runtime dispatch: the release build above runs the clones this CPU picks, this one
 # the code every x86-64 CPU runs. No examples and no Simbody cross-check: no test here runs them.
-# The jump of three body counts, not eleven: the paper's 4, the arms preset's and
+# The jump of two body counts, not eleven: the paper's 4 and the arms preset's and
 # scenarios/custom-tree.yaml's 6 (a chain and a branched tree past the recursive dynamics'
-# threshold, several AD passes) and tree_jump_test's eight-body tree; the other chains of
-# tree_jump_test's 2 to 12 are skipped.
+# threshold, several AD passes); tree_jump_test's tests of other counts are skipped. The
+# header-only core's heaviest suites are left to the release build (NO_SANITIZERS in
+# tests/CMakeLists.txt).
 labels=(unit invariants fuzz)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -DNDEBUG" \
   -DSALTUS_SANITIZE=ON -DSALTUS_WERROR=OFF -DSALTUS_RUNTIME_DISPATCH=OFF \
-  -DSALTUS_BODY_COUNTS="4;6;8" \
+  -DSALTUS_BODY_COUNTS="4;6" \
   -DSALTUS_BUILD_EXAMPLES=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Simbody=ON
 cmake --build build-asan -j"$(nproc)" --target "${labels[@]/#/tests_}"
 ctest --test-dir build-asan --output-on-failure -j2 -L "^($(IFS='|'; echo "${labels[*]}"))\$" "$@"

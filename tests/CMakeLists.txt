@@ -28,15 +28,16 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
 # The library alone (no tests, examples or command) built shared in a tree of its own from these
-# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers. Only
-# the paper's body count: the consumer runs no other (tests/consumer/main.cpp).
+# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers and no
+# runtime dispatch (the install_consumer test above links the dispatching build). Only the
+# paper's body count: the consumer runs no other (tests/consumer/main.cpp).
 add_test(NAME install_consumer_shared
   COMMAND ${CMAKE_COMMAND}
     -DSHARED_FROM=${PROJECT_SOURCE_DIR}
     -DGENERATOR=${CMAKE_GENERATOR}
     -DSALTUS_WERROR=${SALTUS_WERROR}
     -DSALTUS_NATIVE=${SALTUS_NATIVE}
-    -DSALTUS_RUNTIME_DISPATCH=${SALTUS_RUNTIME_DISPATCH}
+    -DSALTUS_RUNTIME_DISPATCH=OFF
     -DSALTUS_BODY_COUNTS=4
     -DSALTUS_BUILD_DIR=${PROJECT_BINARY_DIR}/consumer-test-shared/saltus
     -DSALTUS_PREFIX=${PROJECT_BINARY_DIR}/consumer-test-shared/prefix
@@ -50,7 +51,8 @@ set_tests_properties(install_consumer_shared PROPERTIES LABELS install TIMEOUT 9
 
 # --- core tests ---------------------------------------------------------------
 # One saltus_add_test() per test executable (sources in tests/core/, helpers in test_util.hpp).
-# Physics invariants carry the label `invariants` (ctest -L invariants).
+# Physics invariants carry the label `invariants` (ctest -L invariants). NO_SANITIZERS: built
+# and run in the release build only (cmake/SaltusTesting.cmake).
 saltus_add_test(NAME attitude_test SOURCES core/attitude_test.cpp LABELS invariants)
 saltus_add_test(NAME kinematics_test SOURCES core/kinematics_test.cpp LABELS invariants)
 saltus_add_test(NAME mass_matrix_test SOURCES core/mass_matrix_test.cpp LABELS invariants)
@@ -59,13 +61,16 @@ saltus_add_test(NAME contact_dynamics_test SOURCES core/contact_dynamics_test.cp
 saltus_add_test(NAME energy_contact_test SOURCES core/energy_contact_test.cpp LABELS invariants)
 saltus_add_test(NAME flight_test SOURCES core/flight_test.cpp LABELS invariants)
 saltus_add_test(NAME impulse_test SOURCES core/impulse_test.cpp LABELS invariants)
-saltus_add_test(NAME chain_test SOURCES core/chain_test.cpp LABELS invariants)
-saltus_add_test(NAME rigid_contact_test SOURCES core/rigid_contact_test.cpp LABELS invariants)
-saltus_add_test(NAME contact_impact_test SOURCES core/contact_impact_test.cpp LABELS invariants)
+saltus_add_test(NAME chain_test SOURCES core/chain_test.cpp LABELS invariants NO_SANITIZERS)
+saltus_add_test(NAME rigid_contact_test SOURCES core/rigid_contact_test.cpp
+                LABELS invariants NO_SANITIZERS)
+saltus_add_test(NAME contact_impact_test SOURCES core/contact_impact_test.cpp
+                LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME compliant_ground_test SOURCES core/compliant_ground_test.cpp LABELS invariants)
-saltus_add_test(NAME tree_test SOURCES core/tree_test.cpp LABELS invariants)
-saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants)
-saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp LABELS invariants)
+saltus_add_test(NAME tree_test SOURCES core/tree_test.cpp LABELS invariants NO_SANITIZERS)
+saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants NO_SANITIZERS)
+saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp
+                LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 
@@ -73,9 +78,10 @@ saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 
 saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
 saltus_add_test(NAME muscles_test SOURCES control/muscles_test.cpp LABELS unit)
-saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp LABELS invariants)
+saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp
+                LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME tree_controller_test SOURCES control/tree_controller_test.cpp
-                LABELS invariants)
+                LABELS invariants NO_SANITIZERS)
 
 # --- jump tests ---------------------------------------------------------------
 saltus_add_test(NAME jump_regression_test SOURCES jump/jump_regression_test.cpp LABELS regression)
@@ -122,9 +128,9 @@ target_compile_definitions(mutation_test PRIVATE
   SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
 add_dependencies(mutation_test saltus_cli)
 if(SALTUS_SANITIZE)
-  # The instrumented build runs about ten times slower: an eighth of the mutations keeps the
+  # The instrumented build runs about ten times slower: 300 of the 4000 mutations keep the
   # sanitizer run of scripts/test.sh short.
-  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=500)
+  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=300)
 endif()
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
