@@ -267,9 +267,9 @@ Event JumpRun<N>::choose_modes(double t) {
   const std::span<const GroundPoint> on_ground(candidates.data(), std::size_t(n));
   detail::factor_for_points(model_, data_, out.N, on_ground, "choose_modes");
   const Vec15 Minv_rhs = data_.llt.solve(data_.rhs);
-  Eigen::Matrix<double, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, MinvJT;
+  Eigen::Matrix<double, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, LinvJT;
   const ContactProblemTpl<double> pb =
-      acceleration_problem(model_, data_, on_ground, ground_, Minv_rhs, JT, MinvJT);
+      acceleration_problem(model_, data_, on_ground, ground_, Minv_rhs, JT, LinvJT);
   const ContactTolerances tol{1e-8 * weight_, 1e-8 * model_.gravity.norm()};
   // The asked change if it is consistent; otherwise every choice (choose_contact_modes()).
   ContactModeChoice choice;

@@ -258,9 +258,9 @@ TEST(RigidContactFlatFoot, SticksWhereSomeSplitOfTheForceLiesInsideBothCones) {
     saltus::generalized_forces(model, data, Ni);
     data.llt.compute(data.M);
     const saltus::VectorU<double, 4> Minv_rhs = data.llt.solve(data.rhs);
-    Eigen::Matrix<double, 15, Eigen::Dynamic, 0, 15, 3 * saltus::kMaxContacts> JT, MinvJT;
+    Eigen::Matrix<double, 15, Eigen::Dynamic, 0, 15, 3 * saltus::kMaxContacts> JT, LinvJT;
     const auto pb =
-        saltus::acceleration_problem(model, data, std::span(points), ground, Minv_rhs, JT, MinvJT);
+        saltus::acceleration_problem(model, data, std::span(points), ground, Minv_rhs, JT, LinvJT);
     const saltus::ContactModeChoice choice = saltus::choose_contact_modes(pb);
     ASSERT_EQ(choice.outcome, saltus::ContactModeChoice::Outcome::unique) << "trial " << trial;
     EXPECT_EQ(choice.modes[0], ContactMode::stick) << "trial " << trial;
@@ -414,9 +414,9 @@ TYPED_TEST(RigidContact, TheChosenModesOfAStandingBodyAreComplementary) {
     s.data.llt.compute(s.data.M);
     const saltus::VectorU<double, N> Minv_rhs = s.data.llt.solve(s.data.rhs);
     Eigen::Matrix<double, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * saltus::kMaxContacts> JT,
-        MinvJT;
+        LinvJT;
     auto pb = saltus::acceleration_problem(s.model, s.data, std::span<const GroundPoint>(points),
-                                           saltus::RigidGround{1.0, 0.0}, Minv_rhs, JT, MinvJT);
+                                           saltus::RigidGround{1.0, 0.0}, Minv_rhs, JT, LinvJT);
     const auto c = saltus::choose_contact_modes(pb);
     if (c.outcome != saltus::ContactModeChoice::Outcome::unique) continue;
     for (int p = 0; p < 2; ++p) {

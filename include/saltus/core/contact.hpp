@@ -628,16 +628,17 @@ struct ContactForcesTpl {
 
 /// The contact problem of the points at the acceleration level, for the state whose kinematics
 /// data holds (forward_kinematics), after mass_matrix() and data.llt.compute(data.M) and with
-/// Minv_rhs = M^-1 rhs. Fills JT with the points' J_c' (one block column each) and MinvJT with
-/// M^-1 JT. The targets hold the stabilised accelerations; a sliding point's slip direction is
-/// its horizontal velocity's (its slip_direction while the slip speed is below kSlipAtRest).
+/// Minv_rhs = M^-1 rhs. Fills JT with the points' J_c' (one block column each) and LinvJT with
+/// L^-1 JT, L the Cholesky factor of M (M = L L'), so that D = (L^-1 JT)' (L^-1 JT). The targets
+/// hold the stabilised accelerations; a sliding point's slip direction is its horizontal velocity's
+/// (its slip_direction while the slip speed is below kSlipAtRest).
 template <typename MScalar, typename Scalar, int N>
 ContactProblemTpl<Scalar> acceleration_problem(
     const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>& data,
     std::span<const GroundPoint> points, const RigidGround& ground,
     const VectorU<Scalar, N>& Minv_rhs,
     Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts>& JT,
-    Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts>& MinvJT) {
+    Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts>& LinvJT) {
   const int k = static_cast<int>(points.size());
   detail::require_contacts(k, "acceleration_problem");
   ContactProblemTpl<Scalar> pb;
@@ -662,11 +663,11 @@ ContactProblemTpl<Scalar> acceleration_problem(
       if (!(pb.slip[c].squaredNorm() > Scalar(0))) pb.slip[c] = gp.slip_direction.cast<Scalar>();
     }
   }
-  // M^-1 J' a column at a time, and D by coefficients: for a few points' columns a blocked
-  // matrix solve and product cost more than they save.
-  MinvJT.resize(3 + 3 * N, 3 * k);
-  for (int j = 0; j < 3 * k; ++j) MinvJT.col(j) = data.llt.solve(JT.col(j));
-  pb.D.noalias() = JT.transpose().lazyProduct(MinvJT);
+  // D = J L^-T L^-1 J': one triangular solve a column, and D by coefficients (for a few points'
+  // columns a blocked matrix solve and product cost more than they save).
+  LinvJT.resize(3 + 3 * N, 3 * k);
+  for (int j = 0; j < 3 * k; ++j) LinvJT.col(j) = data.llt.matrixL().solve(JT.col(j));
+  pb.D.noalias() = LinvJT.transpose().lazyProduct(LinvJT);
   return pb;
 }
 
@@ -700,14 +701,14 @@ const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MSca
                                                              ContactForcesTpl<Scalar>& forces) {
   const int k = detail::factor_for_points(model, data, Ni, points, "contact_dynamics");
   const VectorU<Scalar, N> Minv_rhs = data.llt.solve(data.rhs);
-  Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, MinvJT;
+  Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, LinvJT;
   const ContactProblemTpl<Scalar> pb =
-      acceleration_problem(model, data, points, ground, Minv_rhs, JT, MinvJT);
+      acceleration_problem(model, data, points, ground, Minv_rhs, JT, LinvJT);
   std::array<ContactMode, kMaxContacts> modes{};
   for (int c = 0; c < k; ++c) modes[c] = points[c].mode;
   const ContactSolutionTpl<Scalar> s =
       solve_contact_problem(pb, std::span<const ContactMode>(modes.data(), k));
-  data.Wdot = Minv_rhs + MinvJT * s.f;
+  data.Wdot = data.llt.solve(data.rhs + JT * s.f);  // M^-1 (rhs + sum_c J_c' Gamma_c)
   forces.count = k;
   for (int c = 0; c < k; ++c) forces.force[c] = s.f.template segment<3>(3 * c);
   return data.Wdot;
