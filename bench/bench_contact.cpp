@@ -1,7 +1,8 @@
 // The right-hand side with points on the ground (contact.hpp, compliant.hpp) for the paper's
 // body in a general 3-D state: forward_kinematics followed by contact_dynamics with the toe
-// sticking (beside the pinned solve_dynamics it generalises), the toe and a heel sticking (the
-// flat foot, redundant), the toe sliding, and compliant_dynamics with both points in the ground.
+// sticking (the pinned solve, and contact_dynamics_general's contact problem for comparison),
+// the toe and a heel sticking (the flat foot, redundant), the toe sliding, and
+// compliant_dynamics with both points in the ground.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -44,19 +45,22 @@ void BM_Pinned(benchmark::State& state) {
   }
 }
 
-void BM_Rigid(benchmark::State& state, int points, ContactMode mode) {
+void BM_Rigid(benchmark::State& state, int points, ContactMode mode, bool general) {
   State s;
   const std::array<GroundPoint, 2> ground{s.toe(mode), s.heel(mode)};
+  const std::span<const GroundPoint> on_ground(ground.data(), points);
   saltus::DataTpl<double, 4> data;
   saltus::ContactForcesTpl<double> forces;
   const saltus::RigidGround rigid{0.8, 50.0};
   for (auto _ : state) {
     benchmark::DoNotOptimize(s.U.data());
     saltus::forward_kinematics(s.model, data, s.U, s.W);
-    benchmark::DoNotOptimize(
-        saltus::contact_dynamics(s.model, data, s.Ni,
-                                 std::span<const GroundPoint>(ground.data(), points), rigid, forces)
-            .data());
+    if (general)
+      benchmark::DoNotOptimize(
+          saltus::contact_dynamics_general(s.model, data, s.Ni, on_ground, rigid, forces).data());
+    else
+      benchmark::DoNotOptimize(
+          saltus::contact_dynamics(s.model, data, s.Ni, on_ground, rigid, forces).data());
     benchmark::ClobberMemory();
   }
 }
@@ -84,8 +88,11 @@ void BM_Compliant(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Pinned)->Name("Contact/pinned_toe");
-BENCHMARK_CAPTURE(BM_Rigid, toe_stick, 1, ContactMode::stick)->Name("Contact/toe_stick");
-BENCHMARK_CAPTURE(BM_Rigid, toe_slide, 1, ContactMode::slide)->Name("Contact/toe_slide");
-BENCHMARK_CAPTURE(BM_Rigid, flat_foot, 2, ContactMode::stick)->Name("Contact/toe_heel_stick");
+BENCHMARK_CAPTURE(BM_Rigid, toe_stick, 1, ContactMode::stick, false)->Name("Contact/toe_stick");
+BENCHMARK_CAPTURE(BM_Rigid, toe_stick_general, 1, ContactMode::stick, true)
+    ->Name("Contact/toe_stick_general");
+BENCHMARK_CAPTURE(BM_Rigid, toe_slide, 1, ContactMode::slide, false)->Name("Contact/toe_slide");
+BENCHMARK_CAPTURE(BM_Rigid, flat_foot, 2, ContactMode::stick, false)
+    ->Name("Contact/toe_heel_stick");
 BENCHMARK(BM_Compliant)->Name("Contact/compliant_toe_heel");
 BENCHMARK_MAIN();

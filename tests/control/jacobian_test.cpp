@@ -263,21 +263,28 @@ TEST(StateJacobian, RigidGroundPointsMatchFiniteDifferences) {
   const saltus::RigidGround ground{0.8, 50.0};
   const saltus::ControllerCommand cmd = feedback_command();
   const saltus::ControllerPlanTpl<N> plan(saltus::MusclesTpl<N>(foot.muscles), cmd);
-  // Toe and heel sticking; then the toe sticking and the heel sliding along its velocity.
-  for (const auto heel : {saltus::ContactMode::stick, saltus::ContactMode::slide}) {
+  // Toe and heel sticking; the toe sticking and the heel sliding along its velocity; the toe
+  // sticking and the heel free (the pinned solve).
+  struct Case {
+    saltus::ContactMode heel;
+    std::size_t points;
+    const char* label;
+  };
+  for (const Case& c : {Case{saltus::ContactMode::stick, 2, "toe, heel stick"},
+                        Case{saltus::ContactMode::slide, 2, "heel slides"},
+                        Case{saltus::ContactMode::free, 2, "toe sticks, heel free"}}) {
     foot.points[0].mode = saltus::ContactMode::stick;
-    foot.points[1].mode = heel;
+    foot.points[1].mode = c.heel;
+    const std::span<const saltus::GroundPoint> points(foot.points.data(), c.points);
     const auto dynamics = [&](auto& data, const auto& U, const auto& W) -> const auto& {
       using Scalar = typename std::decay_t<decltype(U)>::Scalar;
       saltus::ControllerOutputTpl<Scalar, N> out;
       saltus::ContactForcesTpl<Scalar> forces;
       saltus::forward_kinematics(foot.model, data, U, W);
       saltus::controller_torques(foot.model, data, plan, U, W, out);
-      return saltus::contact_dynamics(foot.model, data, out.N, std::span(foot.points), ground,
-                                      forces);
+      return saltus::contact_dynamics(foot.model, data, out.N, points, ground, forces);
     };
-    check_ground_jacobian(foot, dynamics,
-                          heel == saltus::ContactMode::stick ? "toe, heel stick" : "heel slides");
+    check_ground_jacobian(foot, dynamics, c.label);
   }
 }
 

@@ -107,18 +107,76 @@ TYPED_TEST(RigidContact, StickingPointsSolveTheWholeSystem) {
       const auto W = s.gen.template W<N>();
       const auto Ni = s.gen.template torques<N>();
       saltus::forward_kinematics(s.model, s.data, U, W);
-      // The toe and the last body's point (independent constraints), off their anchors.
-      std::vector<GroundPoint> points = {all[0], all[2]};
-      for (auto& gp : points)
-        gp.anchor = saltus::point_position(s.data, gp.body, gp.position) + Vector3d(0.01, 0, -0.02);
-      saltus::ContactForcesTpl<double> forces;
-      const saltus::RigidGround ground{std::nullopt, lambda};
-      const auto Wd = saltus::contact_dynamics(s.model, s.data, Ni, points, ground, forces);
-      const auto [Wd_ref, f_ref] = reference_stick<N>(s.model, s.data, Ni, points, lambda);
-      EXPECT_EIGEN_NEAR(Wd, Wd_ref, 1e-9);
-      for (int c = 0; c < 2; ++c)
-        EXPECT_EIGEN_NEAR(forces.force[c], f_ref.template segment<3>(3 * c), 1e-8);
+      // The toe and the last body's point (independent constraints), then the toe alone (the
+      // pinned solve), off their anchors.
+      for (const std::vector<GroundPoint>& chosen :
+           {std::vector<GroundPoint>{all[0], all[2]}, std::vector<GroundPoint>{all[0]}}) {
+        std::vector<GroundPoint> points = chosen;
+        for (auto& gp : points)
+          gp.anchor =
+              saltus::point_position(s.data, gp.body, gp.position) + Vector3d(0.01, 0, -0.02);
+        saltus::ContactForcesTpl<double> forces;
+        const saltus::RigidGround ground{std::nullopt, lambda};
+        const auto Wd = saltus::contact_dynamics(s.model, s.data, Ni, points, ground, forces);
+        const auto [Wd_ref, f_ref] = reference_stick<N>(s.model, s.data, Ni, points, lambda);
+        EXPECT_EIGEN_NEAR(Wd, Wd_ref, 1e-9);
+        for (std::size_t c = 0; c < points.size(); ++c)
+          EXPECT_EIGEN_NEAR(forces.force[c], f_ref.template segment<3>(3 * int(c)), 1e-8);
+      }
     }
+  }
+}
+
+TYPED_TEST(RigidContact, TheStandingToeTakesThePinnedSolveOfTheGeneralProblem) {
+  // contact_dynamics() with the toe sticking and a heel free (solve_dynamics pinned, the toe
+  // given its stabilised acceleration) against contact_dynamics_general() (the contact
+  // problem), in double and in the derivatives of automatic differentiation.
+  constexpr int N = TypeParam::value;
+  using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+  Setup<N> s;
+  std::array<GroundPoint, 2> feet = {s.points()[0], s.points()[1]};
+  GroundPoint& toe = feet[0];
+  feet[1].mode = ContactMode::free;
+  const std::span<const GroundPoint> points(feet);
+  for (int trial = 0; trial < 3; ++trial) {
+    const auto U = s.gen.template U<N>();
+    const auto W = s.gen.template W<N>();
+    const auto Ni = s.gen.template torques<N>();
+    saltus::forward_kinematics(s.model, s.data, U, W);
+    toe.anchor = saltus::point_position(s.data, 0, toe.position) + Vector3d(-0.01, 0.02, 0.005);
+    const saltus::RigidGround ground{0.8, 30.0};
+    saltus::ContactForcesTpl<double> fast, general;
+    const saltus::VectorU<double, N> Wd_fast =
+        saltus::contact_dynamics(s.model, s.data, Ni, points, ground, fast);
+    const saltus::VectorU<double, N> Wd_general =
+        saltus::contact_dynamics_general(s.model, s.data, Ni, points, ground, general);
+    const double scale = Wd_general.cwiseAbs().maxCoeff();
+    EXPECT_EIGEN_NEAR(Wd_fast, Wd_general, 1e-11 * scale);
+    EXPECT_EIGEN_NEAR(fast.force[0], general.force[0], 1e-11 * general.force[0].norm());
+    EXPECT_EQ(fast.count, 2);
+    EXPECT_EQ(fast.force[1], Vector3d::Zero());
+    // The derivatives with respect to the state.
+    constexpr int D = 3 + 3 * N;
+    saltus::VectorU<AD, N> Ua, Wa;
+    for (int j = 0; j < D; ++j) {
+      Ua(j) = AD(U(j), Eigen::VectorXd::Unit(2 * D, j));
+      Wa(j) = AD(W(j), Eigen::VectorXd::Unit(2 * D, D + j));
+    }
+    const saltus::LinkTorques<AD, N> Na = Ni.template cast<AD>();
+    saltus::DataTpl<AD, N> da;
+    saltus::ContactForcesTpl<AD> fa, ga;
+    const auto jacobian = [&](const saltus::VectorU<AD, N>& Wd) {
+      Eigen::MatrixXd J(D, 2 * D);
+      for (int r = 0; r < D; ++r) J.row(r) = Wd(r).derivatives().transpose();
+      return J;
+    };
+    saltus::forward_kinematics(s.model, da, Ua, Wa);
+    const Eigen::MatrixXd J_fast =
+        jacobian(saltus::contact_dynamics(s.model, da, Na, points, ground, fa));
+    saltus::forward_kinematics(s.model, da, Ua, Wa);
+    const Eigen::MatrixXd J_general =
+        jacobian(saltus::contact_dynamics_general(s.model, da, Na, points, ground, ga));
+    EXPECT_EIGEN_NEAR(J_fast, J_general, 1e-10 * J_general.cwiseAbs().maxCoeff());
   }
 }
 
@@ -137,7 +195,8 @@ TEST(RigidContactToe, TheStickingToeIsThePinnedDynamics) {
     const GroundPoint toe{0, model.bodies[0].r, ContactMode::stick};
     saltus::ContactForcesTpl<double> forces;
     saltus::forward_kinematics(model, data, U, W);
-    saltus::contact_dynamics(model, data, Ni, std::span(&toe, 1), saltus::RigidGround{}, forces);
+    saltus::contact_dynamics_general(model, data, Ni, std::span(&toe, 1), saltus::RigidGround{},
+                                     forces);
     EXPECT_EIGEN_NEAR(data.Wdot, Wd_pinned, 1e-9);
     EXPECT_EIGEN_NEAR(forces.force[0], gamma1, 1e-8);
   }

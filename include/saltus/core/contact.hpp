@@ -690,15 +690,14 @@ int factor_for_points(const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data,
 
 /// dW/dt for the state whose kinematics data holds (forward_kinematics), under link torques N_i
 /// (3 x N, body frames), with the points on the ground in their modes (free points are left
-/// out of the solve) and the forces Gamma_c they take into `forces` (zero for a free point).
-/// Fills data.M, data.rhs and data.llt; returns data.Wdot.
+/// out of the solve) and the forces Gamma_c they take into `forces` (zero for a free point),
+/// from the contact problem for any points and modes: contact_dynamics()'s plain form. Fills
+/// data.M, data.rhs and data.llt; returns data.Wdot.
 template <typename MScalar, typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MScalar>& model,
-                                                             DataTpl<Scalar, N>& data,
-                                                             const Eigen::MatrixBase<DN>& Ni,
-                                                             std::span<const GroundPoint> points,
-                                                             const RigidGround& ground,
-                                                             ContactForcesTpl<Scalar>& forces) {
+const typename DataTpl<Scalar, N>::VectorW& contact_dynamics_general(
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DN>& Ni,
+    std::span<const GroundPoint> points, const RigidGround& ground,
+    ContactForcesTpl<Scalar>& forces) {
   const int k = detail::factor_for_points(model, data, Ni, points, "contact_dynamics");
   const VectorU<Scalar, N> Minv_rhs = data.llt.solve(data.rhs);
   Eigen::Matrix<Scalar, 3 + 3 * N, Eigen::Dynamic, 0, 3 + 3 * N, 3 * kMaxContacts> JT, LinvJT;
@@ -711,6 +710,51 @@ const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MSca
   data.Wdot = data.llt.solve(data.rhs + JT * s.f);  // M^-1 (rhs + sum_c J_c' Gamma_c)
   forces.count = k;
   for (int c = 0; c < k; ++c) forces.force[c] = s.f.template segment<3>(3 * c);
+  return data.Wdot;
+}
+
+namespace detail {
+/// The one point on the ground if it sticks at the root's joint point (the toe standing, the
+/// others free), else -1.
+template <typename MScalar>
+int held_at_root_joint(const ModelTpl<MScalar>& model, std::span<const GroundPoint> points) {
+  int held = -1;
+  for (std::size_t c = 0; c < points.size(); ++c) {
+    if (points[c].mode == ContactMode::free) continue;
+    if (held >= 0 || points[c].mode != ContactMode::stick || points[c].body != 0) return -1;
+    for (int a = 0; a < 3; ++a)
+      if (!(points[c].position(a) == real_value(model.bodies[0].r(a)))) return -1;
+    held = static_cast<int>(c);
+  }
+  return held;
+}
+}  // namespace detail
+
+/// contact_dynamics_general()'s dW/dt and forces. Where the one point on the ground sticks at
+/// the root's joint point (the toe standing) the system is the pinned one, and solve_dynamics()
+/// solves it with the toe's acceleration at its stabilised target, in O(N) and without the
+/// contact problem; there data.llt is left as it was, and data.M and data.rhs are filled as
+/// solve_dynamics() fills them. Returns data.Wdot.
+template <typename MScalar, typename Scalar, int N, typename DN>
+const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MScalar>& model,
+                                                             DataTpl<Scalar, N>& data,
+                                                             const Eigen::MatrixBase<DN>& Ni,
+                                                             std::span<const GroundPoint> points,
+                                                             const RigidGround& ground,
+                                                             ContactForcesTpl<Scalar>& forces) {
+  const int held = detail::held_at_root_joint(model, points);
+  if (held < 0) return contact_dynamics_general(model, data, Ni, points, ground, forces);
+  detail::require_bodies(model, N, "contact_dynamics");
+  detail::require_contacts(static_cast<int>(points.size()), "contact_dynamics");
+  const GroundPoint& toe = points[static_cast<std::size_t>(held)];
+  const double lambda = ground.stabilization;
+  const Vector3<Scalar> v = point_velocity(data, 0, toe.position);
+  const Vector3<Scalar> e = point_position(data, 0, toe.position) - toe.anchor.cast<Scalar>();
+  const Vector3<Scalar> target = -2 * lambda * v - lambda * lambda * e;
+  solve_dynamics(model, data, Ni, Contact::pinned, target);
+  forces.count = static_cast<int>(points.size());
+  for (int c = 0; c < forces.count; ++c) forces.force[c].setZero();
+  forces.force[static_cast<std::size_t>(held)] = data.Gamma1;
   return data.Wdot;
 }
 

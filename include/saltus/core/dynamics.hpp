@@ -154,11 +154,12 @@ const typename DataTpl<Scalar, N>::VectorW& generalized_forces(const ModelTpl<MS
 ///   the 18 x 18 system [M, -Hd; Hd', 0][dW/dt; Gamma_1] = [rhs; He] of eqs. 15-18, solved exactly.
 /// T' M T differs from M_ww only in its first block column (and row), so only the lower triangle
 /// of the reduced matrix is built, and a fixed-size Cholesky factorisation solves it.
+/// A pinned toe may be given an acceleration a (the rigid ground's stabilisation, contact.hpp):
+/// then dV_1/dt = B dOmega_1/dt + He + a, and He + a stands for He throughout.
 template <typename MScalar, typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_dense(const ModelTpl<MScalar>& model,
-                                                                 DataTpl<Scalar, N>& data,
-                                                                 const Eigen::MatrixBase<DN>& Ni,
-                                                                 Contact contact) {
+const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_dense(
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DN>& Ni,
+    Contact contact, const Vector3<Scalar>& toe_acceleration = Vector3<Scalar>::Zero()) {
   constexpr int kW = 3 * N;
   mass_matrix(model, data);
   generalized_forces(model, data, Ni);
@@ -191,7 +192,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_dense(const ModelTpl<
   Matrix3<Scalar> B;  // A_1 r~_1
   const Vector3<MScalar>& r1 = model.bodies[0].r;
   set_mul_skew(B, data.A[0], r1(0), r1(1), r1(2));
-  const Vector3<Scalar> He = He_vector(model, data);
+  const Vector3<Scalar> He = He_vector(model, data) + toe_acceleration;
   // T' M T: M_ww, with M_w0 B added to its first block column and B' M_0w_1 + m B' B to the
   // corner; T'(rhs - M [He; 0]) = rhs_w - M_w0 He, with B'(rhs_0 - m He) added to its head.
   if constexpr (std::is_floating_point_v<Scalar>) {
@@ -265,12 +266,12 @@ EIGEN_STRONG_INLINE void inverse_spd3(const Matrix3<Scalar>& S, Matrix3<Scalar>&
 /// - flight: Gamma_1 = 0, so dV_1/dt = a_1 = -K_1^-1 k_1;
 /// - pinned: the toe is the root's joint point: with B = A_1 r~_1 in place of Q_1 (and P_c + B of
 ///   P_c for the root's children), a_1 = He and dV_1/dt = He + B dOmega_1/dt, and
-///   Gamma_1 = K_1 He + k_1.
+///   Gamma_1 = K_1 He + k_1 (with He + toe_acceleration for He where the toe is given one).
 /// Then root to leaves, dOmega_i/dt = D_i^-1 (u_i - E_i' a_i) and a_c = a_i + P_c dOmega_i/dt.
 template <typename MScalar, typename Scalar, int N, typename DN>
 const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_recursive(
     const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DN>& Ni,
-    Contact contact) {
+    Contact contact, const Vector3<Scalar>& toe_acceleration = Vector3<Scalar>::Zero()) {
   detail::require_bodies(model, N, "solve_dynamics_recursive");
   detail::require_size(Ni, 3, N, "solve_dynamics_recursive", "the link torques N_i");
   // Coefficient by coefficient: the 3 x 3 blocks are too small for packet arithmetic to pay.
@@ -362,7 +363,7 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_recursive(
   auto& Wd = data.Wdot;
   ArticulatedTpl<Scalar>& root = art[0];
   if (pinned) {
-    root.a = He_vector(model, data);
+    root.a = He_vector(model, data) + toe_acceleration;
     for (int k = 0; k < 3; ++k)
       data.Gamma1(k) = root.K(k, 0) * root.a(0) + root.K(k, 1) * root.a(1) +
                        root.K(k, 2) * root.a(2) + root.k(k);
@@ -402,17 +403,17 @@ const typename DataTpl<Scalar, N>::VectorW& solve_dynamics_recursive(
 inline constexpr int kRecursiveDynamicsFrom = 5;
 
 /// dW/dt (and Gamma_1 when pinned) for the state whose kinematics data already holds
-/// (forward_kinematics), under link torques N_i (3 x N, body frames): solve_dynamics_dense for
-/// N < kRecursiveDynamicsFrom, solve_dynamics_recursive from there on. Returns data.Wdot.
+/// (forward_kinematics), under link torques N_i (3 x N, body frames), a pinned toe at rest or
+/// given the acceleration toe_acceleration: solve_dynamics_dense for N < kRecursiveDynamicsFrom,
+/// solve_dynamics_recursive from there on. Returns data.Wdot.
 template <typename MScalar, typename Scalar, int N, typename DN>
-const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(const ModelTpl<MScalar>& model,
-                                                           DataTpl<Scalar, N>& data,
-                                                           const Eigen::MatrixBase<DN>& Ni,
-                                                           Contact contact) {
+const typename DataTpl<Scalar, N>::VectorW& solve_dynamics(
+    const ModelTpl<MScalar>& model, DataTpl<Scalar, N>& data, const Eigen::MatrixBase<DN>& Ni,
+    Contact contact, const Vector3<Scalar>& toe_acceleration = Vector3<Scalar>::Zero()) {
   if constexpr (N >= kRecursiveDynamicsFrom)
-    return solve_dynamics_recursive(model, data, Ni, contact);
+    return solve_dynamics_recursive(model, data, Ni, contact, toe_acceleration);
   else
-    return solve_dynamics_dense(model, data, Ni, contact);
+    return solve_dynamics_dense(model, data, Ni, contact, toe_acceleration);
 }
 
 /// dW/dt (and Gamma_1 when pinned) for the state (U, W) under link torques N_i (3 x N, body
