@@ -73,6 +73,7 @@ saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp
                 LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
+saltus_add_test(NAME musculotendon_test SOURCES core/musculotendon_test.cpp LABELS unit)
 
 # --- end core tests -----------------------------------------------------------
 
