@@ -135,6 +135,10 @@ class ResolvedWalk {
     if (form == std::end(kEnergiseForms))
       throw std::logic_error("resolved scenario: unknown energise type");
     const bool pulse = form->type_name == "pulse";
+    auto pulse_number = [&](const double& v) -> std::function<void(std::string_view)> {
+      if (!pulse) return {};
+      return [&](auto k) { number(k, v); };
+    };
     auto values_for = [&](std::string_view key) -> std::function<void(std::string_view)> {
       if (form->values_key != key) return {};
       return [&](auto k) { numbers(k, e.values); };
@@ -143,9 +147,9 @@ class ResolvedWalk {
                             {"pitch_rates", values_for("pitch_rates")},
                             {"torques", values_for("torques")},
                             {"joint_torques", values_for("joint_torques")},
-                            {"width", pulse ? std::function<void(std::string_view)>(
-                                                  [&](auto k) { number(k, e.width); })
-                                            : nullptr}});
+                            {"width", pulse_number(e.width)},
+                            {"rise", pulse_number(e.rise)},
+                            {"fall", pulse_number(e.fall)}});
   }
 
   void axes(const BodyColumns& rows) {

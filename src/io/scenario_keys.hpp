@@ -22,8 +22,8 @@ inline constexpr std::string_view kBodyKeys[] = {"name",    "parent", "at", "joi
                                                  "inertia", "r",      "s",  "points"};
 inline constexpr std::string_view kScaleKeys[] = {"mass", "height"};
 inline constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
-inline constexpr std::string_view kEnergiseKeys[] = {"type", "pitch_rates", "torques",
-                                                     "joint_torques", "width"};
+inline constexpr std::string_view kEnergiseKeys[] = {
+    "type", "pitch_rates", "torques", "joint_torques", "width", "rise", "fall"};
 inline constexpr std::string_view kControlKeys[] = {"gravity_compensation",
                                                     "gain_scale_squat",
                                                     "gain_scale_after_squat",

@@ -940,20 +940,21 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
   const Field* torques = get(fs, "torques");
   const Field* joint = get(fs, "joint_torques");
   const Field* width = get(fs, "width");
+  const Field* rise = get(fs, "rise");
+  const Field* fall = get(fs, "fall");
   auto not_for = [&](const Field* x, const std::string& only) {
     if (x)
       shape_err(*x, "only allowed with type " + only + " (type is " + type->node.Scalar() + ")");
   };
   switch (kind) {
     case Kind::none:
-      for (const Field* x : {rates, torques, joint, width})
+      for (const Field* x : {rates, torques, joint, width, rise, fall})
         if (x) shape_err(*x, "not allowed with type none");
       e.type = EnergiseType::none;
       e.values.setZero();
       break;
     case Kind::impulse:
-      not_for(joint, "pulse");
-      not_for(width, "pulse");
+      for (const Field* x : {joint, width, rise, fall}) not_for(x, "pulse");
       if ((rates != nullptr) == (torques != nullptr)) {
         sink_.structural_error(
             type->key_at, f.path,
@@ -981,6 +982,17 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
       }
       e.width = 0.05;
       if (width) number(*width, "energise.width", e.width);
+      if (rise) number(*rise, "energise.rise", e.rise);
+      if (fall) number(*fall, "energise.fall", e.fall);
+      // The ramps within the width, once each is read.
+      if ((rise || fall) && !sink_.has_error_on("energise.width") &&
+          !sink_.has_error_on("energise.rise") && !sink_.has_error_on("energise.fall") &&
+          !(e.rise + e.fall <= e.width)) {
+        const Field* at = fall ? fall : rise;
+        sink_.error(at->at, at->path,
+                    "rise + fall (" + fmt(e.rise + e.fall) + " s) must not exceed the width (" +
+                        fmt(e.width) + " s)");
+      }
       break;
   }
 }

@@ -18,11 +18,11 @@ namespace saltus::detail {
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double /*t*/, N_Vector y, N_Vector ydot, void* self) {
+SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double t, N_Vector y, N_Vector ydot, void* self) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
-  if (!run->evaluate(yv)) return 1;  // recoverable: CVODE retries with a smaller step
+  if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
   put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
   if (run->airborne())  // the CoG: d/dt (c, v_c) = (v_c, g)
@@ -55,10 +55,10 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
     // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
     step_end = run->contact_step_end(t, yv);
-    if (!step_end && !run->evaluate(yv)) return 1;
+    if (!step_end && !run->evaluate(t, yv)) return 1;
   } else if (run->feet_on_ground()) {
     // Each point's force from the dynamics, which the landing's roots read.
-    if (!run->evaluate(yv)) return 1;
+    if (!run->evaluate(t, yv)) return 1;
     double tn = 0;
     step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
   } else {
@@ -129,10 +129,11 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
 /// from the same passes (nothing depends on the integrals, so their columns are zero). With the
 /// toe pinned or in the air the ground does no work: its row is zero.
 template <int N>
-SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
+SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
                                             void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
+  run->plan_.feedforward_scale = run->pulse_scale(t);
   Vec15 U, W;
   get_state(yv, U, W);
   if (run->feet_on_ground()) return run->landing_jacobian(U, W, SUNDenseMatrix_Data(J)) ? 0 : 1;

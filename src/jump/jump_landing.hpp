@@ -261,7 +261,7 @@ Event JumpRun<N>::choose_modes(double t) {
   }
   if (n == 0) return Event::liftoff;  // every point free: the body has left the ground
   // The acceleration-level problem under the landing's command.
-  const ControllerPlanTpl<N> plan(muscles_, command(Phase::contact, t));
+  const ControllerPlanTpl<N> plan = plan_at(Phase::contact, t);
   ControllerOutputTpl<double, N> out;
   controller_torques(model_, data_, plan, U, W, out);
   const std::span<const GroundPoint> on_ground(candidates.data(), std::size_t(n));
@@ -301,7 +301,7 @@ Event JumpRun<N>::choose_modes(double t) {
     if (choice.modes[static_cast<std::size_t>(i)] != ContactMode::free) return Event::reached;
   // Every point leaves the ground, and the air's command takes over: the points, free under it,
   // must not accelerate into the ground.
-  const ControllerPlanTpl<N> air(muscles_, command(Phase::airborne, t));
+  const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
   controller_torques(model_, data_, air, U, W, out);
   solve_dynamics(model_, data_, out.N, Contact::flight);
   for (int i = 0; i < n; ++i) {

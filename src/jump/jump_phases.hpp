@@ -207,7 +207,7 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
   }
   // The extrema's first point of the phase: the state it starts from; and the points that start
   // it on the ground.
-  if (!evaluate(y)) return;
+  if (!evaluate(t, y)) return;
   last_probe_ = probe_evaluated(t);
   for (std::size_t k = 0; k < points_.size(); ++k)
     ground_margin_[k] = std::abs(last_probe_.point_z[k]) <= kOnGround ? kOnGround : 0.0;
@@ -272,6 +272,7 @@ void JumpRun<N>::energise(double t) {
     Eigen::Map<Eigen::Vector3d>(y + kImpulse) += imp.Gamma_d;
     s.impulse = rep;
   } else if (is_pulse(type)) {
+    t_pulse_start_ = t;
     t_pulse_end_ = t + sc_.energise.width;
     s.pulse_end_time = t_pulse_end_;
   }
@@ -416,7 +417,7 @@ Event JumpRun<N>::release(double t) {
   pin_toe(model_, U, W);
   forward_kinematics(model_, data_, U, W);
   const Eigen::Vector3d gamma = data_.Gamma1;
-  const ControllerPlanTpl<N> air(muscles_, command(Phase::airborne, t));
+  const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
   ControllerOutputTpl<double, N> out;
   closed_loop_dynamics(model_, data_, air, U, W, Contact::flight, out);
   const double toe_az = toe_acceleration(model_, data_).z();
@@ -494,15 +495,17 @@ void JumpRun<N>::run() {
     ev = start_segment(t, false);
   }
   // Each phase up to its end event, with pulse edges as stop times: the integrator restarts
-  // across the discontinuity, and the edge is sampled on both sides.
+  // across the change of the torques' law, and where they jump (a pulse's end without a fall)
+  // the edge is sampled on both sides.
   auto integrate_phase = [&] {
     while (ev == Event::reached && t < t_end && !stop_requested_) {
-      const double edge = (t_pulse_end_ > t && t_pulse_end_ < t_end) ? t_pulse_end_ : t_end;
+      const double edge = std::min(next_pulse_edge(t), t_end);
       ev = advance(edge);
       t = s.final_time;
       if (ev == Event::reached && t < t_end) {
+        const bool jump = t == t_pulse_end_ && !(sc_.energise.fall > 0);
         enter_phase(phase_, t);
-        ev = start_segment(t, /*new_sample=*/true);
+        ev = start_segment(t, /*new_sample=*/jump);
       }
     }
   };

@@ -10,8 +10,10 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -110,7 +112,16 @@ class JumpRun {
   /// Kinematics, controller and dynamics at state y; fills data_ and ctl_. Returns false if the
   /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
   /// sample records no acceleration, and Gamma_1 is zero there): data_.Wdot is then stale.
-  bool evaluate(const double* y, bool accelerations = true);
+  bool evaluate(double t, const double* y, bool accelerations = true);
+  /// The share of the pulse's torques at t: its ramps up from its start and down to its end
+  /// (energise.rise, energise.fall), 1 between them and for a step.
+  double pulse_scale(double t) const;
+  /// The next instant after t where the pulse's torques change their law (the ramps' corners,
+  /// the pulse's end), or infinity: CVODE stop times.
+  double next_pulse_edge(double t) const;
+  /// The plan of phase p's command at t, the pulse's share set (plan_ is the segment's, and
+  /// evaluate() and the Jacobian set its share at each call).
+  ControllerPlanTpl<N> plan_at(Phase p, double t) const;
   /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
   /// moved there, from the CoG in y and data_ evaluated at X_1 = V_1 = 0.
   void place_at_com(const double* y);
@@ -284,7 +295,7 @@ class JumpRun {
   ControllerOutputTpl<double, N> ctl_;
   /// The controller of the current segment's command: constant between phase changes and pulse
   /// edges, which are CVODE stop times, so a step ending on an edge still sees the segment's own
-  /// command.
+  /// command; within a pulse's ramp its feed-forward share follows the time of each call.
   ControllerPlanTpl<N> plan_;
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   /// Per axis the inverse of the single-joint pairs' block of E: joint torques from link torques.
@@ -298,7 +309,7 @@ class JumpRun {
   double weight_ = 0;
 
   Phase phase_ = Phase::squat;
-  double t_energise_ = 0, t_pulse_end_ = -1;
+  double t_energise_ = 0, t_pulse_start_ = -1, t_pulse_end_ = -1;
   bool energised_ = false;
   bool stop_requested_ = false;
   std::string cvode_message_;
@@ -337,7 +348,34 @@ class JumpRun {
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-bool JumpRun<N>::evaluate(const double* y, bool accelerations) {
+double JumpRun<N>::pulse_scale(double t) const {
+  const double rise = sc_.energise.rise, fall = sc_.energise.fall;
+  double share = 1.0;
+  if (rise > 0) share = std::min(share, (t - t_pulse_start_) / rise);
+  if (fall > 0) share = std::min(share, (t_pulse_end_ - t) / fall);
+  return std::clamp(share, 0.0, 1.0);
+}
+
+template <int N>
+double JumpRun<N>::next_pulse_edge(double t) const {
+  double next = std::numeric_limits<double>::infinity();
+  if (!energised_ || !is_pulse(sc_.energise.type)) return next;
+  for (const double edge :
+       {t_pulse_start_ + sc_.energise.rise, t_pulse_end_ - sc_.energise.fall, t_pulse_end_})
+    if (edge > t) next = std::min(next, edge);
+  return next;
+}
+
+template <int N>
+ControllerPlanTpl<N> JumpRun<N>::plan_at(Phase p, double t) const {
+  ControllerPlanTpl<N> plan(muscles_, command(p, t));
+  plan.feedforward_scale = pulse_scale(t);
+  return plan;
+}
+
+template <int N>
+bool JumpRun<N>::evaluate(double t, const double* y, bool accelerations) {
+  plan_.feedforward_scale = pulse_scale(t);
   get_state(y, U_, W_);
   if (pinned()) {
     pin_toe(model_, U_, W_);

@@ -172,7 +172,7 @@ SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   // the steps' ends, does not: track_step() takes the maxima inside the steps.
   const bool event = !y;
   if (!y) y = N_VGetArrayPointer(y_);
-  if (!evaluate(y, /*accelerations=*/false) ||
+  if (!evaluate(t, y, /*accelerations=*/false) ||
       !Eigen::Map<const Eigen::Matrix<double, kStates, 1>>(y).allFinite()) {
     fail_nonfinite(t);
     return false;
@@ -264,7 +264,7 @@ bool JumpRun<N>::record_grid(double t, bool through) {
 template <int N>
 bool JumpRun<N>::record_once(double t) {
   if (!recorded_at(t)) return record(t);
-  return evaluate(N_VGetArrayPointer(y_));
+  return evaluate(t, N_VGetArrayPointer(y_));
 }
 
 }  // namespace saltus::detail

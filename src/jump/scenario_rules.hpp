@@ -57,6 +57,8 @@ struct NumberRule {
 inline constexpr NumberRule kNumberRules[] = {
     {"squat.duration", closed(0, 100), "s"},
     {"energise.width", open_closed(0, 10), "s"},
+    {"energise.rise", closed(0, 10), "s"},
+    {"energise.fall", closed(0, 10), "s"},
     {"control.gain_scale_squat", closed(0, 100), ""},
     {"control.gain_scale_after_squat", closed(0, 100), ""},
     {"control.velocity_gain_ratio", closed(0, 100), "s"},

@@ -77,7 +77,13 @@ std::vector<std::string> validate(const Scenario& sc) {
   require(below.empty(), "squat", below.c_str());
   // The energising.
   require_finite(sc.energise.values, "energise.values");
-  if (is_pulse(sc.energise.type)) require_rule("energise.width", sc.energise.width);
+  if (is_pulse(sc.energise.type)) {
+    require_rule("energise.width", sc.energise.width);
+    require_rule("energise.rise", sc.energise.rise);
+    require_rule("energise.fall", sc.energise.fall);
+    require(sc.energise.rise + sc.energise.fall <= sc.energise.width, "energise.fall",
+            "rise + fall must not exceed the width");
+  }
   // The controller.
   const auto& c = sc.control;
   require_rule("control.gain_scale_squat", c.gain_scale_squat);

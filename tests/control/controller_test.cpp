@@ -153,6 +153,35 @@ TEST(ControllerPlan, MatchesThePairByPairFormula) {
     }
 }
 
+TEST(ControllerPlan, FeedForwardScaleActsAsTheScaledFeedForward) {
+  // A plan whose feed-forward acts at a share s gives the torques of the command with s times
+  // the feed-forward (a pulse's ramps), internal-only pairs included; at s = 1, bit for bit
+  // those of the plan as built.
+  const saltus::Model model = saltus::hemami_wyman_2012();
+  saltus::Data data;
+  for (const Muscles& muscles : {saltus::paper_muscles(), general_muscles()})
+    for (const bool internal_only : {false, true}) {
+      const ControllerCommand cmd = general_command(muscles.pairs(), internal_only, true, true);
+      const State st = general_state(7);
+      saltus::forward_kinematics(model, data, st.U, st.W);
+      ControllerPlan plan(muscles, cmd);
+      ControllerOutput built, unit, part, ref;
+      saltus::controller_torques(model, data, plan, st.U, st.W, built);
+      plan.feedforward_scale = 1.0;
+      saltus::controller_torques(model, data, plan, st.U, st.W, unit);
+      EXPECT_EQ(unit.N, built.N);
+      EXPECT_EQ(unit.u, built.u);
+      plan.feedforward_scale = 0.3;
+      saltus::controller_torques(model, data, plan, st.U, st.W, part);
+      ControllerCommand scaled = cmd;
+      scaled.feedforward *= 0.3;
+      saltus::controller_torques(model, data, ControllerPlan(muscles, scaled), st.U, st.W, ref);
+      EXPECT_LE(max_rel_diff(part.N, ref.N), 1e-13);
+      EXPECT_LE((part.u - ref.u).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_GT((part.N - built.N).cwiseAbs().maxCoeff(), 0.1);  // the share matters
+    }
+}
+
 TEST(ControllerPlan, RejectsAFeedForwardOfTheWrongWidth) {
   const Muscles muscles = saltus::paper_muscles();
   ControllerCommand cmd;

@@ -397,6 +397,39 @@ TEST(ScenarioYaml, UnknownKeys) {
   expect_single_error("bodies: [{}, {}, {masss: 1}, {}]\n", "bodies.2.masss", 1, "unknown key");
 }
 
+TEST(ScenarioYaml, PulseRamps) {
+  // Rise and fall: zero when absent, read when given, inside the width, for pulses only.
+  Scenario s;
+  ASSERT_TRUE(errors_of(check("energise: {type: pulse, torques: [1, 2, 3, 4]}\n", &s)).empty());
+  EXPECT_EQ(s.energise.rise, 0.0);
+  EXPECT_EQ(s.energise.fall, 0.0);
+  const auto d = check(
+      "energise:\n  type: pulse\n  joint_torques: [1, 2, 3, 4]\n  width: 0.06\n  rise: 0.01\n"
+      "  fall: 0.02\n",
+      &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_EQ(s.energise.width, 0.06);
+  EXPECT_EQ(s.energise.rise, 0.01);
+  EXPECT_EQ(s.energise.fall, 0.02);
+  expect_single_error(
+      "energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  width: 0.05\n  rise: 0.03\n"
+      "  fall: 0.03\n",
+      "energise.fall", 6, "rise + fall (0.06 s) must not exceed the width (0.05 s)");
+  expect_single_error("energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  rise: -0.01\n",
+                      "energise.rise", 4, "must be a number >= 0 and <= 10 s (got -0.01)");
+  expect_single_error("energise:\n  type: impulse\n  pitch_rates: [1, 2, 3, 4]\n  fall: 0.01\n",
+                      "energise.fall", 4, "only allowed with type pulse (type is impulse)");
+  expect_single_error("energise:\n  type: none\n  rise: 0.01\n", "energise.rise", 3,
+                      "not allowed with type none");
+  // The validation of a scenario built in code says the same.
+  Scenario code = saltus::paper_pulse_scenario();
+  code.energise.rise = 0.04;
+  code.energise.fall = 0.02;
+  EXPECT_THROW(saltus::validate(code), saltus::ScenarioValueError);
+  code.energise.fall = 0.01;
+  EXPECT_NO_THROW(saltus::validate(code));
+}
+
 TEST(ScenarioYaml, RangesAndUnits) {
   expect_single_error("energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  width: -0.1\n",
                       "energise.width", 4, "must be a number > 0 and <= 10 s (got -0.1)");
@@ -756,6 +789,8 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.energise.type, b.energise.type);
   EXPECT_EQ(a.energise.values, b.energise.values);
   EXPECT_EQ(a.energise.width, b.energise.width);
+  EXPECT_EQ(a.energise.rise, b.energise.rise);
+  EXPECT_EQ(a.energise.fall, b.energise.fall);
   const auto &c = a.control, &d = b.control;
   EXPECT_EQ(c.velocity_gain_ratio, d.velocity_gain_ratio);
   EXPECT_EQ(c.gain_scale_squat, d.gain_scale_squat);
@@ -867,6 +902,8 @@ TEST(ResolvedScenario, EveryKeyWithOtherValuesRoundTrips) {
                             ? Eigen::Vector4d::Zero()
                             : Eigen::Vector4d(1.0 / 3.0, -2.7, 1e5, -0.1 - 0.2);
     s.energise.width = 0.07;
+    s.energise.rise = 0.01 + 0.02;
+    s.energise.fall = 0.025;
     SCOPED_TRACE(saltus::resolved_scenario_yaml(s));
     const Scenario back = round_trip(s);
     expect_same(back, type == saltus::EnergiseType::impulse_rates ||
@@ -875,6 +912,7 @@ TEST(ResolvedScenario, EveryKeyWithOtherValuesRoundTrips) {
                           ? [&] {
                               Scenario t = s;
                               t.energise.width = 0.05;  // not written: no pulse
+                              t.energise.rise = t.energise.fall = 0.0;
                               return t;
                             }()
                           : s);

@@ -1,6 +1,9 @@
 // Every event and status of the phase machine, each triggered by a scenario made for it.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+
 #include "jump_test_util.hpp"
 #include "saltus/core.hpp"
 
@@ -127,6 +130,31 @@ TEST(JumpEvents, PulseAsJointTorquesEqualsPulseAsLinkTorques) {
   EXPECT_EQ(a.status, b.status);
   EXPECT_NEAR(a.final_time, b.final_time, 1e-9);
   EXPECT_NEAR(a.foot_rise, b.foot_rise, 1e-9);
+}
+
+TEST(JumpEvents, ARampedPulseLiftsOffFromTheDynamicsNotAtItsEnd) {
+  // Strong enough that the vertical force falls below zero the instant a step pulse stops: over
+  // a band of widths the step's lift-off is its end, t0 + width. With 10 ms ramps the force
+  // reaches zero during the fall, by the dynamics, and the lift-off time is smooth in the width.
+  auto step = test::pulse_flight_scenario();
+  step.stop.at = StopAt::apex;
+  step.stop.time = 2.0;
+  auto ramped = step;
+  ramped.energise.rise = ramped.energise.fall = 0.01;
+  std::array<double, 3> liftoff{};
+  for (int k = 0; k < 3; ++k) {
+    const double width = 0.095 + 0.001 * k;
+    step.energise.width = ramped.energise.width = width;
+    const auto s = simulate(step).summary;
+    ASSERT_TRUE(s.liftoff_time && s.pulse_end_time) << s.message;
+    EXPECT_EQ(*s.liftoff_time, *s.pulse_end_time) << width;
+    const auto r = simulate(ramped).summary;
+    ASSERT_TRUE(r.liftoff_time && r.pulse_end_time) << r.message;
+    EXPECT_LT(*r.liftoff_time, *r.pulse_end_time - 1e-4) << width;
+    EXPECT_EQ(r.status, Status::apex);
+    liftoff[static_cast<std::size_t>(k)] = *r.liftoff_time;
+  }
+  EXPECT_LT(std::abs(liftoff[2] - 2 * liftoff[1] + liftoff[0]), 1e-5);
 }
 
 TEST(JumpEvents, SingularSingleJointBlockIsRejected) {

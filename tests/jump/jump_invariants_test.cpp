@@ -1,6 +1,8 @@
 // Physical invariants of whole jump runs (SPEC section 5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "jump_test_util.hpp"
 #include "saltus/core.hpp"
 
@@ -19,6 +21,39 @@ TEST(JumpInvariants, EnergyBalancePulseInternalFlight) {
   auto sc = test::pulse_flight_scenario();
   sc.control.flight = FlightControl::internal;
   test::expect_energy_balance(simulate(sc), 1e-6);
+}
+
+TEST(JumpInvariants, RampedPulseFollowsItsTrapezoidAndKeepsTheEnergyBalance) {
+  // Without feedback after the squat and without gravity compensation the pair torques are the
+  // pulse's alone: zero to full over the rise, full, and back to zero over the fall.
+  auto sc = test::pulse_flight_scenario();
+  sc.energise.rise = 0.01;
+  sc.energise.fall = 0.015;
+  sc.control.gain_scale_after_squat = 0.0;
+  sc.control.gravity_compensation = GravityCompensation::none;
+  sc.stop.time = 0.25;
+  const auto r = simulate(sc);
+  ASSERT_TRUE(r.summary.energise_time && r.summary.pulse_end_time);
+  const double t0 = *r.summary.energise_time, t1 = *r.summary.pulse_end_time;
+  EXPECT_DOUBLE_EQ(t1 - t0, sc.energise.width);
+  const Eigen::VectorXd full = test::sample_at(r, t0 + 0.02).u_pitch;
+  ASSERT_GT(full.cwiseAbs().maxCoeff(), 100.0);
+  int ramps = 0;
+  for (const auto& s : r.trajectory) {
+    if (s.t <= t0) continue;
+    const double share = std::clamp(std::min((s.t - t0) / 0.01, (t1 - s.t) / 0.015), 0.0, 1.0);
+    ASSERT_LT((s.u_pitch - share * full).cwiseAbs().maxCoeff(), 1e-9 * full.norm())
+        << "t = " << s.t;
+    if (share > 0.05 && share < 0.95) ++ramps;
+  }
+  EXPECT_GT(ramps, 15);  // samples on both ramps
+  // With the feedback, the work the ramped torques do keeps energy minus work constant.
+  auto fed = test::pulse_flight_scenario();
+  fed.energise.rise = 0.01;
+  fed.energise.fall = 0.015;
+  const auto rf = simulate(fed);
+  test::expect_energy_balance(rf, 1e-6);
+  EXPECT_TRUE(rf.summary.liftoff_time);
 }
 
 TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {

@@ -126,6 +126,7 @@ struct ControllerPlanTpl {
       const auto& E = muscles.E[c];
       Eigen::Matrix<double, kMaxPairs, N> G = Eigen::Matrix<double, kMaxPairs, N>::Zero();
       Eigen::Matrix<double, kMaxPairs, 1> u0 = Eigen::Matrix<double, kMaxPairs, 1>::Zero();
+      Eigen::Matrix<double, kMaxPairs, 1> uff = Eigen::Matrix<double, kMaxPairs, 1>::Zero();
       Eigen::Matrix<double, kRows, kMaxPairs> R = Eigen::Matrix<double, kRows, kMaxPairs>::Zero();
       const Eigen::Matrix<double, N, 1> desired =
           command.desired.cols() == 0
@@ -135,6 +136,7 @@ struct ControllerPlanTpl {
         const double g = -command.gain_scale * muscles.gain[c](k);
         G.row(k) = g * E.col(k).transpose();
         u0(k) = -G.row(k).dot(desired) + (ff ? command.feedforward(c, k) : 0.0);
+        uff(k) = ff ? command.feedforward(c, k) : 0.0;
         if (command.internal_only && muscles.is_external(c, k)) continue;
         int b = -1;
         for (int a = N - 1; a >= 0; --a) {
@@ -157,7 +159,10 @@ struct ControllerPlanTpl {
       this->u0[c] = u0;
       Y[c] = R * G;
       y0[c] = R * u0;
+      this->uff[c] = uff;
+      yff[c] = R * uff;
     }
+    feedforward_scale = 1.0;
   }
 
   int pairs = 0;
@@ -169,6 +174,11 @@ struct ControllerPlanTpl {
   std::array<Eigen::Matrix<double, kMaxPairs, 1>, 3> u0;
   std::array<Eigen::Matrix<double, kRows, N>, 3> Y;  ///< rows past N + spans are zero
   std::array<Eigen::Matrix<double, kRows, 1>, 3> y0;
+  /// The feed-forward's part of u0 and y0 (where a pair acts), for feedforward_scale.
+  std::array<Eigen::Matrix<double, kMaxPairs, 1>, 3> uff;
+  std::array<Eigen::Matrix<double, kRows, 1>, 3> yff;
+  /// The share of the command's feed-forward that acts now (a pulse's ramps); 1 after build().
+  double feedforward_scale = 1.0;
 };
 using ControllerPlan = ControllerPlanTpl<4>;
 
@@ -181,18 +191,30 @@ void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>
   const int P = plan.pairs, S = plan.spans;
   out.u.resize(3, P);
   std::array<Vector3<Scalar>, Plan::kMaxSpans> reaction;
+  const double ramp = plan.feedforward_scale - 1.0;
   for (int c = 0; c < 3; ++c) {
+    // The constant parts, the feed-forward scaled where it does not act in full.
+    const double* u0 = plan.u0[c].data();
+    const double* y0 = plan.y0[c].data();
+    Eigen::Matrix<double, kMaxPairs, 1> u0_ramped;
+    Eigen::Matrix<double, Plan::kRows, 1> y0_ramped;
+    if (ramp != 0.0) {
+      u0_ramped = plan.u0[c] + ramp * plan.uff[c];
+      y0_ramped = plan.y0[c] + ramp * plan.yff[c];
+      u0 = u0_ramped.data();
+      y0 = y0_ramped.data();
+    }
     Scalar x[N];
     for (int i = 0; i < N; ++i) x[i] = U(3 + 3 * i + c) + plan.ratio * W(3 + 3 * i + c);
     const auto& G = plan.Gu[c];
     for (int k = 0; k < P; ++k) {
-      Scalar u = plan.u0[c](k) + G(k, 0) * x[0];
+      Scalar u = u0[k] + G(k, 0) * x[0];
       for (int i = 1; i < N; ++i) u += G(k, i) * x[i];
       out.u(c, k) = u;
     }
     const auto& Y = plan.Y[c];
     const auto row = [&](int r) {
-      Scalar v = plan.y0[c](r) + Y(r, 0) * x[0];
+      Scalar v = y0[r] + Y(r, 0) * x[0];
       for (int i = 1; i < N; ++i) v += Y(r, i) * x[i];
       return v;
     };

@@ -232,7 +232,6 @@ MusculotendonStateTpl<Scalar> musculotendon_elastic(const MusculotendonParameter
                                                     const Scalar& path_length,
                                                     const Scalar& fiber_length) {
   using std::exp;
-  using std::max;
   MusculotendonStateTpl<Scalar> s;
   s.fiber_length = fiber_length;
   Scalar alpha;

@@ -39,7 +39,7 @@ enum class EnergiseType {
 constexpr bool is_impulse(EnergiseType type) {
   return type == EnergiseType::impulse_rates || type == EnergiseType::impulse_torques;
 }
-/// Whether the energising is a pulse of constant torques over energise.width.
+/// Whether the energising is a pulse of torques over energise.width (constant, or with ramps).
 constexpr bool is_pulse(EnergiseType type) {
   return type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
 }
@@ -87,6 +87,9 @@ struct EnergiseSpec {
   EnergiseType type = EnergiseType::impulse_rates;
   BodyValues values = Eigen::Vector4d(2.70, -2.70, 3.6, -2.70);  ///< rad/s, N m s or N m by type
   double width = 0.05;                                           ///< s, pulse only
+  /// s, pulse only: the torques rise linearly from zero over the pulse's first `rise` seconds
+  /// and fall linearly to zero over its last `fall` (rise + fall <= width); zero: a step.
+  double rise = 0.0, fall = 0.0;
 };
 
 struct ControlSpec {
