@@ -626,6 +626,17 @@ struct ContactForcesTpl {
   std::array<Vector3<Scalar>, kMaxContacts> force;
 };
 
+namespace detail {
+/// The acceleration at which Baumgarte's stabilisation holds point gp (velocity v):
+/// -2 lambda v - lambda^2 (p - anchor).
+template <typename Scalar, int N>
+Vector3<Scalar> stabilized_target(const DataTpl<Scalar, N>& data, const GroundPoint& gp,
+                                  double lambda, const Vector3<Scalar>& v) {
+  const Vector3<Scalar> e = point_position(data, gp.body, gp.position) - gp.anchor.cast<Scalar>();
+  return -2 * lambda * v - lambda * lambda * e;
+}
+}  // namespace detail
+
 /// The contact problem of the points at the acceleration level, for the state whose kinematics
 /// data holds (forward_kinematics), after mass_matrix() and data.llt.compute(data.M) and with
 /// Minv_rhs = M^-1 rhs. Fills JT with the points' J_c' (one block column each) and LinvJT with
@@ -655,8 +666,7 @@ ContactProblemTpl<Scalar> acceleration_problem(
     pb.q0.template segment<3>(3 * c) =
         J * Minv_rhs + point_bias_acceleration(data, gp.body, gp.position);
     const Vector3<Scalar> v = point_velocity(data, gp.body, gp.position);
-    const Vector3<Scalar> e = point_position(data, gp.body, gp.position) - gp.anchor.cast<Scalar>();
-    pb.target.template segment<3>(3 * c) = -2 * lambda * v - lambda * lambda * e;
+    pb.target.template segment<3>(3 * c) = detail::stabilized_target(data, gp, lambda, v);
     pb.slip[c] = Vector3<Scalar>::Zero();
     if (gp.mode == ContactMode::slide) {
       pb.slip[c] = detail::horizontal_direction<Scalar>(v, kSlipAtRest);
@@ -747,11 +757,9 @@ const typename DataTpl<Scalar, N>::VectorW& contact_dynamics(const ModelTpl<MSca
   detail::require_bodies(model, N, "contact_dynamics");
   detail::require_contacts(static_cast<int>(points.size()), "contact_dynamics");
   const GroundPoint& toe = points[static_cast<std::size_t>(held)];
-  const double lambda = ground.stabilization;
   const Vector3<Scalar> v = point_velocity(data, 0, toe.position);
-  const Vector3<Scalar> e = point_position(data, 0, toe.position) - toe.anchor.cast<Scalar>();
-  const Vector3<Scalar> target = -2 * lambda * v - lambda * lambda * e;
-  solve_dynamics(model, data, Ni, Contact::pinned, target);
+  solve_dynamics(model, data, Ni, Contact::pinned,
+                 detail::stabilized_target(data, toe, ground.stabilization, v));
   forces.count = static_cast<int>(points.size());
   for (int c = 0; c < forces.count; ++c) forces.force[c].setZero();
   forces.force[static_cast<std::size_t>(held)] = data.Gamma1;
