@@ -986,12 +986,10 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
       if (fall) number(*fall, "energise.fall", e.fall);
       // The ramps within the width, once each is read.
       if ((rise || fall) && !sink_.has_error_on("energise.width") &&
-          !sink_.has_error_on("energise.rise") && !sink_.has_error_on("energise.fall") &&
-          !(e.rise + e.fall <= e.width)) {
+          !sink_.has_error_on("energise.rise") && !sink_.has_error_on("energise.fall")) {
+        const std::string ramps = detail::pulse_ramps_error(e);
         const Field* at = fall ? fall : rise;
-        sink_.error(at->at, at->path,
-                    "rise + fall (" + fmt(e.rise + e.fall) + " s) must not exceed the width (" +
-                        fmt(e.width) + " s)");
+        if (!ramps.empty()) sink_.error(at->at, at->path, ramps);
       }
       break;
   }

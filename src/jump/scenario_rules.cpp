@@ -99,6 +99,12 @@ const BodyListRule& energise_rule(EnergiseType type) {
   throw std::logic_error("no scenario list rule for the energising type");
 }
 
+std::string pulse_ramps_error(const EnergiseSpec& e) {
+  if (e.rise + e.fall <= e.width) return {};
+  return "rise + fall (" + fmt(e.rise + e.fall) + " s) must not exceed the width (" + fmt(e.width) +
+         " s)";
+}
+
 std::string MomentArmsRule::text(int n) const {
   const std::string N = std::to_string(n);
   return "a list of " + N + " rows, one per body (N = " + N +

@@ -149,4 +149,8 @@ struct MomentArmsRule {
 };
 inline constexpr MomentArmsRule kMomentArmsRule{};
 
+/// A pulse's ramps within its width (energise.rise + energise.fall <= energise.width): empty,
+/// or the message that says they are not.
+std::string pulse_ramps_error(const EnergiseSpec& e);
+
 }  // namespace saltus::detail

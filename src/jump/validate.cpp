@@ -81,8 +81,8 @@ std::vector<std::string> validate(const Scenario& sc) {
     require_rule("energise.width", sc.energise.width);
     require_rule("energise.rise", sc.energise.rise);
     require_rule("energise.fall", sc.energise.fall);
-    require(sc.energise.rise + sc.energise.fall <= sc.energise.width, "energise.fall",
-            "rise + fall must not exceed the width");
+    const std::string ramps = detail::pulse_ramps_error(sc.energise);
+    require(ramps.empty(), "energise.fall", ramps.c_str());
   }
   // The controller.
   const auto& c = sc.control;
