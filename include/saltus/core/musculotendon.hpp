@@ -183,16 +183,30 @@ struct MusculotendonStateTpl {
 };
 
 namespace detail {
+/// The fibre's thickness l_opt sin(alpha_opt), which pennation keeps constant.
+inline double fiber_thickness(const MusculotendonParameters& p) {
+  return p.optimal_fiber_length * std::sin(p.pennation_at_optimal);
+}
+
 /// The pennation angle's cosine for fibre length l_M (constant thickness), and alpha.
 template <typename Scalar>
 Scalar pennation_cosine(const MusculotendonParameters& p, const Scalar& fiber_length,
                         Scalar& alpha) {
   using std::asin;
   using std::sqrt;
-  const double w = p.optimal_fiber_length * std::sin(p.pennation_at_optimal);  // the thickness
-  const Scalar s = w / fiber_length;
+  const Scalar s = fiber_thickness(p) / fiber_length;
   alpha = asin(s);
   return sqrt(1.0 - s * s);
+}
+
+/// The fibre's active force F_max a f_L f_V, passive force F_max f_PE and power -F_M v_M into
+/// s, whose fiber_velocity is set.
+template <typename Scalar>
+void set_fiber_forces(const MusculotendonParameters& p, const Scalar& a, const Scalar& f_l,
+                      const Scalar& f_v, const Scalar& f_pe, MusculotendonStateTpl<Scalar>& s) {
+  s.active_force = p.max_isometric_force * a * f_l * f_v;
+  s.passive_force = p.max_isometric_force * f_pe;
+  s.fiber_power = -(s.active_force + s.passive_force) * s.fiber_velocity;
 }
 }  // namespace detail
 
@@ -204,7 +218,7 @@ MusculotendonStateTpl<Scalar> musculotendon_rigid(const MusculotendonParameters&
                                                   const Scalar& path_velocity) {
   using std::sqrt;
   MusculotendonStateTpl<Scalar> s;
-  const double w = p.optimal_fiber_length * std::sin(p.pennation_at_optimal);
+  const double w = detail::fiber_thickness(p);
   const Scalar along = path_length - p.tendon_slack_length;  // l_M cos(alpha)
   s.tendon_length = Scalar(p.tendon_slack_length);
   s.fiber_length = sqrt(w * w + along * along);
@@ -214,11 +228,9 @@ MusculotendonStateTpl<Scalar> musculotendon_rigid(const MusculotendonParameters&
   s.fiber_velocity = path_velocity * cos_alpha;  // d(l_M)/dt = (l_M cos(alpha) / l_M) v_MT
   const Scalar l_n = s.fiber_length / p.optimal_fiber_length;
   const Scalar v_n = s.fiber_velocity / (p.max_contraction_velocity * p.optimal_fiber_length);
-  s.active_force =
-      p.max_isometric_force * activation * active_force_length(l_n) * force_velocity(v_n);
-  s.passive_force = p.max_isometric_force * passive_force_length(l_n);
+  detail::set_fiber_forces(p, activation, active_force_length(l_n), force_velocity(v_n),
+                           passive_force_length(l_n), s);
   s.force = (s.active_force + s.passive_force) * cos_alpha;
-  s.fiber_power = -(s.active_force + s.passive_force) * s.fiber_velocity;
   s.tendon_energy = Scalar(0.0);
   return s;
 }
@@ -250,9 +262,7 @@ MusculotendonStateTpl<Scalar> musculotendon_elastic(const MusculotendonParameter
   const Scalar f_v = (f_t / cos_alpha - f_pe) / (a * f_l);
   const Scalar v_n = force_velocity_inverse(f_v);
   s.fiber_velocity = v_n * p.max_contraction_velocity * p.optimal_fiber_length;
-  s.active_force = p.max_isometric_force * a * f_l * f_v;
-  s.passive_force = p.max_isometric_force * f_pe;
-  s.fiber_power = -(s.active_force + s.passive_force) * s.fiber_velocity;
+  detail::set_fiber_forces(p, a, f_l, f_v, f_pe, s);
   // The integral of F_max f_T over l_T from slack: F_max l_slack (c1 (e^{kT (lt - c2)} -
   // e^{kT (1 - c2)}) / kT - c3 (lt - 1)).
   const auto& c = degroote2016::kTendon;
@@ -269,7 +279,7 @@ MusculotendonStateTpl<Scalar> musculotendon_elastic(const MusculotendonParameter
 /// std::domain_error when the path is too short for the fibre.
 inline double equilibrium_fiber_length(const MusculotendonParameters& p, double activation,
                                        double path_length) {
-  const double w = p.optimal_fiber_length * std::sin(p.pennation_at_optimal);
+  const double w = detail::fiber_thickness(p);
   const auto imbalance = [&](double l_m) {
     double alpha = 0;
     const double c = detail::pennation_cosine(p, l_m, alpha);
