@@ -14,6 +14,7 @@ set(SALTUS_SOURCES
   jump/cvode_session.cpp
   jump/scenario_rules.cpp
   jump/simulator.cpp
+  jump/jump_controller.cpp
   jump/validate.cpp
   jump/sweep.cpp
   jump/analysis.cpp

@@ -14,8 +14,15 @@
 /// (SALTUS_NATIVE) or SALTUS_RUNTIME_DISPATCH is off, which defines SALTUS_NO_RUNTIME_DISPATCH.
 /// The clones' results differ from the default code's in the last bits (fused multiply-adds).
 
+/// SALTUS_DISPATCHING: 1 where SALTUS_DISPATCH makes the clones, else 0.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     !defined(SALTUS_NO_RUNTIME_DISPATCH)
+#define SALTUS_DISPATCHING 1
+#else
+#define SALTUS_DISPATCHING 0
+#endif
+
+#if SALTUS_DISPATCHING
 #define SALTUS_DISPATCH __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
 #else
 #define SALTUS_DISPATCH

@@ -90,6 +90,8 @@ saltus_add_test(NAME jump_invariants_test SOURCES jump/jump_invariants_test.cpp 
 saltus_add_test(NAME jump_events_test SOURCES jump/jump_events_test.cpp LABELS regression)
 saltus_add_test(NAME ground_test SOURCES jump/ground_test.cpp LABELS invariants)
 saltus_add_test(NAME landing_test SOURCES jump/landing_test.cpp LABELS invariants)
+saltus_add_test(NAME user_controller_test SOURCES jump/user_controller_test.cpp
+                LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME compliant_test SOURCES jump/compliant_test.cpp LABELS invariants)
 saltus_add_test(NAME tree_jump_test SOURCES jump/tree_jump_test.cpp LABELS invariants)
 saltus_add_test(NAME summary_test SOURCES jump/summary_test.cpp LABELS regression)

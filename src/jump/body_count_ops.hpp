@@ -4,6 +4,7 @@
 // SALTUS_BODY_COUNTS); the public functions choose N from the model
 // (with_compiled_body_count). Not installed.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include "jump/compiled_body_counts.hpp"
 #include "saltus/jump/analysis.hpp"
+#include "saltus/jump/jump_controller.hpp"
 #include "saltus/jump/plausibility.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
@@ -33,6 +35,10 @@ template <int N>
 double standing_com_height_at(const Model& model);
 template <int N>
 std::optional<ImpulseEstimate> estimate_impulse_at(const Scenario& sc);
+
+/// ScenarioController's implementation for N bodies.
+template <int N>
+std::unique_ptr<ScenarioController::Impl> make_scenario_controller(const Scenario& sc);
 
 // --- The compiled body counts --------------------------------------------------------------
 

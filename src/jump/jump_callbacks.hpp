@@ -22,7 +22,14 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double t, N_Vector y, N_Vector ydot,
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
-  if (!run->evaluate(t, yv)) return 1;  // recoverable: CVODE retries with a smaller step
+  bool finite = false;
+  try {
+    finite = run->evaluate(t, yv);
+  } catch (...) {  // a controller of one's own threw: fail() rethrows it
+    run->controller_error_ = std::current_exception();
+    return -1;
+  }
+  if (!finite) return 1;  // recoverable: CVODE retries with a smaller step
   const Vec15 &U = run->U_, &W = run->W_;
   put_state(configuration_rates(run->data_, W), run->data_.Wdot, dv);
   if (run->airborne())  // the CoG: d/dt (c, v_c) = (v_c, g)
@@ -49,65 +56,69 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double t, N_Vector y, N_Vector ydot,
 template <int N>
 SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, void* self) {
   auto* run = static_cast<JumpRun*>(self);
-  const double* yv = N_VGetArrayPointer(y);
+  try {
+    return run->root_values(t, N_VGetArrayPointer(y), g);
+  } catch (...) {  // a controller of one's own threw: fail() rethrows it
+    run->controller_error_ = std::current_exception();
+    return -1;
+  }
+}
+
+template <int N>
+int JumpRun<N>::root_values(double t, const double* yv, double* g) {
   bool step_end = true;
-  if (run->pinned()) {
+  if (pinned()) {
     // The contact force: at a step's end from the step's polynomial, elsewhere (in a root
     // search) from the dynamics, so that a root is where the dynamics' force crosses.
-    step_end = run->contact_step_end(t, yv);
-    if (!step_end && !run->evaluate(t, yv)) return 1;
-  } else if (run->feet_on_ground()) {
+    step_end = contact_step_end(t, yv);
+    if (!step_end && !evaluate(t, yv)) return 1;
+  } else if (feet_on_ground()) {
     // Each point's force from the dynamics, which the landing's roots read.
-    if (!run->evaluate(t, yv)) return 1;
+    if (!evaluate(t, yv)) return 1;
     double tn = 0;
-    step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
+    step_end = CVodeGetCurrentTime(mem_, &tn) == CV_SUCCESS && t == tn;
   } else {
-    run->flight_positions(yv);  // in the air every root function needs only these
+    flight_positions(yv);  // in the air every root function needs only these
     double tn = 0;
-    step_end = CVodeGetCurrentTime(run->mem_, &tn) == CV_SUCCESS && t == tn;
+    step_end = CVodeGetCurrentTime(mem_, &tn) == CV_SUCCESS && t == tn;
   }
-  const Eigen::Vector3d com = center_of_mass(run->model_, run->data_);
+  const Eigen::Vector3d com = center_of_mass(model_, data_);
   // CVODE evaluates the roots first at every step's end: keep what the extrema need there.
-  run->step_end_valid_ = step_end;
-  if (step_end) run->step_end_probe_ = run->probe_evaluated(t);
-  const RootInputs<N> in{run->sc_,
-                         run->model_,
-                         run->data_,
-                         com,
-                         run->weight_,
-                         run->trunk_,
-                         run->compliant_contact() ? run->lowest_foot() : 0.0};
+  step_end_valid_ = step_end;
+  if (step_end) step_end_probe_ = probe_evaluated(t);
+  const RootInputs<N> in{
+      sc_, model_, data_, com, weight_, trunk_, compliant_contact() ? lowest_foot() : 0.0};
   std::size_t roots = 0;
-  const auto& points = run->points_;
+  const auto& points = points_;
   const auto height = [&](std::size_t k) {  // with its margin while it leaves the ground
-    return point_position(run->data_, points[k]).z() + run->ground_margin_[k];
+    return point_position(data_, points[k]).z() + ground_margin_[k];
   };
-  if (run->compliant_contact()) {
+  if (compliant_contact()) {
     // The table, then the heights of the points that are not the feet's.
     evaluate_roots<CompliantEvents<N>::kTable>(in, g);
     roots = CompliantEvents<N>::kTable.size();
     for (std::size_t k = 0; k < points.size(); ++k)
-      if (run->foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
+      if (foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
     return 0;
   }
-  if (run->contact_modes()) {
+  if (contact_modes()) {
     // The table, then two roots per foot point by its mode, then the other points' heights.
     evaluate_roots<LandingEvents<N>::kTable>(in, g);
     roots = LandingEvents<N>::kTable.size();
-    for (int c = 0; c < run->feet_; ++c) {
-      const GroundPoint& gp = run->ground_points_[static_cast<std::size_t>(c)];
-      const auto k = static_cast<std::size_t>(run->foot_points_[static_cast<std::size_t>(c)]);
-      const PointRootInputs pin{height(k), point_velocity(run->data_, points[k]),
-                                run->forces_.force[static_cast<std::size_t>(c)], gp.slip_direction,
-                                run->ground_.mu};
+    for (int c = 0; c < feet_; ++c) {
+      const GroundPoint& gp = ground_points_[static_cast<std::size_t>(c)];
+      const auto k = static_cast<std::size_t>(foot_points_[static_cast<std::size_t>(c)]);
+      const PointRootInputs pin{height(k), point_velocity(data_, points[k]),
+                                forces_.force[static_cast<std::size_t>(c)], gp.slip_direction,
+                                ground_.mu};
       for (const PointEventEntry& e : LandingEvents<N>::kPointEvents[std::size_t(gp.mode)])
         g[roots++] = e.g(pin);
     }
     for (std::size_t k = 0; k < points.size(); ++k)
-      if (run->foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
+      if (foot_index(static_cast<int>(k)) < 0) g[roots++] = height(k);
     return 0;
   }
-  if (run->pinned()) {
+  if (pinned()) {
     evaluate_roots<PhaseEvents<N>::kContact>(in, g);
     roots = PhaseEvents<N>::kContact.size();
   } else {
@@ -115,7 +126,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::root_cb(double t, N_Vector y, double* g, vo
     roots = PhaseEvents<N>::kFlight.size();
   }
   // Then each watched point's height.
-  for (std::size_t k = static_cast<std::size_t>(run->first_watched_point()); k < points.size(); ++k)
+  for (std::size_t k = static_cast<std::size_t>(first_watched_point()); k < points.size(); ++k)
     g[roots++] = height(k);
   return 0;
 }
@@ -136,7 +147,8 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*
   run->plan_.feedforward_scale = run->pulse_scale(t);
   Vec15 U, W;
   get_state(yv, U, W);
-  if (run->feet_on_ground()) return run->landing_jacobian(U, W, SUNDenseMatrix_Data(J)) ? 0 : 1;
+  if (run->feet_on_ground())
+    return run->landing_jacobian(t, yv, U, W, SUNDenseMatrix_Data(J)) ? 0 : 1;
   auto& ws = *run->jws_;
   const Contact contact = run->pinned() ? Contact::pinned : Contact::flight;
   Eigen::Map<Eigen::Matrix<double, kStates, kStates>> Jm(SUNDenseMatrix_Data(J));
@@ -159,7 +171,21 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*
       for (int a = 0; a < 3; ++a) put_row(kImpulse + a, first, ws.data.Gamma1(a).derivatives());
   };
   Jm.setZero();
-  closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_, integral_rows);
+  if (run->user_) {
+    // The body's dynamics differentiated exactly, the run's own controller by differences.
+    run->user_partials(t, yv, U, W, Ws::kFirstVaried);
+    const auto dynamics = [&](Ws & w) -> const auto& {
+      if (contact == Contact::pinned) pin_toe(w.model, w.U, w.W);
+      forward_kinematics(w.model, w.data, w.U, w.W);
+      run->user_torques_ad(w);
+      return solve_dynamics(w.model, w.data, w.out.N, contact);
+    };
+    state_jacobian(ws, U, W, dynamics, run->jac_closed_loop_, integral_rows);
+    if (contact == Contact::flight)
+      run->jac_closed_loop_.template block<3, 3>(0, kDof).setIdentity();  // V_1
+  } else {
+    closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_, integral_rows);
+  }
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
       Jm(Layout::state_index(r), Layout::state_index(c)) = run->jac_closed_loop_(r, c);

@@ -20,9 +20,9 @@ constexpr double kImpactGap = 1e-6;
 constexpr double kLeavingSpeed = 1e-9;
 
 template <int N>
-void JumpRun<N>::landing_dynamics() {
+void JumpRun<N>::landing_dynamics(double t) {
   forward_kinematics(model_, data_, U_, W_);
-  controller_torques(model_, data_, plan_, U_, W_, ctl_);
+  actuate(phase_, t, plan_, U_, W_, ctl_);
   const std::span<const GroundPoint> points(ground_points_.data(), std::size_t(feet_));
   if (compliant_)
     compliant_dynamics(model_, data_, ctl_.N, points, compliant_ground_, forces_);
@@ -33,7 +33,8 @@ void JumpRun<N>::landing_dynamics() {
 }
 
 template <int N>
-bool JumpRun<N>::landing_jacobian(const Vec15& U, const Vec15& W, double* J) {
+bool JumpRun<N>::landing_jacobian(double t, const double* y, const Vec15& U, const Vec15& W,
+                                  double* J) {
   using Ws = ClosedLoopJacobianWorkspace<N, true>;
   using AD = typename Ws::AD;
   Ws& ws = *contact_jws_;
@@ -41,7 +42,10 @@ bool JumpRun<N>::landing_jacobian(const Vec15& U, const Vec15& W, double* J) {
   const std::span<const GroundPoint> points(ground_points_.data(), std::size_t(feet_));
   const auto dynamics = [&](Ws & w) -> const auto& {
     forward_kinematics(w.model, w.data, w.U, w.W);
-    controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
+    if (user_)
+      user_torques_ad(w);
+    else
+      controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
     if (compliant_)
       return compliant_dynamics(w.model, w.data, w.out.N, points, compliant_ground_, forces);
     return contact_dynamics(w.model, w.data, w.out.N, points, ground_, forces);
@@ -70,6 +74,7 @@ bool JumpRun<N>::landing_jacobian(const Vec15& U, const Vec15& W, double* J) {
     }
     put_row(kGroundWork, first, ground.derivatives());
   };
+  if (user_) user_partials(t, y, U, W, Ws::kFirstVaried);  // its torques, by differences
   state_jacobian(ws, U, W, dynamics, jac_closed_loop_, integral_rows);
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
@@ -263,7 +268,7 @@ Event JumpRun<N>::choose_modes(double t) {
   // The acceleration-level problem under the landing's command.
   const ControllerPlanTpl<N> plan = plan_at(Phase::contact, t);
   ControllerOutputTpl<double, N> out;
-  controller_torques(model_, data_, plan, U, W, out);
+  actuate(Phase::contact, t, plan, U, W, out);
   const std::span<const GroundPoint> on_ground(candidates.data(), std::size_t(n));
   detail::factor_for_points(model_, data_, out.N, on_ground, "choose_modes");
   const Vec15 Minv_rhs = data_.llt.solve(data_.rhs);
@@ -302,7 +307,7 @@ Event JumpRun<N>::choose_modes(double t) {
   // Every point leaves the ground, and the air's command takes over: the points, free under it,
   // must not accelerate into the ground.
   const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
-  controller_torques(model_, data_, air, U, W, out);
+  actuate(Phase::airborne, t, air, U, W, out);
   solve_dynamics(model_, data_, out.N, Contact::flight);
   for (int i = 0; i < n; ++i) {
     const GroundPoint& gp = candidates[static_cast<std::size_t>(i)];

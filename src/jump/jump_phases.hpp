@@ -32,6 +32,7 @@ JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::
       trunk_(fall_watch_body(sc.model)),
       knee_(knee_body(sc.model)),
       muscles_(sc.control.muscles),
+      user_(opts.controller),
       ws_(ws),
       result_(result) {
   size_workspace<N>(ws_);
@@ -75,30 +76,109 @@ std::string JumpRun<N>::where(double t) const {
 
 template <int N>
 ControllerCommand JumpRun<N>::command(Phase p, double t) const {
-  const auto& c = sc_.control;
-  // After a touchdown every phase (a bounce in the air too) has the landing's command, holding
-  // landing.posture or else the posture of the touchdown. Before one, contact is a push-off
-  // whose toe slides: the push-off's command.
   const auto& touchdown = result_.summary.touchdown;
-  ControllerCommand cmd = phase_command(sc_, touchdown             ? Phase::contact
-                                             : p == Phase::contact ? Phase::liftoff
-                                                                   : p);
-  if (touchdown) {
-    cmd.internal_only = p == Phase::airborne && c.flight == FlightControl::internal;
-    if (!sc_.landing.posture)
-      for (int i = 0; i < N; ++i) cmd.desired.col(i) = touchdown->U.template segment<3>(3 + 3 * i);
+  return segment_command<N>(sc_, Ejinv_, p, t, touchdown ? &*touchdown : nullptr,
+                            energised_ ? t_pulse_start_ : std::numeric_limits<double>::quiet_NaN());
+}
+
+// ---------------------------------------------------------------------------------------------
+// A controller of one's own (SimulateOptions::controller)
+// ---------------------------------------------------------------------------------------------
+
+template <int N>
+ControllerInput JumpRun<N>::controller_input(Phase p, double t, const Vec15& U, const Vec15& W) {
+  ControllerInput in;
+  in.t = t;
+  in.phase = p;
+  if (p == Phase::airborne)
+    in.contact = GroundContact::none;
+  else if (compliant_)
+    in.contact = GroundContact::compliant;
+  else if (p == Phase::contact)
+    in.contact = GroundContact::points;
+  else
+    in.contact = GroundContact::toe_pinned;
+  if (in.contact == GroundContact::points) {
+    for (int c = 0; c < feet_; ++c)
+      user_modes_[static_cast<std::size_t>(c)] = ground_points_[static_cast<std::size_t>(c)].mode;
+    in.modes = std::span<const ContactMode>(user_modes_.data(), static_cast<std::size_t>(feet_));
   }
-  const auto type = sc_.energise.type;
-  if (is_pulse(type) && energised_ && t < t_pulse_end_) {
-    const int P = c.muscles.pairs();
-    cmd.feedforward = PairTorques::Zero(3, P);
-    const Eigen::Matrix<double, N, 1> values = sc_.energise.values;
-    const Eigen::Matrix<double, N, 1> u =
-        type == EnergiseType::pulse_joint ? values
-                                          : Eigen::Matrix<double, N, 1>(Ejinv_[kPitch] * values);
-    cmd.feedforward.row(kPitch).template head<N>() = u.transpose();
+  const auto& s = result_.summary;
+  if (s.energise_time) in.t_energise = *s.energise_time;
+  in.touchdown = s.touchdown ? &*s.touchdown : nullptr;
+  in.model = &model_;
+  in.attitudes = std::span<const Eigen::Matrix3d>(data_.A.data(), N);
+  in.u = U.data();
+  in.w = W.data();
+  in.dofs = kDof;
+  return in;
+}
+
+template <int N>
+void JumpRun<N>::user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
+                              ControllerOutputTpl<double, N>& out) {
+  ControllerTorques& given = user_out_;
+  given.N.setZero(3, N);
+  given.gravity_compensation.setZero(3, N);
+  given.pairs.resize(3, 0);
+  user_->torques(controller_input(p, t, U, W), given);
+  const int P = muscles_.pairs();
+  if (given.N.cols() != N || given.gravity_compensation.cols() != N ||
+      (given.pairs.cols() != 0 && given.pairs.cols() != P))
+    throw std::invalid_argument(
+        "JumpController::torques: N and gravity_compensation must keep their " + std::to_string(N) +
+        " columns and pairs have 0 or " + std::to_string(P) + " (it gave " +
+        std::to_string(given.N.cols()) + ", " + std::to_string(given.gravity_compensation.cols()) +
+        " and " + std::to_string(given.pairs.cols()) + ")");
+  out.N = given.N;
+  out.Nc = given.gravity_compensation;
+  if (given.pairs.cols() == P) {
+    out.u = given.pairs;
+  } else {
+    // The single-joint pairs' share of N, nothing on the others.
+    out.u.setZero(3, P);
+    for (int c = 0; c < 3; ++c)
+      out.u.row(c).template head<N>() = (Ejinv_[c] * out.N.row(c).transpose()).transpose();
   }
-  return cmd;
+  out.external_torque.setZero();
+  for (int i = 0; i < N; ++i) out.external_torque += data_.A[i] * out.N.col(i);
+}
+
+template <int N>
+void JumpRun<N>::user_partials(double t, const double* y, const Vec15& U, const Vec15& W,
+                               int first_varied) {
+  Vec15 U0 = U, W0 = W;
+  if (airborne()) {
+    // X_1 and V_1 from the CoG in y, as evaluate() gives them.
+    U0.template head<3>().setZero();
+    W0.template head<3>().setZero();
+    position_kinematics(model_, data_, U0, W0);
+    Eigen::Vector3d x1, v1;
+    flight_origin(y, x1, v1);
+    U0.template head<3>() = x1;
+    W0.template head<3>() = v1;
+  }
+  ControllerOutputTpl<double, N> out;
+  const bool pin = pinned();
+  const auto torques_at = [&](Vec15 Up, Vec15 Wp) {
+    if (pin) pin_toe(model_, Up, Wp);
+    position_kinematics(model_, data_, Up, Wp);
+    user_torques(phase_, t, Up, Wp, out);
+    return LinkTorques<double, N>(out.N);
+  };
+  user_N0_ = torques_at(U0, W0);
+  user_dN_.setZero();
+  for (int col = 0; col < 2 * kDof; ++col) {
+    const int k = col % kDof;
+    if (k < first_varied) continue;
+    Vec15 Up = U0, Wp = W0, Um = U0, Wm = W0;
+    Vec15 &xp = col < kDof ? Up : Wp, &xm = col < kDof ? Um : Wm;
+    const double h = 1e-6 * std::max(1.0, std::abs(xp(k)));
+    xp(k) += h;
+    xm(k) -= h;
+    const LinkTorques<double, N> d = (torques_at(Up, Wp) - torques_at(Um, Wm)) / (2 * h);
+    user_dN_.col(col) = Eigen::Map<const Eigen::Matrix<double, 3 * N, 1>>(d.data());
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -177,6 +257,10 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
   if (pinned()) pin_toe(model_, U, W);
   write_state(U, W, y);
   plan_.build(muscles_, command(t));
+  if (user_) {
+    position_kinematics(model_, data_, U, W);  // the attitudes of its input
+    user_->begin_segment(controller_input(phase_, t, U, W));
+  }
   if (!pinned() && !air_mem_) air_mem_ = cvode(CV_BDF);
   mem_ = pinned() ? ground_mem_ : air_mem_;
   std::array<int, kMaxRoots> directions{};
@@ -215,6 +299,8 @@ void JumpRun<N>::enter_phase(Phase p, double t) {
 
 template <int N>
 void JumpRun<N>::fail(int flag, double t) {
+  // A controller of one's own that threw inside a callback: its exception ends the run.
+  if (controller_error_) std::rethrow_exception(std::exchange(controller_error_, nullptr));
   auto& s = result_.summary;
   s.status = Status::error;
   std::ostringstream os;
@@ -419,7 +505,8 @@ Event JumpRun<N>::release(double t) {
   const Eigen::Vector3d gamma = data_.Gamma1;
   const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
   ControllerOutputTpl<double, N> out;
-  closed_loop_dynamics(model_, data_, air, U, W, Contact::flight, out);
+  actuate(Phase::airborne, t, air, U, W, out);
+  solve_dynamics(model_, data_, out.N, Contact::flight);
   const double toe_az = toe_acceleration(model_, data_).z();
   if (toe_az >= 0.0) return Event::liftoff;
   char numbers[160];

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <span>
@@ -22,11 +23,13 @@
 #include "body_count_ops.hpp"
 #include "cvode_session.hpp"
 #include "cvode_state.hpp"
+#include "jump_command.hpp"
 #include "jump_events.hpp"
 #include "saltus/control/controller.hpp"
 #include "saltus/control/jacobian.hpp"
 #include "saltus/core.hpp"
 #include "saltus/core/compliant.hpp"
+#include "saltus/jump/jump_controller.hpp"
 #include "saltus/jump/result.hpp"
 #include "saltus/jump/scenario.hpp"
 #include "saltus/jump/simulator.hpp"
@@ -97,6 +100,10 @@ class JumpRun {
   static void err_cb(int code, const char* module, const char* fn, char* msg, void* self);
 
  private:
+  /// The phase's root functions at t and state y into g (root_cb's work). Inline, so that the
+  /// flattened root_cb compiles it into its clones.
+  inline int root_values(double t, const double* y, double* g);
+
   // --- evaluation (inline, below) ---
   /// The squat and the push-off, before the first lift-off (or slip).
   bool pushing_off() const { return phase_ == Phase::squat || phase_ == Phase::liftoff; }
@@ -113,6 +120,31 @@ class JumpRun {
   /// result is not finite. In the air without `accelerations`, the dynamics are left out (a
   /// sample records no acceleration, and Gamma_1 is zero there): data_.Wdot is then stale.
   bool evaluate(double t, const double* y, bool accelerations = true);
+  /// The controller's torques at (U, W), whose kinematics data_ holds, under phase p's command
+  /// at t, into out: the scenario's controller by `plan`, or the run's own (opts_.controller).
+  void actuate(Phase p, double t, const ControllerPlanTpl<N>& plan, const Vec15& U, const Vec15& W,
+               ControllerOutputTpl<double, N>& out);
+  /// The run's own controller's torques for phase p at t and (U, W), whose kinematics data_
+  /// holds, into out (its pair torques, for the outputs, E_N^-1 N unless it gives them). Not
+  /// inlined into the flattened callbacks.
+  [[gnu::noinline]] void user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
+                                      ControllerOutputTpl<double, N>& out);
+  /// For the exact Jacobian with the run's own controller, at state y (U and W read from it) in
+  /// the current phase: its torques there (user_N0_) and their derivatives along the [U; W]
+  /// columns from `first_varied` on (user_dN_), by central differences, with the toe pinned at
+  /// each perturbed state when it is pinned, so that the angles' columns carry the pin; in the
+  /// air at the state where the body is. Not inlined.
+  [[gnu::noinline]] void user_partials(double t, const double* y, const Vec15& U, const Vec15& W,
+                                       int first_varied);
+  /// In an AD pass on the Jacobian workspace w: w.out.N from user_partials()'s torques and their
+  /// derivatives along the pass's variables.
+  template <typename Ws>
+  void user_torques_ad(Ws& w) const;
+  /// What the run's own controller sees for phase p at t and (U, W), whose kinematics data_
+  /// holds.
+  ControllerInput controller_input(Phase p, double t, const Vec15& U, const Vec15& W);
+  /// In the air, from the CoG in y and data_ evaluated at X_1 = V_1 = 0: X_1 and V_1.
+  void flight_origin(const double* y, Eigen::Vector3d& x1, Eigen::Vector3d& v1) const;
   /// The share of the pulse's torques at t: its ramps up from its start and down to its end
   /// (energise.rise, energise.fall), 1 between them and for a step.
   double pulse_scale(double t) const;
@@ -212,12 +244,13 @@ class JumpRun {
   /// dynamics with the points in their modes on rigid ground, or pushed by the compliant ground
   /// (forces_); data_.Gamma1 holds the total ground force. Not inlined into the flattened
   /// callbacks: the landing runs the plain code.
-  [[gnu::noinline]] void landing_dynamics();
+  [[gnu::noinline]] void landing_dynamics(double t);
   /// With the feet's points on the ground, df/dy of the whole CVODE state at U and W into J
   /// (column-major, kStates square): the [U; W] block by automatic differentiation over X_1 and V_1
   /// too (the points' heights and speeds depend on them), and the rows of the power and of the
   /// total ground force plus m g. False if it is not finite. Not inlined, as landing_dynamics().
-  [[gnu::noinline]] bool landing_jacobian(const Vec15& U, const Vec15& W, double* J);
+  [[gnu::noinline]] bool landing_jacobian(double t, const double* y, const Vec15& U, const Vec15& W,
+                                          double* J);
   /// The summary's status, message and derived figures (flight time, jump height) for the
   /// event that ended the run.
   void finish(Event ev);
@@ -291,6 +324,13 @@ class JumpRun {
   };
   ModeChange pending_change_;
   MusclesTpl<N> muscles_;
+  JumpController* user_ = nullptr;  ///< a controller of one's own (opts_.controller), or null
+  ControllerTorques user_out_;      ///< its last torques
+  LinkTorques<double, N> user_N0_;  ///< user_partials(): its torques ...
+  Eigen::Matrix<double, 3 * N, 2 * kDof> user_dN_;      ///< ... and d vec(N) / d[U; W]
+  std::array<ContactMode, kMaxContacts> user_modes_{};  ///< the feet's modes, for its input
+  /// An exception it threw inside a CVODE callback, rethrown once CVODE returns.
+  std::exception_ptr controller_error_;
   Data data_;
   ControllerOutputTpl<double, N> ctl_;
   /// The controller of the current segment's command: constant between phase changes and pulse
@@ -349,11 +389,7 @@ class JumpRun {
 
 template <int N>
 double JumpRun<N>::pulse_scale(double t) const {
-  const double rise = sc_.energise.rise, fall = sc_.energise.fall;
-  double share = 1.0;
-  if (rise > 0) share = std::min(share, (t - t_pulse_start_) / rise);
-  if (fall > 0) share = std::min(share, (t_pulse_end_ - t) / fall);
-  return std::clamp(share, 0.0, 1.0);
+  return pulse_share(sc_.energise, t_pulse_start_, t);
 }
 
 template <int N>
@@ -374,26 +410,60 @@ ControllerPlanTpl<N> JumpRun<N>::plan_at(Phase p, double t) const {
 }
 
 template <int N>
+void JumpRun<N>::actuate(Phase p, double t, const ControllerPlanTpl<N>& plan, const Vec15& U,
+                         const Vec15& W, ControllerOutputTpl<double, N>& out) {
+  if (user_)
+    user_torques(p, t, U, W, out);
+  else
+    controller_torques(model_, data_, plan, U, W, out);
+}
+
+template <int N>
+template <typename Ws>
+void JumpRun<N>::user_torques_ad(Ws& w) const {
+  for (int i = 0; i < N; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const int row = c + 3 * i;
+      typename Ws::Gradient g = Ws::Gradient::Zero();
+      for (int k = Ws::kFirstVaried; k < kDof; ++k)
+        g += user_dN_(row, k) * w.U(k).derivatives() +
+             user_dN_(row, kDof + k) * w.W(k).derivatives();
+      w.out.N(c, i) = typename Ws::AD(user_N0_(c, i), g);
+    }
+}
+
+template <int N>
 bool JumpRun<N>::evaluate(double t, const double* y, bool accelerations) {
   plan_.feedforward_scale = pulse_scale(t);
   get_state(y, U_, W_);
   if (pinned()) {
     pin_toe(model_, U_, W_);
-    closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::pinned, ctl_);
+    forward_kinematics(model_, data_, U_, W_);
+    actuate(phase_, t, plan_, U_, W_, ctl_);
+    solve_dynamics(model_, data_, ctl_.N, Contact::pinned);
   } else if (feet_on_ground()) {
-    landing_dynamics();
+    landing_dynamics(t);
   } else {
     // The flight dynamics do not depend on X_1 and V_1 (translations and Galilean boosts):
     // evaluate at X_1 = V_1 = 0, then place the body at its CoG.
     U_.template head<3>().setZero();
     W_.template head<3>().setZero();
-    if (accelerations) {
-      closed_loop_dynamics(model_, data_, plan_, U_, W_, Contact::flight, ctl_);
+    forward_kinematics(model_, data_, U_, W_);
+    if (user_) {
+      // The run's own controller sees the state where the body is.
+      Vec15 U = U_, W = W_;
+      Eigen::Vector3d x1, v1;
+      flight_origin(y, x1, v1);
+      U.template head<3>() = x1;
+      W.template head<3>() = v1;
+      user_torques(phase_, t, U, W, ctl_);
     } else {
-      forward_kinematics(model_, data_, U_, W_);
       controller_torques(model_, data_, plan_, U_, W_, ctl_);
-      data_.Gamma1.setZero();
     }
+    if (accelerations)
+      solve_dynamics(model_, data_, ctl_.N, Contact::flight);
+    else
+      data_.Gamma1.setZero();
     place_at_com(y);
     if (!accelerations) return ctl_.N.allFinite();
   }
@@ -401,11 +471,15 @@ bool JumpRun<N>::evaluate(double t, const double* y, bool accelerations) {
 }
 
 template <int N>
+void JumpRun<N>::flight_origin(const double* y, Eigen::Vector3d& x1, Eigen::Vector3d& v1) const {
+  x1 = Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
+  v1 = Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+}
+
+template <int N>
 void JumpRun<N>::place_at_com(const double* y) {
-  const Eigen::Vector3d x1 =
-      Eigen::Map<const Eigen::Vector3d>(y + kX1) - center_of_mass(model_, data_);
-  const Eigen::Vector3d v1 =
-      Eigen::Map<const Eigen::Vector3d>(y + kV1) - com_velocity(model_, data_);
+  Eigen::Vector3d x1, v1;
+  flight_origin(y, x1, v1);
   U_.template head<3>() = x1;
   W_.template head<3>() = v1;
   for (int i = 0; i < N; ++i) {

@@ -13,6 +13,8 @@
 
 namespace saltus {
 
+class JumpController;
+
 /// A scenario the simulator cannot run (for example a singular single-joint block of E).
 class ScenarioValueError : public std::invalid_argument {
  public:
@@ -32,6 +34,9 @@ struct SimulateOptions {
   /// friction ratio) are taken over the integrator's steps and root searches instead of the
   /// output samples.
   bool trajectory = true;
+  /// The link torques from a controller of one's own (saltus/jump/jump_controller.hpp) instead
+  /// of the scenario's; not owned, and called from the run's thread only. Null: the scenario's.
+  JumpController* controller = nullptr;
 };
 
 /// Runs jumps one after another on one integrator workspace: the SUNDIALS context, the CVODE
