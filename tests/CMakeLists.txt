@@ -193,6 +193,13 @@ if(SALTUS_CLANG_FORMAT)
   set_tests_properties(clang_format_check PROPERTIES LABELS unit)
 endif()
 
+# The custom-controller example: a PD law of one's own after the paper's squat jumps to its apex.
+if(TARGET custom_controller)
+  add_test(NAME custom_controller_example COMMAND custom_controller)
+  set_tests_properties(custom_controller_example PROPERTIES LABELS regression
+    PASS_REGULAR_EXPRESSION "status: apex.*lift-off at 0\\.37[0-9]+ s.*jump height 0\\.5[0-9]+ m")
+endif()
+
 # --- the arm-swing study ----------------------------------------------------------
 # The README's table: the example's rows for the arms held and swung.
 if(TARGET arm_swing)
