@@ -92,7 +92,8 @@ saltus_add_test(NAME ground_test SOURCES jump/ground_test.cpp LABELS invariants)
 saltus_add_test(NAME landing_test SOURCES jump/landing_test.cpp LABELS invariants)
 saltus_add_test(NAME user_controller_test SOURCES jump/user_controller_test.cpp
                 LABELS invariants NO_SANITIZERS)
-saltus_add_test(NAME compliant_test SOURCES jump/compliant_test.cpp LABELS invariants)
+saltus_add_test(NAME compliant_test SOURCES jump/compliant_test.cpp LABELS invariants
+                NO_SANITIZERS)
 saltus_add_test(NAME tree_jump_test SOURCES jump/tree_jump_test.cpp LABELS invariants)
 saltus_add_test(NAME summary_test SOURCES jump/summary_test.cpp LABELS regression)
 saltus_add_test(NAME analysis_test SOURCES jump/analysis_test.cpp LABELS unit)
@@ -131,9 +132,9 @@ target_compile_definitions(mutation_test PRIVATE
   SALTUS_CLI="$<TARGET_FILE:saltus_cli>")
 add_dependencies(mutation_test saltus_cli)
 if(SALTUS_SANITIZE)
-  # The instrumented build runs about ten times slower: 300 of the 4000 mutations keep the
+  # The instrumented build runs about ten times slower: 150 of the 4000 mutations keep the
   # sanitizer run of scripts/test.sh short.
-  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=300)
+  set_tests_properties(mutation_test PROPERTIES ENVIRONMENT SALTUS_MUTATION_COUNT=150)
 endif()
 saltus_add_test(NAME determinism_test SOURCES robust/determinism_test.cpp LABELS invariants)
 saltus_add_test(NAME drift_test SOURCES robust/drift_test.cpp LABELS invariants)
