@@ -78,6 +78,7 @@ saltus_add_test(NAME musculotendon_test SOURCES core/musculotendon_test.cpp LABE
 # --- end core tests -----------------------------------------------------------
 
 saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
+saltus_add_test(NAME joint_limits_test SOURCES control/joint_limits_test.cpp LABELS unit)
 saltus_add_test(NAME muscles_test SOURCES control/muscles_test.cpp LABELS unit)
 saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp
                 LABELS invariants NO_SANITIZERS)
@@ -193,6 +194,14 @@ if(SALTUS_CLANG_FORMAT)
     COMMAND ${SALTUS_CLANG_FORMAT} --dry-run --Werror ${SALTUS_FORMATTED_SOURCES})
   set_tests_properties(clang_format_check PROPERTIES LABELS unit)
 endif()
+
+# scenarios/pulse-joint-limits.yaml, as the README gives it: a squat jump within joint limits.
+add_test(NAME pulse_joint_limits_scenario
+  COMMAND saltus_cli run ${PROJECT_SOURCE_DIR}/scenarios/pulse-joint-limits.yaml
+          --out ${PROJECT_BINARY_DIR}/pulse-joint-limits-out)
+set_tests_properties(pulse_joint_limits_scenario PROPERTIES LABELS regression
+  PASS_REGULAR_EXPRESSION "apex \\(apex reached at t = 0\\.6883[0-9]* s.*lift-off at \\(s\\) +0\\.5201.*peak contact force \\|x\\|, \\|z\\| \\(N\\) +216\\.2, 1388\\.1")
+saltus_label_targets(regression TARGETS saltus_cli)
 
 # The custom-controller example: a PD law of one's own after the paper's squat jumps to its apex.
 if(TARGET custom_controller)

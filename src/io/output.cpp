@@ -559,6 +559,19 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   } else {
     w.null();
   }
+  // The joint limits that acted: which, when, and how far.
+  w.key("joint_limits");
+  w.begin_array(false);
+  for (const JointLimitReport& l : s.joint_limits) {
+    w.begin_object();
+    w.member("joint", l.joint);
+    w.member("limit", std::string(l.torque ? "torque" : "range"));
+    w.member("first_time", l.first_time);
+    w.member("last_time", l.last_time);
+    w.member("peak", l.peak);
+    w.end_object();
+  }
+  w.end_array();
   w.key("friction");
   w.begin_object();
   w.member("max_ratio", s.max_friction_ratio);

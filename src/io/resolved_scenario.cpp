@@ -196,7 +196,38 @@ class ResolvedWalk {
              {"flight", [&](auto k) { choice<FlightControl>(k, kFlightControls, c.flight); }},
              {"desired_after_squat",
               [&](auto k) { map(k, false, [&] { axes(c.desired_after_squat); }); }},
-             {"muscles", [&](auto k) { map(k, false, [&] { muscles(c.muscles); }); }}});
+             {"muscles", [&](auto k) { map(k, false, [&] { muscles(c.muscles); }); }},
+             {"joint_limits",
+              c.joint_limits.empty() ? std::function<void(std::string_view)>() : [&](auto k) {
+                map(k, false, [&] {
+                  for (const NamedJointLimits& l : c.joint_limits)
+                    map(l.joint, false, [&] { joint_limits(l.limits); });
+                });
+              }}});
+  }
+
+  void joint_limits(const JointLimits& L) {
+    using Write = std::function<void(std::string_view)>;
+    const JointTorqueLimit& p = L.positive;
+    const auto torque = [&](double v) -> Write {
+      return L.has_torque ? Write([this, v](auto k) { number(k, v); }) : Write();
+    };
+    const auto range = [&](double v) -> Write {
+      return L.has_range ? Write([this, v](auto k) { number(k, v); }) : Write();
+    };
+    section(kJointLimitKeys, {{"max_torque", torque(p.max_torque)},
+                              {"max_torque_negative", torque(L.negative.max_torque)},
+                              {"max_velocity", torque(p.max_velocity)},
+                              {"curvature", torque(p.curvature)},
+                              {"eccentric_ratio", torque(p.eccentric_ratio)},
+                              {"optimal_angle", torque(p.optimal_angle)},
+                              {"angle_width", torque(p.angle_width)},
+                              {"range", L.has_range ? Write([&](auto k) {
+                                 numbers(k, Eigen::Vector2d(L.range.lower, L.range.upper));
+                               })
+                                                    : Write()},
+                              {"range_stiffness", range(L.range.stiffness)},
+                              {"range_damping", range(L.range.damping)}});
   }
 
   void friction(const FrictionSpec& f) {

@@ -30,7 +30,12 @@ inline constexpr std::string_view kControlKeys[] = {"gravity_compensation",
                                                     "velocity_gain_ratio",
                                                     "flight",
                                                     "desired_after_squat",
-                                                    "muscles"};
+                                                    "muscles",
+                                                    "joint_limits"};
+/// The keys of one joint's limits in control.joint_limits (saltus/control/joint_limits.hpp).
+inline constexpr std::string_view kJointLimitKeys[] = {
+    "max_torque",    "max_torque_negative", "max_velocity", "curvature",       "eccentric_ratio",
+    "optimal_angle", "angle_width",         "range",        "range_stiffness", "range_damping"};
 inline constexpr std::string_view kAxisKeys[] = {"roll", "pitch",
                                                  "yaw"};  // rows kRoll, kPitch, kYaw
 inline constexpr std::string_view kMusclesKeys[] = {"E", "gains", "names"};

@@ -699,6 +699,9 @@ class Reader {
   void read_energise(const Field& f, EnergiseSpec& e);
   void read_control(const Field& f, ControlSpec& c);
   void read_muscles(const Field& f, Muscles& m);
+  void read_joint_limits(const Field& f, std::vector<NamedJointLimits>& limits);
+  /// control.joint_limits against the scenario's muscles (the joints' names).
+  void check_joint_limits(const Scenario& s);
   void read_integrator(const Fields& fs, IntegratorSpec& integ);
   void plausible_impulse(const Scenario& s, const Field* energise);
 
@@ -706,6 +709,7 @@ class Reader {
   int n_ = 0;                         // the model's body count; 0 while unknown
   const Field* muscles_E_ = nullptr;  // where E was given (for cross checks)
   Field muscles_E_store_;
+  std::vector<Field> joint_limit_fields_;  // each of control.joint_limits, in its order
 };
 
 /// The body names of a model, for messages: "foot, leg, thigh, trunk".
@@ -1157,6 +1161,74 @@ void Reader::read_control(const Field& f, ControlSpec& c) {
     }
   }
   if (auto* x = get(fs, "muscles")) read_muscles(*x, c.muscles);
+  if (auto* x = get(fs, "joint_limits")) read_joint_limits(*x, c.joint_limits);
+}
+
+void Reader::read_joint_limits(const Field& f, std::vector<NamedJointLimits>& limits) {
+  constexpr double kTwoPi = 6.283185307179586;  // the joints' angles, rad
+  if (!f.node.IsMap()) {
+    shape_err(f, "must be a mapping from joint names (single-joint pairs) to their limits (got " +
+                     describe(f.node) + ")");
+    return;
+  }
+  limits.clear();
+  joint_limit_fields_.clear();
+  const Range positive = open_closed(0, 1e5), unit_interval = open_closed(0, 1);
+  for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      shape_err(f, "keys must be joint names (got " + describe(it->first) + ")");
+      continue;
+    }
+    Field entry;
+    entry.node = it->second;
+    entry.path = join_path(f.path, it->first.Scalar());
+    entry.key_at = pos_of(it->first.Mark()).valid() ? pos_of(it->first.Mark()) : f.at;
+    entry.at = pos_of(it->second.Mark()).valid() ? pos_of(it->second.Mark()) : entry.key_at;
+    const Fields ls = fields(entry, kJointLimitKeys);
+    NamedJointLimits l;
+    l.joint = it->first.Scalar();
+    JointLimits& L = l.limits;
+    // The torque limit: both directions share all but the maximum.
+    if (auto* x = get(ls, "max_torque")) {
+      L.has_torque = number(*x, positive, "N m", L.positive.max_torque);
+      L.negative.max_torque = L.positive.max_torque;
+    }
+    JointTorqueLimit& p = L.positive;
+    if (auto* x = get(ls, "max_torque_negative"))
+      number(*x, positive, "N m", L.negative.max_torque);
+    if (auto* x = get(ls, "max_velocity")) number(*x, positive, "rad/s", p.max_velocity);
+    if (auto* x = get(ls, "curvature")) number(*x, unit_interval, "", p.curvature);
+    if (auto* x = get(ls, "eccentric_ratio")) number(*x, closed(1, 3), "", p.eccentric_ratio);
+    if (auto* x = get(ls, "optimal_angle")) angle(*x, abs_le(kTwoPi), p.optimal_angle);
+    if (auto* x = get(ls, "angle_width")) number(*x, closed(0, 10), "rad", p.angle_width);
+    const bool speed_given = get(ls, "max_velocity") != nullptr;
+    if (L.has_torque && !speed_given)
+      shape_err(entry, "a torque limit (max_torque) needs max_velocity (rad/s)");
+    const double negative_max = L.negative.max_torque;
+    L.negative = p;
+    L.negative.max_torque = negative_max;
+    // The range limit.
+    if (auto* x = get(ls, "range")) {
+      if (auto v = numbers(*x, 2, abs_le(kTwoPi), "rad", " (lower and upper joint angle)")) {
+        L.has_range = true;
+        L.range.lower = (*v)[0];
+        L.range.upper = (*v)[1];
+      }
+    }
+    if (auto* x = get(ls, "range_stiffness")) number(*x, positive, "N m/rad", L.range.stiffness);
+    if (auto* x = get(ls, "range_damping")) number(*x, closed(0, 100), "s/rad", L.range.damping);
+    limits.push_back(l);
+    joint_limit_fields_.push_back(entry);
+  }
+}
+
+void Reader::check_joint_limits(const Scenario& s) {
+  for (std::size_t i = 0; i < s.control.joint_limits.size() && i < joint_limit_fields_.size();
+       ++i) {
+    const Field& f = joint_limit_fields_[i];
+    const std::string why = detail::joint_limits_error(s, s.control.joint_limits[i]);
+    if (!why.empty()) sink_.error(f.key_at, f.path, why);
+  }
 }
 
 void Reader::read_integrator(const Fields& fs, IntegratorSpec& integ) {
@@ -1246,7 +1318,10 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
   }
   if (auto* x = get(fs, "energise")) read_energise(*x, s.energise);
   if (sink_.errors() == errors_before_model) plausible_impulse(s, get(fs, "energise"));
-  if (auto* x = get(fs, "control")) read_control(*x, s.control);
+  if (auto* x = get(fs, "control")) {
+    read_control(*x, s.control);
+    if (sink_.errors() == errors_before_model && n_ > 0) check_joint_limits(s);
+  }
 
   if (auto* x = get(fs, "friction")) {
     const Fields ff = fields(*x, kFrictionKeys);

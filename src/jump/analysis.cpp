@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "body_count_ops.hpp"
 #include "saltus/core.hpp"
@@ -28,7 +29,19 @@ ControllerCommand phase_command(const Scenario& sc, Phase phase) {
     cmd.gain_scale = c.gain_scale_after_squat;
     cmd.desired = c.desired_after_squat;
   }
+  for (const NamedJointLimits& l : c.joint_limits) {
+    const int j = joint_limit_index(sc, l.joint);
+    if (j < 0) throw std::invalid_argument("joint_limits: no single-joint pair " + l.joint);
+    cmd.joint_limits[static_cast<std::size_t>(j)] = l.limits;
+  }
   return cmd;
+}
+
+int joint_limit_index(const Scenario& sc, const std::string& joint) {
+  const int n = std::min(sc.model.size(), sc.control.muscles.pairs());
+  for (int k = 0; k < n; ++k)
+    if (sc.control.muscles.names[static_cast<std::size_t>(k)] == joint) return k;
+  return -1;
 }
 
 SquatPosture squat_posture(const Scenario& sc) {

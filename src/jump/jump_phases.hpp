@@ -132,6 +132,7 @@ void JumpRun<N>::user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
         " and " + std::to_string(given.pairs.cols()) + ")");
   out.N = given.N;
   out.Nc = given.gravity_compensation;
+  out.torque_limited = out.range_limited = 0;  // control.joint_limits are the scenario's own
   if (given.pairs.cols() == P) {
     out.u = given.pairs;
   } else {

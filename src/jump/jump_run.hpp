@@ -283,6 +283,8 @@ class JumpRun {
   /// the quantity's rate changes sign from + to -. So the extrema are those of the computed
   /// solution, whatever the output grid, and never past the event that ends a run.
   bool track_step(double t0, double t1);
+  /// The summary's reports of the joint limits that act at the evaluated state (ctl_) at t.
+  void track_joint_limits(double t);
   /// Updates the summary's extrema with one point: foot rise, CoG apex (and in the air its
   /// apex), and in contact the peak contact force and friction ratio. Inline, so that the
   /// flattened record() can compile it into its clones (an external function of a

@@ -162,6 +162,33 @@ void JumpRun<N>::track(const Probe& p) {
   if (ratio > 1 && !s.friction_ratio_above_1_time) s.friction_ratio_above_1_time = p.t;
 }
 
+template <int N>
+void JumpRun<N>::track_joint_limits(double t) {
+  auto& reports = result_.summary.joint_limits;
+  for (int j = 0; j < N; ++j)
+    for (const bool torque : {true, false}) {
+      if (!(((torque ? ctl_.torque_limited : ctl_.range_limited) >> j) & 1u)) continue;
+      const std::string& name = muscles_.names[static_cast<std::size_t>(j)];
+      auto it = std::find_if(reports.begin(), reports.end(), [&](const JointLimitReport& r) {
+        return r.joint == name && r.torque == torque;
+      });
+      if (it == reports.end()) {
+        reports.push_back({name, torque, t, t, 0.0});
+        it = reports.end() - 1;
+      }
+      it->last_time = t;
+      // How far: the joint's torque at the limit, or its angle's depth past the range.
+      double q = 0, tau = 0;
+      for (int i = 0; i < N; ++i) {
+        q += plan_.EN(i, j) * U_(3 + 3 * i + kPitch);
+        tau += plan_.ENinv(j, i) * ctl_.N(kPitch, i);
+      }
+      const JointRangeLimit& range = plan_.limits[static_cast<std::size_t>(j)].range;
+      const double value = torque ? std::abs(tau) : std::max(q - range.upper, range.lower - q);
+      it->peak = std::max(it->peak, value);
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Samples
 // ---------------------------------------------------------------------------------------------
@@ -188,6 +215,7 @@ SALTUS_JUMP_DISPATCH bool JumpRun<N>::record(double t, const double* y) {
   last_com_v_ = com_v;
   last_com_z_ = com.z();
   if (event) track(probe_evaluated(t));
+  if (ctl_.torque_limited || ctl_.range_limited) track_joint_limits(t);
   result_.summary.final_time = t;
   if (!opts_.trajectory) return true;
 

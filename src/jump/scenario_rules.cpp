@@ -2,9 +2,12 @@
 // text of its message.
 #include "scenario_rules.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "saltus/jump/analysis.hpp"
 
 namespace saltus::detail {
 
@@ -110,6 +113,24 @@ std::string MomentArmsRule::text(int n) const {
   return "a list of " + N + " rows, one per body (N = " + N +
          ") in body order, of P numbers, one per pair, " + N +
          " <= P <= " + std::to_string(max_pairs);
+}
+
+std::string joint_limits_error(const Scenario& sc, const NamedJointLimits& l) {
+  if (joint_limit_index(sc, l.joint) < 0) {
+    std::string names;
+    const int n = std::min(sc.model.size(), sc.control.muscles.pairs());
+    for (int k = 0; k < n; ++k)
+      names += (k ? ", " : "") + sc.control.muscles.names[static_cast<std::size_t>(k)];
+    return "\"" + l.joint + "\" is not a single-joint pair (" + names + ")";
+  }
+  const JointLimits& L = l.limits;
+  if (!L.has_torque && !L.has_range) return "gives no limit";
+  if (L.has_torque) {
+    if (std::string e = joint_torque_limit_error(L.positive); !e.empty()) return e;
+    if (std::string e = joint_torque_limit_error(L.negative); !e.empty()) return e + " (negative)";
+  }
+  if (L.has_range) return joint_range_limit_error(L.range);
+  return "";
 }
 
 }  // namespace saltus::detail

@@ -153,4 +153,9 @@ inline constexpr MomentArmsRule kMomentArmsRule{};
 /// or the message that says they are not.
 std::string pulse_ramps_error(const EnergiseSpec& e);
 
+/// "" if the limits `l` of control.joint_limits can act in scenario sc, else why not: the joint
+/// names one of the single-joint pairs (the muscles' first N), and each limit is usable
+/// (joint_torque_limit_error(), joint_range_limit_error()).
+std::string joint_limits_error(const Scenario& sc, const NamedJointLimits& l);
+
 }  // namespace saltus::detail

@@ -107,6 +107,13 @@ std::vector<std::string> validate(const Scenario& sc) {
       throw ScenarioValueError("control.muscles.E: its first " + bodies +
                                " columns (the single-joint pairs) must be invertible");
   }
+  for (std::size_t i = 0; i < c.joint_limits.size(); ++i) {
+    const std::string why = detail::joint_limits_error(sc, c.joint_limits[i]);
+    const std::string key = "control.joint_limits." + c.joint_limits[i].joint;
+    require(why.empty(), key.c_str(), why.c_str());
+    for (std::size_t k = 0; k < i; ++k)
+      require(c.joint_limits[k].joint != c.joint_limits[i].joint, key.c_str(), "is given twice");
+  }
   // The contact, the fall bounds and the end.
   if (sc.friction.mu) require_rule("friction.mu", *sc.friction.mu);
   require_rule("ground.restitution", sc.ground.restitution);

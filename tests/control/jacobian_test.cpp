@@ -462,3 +462,52 @@ TEST(ClosedLoopJacobian, DoubleControllerMatchesTheReference) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The feedback command with the ankle's torque limited (to 20 N m, at a speed and angle that
+/// both lower it), the knee's range ending 0.05 rad short of the state's angle, and the hip
+/// limited as well; at the general state the limits all act.
+saltus::ControllerCommand limited_command(const Vec& U, const Vec& W) {
+  saltus::ControllerCommand cmd = feedback_command();
+  const saltus::Muscles muscles = saltus::paper_muscles();
+  const Eigen::Matrix4d EN = muscles.single_joint_block(saltus::kPitch);
+  Eigen::Vector4d pitch, rate;
+  for (int i = 0; i < N; ++i) {
+    pitch(i) = U(3 + 3 * i + saltus::kPitch);
+    rate(i) = W(3 + 3 * i + saltus::kPitch);
+  }
+  const Eigen::Vector4d q = EN.transpose() * pitch, dq = EN.transpose() * rate;
+  // Damping that keeps the ranges' torques pushing back at the state's joint rates.
+  const double damping = 0.3 / std::max(1.0, dq.cwiseAbs().maxCoeff());
+  saltus::JointLimits& ankle = cmd.joint_limits[1];
+  ankle.has_torque = true;
+  ankle.positive = {20.0, 8.0, 0.3, 1.4, q(1) + 0.3, 1.0};
+  ankle.negative = ankle.positive;
+  saltus::JointLimits& knee = cmd.joint_limits[2];
+  knee.has_range = true;
+  knee.range = {q(2) - 2.0, q(2) - 0.05, 3000.0, damping};
+  saltus::JointLimits& hip = cmd.joint_limits[3];
+  hip.has_torque = hip.has_range = true;
+  hip.positive = {15.0, 10.0, 0.25, 1.5, 0.0, 0.0};
+  hip.negative = hip.positive;
+  hip.range = {q(3) + 0.04, q(3) + 2.0, 5000.0, damping};
+  return cmd;
+}
+
+}  // namespace
+
+TEST(ClosedLoopJacobian, LimitedJointsMatchFiniteDifferences) {
+  const auto model = saltus::hemami_wyman_2012();
+  const Vec U = saltus_test::general_U4(), W = saltus_test::general_W4();
+  const saltus::ControllerCommand cmd = limited_command(U, W);
+  // Every limit acts at this state: the ankle's and the hip's torques clamped, both ranges.
+  saltus::Data data;
+  saltus::ControllerOutput out;
+  saltus::forward_kinematics(model, data, U, W);
+  saltus::controller_torques(model, data, saltus::paper_muscles(), U, W, cmd, out);
+  EXPECT_EQ(out.torque_limited, (1u << 1) | (1u << 3));
+  EXPECT_EQ(out.range_limited, (1u << 2) | (1u << 3));
+  check(model, U, W, cmd, Contact::pinned, "contact, joints limited");
+  check(model, U, W, cmd, Contact::flight, "flight, joints limited");
+}

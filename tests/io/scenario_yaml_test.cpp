@@ -430,6 +430,51 @@ TEST(ScenarioYaml, PulseRamps) {
   EXPECT_NO_THROW(saltus::validate(code));
 }
 
+TEST(ScenarioYaml, JointLimits) {
+  // A knee limited in torque (both directions) and in range, and a hip in range alone.
+  Scenario s;
+  const auto d = check(
+      "control:\n  joint_limits:\n    knee:\n      max_torque: 300\n"
+      "      max_torque_negative: 150\n      max_velocity: 12\n      angle_width: 1.2\n"
+      "      optimal_angle: -pi/4\n      range: [-2.6, 0]\n    hip:\n      range: [-0.5, 2.5]\n",
+      &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  ASSERT_EQ(s.control.joint_limits.size(), 2u);
+  const saltus::JointLimits& knee = s.control.joint_limits[0].limits;
+  EXPECT_EQ(s.control.joint_limits[0].joint, "knee");
+  EXPECT_TRUE(knee.has_torque && knee.has_range);
+  EXPECT_EQ(knee.positive.max_torque, 300);
+  EXPECT_EQ(knee.negative.max_torque, 150);
+  EXPECT_EQ(knee.negative.max_velocity, 12);
+  EXPECT_EQ(knee.negative.angle_width, 1.2);
+  EXPECT_DOUBLE_EQ(knee.positive.optimal_angle, -0.7853981633974483);
+  EXPECT_EQ(knee.positive.curvature, 0.25);
+  EXPECT_EQ(knee.range.lower, -2.6);
+  EXPECT_EQ(knee.range.upper, 0);
+  EXPECT_EQ(knee.range.stiffness, 1e4);
+  EXPECT_FALSE(s.control.joint_limits[1].limits.has_torque);
+  // A joint that is no single-joint pair, a torque limit without its speed, an empty range.
+  expect_single_error("control:\n  joint_limits:\n    elbow: {range: [0, 1]}\n",
+                      "control.joint_limits.elbow", 3,
+                      "\"elbow\" is not a single-joint pair (toes, ankle, knee, hip)");
+  expect_single_error("control:\n  joint_limits:\n    knee: {max_torque: 300}\n",
+                      "control.joint_limits.knee", 3, "needs max_velocity");
+  expect_single_error("control:\n  joint_limits:\n    knee: {range: [0.5, 0.5]}\n",
+                      "control.joint_limits.knee", 3, "lower < upper");
+  expect_single_error(
+      "control:\n  joint_limits:\n    knee: {max_torque: 300, max_velocity: 12, "
+      "curvature: 2}\n",
+      "control.joint_limits.knee.curvature", 3, "must be a number > 0 and <= 1");
+  // The validation of a scenario built in code says the same.
+  Scenario code = saltus::paper_pulse_scenario();
+  code.control.joint_limits = {{"elbow", knee}};
+  EXPECT_THROW(saltus::validate(code), saltus::ScenarioValueError);
+  code.control.joint_limits = {{"knee", knee}, {"knee", knee}};
+  EXPECT_THROW(saltus::validate(code), saltus::ScenarioValueError);
+  code.control.joint_limits = {{"knee", knee}};
+  EXPECT_NO_THROW(saltus::validate(code));
+}
+
 TEST(ScenarioYaml, RangesAndUnits) {
   expect_single_error("energise:\n  type: pulse\n  torques: [1, 2, 3, 4]\n  width: -0.1\n",
                       "energise.width", 4, "must be a number > 0 and <= 10 s (got -0.1)");
@@ -804,6 +849,28 @@ void expect_same(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(c.muscles.gain[axis], d.muscles.gain[axis]) << axis;
   }
   EXPECT_EQ(c.muscles.names, d.muscles.names);
+  ASSERT_EQ(c.joint_limits.size(), d.joint_limits.size());
+  for (std::size_t i = 0; i < c.joint_limits.size(); ++i) {
+    const saltus::JointLimits &x = c.joint_limits[i].limits, &y = d.joint_limits[i].limits;
+    EXPECT_EQ(c.joint_limits[i].joint, d.joint_limits[i].joint);
+    EXPECT_EQ(x.has_torque, y.has_torque);
+    for (const auto side : {&saltus::JointLimits::positive, &saltus::JointLimits::negative}) {
+      const saltus::JointTorqueLimit &p = x.*side, &q = y.*side;
+      EXPECT_EQ(p.max_torque, q.max_torque);
+      EXPECT_EQ(p.max_velocity, q.max_velocity);
+      EXPECT_EQ(p.curvature, q.curvature);
+      EXPECT_EQ(p.eccentric_ratio, q.eccentric_ratio);
+      EXPECT_EQ(p.optimal_angle, q.optimal_angle);
+      EXPECT_EQ(p.angle_width, q.angle_width);
+    }
+    EXPECT_EQ(x.has_range, y.has_range);
+    if (x.has_range) {
+      EXPECT_EQ(x.range.lower, y.range.lower);
+      EXPECT_EQ(x.range.upper, y.range.upper);
+      EXPECT_EQ(x.range.stiffness, y.range.stiffness);
+      EXPECT_EQ(x.range.damping, y.range.damping);
+    }
+  }
   EXPECT_EQ(a.friction.mu, b.friction.mu);
   EXPECT_EQ(a.fall.com_below, b.fall.com_below);
   EXPECT_EQ(a.fall.trunk_below, b.fall.trunk_below);
@@ -864,6 +931,17 @@ Scenario everything_changed() {
   }
   s.control.muscles.names = {};
   for (int k = 0; k < 5; ++k) s.control.muscles.names[k] = std::string(3, char('a' + k));
+  saltus::NamedJointLimits knee{"ccc", {}};
+  knee.limits.has_torque = true;
+  knee.limits.positive = {300.0 + 1.0 / 3.0, 12.5, 0.3, 1.25, -0.7, 1.1};
+  knee.limits.negative = knee.limits.positive;
+  knee.limits.negative.max_torque = 150.25;
+  knee.limits.has_range = true;
+  knee.limits.range = {-2.5, -0.1, 12345.5, 0.75};
+  saltus::NamedJointLimits hip{"ddd", {}};
+  hip.limits.has_range = true;
+  hip.limits.range = {-0.5, 2.25, 5000, 0};
+  s.control.joint_limits = {knee, hip};
   s.friction.mu = 0.65;
   s.fall.com_below = 0.3;
   s.fall.trunk_below = -0.2;

@@ -56,6 +56,68 @@ TEST(JumpInvariants, RampedPulseFollowsItsTrapezoidAndKeepsTheEnergyBalance) {
   EXPECT_TRUE(rf.summary.liftoff_time);
 }
 
+/// The knee's angle (thigh pitch less leg pitch) and rate at a sample.
+double knee_angle(const Sample& s) { return s.U(3 + 3 * 2 + kPitch) - s.U(3 + 3 * 1 + kPitch); }
+double knee_rate(const Sample& s) { return s.W(3 + 3 * 2 + kPitch) - s.W(3 + 3 * 1 + kPitch); }
+
+TEST(JumpInvariants, JointLimitsHoldTheKneeWithinItsTorqueAndItsRange) {
+  // The pulse jump's knee pushes with about 1400 N m and extends to about -0.2 rad.
+  Scenario sc = test::pulse_flight_scenario();
+  sc.stop.at = StopAt::apex;
+  const JumpResult free = simulate(sc);
+  ASSERT_EQ(free.summary.status, Status::apex);
+  double top = -10, strongest = 0;
+  for (const Sample& s : free.trajectory) {
+    top = std::max(top, knee_angle(s));
+    strongest = std::max(strongest, std::abs(s.joint_torque_pitch(2)));
+  }
+  ASSERT_GT(strongest, 800.0);
+  EXPECT_TRUE(free.summary.joint_limits.empty());
+
+  // A torque limit of 600 N m falling with the knee's speed: every sample's knee torque within
+  // it, the limit reported, a lower jump, and the energy balance kept.
+  Scenario torque = sc;
+  NamedJointLimits knee{"knee", {}};
+  knee.limits.has_torque = true;
+  knee.limits.positive = knee.limits.negative = {600.0, 14.0, 0.25, 1.5, 0.0, 0.0};
+  torque.control.joint_limits = {knee};
+  const JumpResult limited = simulate(torque);
+  double worst = 0;
+  for (const Sample& s : limited.trajectory) {
+    const double tau = s.joint_torque_pitch(2), dq = knee_rate(s);
+    const double most = tau > 0 ? max_joint_torque(knee.limits.positive, knee_angle(s), dq)
+                                : max_joint_torque(knee.limits.negative, knee_angle(s), -dq);
+    worst = std::max(worst, std::abs(tau) - most);
+  }
+  EXPECT_LT(worst, 1e-6);
+  ASSERT_EQ(limited.summary.joint_limits.size(), 1u);
+  const JointLimitReport& rep = limited.summary.joint_limits[0];
+  EXPECT_EQ(rep.joint, "knee");
+  EXPECT_TRUE(rep.torque);
+  EXPECT_GE(rep.first_time, sc.squat.duration);
+  EXPECT_LE(rep.peak, 1.5 * 600.0);  // the eccentric ratio's bound, while the knee lengthens
+  EXPECT_GT(rep.peak, 300.0);
+  EXPECT_LT(limited.summary.com_apex, free.summary.com_apex);
+  test::expect_energy_balance(limited, 1e-6);
+
+  // A range ending 0.3 rad short of the free run's extension: the knee stops within 0.1 rad of
+  // it, the range reported with its depth.
+  Scenario range = sc;
+  NamedJointLimits stop{"knee", {}};
+  stop.limits.has_range = true;
+  stop.limits.range = {-3.0, top - 0.3, 1e4, 1.0};
+  range.control.joint_limits = {stop};
+  const JumpResult held = simulate(range);
+  double reached = -10;
+  for (const Sample& s : held.trajectory) reached = std::max(reached, knee_angle(s));
+  EXPECT_LT(reached, top - 0.2);
+  EXPECT_GT(reached, top - 0.3);
+  ASSERT_EQ(held.summary.joint_limits.size(), 1u);
+  EXPECT_FALSE(held.summary.joint_limits[0].torque);
+  EXPECT_NEAR(held.summary.joint_limits[0].peak, reached - (top - 0.3), 1e-9);
+  test::expect_energy_balance(held, 1e-6);
+}
+
 TEST(JumpInvariants, ImpulseMomentumBalanceOverContact) {
   for (const auto& sc : {test::flight_scenario(), test::pulse_flight_scenario()}) {
     const auto r = simulate(sc);

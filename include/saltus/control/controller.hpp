@@ -15,10 +15,13 @@
 /// evaluated depends only on E and the command's flags, never on the state, so the torques are
 /// a smooth function of (U, W).
 
+#include <Eigen/LU>
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
+#include "saltus/control/joint_limits.hpp"
 #include "saltus/control/muscles.hpp"
 #include "saltus/core/dynamics.hpp"
 
@@ -39,6 +42,9 @@ struct ControllerCommand {
   bool internal_only = false;        ///< drop external pairs and Nc (flight, "internal")
   /// Feed-forward pair torques (pulses), added to the feedback pair torques; may be empty.
   PairTorques feedforward;
+  /// The limits of each joint's pitch torque (saltus/control/joint_limits.hpp), by the index of
+  /// its single-joint pair (the joint of body c, c = 0 the toe pair); none by default.
+  std::array<JointLimits, kMaxBodies> joint_limits{};
 };
 
 template <typename Scalar, int Bodies = 4>
@@ -47,6 +53,8 @@ struct ControllerOutputTpl {
   LinkTorques<Scalar, Bodies> Nc;   ///< the gravity-compensation part of N, N m
   PairTorquesTpl<Scalar> u;         ///< pair torques (feedback + feed-forward), N m
   Vector3<Scalar> external_torque;  ///< sum_i A_i N_i: torque from outside the body, N m
+  /// Bit c set where joint c's torque limit clamped its torque, or its range limit acted.
+  std::uint32_t torque_limited = 0, range_limited = 0;
 };
 using ControllerOutput = ControllerOutputTpl<double>;
 
@@ -163,6 +171,16 @@ struct ControllerPlanTpl {
       yff[c] = R * uff;
     }
     feedforward_scale = 1.0;
+    // The joint limits, on the single-joint pairs' pitch torques.
+    joint_stage = false;
+    for (int j = 0; j < N; ++j) {
+      limits[j] = command.joint_limits[j];
+      joint_stage = joint_stage || limits[j].has_torque || limits[j].has_range;
+    }
+    if (joint_stage) {
+      EN = muscles.single_joint_block(kPitch);
+      ENinv = EN.inverse();
+    }
   }
 
   int pairs = 0;
@@ -179,8 +197,62 @@ struct ControllerPlanTpl {
   std::array<Eigen::Matrix<double, kRows, 1>, 3> yff;
   /// The share of the command's feed-forward that acts now (a pulse's ramps); 1 after build().
   double feedforward_scale = 1.0;
+  /// Whether any joint has a limit; then each joint's, and the pitch block E_N of the
+  /// single-joint pairs with its inverse (joint torques tau = E_N^-1 N, angles q = E_N' Theta).
+  bool joint_stage = false;
+  std::array<JointLimits, N> limits{};
+  Eigen::Matrix<double, N, N> EN, ENinv;
 };
 using ControllerPlan = ControllerPlanTpl<4>;
+
+/// The joint limits of plan on out.N at (U, W): the joint torques tau = E_N^-1 N (pitch) clamped
+/// to each joint's torque limit at its angle q = E_N' Theta and rate E_N' Omega (pitch), plus
+/// its range limit's torque; then N = E_N tau. Marks the joints in out's bits.
+template <typename Scalar, int N>
+void limit_joint_torques(const ControllerPlanTpl<N>& plan, const VectorU<Scalar, N>& U,
+                         const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar, N>& out) {
+  Scalar tau[N], q[N], dq[N];
+  for (int j = 0; j < N; ++j) {
+    tau[j] = plan.ENinv(j, 0) * out.N(kPitch, 0);
+    q[j] = plan.EN(0, j) * U(3 + kPitch);
+    dq[j] = plan.EN(0, j) * W(3 + kPitch);
+    for (int i = 1; i < N; ++i) {
+      tau[j] += plan.ENinv(j, i) * out.N(kPitch, i);
+      q[j] += plan.EN(i, j) * U(3 + 3 * i + kPitch);
+      dq[j] += plan.EN(i, j) * W(3 + 3 * i + kPitch);
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    const JointLimits& L = plan.limits[j];
+    const std::uint32_t bit = std::uint32_t(1) << j;
+    if (L.has_torque) {
+      // Each direction's limit at the speed in that direction.
+      if (tau[j] > 0) {
+        const Scalar most = max_joint_torque(L.positive, q[j], dq[j]);
+        if (tau[j] > most) {
+          tau[j] = most;
+          out.torque_limited |= bit;
+        }
+      } else {
+        const Scalar most = max_joint_torque(L.negative, q[j], Scalar(-dq[j]));
+        if (-tau[j] > most) {
+          tau[j] = -most;
+          out.torque_limited |= bit;
+        }
+      }
+    }
+    if (L.has_range) {
+      const Scalar passive = range_torque(L.range, q[j], dq[j]);
+      if (passive != 0.0) out.range_limited |= bit;
+      tau[j] += passive;
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    Scalar n = plan.EN(i, 0) * tau[0];
+    for (int j = 1; j < N; ++j) n += plan.EN(i, j) * tau[j];
+    out.N(kPitch, i) = n;
+  }
+}
 
 /// Evaluates the controller of plan at (U, W), whose kinematics data holds.
 template <typename MScalar, typename Scalar, int N>
@@ -231,6 +303,8 @@ void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>
   else
     out.Nc.setZero();
   out.N += out.Nc;
+  out.torque_limited = out.range_limited = 0;
+  if (plan.joint_stage) limit_joint_torques(plan, U, W, out);
   out.external_torque.setZero();
   for (int i = 0; i < N; ++i) out.external_torque += data.A[i] * out.N.col(i);
 }

@@ -17,6 +17,10 @@ namespace saltus {
 /// "internal" flight mode, no external pair and no Nc.
 ControllerCommand phase_command(const Scenario& scenario, Phase phase);
 
+/// The index of the single-joint pair named `joint` among the scenario's muscles (their first N
+/// pairs, N the model's bodies), or -1: where control.joint_limits puts a joint's limits.
+int joint_limit_index(const Scenario& scenario, const std::string& joint);
+
 struct SquatAnalysis {
   Eigen::Vector3d com;                    ///< whole-body CoG in the squat, m
   double base_min_x = 0, base_max_x = 0;  ///< the foot's ground projection, toe to ankle, m

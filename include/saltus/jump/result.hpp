@@ -136,6 +136,18 @@ struct LandingReport {
   int impacts = 0;                     ///< impacts in the landing, the first included
 };
 
+/// A joint limit (control.joint_limits) that acted in a run, from its samples (every output step
+/// and event; without the trajectory, its events alone).
+struct JointLimitReport {
+  std::string joint;      ///< the single-joint pair's name
+  bool torque = false;    ///< the torque limit clamped the joint's torque; else its range acted
+  double first_time = 0;  ///< s: the first sample where it acted
+  double last_time = 0;   ///< s: the last
+  /// The torque limit: the largest |tau| it allowed, N m; the range: the deepest excursion past
+  /// the range, rad.
+  double peak = 0;
+};
+
 struct Summary {
   Status status = Status::end;
   std::string message;  ///< why the run ended (an error's flag, time and phase)
@@ -150,7 +162,8 @@ struct Summary {
   /// CoG apex minus the CoG height of the same body standing (standing_com_height()), m
   double jump_height = 0;
   std::optional<TouchdownReport> touchdown;
-  std::optional<LandingReport> landing;  ///< after a touchdown of a foot's point
+  std::optional<LandingReport> landing;        ///< after a touchdown of a foot's point
+  std::vector<JointLimitReport> joint_limits;  ///< the joint limits that acted, in order met
   Eigen::Vector3d peak_contact_force = Eigen::Vector3d::Zero();  ///< max |Gamma_1| per axis, N
   std::optional<ImpulseReport> impulse;
   /// Largest |Gamma_h|/Gamma_z seen in contact while Gamma_z >= 5% of the weight (the end of

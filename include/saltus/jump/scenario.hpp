@@ -5,7 +5,9 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "saltus/control/joint_limits.hpp"
 #include "saltus/control/muscles.hpp"
 #include "saltus/core/anthropometry.hpp"
 #include "saltus/core/attitude.hpp"
@@ -92,6 +94,13 @@ struct EnergiseSpec {
   double rise = 0.0, fall = 0.0;
 };
 
+/// The limits of one joint's pitch torque, by the name of its single-joint pair (one of the
+/// muscles' first N names: "toes", "ankle", "knee", "hip", ...).
+struct NamedJointLimits {
+  std::string joint;
+  JointLimits limits;
+};
+
 struct ControlSpec {
   Muscles muscles = paper_muscles();
   double velocity_gain_ratio = 0.25;  ///< L = ratio K
@@ -101,6 +110,8 @@ struct ControlSpec {
   FlightControl flight = FlightControl::paper;
   /// Desired posture after the squat (rad), columns per body [roll, pitch, yaw]; upright = 0.
   BodyColumns desired_after_squat = BodyColumns::Zero(3, 4);
+  /// Torque-angle-velocity and range limits of joints, in every phase; none by default.
+  std::vector<NamedJointLimits> joint_limits;
 };
 
 struct FrictionSpec {
