@@ -111,6 +111,16 @@ TEST(Model, ValidateRefusesWhatCannotBeSimulated) {
     EXPECT_TRUE(contains(error_of(m), "inertia")) << error_of(m);
   }
   {
+    // Positive but so thin or so light that the mass matrix is singular in double.
+    saltus::Model m = saltus::hemami_wyman_2012_physical();
+    m.bodies[3].inertia(2) = 4.9e-324;
+    const std::string e = error_of(m);
+    EXPECT_TRUE(contains(e, "body 4") && contains(e, "1e-9 times its largest")) << e;
+    m = saltus::hemami_wyman_2012_physical();
+    m.bodies[0].mass = 1e-9;
+    EXPECT_TRUE(contains(error_of(m), "1e-9 times the heaviest")) << error_of(m);
+  }
+  {
     saltus::Model m = saltus::hemami_wyman_2012_physical();
     m.bodies[2].r = m.bodies[2].s;
     const std::string e = error_of(m);

@@ -420,7 +420,8 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
                 st == Status::contact_inconsistent || st == Status::contact_ambiguous ||
                 st == Status::rest || st == Status::error)
         << label << ": status " << static_cast<int>(st);
-    EXPECT_FALSE(r.trajectory.empty()) << label;
+    EXPECT_FALSE(r.trajectory.empty()) << label << ": " << r.summary.message << "\n--- text ---\n"
+                                       << text;
     bool finite = true;
     for (const auto& s : r.trajectory)
       if (!finite_sample(s)) {

@@ -4,6 +4,7 @@
 /// trunk. Nothing in a model changes during a simulation; every buffer lives in DataTpl, whose
 /// size N is fixed at compile time.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -166,6 +167,9 @@ inline std::vector<std::string> validate(const Model& model) {
     throw ModelError("a model has 2 to " + std::to_string(kMaxBodies) + " bodies (got " +
                      std::to_string(n) + ")");
   if (!model.gravity.allFinite()) throw ModelError("gravity must be finite");
+  constexpr double kMinRatio = 1e-9;
+  double heaviest = 0;
+  for (const auto& b : model.bodies) heaviest = std::max(heaviest, b.mass);
   for (int i = 0; i < n; ++i) {
     const auto& b = model.bodies[i];
     if (i == 0 && b.parent != -1) fail(i, "the root (the body on the ground) has no parent");
@@ -177,9 +181,14 @@ inline std::vector<std::string> validate(const Model& model) {
         fail(i, "the name is already used by body " + std::to_string(j + 1));
     if (!std::isfinite(b.mass) || b.mass <= 0.0)
       fail(i, "mass must be finite and > 0 kg (got " + std::to_string(b.mass) + ")");
+    if (b.mass < kMinRatio * heaviest)
+      fail(i, "its mass must be at least 1e-9 times the heaviest body's");
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(b.inertia(k)) || b.inertia(k) <= 0.0)
         fail(i, "principal moments of inertia must be finite and > 0 kg m^2");
+    // Thinner or lighter than this, the mass matrix is singular in double.
+    if (b.inertia.minCoeff() < kMinRatio * b.inertia.maxCoeff())
+      fail(i, "its smallest principal moment of inertia must be at least 1e-9 times its largest");
     if (!b.r.allFinite() || !b.s.allFinite() || (b.at && !b.at->allFinite()))
       fail(i, "connection points r, s and at must be finite");
     if ((b.s - b.r).norm() <= 1e-12) fail(i, "zero-length link (r == s)");
