@@ -28,8 +28,9 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600
   RESOURCE_LOCK saltus_install_prefix)
 # The library alone (no tests, examples or command) built shared in a tree of its own from these
-# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers and no
-# runtime dispatch (the install_consumer test above links the dispatching build). Only the
+# sources, installed, and a consumer built and run against it. Plain flags: no sanitizers, no
+# runtime dispatch (the install_consumer test above links the dispatching build) and no
+# optimisation. Only the
 # paper's body count: the consumer runs no other (tests/consumer/main.cpp).
 add_test(NAME install_consumer_shared
   COMMAND ${CMAKE_COMMAND}

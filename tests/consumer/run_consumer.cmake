@@ -72,7 +72,11 @@ if(SHARED_FROM)
   include(ProcessorCount)
   ProcessorCount(jobs)
   file(REMOVE_RECURSE "${SALTUS_BUILD_DIR}")
+  # Without optimisation: this checks the package (a shared library, installed and found), not
+  # the code's speed, and -O0 builds it in about half the time.
+  string(TOUPPER "${BUILD_TYPE}" config)
   set(args -S "${SHARED_FROM}" -B "${SALTUS_BUILD_DIR}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
+           "-DCMAKE_CXX_FLAGS_${config}=-O0 -DNDEBUG"
            -DBUILD_SHARED_LIBS=ON -DSALTUS_BUILD_TESTS=OFF -DSALTUS_BUILD_EXAMPLES=OFF)
   foreach(option SALTUS_WERROR SALTUS_NATIVE SALTUS_RUNTIME_DISPATCH SALTUS_BODY_COUNTS)
     if(DEFINED ${option})
