@@ -202,6 +202,12 @@ add_test(NAME pulse_joint_limits_scenario
           --out ${PROJECT_BINARY_DIR}/pulse-joint-limits-out)
 set_tests_properties(pulse_joint_limits_scenario PROPERTIES LABELS regression
   PASS_REGULAR_EXPRESSION "apex \\(apex reached at t = 0\\.6883[0-9]* s.*lift-off at \\(s\\) +0\\.5201.*peak contact force \\|x\\|, \\|z\\| \\(N\\) +216\\.2, 1388\\.1")
+# scenarios/pulse-table.yaml, as the README gives it: a table of joint torques, hip first.
+add_test(NAME pulse_table_scenario
+  COMMAND saltus_cli run ${PROJECT_SOURCE_DIR}/scenarios/pulse-table.yaml
+          --out ${PROJECT_BINARY_DIR}/pulse-table-out)
+set_tests_properties(pulse_table_scenario PROPERTIES LABELS regression
+  PASS_REGULAR_EXPRESSION "apex \\(apex reached at t = 0\\.6580[0-9]* s.*lift-off at \\(s\\) +0\\.4938.*peak contact force \\|x\\|, \\|z\\| \\(N\\) +187\\.1, 1485\\.1")
 saltus_label_targets(regression TARGETS saltus_cli)
 
 # The custom-controller example: a PD law of one's own after the paper's squat jumps to its apex.

@@ -135,8 +135,9 @@ class ResolvedWalk {
     if (form == std::end(kEnergiseForms))
       throw std::logic_error("resolved scenario: unknown energise type");
     const bool pulse = form->type_name == "pulse";
+    const bool table = e.type == EnergiseType::pulse_table;
     auto pulse_number = [&](const double& v) -> std::function<void(std::string_view)> {
-      if (!pulse) return {};
+      if (!pulse || table) return {};
       return [&](auto k) { number(k, v); };
     };
     auto values_for = [&](std::string_view key) -> std::function<void(std::string_view)> {
@@ -147,6 +148,14 @@ class ResolvedWalk {
                             {"pitch_rates", values_for("pitch_rates")},
                             {"torques", values_for("torques")},
                             {"joint_torques", values_for("joint_torques")},
+                            {"table",
+                             table ? [&](auto k) {
+                               map(k, false, [&] {
+                                 numbers("time", e.table.time);
+                                 for (const JointTorqueColumn& column : e.table.joints)
+                                   numbers(column.joint, column.torque);
+                               });
+                             } : std::function<void(std::string_view)>()},
                             {"width", pulse_number(e.width)},
                             {"rise", pulse_number(e.rise)},
                             {"fall", pulse_number(e.fall)}});

@@ -23,7 +23,7 @@ inline constexpr std::string_view kBodyKeys[] = {"name",    "parent", "at", "joi
 inline constexpr std::string_view kScaleKeys[] = {"mass", "height"};
 inline constexpr std::string_view kSquatKeys[] = {"pitch", "roll", "yaw", "omega", "duration"};
 inline constexpr std::string_view kEnergiseKeys[] = {
-    "type", "pitch_rates", "torques", "joint_torques", "width", "rise", "fall"};
+    "type", "pitch_rates", "torques", "joint_torques", "table", "width", "rise", "fall"};
 inline constexpr std::string_view kControlKeys[] = {"gravity_compensation",
                                                     "gain_scale_squat",
                                                     "gain_scale_after_squat",
@@ -88,6 +88,7 @@ inline constexpr EnergiseForm kEnergiseForms[] = {
     {EnergiseType::impulse_torques, "impulse", "torques"},
     {EnergiseType::pulse_link, "pulse", "torques"},
     {EnergiseType::pulse_joint, "pulse", "joint_torques"},
+    {EnergiseType::pulse_table, "pulse", "table"},
     {EnergiseType::none, "none", ""}};
 
 /// The preset's model; no bodies for custom.

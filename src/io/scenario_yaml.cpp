@@ -700,6 +700,12 @@ class Reader {
   void read_control(const Field& f, ControlSpec& c);
   void read_muscles(const Field& f, Muscles& m);
   void read_joint_limits(const Field& f, std::vector<NamedJointLimits>& limits);
+  /// energise.table: `time` and a list of torques per joint, into a pulse_table.
+  void read_torque_table(const Field& f, EnergiseSpec& e);
+  /// energise.table's columns against the scenario's muscles (the joints' names).
+  void check_torque_table(const Scenario& s);
+  /// The entry of mapping f at it (its key a scalar), with its path and positions.
+  Field entry_of(const Field& f, const YAML::const_iterator& it) const;
   /// control.joint_limits against the scenario's muscles (the joints' names).
   void check_joint_limits(const Scenario& s);
   void read_integrator(const Fields& fs, IntegratorSpec& integ);
@@ -710,6 +716,7 @@ class Reader {
   const Field* muscles_E_ = nullptr;  // where E was given (for cross checks)
   Field muscles_E_store_;
   std::vector<Field> joint_limit_fields_;  // each of control.joint_limits, in its order
+  std::vector<Field> table_fields_;        // each joint's column of energise.table, in its order
 };
 
 /// The body names of a model, for messages: "foot, leg, thigh, trunk".
@@ -943,6 +950,7 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
   const Field* rates = get(fs, "pitch_rates");
   const Field* torques = get(fs, "torques");
   const Field* joint = get(fs, "joint_torques");
+  const Field* table = get(fs, "table");
   const Field* width = get(fs, "width");
   const Field* rise = get(fs, "rise");
   const Field* fall = get(fs, "fall");
@@ -952,13 +960,13 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
   };
   switch (kind) {
     case Kind::none:
-      for (const Field* x : {rates, torques, joint, width, rise, fall})
+      for (const Field* x : {rates, torques, joint, table, width, rise, fall})
         if (x) shape_err(*x, "not allowed with type none");
       e.type = EnergiseType::none;
       e.values.setZero();
       break;
     case Kind::impulse:
-      for (const Field* x : {joint, width, rise, fall}) not_for(x, "pulse");
+      for (const Field* x : {joint, table, width, rise, fall}) not_for(x, "pulse");
       if ((rates != nullptr) == (torques != nullptr)) {
         sink_.structural_error(
             type->key_at, f.path,
@@ -974,9 +982,16 @@ void Reader::read_energise(const Field& f, EnergiseSpec& e) {
       break;
     case Kind::pulse:
       not_for(rates, "impulse");
-      if ((torques != nullptr) == (joint != nullptr)) {
-        sink_.structural_error(type->key_at, f.path,
-                               "type pulse needs exactly one of torques or joint_torques (N m)");
+      if ((torques != nullptr) + (joint != nullptr) + (table != nullptr) != 1) {
+        sink_.structural_error(
+            type->key_at, f.path,
+            "type pulse needs exactly one of torques, joint_torques (N m) or table");
+      } else if (table) {
+        // The table's rows give its width and its ramps.
+        for (const Field* x : {width, rise, fall})
+          if (x) shape_err(*x, "not allowed with a table (its last time is the pulse's end)");
+        read_torque_table(*table, e);
+        break;
       } else if (torques) {
         e.type = EnergiseType::pulse_link;
         body_list(*torques, detail::energise_rule(e.type), e.values);
@@ -1179,11 +1194,7 @@ void Reader::read_joint_limits(const Field& f, std::vector<NamedJointLimits>& li
       shape_err(f, "keys must be joint names (got " + describe(it->first) + ")");
       continue;
     }
-    Field entry;
-    entry.node = it->second;
-    entry.path = join_path(f.path, it->first.Scalar());
-    entry.key_at = pos_of(it->first.Mark()).valid() ? pos_of(it->first.Mark()) : f.at;
-    entry.at = pos_of(it->second.Mark()).valid() ? pos_of(it->second.Mark()) : entry.key_at;
+    const Field entry = entry_of(f, it);
     const Fields ls = fields(entry, kJointLimitKeys);
     NamedJointLimits l;
     l.joint = it->first.Scalar();
@@ -1219,6 +1230,85 @@ void Reader::read_joint_limits(const Field& f, std::vector<NamedJointLimits>& li
     if (auto* x = get(ls, "range_damping")) number(*x, closed(0, 100), "s/rad", L.range.damping);
     limits.push_back(l);
     joint_limit_fields_.push_back(entry);
+  }
+}
+
+Field Reader::entry_of(const Field& f, const YAML::const_iterator& it) const {
+  Field entry;
+  entry.node = it->second;
+  entry.path = join_path(f.path, it->first.Scalar());
+  entry.key_at = pos_of(it->first.Mark()).valid() ? pos_of(it->first.Mark()) : f.at;
+  entry.at = pos_of(it->second.Mark()).valid() ? pos_of(it->second.Mark()) : entry.key_at;
+  return entry;
+}
+
+void Reader::read_torque_table(const Field& f, EnergiseSpec& e) {
+  table_fields_.clear();
+  if (!f.node.IsMap()) {
+    shape_err(f, "must be a mapping of time (s) and a list of torques (N m) per joint (got " +
+                     describe(f.node) + ")");
+    return;
+  }
+  TorqueTable table;
+  const Field* time = nullptr;
+  std::optional<Field> time_entry;
+  bool ok = true;
+  auto vector_of = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())));
+  };
+  for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      shape_err(f, "keys must be time or joint names (got " + describe(it->first) + ")");
+      ok = false;
+      continue;
+    }
+    const Field entry = entry_of(f, it);
+    if (it->first.Scalar() == "time") {
+      time_entry = entry;
+      time = &*time_entry;
+      if (auto v = numbers(entry, -1, closed(0, 10), "s"))
+        table.time = vector_of(*v);
+      else
+        ok = false;
+      continue;
+    }
+    JointTorqueColumn column{it->first.Scalar(), {}};
+    if (auto v = numbers(entry, -1, abs_le(1e5), "N m"))
+      column.torque = vector_of(*v);
+    else
+      ok = false;
+    table.joints.push_back(column);
+    table_fields_.push_back(entry);
+  }
+  if (!time) {
+    sink_.structural_error(f.key_at, join_path(f.path, "time"),
+                           "missing required key (the table's times, s, from 0)");
+    ok = false;
+  } else if (ok) {
+    const std::string why = detail::torque_table_time_error(table.time);
+    if (!why.empty()) err(*time, why);
+    ok = why.empty();
+  }
+  if (table.joints.empty()) {
+    shape_err(f, "needs a list of torques (N m) for at least one joint");
+    ok = false;
+  }
+  if (!ok) {
+    table_fields_.clear();
+    return;
+  }
+  e = torque_table_energising(std::move(table));
+}
+
+void Reader::check_torque_table(const Scenario& s) {
+  const TorqueTable& table = s.energise.table;
+  if (s.energise.type != EnergiseType::pulse_table) return;
+  for (std::size_t i = 0; i < table.joints.size() && i < table_fields_.size(); ++i) {
+    const Field& f = table_fields_[i];
+    std::string why = detail::torque_table_column_error(s, table.joints[i], table.time.size());
+    for (std::size_t j = 0; j < i && why.empty(); ++j)
+      if (table.joints[j].joint == table.joints[i].joint) why = "a second column of this joint";
+    if (!why.empty()) sink_.error(f.key_at, f.path, why);
   }
 }
 
@@ -1322,6 +1412,7 @@ void Reader::read(const YAML::Node& root, Scenario& s) {
     read_control(*x, s.control);
     if (sink_.errors() == errors_before_model && n_ > 0) check_joint_limits(s);
   }
+  if (sink_.errors() == errors_before_model && n_ > 0) check_torque_table(s);
 
   if (auto* x = get(fs, "friction")) {
     const Fields ff = fields(*x, kFrictionKeys);

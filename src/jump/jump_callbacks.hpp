@@ -144,7 +144,7 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*
                                             void* self, N_Vector, N_Vector, N_Vector) {
   auto* run = static_cast<JumpRun*>(self);
   const double* yv = N_VGetArrayPointer(y);
-  run->plan_.feedforward_scale = run->pulse_scale(t);
+  run->plan_.feedforward_scale = run->plan_.ramp_share(t);
   Vec15 U, W;
   get_state(yv, U, W);
   if (run->feet_on_ground())

@@ -39,6 +39,7 @@ JumpRun<N>::JumpRun(const Scenario& sc, const SimulateOptions& opts, Simulator::
   clear_keeping_storage(result_);
   result_.warnings = std::move(warnings);
   for (int c = 0; c < 3; ++c) Ejinv_[c] = muscles_.single_joint_block(c).inverse();
+  pulse_ = pulse_profile<N>(sc_, Ejinv_[kPitch]);
   weight_ = model_.weight();
   for (std::size_t k = 0; k < points_.size(); ++k)
     if (is_foot_point(points_[k]) && feet_ < kMaxContacts) {
@@ -77,7 +78,7 @@ std::string JumpRun<N>::where(double t) const {
 template <int N>
 ControllerCommand JumpRun<N>::command(Phase p, double t) const {
   const auto& touchdown = result_.summary.touchdown;
-  return segment_command<N>(sc_, Ejinv_, p, t, touchdown ? &*touchdown : nullptr,
+  return segment_command<N>(sc_, pulse_, p, t, touchdown ? &*touchdown : nullptr,
                             energised_ ? t_pulse_start_ : std::numeric_limits<double>::quiet_NaN());
 }
 
@@ -360,7 +361,7 @@ void JumpRun<N>::energise(double t) {
     s.impulse = rep;
   } else if (is_pulse(type)) {
     t_pulse_start_ = t;
-    t_pulse_end_ = t + sc_.energise.width;
+    t_pulse_end_ = pulse_.edge(t, pulse_.time.size() - 1);
     s.pulse_end_time = t_pulse_end_;
   }
 }
@@ -591,7 +592,7 @@ void JumpRun<N>::run() {
       ev = advance(edge);
       t = s.final_time;
       if (ev == Event::reached && t < t_end) {
-        const bool jump = t == t_pulse_end_ && !(sc_.energise.fall > 0);
+        const bool jump = t == t_pulse_end_ && pulse_.ends_in_step();
         enter_phase(phase_, t);
         ev = start_segment(t, /*new_sample=*/jump);
       }

@@ -145,13 +145,10 @@ class JumpRun {
   ControllerInput controller_input(Phase p, double t, const Vec15& U, const Vec15& W);
   /// In the air, from the CoG in y and data_ evaluated at X_1 = V_1 = 0: X_1 and V_1.
   void flight_origin(const double* y, Eigen::Vector3d& x1, Eigen::Vector3d& v1) const;
-  /// The share of the pulse's torques at t: its ramps up from its start and down to its end
-  /// (energise.rise, energise.fall), 1 between them and for a step.
-  double pulse_scale(double t) const;
-  /// The next instant after t where the pulse's torques change their law (the ramps' corners,
-  /// the pulse's end), or infinity: CVODE stop times.
+  /// The next instant after t where the pulse's torques change their law (the profile's breaks:
+  /// the ramps' corners, a table's rows, the pulse's end), or infinity: CVODE stop times.
   double next_pulse_edge(double t) const;
-  /// The plan of phase p's command at t, the pulse's share set (plan_ is the segment's, and
+  /// The plan of phase p's command at t, its ramp's share set (plan_ is the segment's, and
   /// evaluate() and the Jacobian set its share at each call).
   ControllerPlanTpl<N> plan_at(Phase p, double t) const;
   /// In the air: X_1 and V_1 into U_ and W_, and the body's positions and velocities in data_
@@ -342,6 +339,7 @@ class JumpRun {
   Vec15 U_, W_;  ///< the state evaluate() saw, with X_1 and V_1 from the pin in contact
   /// Per axis the inverse of the single-joint pairs' block of E: joint torques from link torques.
   std::array<Eigen::Matrix<double, N, N>, 3> Ejinv_;
+  PulseProfile<N> pulse_;  ///< the energising pulse's torques in time; empty without one
   Simulator::Workspace& ws_;
   /// The exact Jacobian's AD workspace (the workspace's; null unless integrator.jacobian =
   /// exact) and result.
@@ -390,24 +388,18 @@ class JumpRun {
 // ---------------------------------------------------------------------------------------------
 
 template <int N>
-double JumpRun<N>::pulse_scale(double t) const {
-  return pulse_share(sc_.energise, t_pulse_start_, t);
-}
-
-template <int N>
 double JumpRun<N>::next_pulse_edge(double t) const {
   double next = std::numeric_limits<double>::infinity();
   if (!energised_ || !is_pulse(sc_.energise.type)) return next;
-  for (const double edge :
-       {t_pulse_start_ + sc_.energise.rise, t_pulse_end_ - sc_.energise.fall, t_pulse_end_})
-    if (edge > t) next = std::min(next, edge);
+  for (std::size_t k = 1; k < pulse_.time.size(); ++k)
+    if (const double edge = pulse_.edge(t_pulse_start_, k); edge > t) next = std::min(next, edge);
   return next;
 }
 
 template <int N>
 ControllerPlanTpl<N> JumpRun<N>::plan_at(Phase p, double t) const {
   ControllerPlanTpl<N> plan(muscles_, command(p, t));
-  plan.feedforward_scale = pulse_scale(t);
+  plan.feedforward_scale = plan.ramp_share(t);
   return plan;
 }
 
@@ -436,7 +428,7 @@ void JumpRun<N>::user_torques_ad(Ws& w) const {
 
 template <int N>
 bool JumpRun<N>::evaluate(double t, const double* y, bool accelerations) {
-  plan_.feedforward_scale = pulse_scale(t);
+  plan_.feedforward_scale = plan_.ramp_share(t);
   get_state(y, U_, W_);
   if (pinned()) {
     pin_toe(model_, U_, W_);

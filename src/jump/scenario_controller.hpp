@@ -1,6 +1,6 @@
 #pragma once
 // The scenario's controller of N bodies through the JumpController interface
-// (ScenarioController): the same command per segment, pulse share and torques as the jump run's
+// (ScenarioController): the same command per segment, pulse profile and torques as the jump run's
 // own evaluation. Included by the translation units that instantiate the jump. Not installed.
 
 #include <limits>
@@ -16,7 +16,7 @@ template <int N>
 class ScenarioControllerOf final : public ScenarioController::Impl {
  public:
   explicit ScenarioControllerOf(const Scenario& sc) : sc_(sc), muscles_(sc.control.muscles) {
-    for (int c = 0; c < 3; ++c) Ejinv_[c] = muscles_.single_joint_block(c).inverse();
+    pulse_ = pulse_profile<N>(sc_, muscles_.single_joint_block(kPitch).inverse());
   }
 
   void begin_segment(const ControllerInput& in) override {
@@ -34,8 +34,7 @@ class ScenarioControllerOf final : public ScenarioController::Impl {
     ControllerPlanTpl<N> asked;
     ControllerPlanTpl<N>& plan = in.phase == segment_phase_ ? plan_ : asked;
     if (&plan == &asked) asked.build(muscles_, command(in.phase, in.t, in));
-    plan.feedforward_scale =
-        std::isnan(in.t_energise) ? 1.0 : pulse_share(sc_.energise, in.t_energise, in.t);
+    plan.feedforward_scale = plan.ramp_share(in.t);
     controller_torques(sc_.model, data_, plan, U, W, out_);
     out.N = out_.N;
     out.gravity_compensation = out_.Nc;
@@ -44,12 +43,12 @@ class ScenarioControllerOf final : public ScenarioController::Impl {
 
  private:
   ControllerCommand command(Phase p, double t, const ControllerInput& in) const {
-    return segment_command<N>(sc_, Ejinv_, p, t, in.touchdown, in.t_energise);
+    return segment_command<N>(sc_, pulse_, p, t, in.touchdown, in.t_energise);
   }
 
   Scenario sc_;
   MusclesTpl<N> muscles_;
-  std::array<Eigen::Matrix<double, N, N>, 3> Ejinv_;
+  PulseProfile<N> pulse_;
   Phase segment_phase_ = Phase::squat;
   ControllerPlanTpl<N> plan_;
   DataTpl<double, N> data_;

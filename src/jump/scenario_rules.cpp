@@ -115,14 +115,65 @@ std::string MomentArmsRule::text(int n) const {
          " <= P <= " + std::to_string(max_pairs);
 }
 
-std::string joint_limits_error(const Scenario& sc, const NamedJointLimits& l) {
-  if (joint_limit_index(sc, l.joint) < 0) {
-    std::string names;
-    const int n = std::min(sc.model.size(), sc.control.muscles.pairs());
-    for (int k = 0; k < n; ++k)
-      names += (k ? ", " : "") + sc.control.muscles.names[static_cast<std::size_t>(k)];
-    return "\"" + l.joint + "\" is not a single-joint pair (" + names + ")";
+namespace {
+
+/// "" if `joint` names a single-joint pair of sc, else the message that lists them.
+std::string joint_name_error(const Scenario& sc, const std::string& joint) {
+  if (joint_limit_index(sc, joint) >= 0) return {};
+  std::string names;
+  const int n = std::min(sc.model.size(), sc.control.muscles.pairs());
+  for (int k = 0; k < n; ++k)
+    names += (k ? ", " : "") + sc.control.muscles.names[static_cast<std::size_t>(k)];
+  return "\"" + joint + "\" is not a single-joint pair (" + names + ")";
+}
+
+}  // namespace
+
+std::string torque_table_time_error(const Eigen::VectorXd& time) {
+  const Eigen::Index K = time.size();
+  if (K < 2) return "needs at least two times (got " + std::to_string(K) + ")";
+  if (!time.allFinite()) return "times must be finite";
+  if (time(0) != 0.0) return "the first time must be 0 (the energising; got " + fmt(time(0)) + ")";
+  for (Eigen::Index k = 1; k < K; ++k)
+    if (!(time(k) > time(k - 1)))
+      return "times must increase (" + fmt(time(k)) + " s after " + fmt(time(k - 1)) + " s)";
+  if (time(K - 1) > 10.0) return "the last time must be <= 10 s (got " + fmt(time(K - 1)) + ")";
+  return {};
+}
+
+std::string torque_table_column_error(const Scenario& sc, const JointTorqueColumn& column,
+                                      Eigen::Index times) {
+  if (std::string e = joint_name_error(sc, column.joint); !e.empty()) return e;
+  if (column.torque.size() != times)
+    return "\"" + column.joint + "\" has " + std::to_string(column.torque.size()) +
+           " torques for " + std::to_string(times) + " times";
+  if (!column.torque.allFinite() || column.torque.cwiseAbs().maxCoeff() > 1e5)
+    return "\"" + column.joint + "\": torques must be finite with |value| <= 1e5 N m";
+  return {};
+}
+
+std::string torque_table_error(const Scenario& sc) {
+  const TorqueTable& table = sc.energise.table;
+  if (std::string e = torque_table_time_error(table.time); !e.empty()) return "time: " + e;
+  if (table.joints.empty()) return "needs a column of torques for at least one joint";
+  if (sc.energise.rise != 0.0 || sc.energise.fall != 0.0)
+    return "energise.rise and energise.fall are not for a table (its rows give its ramps)";
+  for (std::size_t j = 0; j < table.joints.size(); ++j) {
+    const JointTorqueColumn& column = table.joints[j];
+    if (std::string e = torque_table_column_error(sc, column, table.time.size()); !e.empty())
+      return e;
+    for (std::size_t i = 0; i < j; ++i)
+      if (table.joints[i].joint == column.joint) return "\"" + column.joint + "\" has two columns";
   }
+  const double last = table.time(table.time.size() - 1);
+  if (sc.energise.width != last)
+    return "energise.width (" + fmt(sc.energise.width) + " s) must be the table's last time (" +
+           fmt(last) + " s)";
+  return {};
+}
+
+std::string joint_limits_error(const Scenario& sc, const NamedJointLimits& l) {
+  if (std::string e = joint_name_error(sc, l.joint); !e.empty()) return e;
   const JointLimits& L = l.limits;
   if (!L.has_torque && !L.has_range) return "gives no limit";
   if (L.has_torque) {

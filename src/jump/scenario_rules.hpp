@@ -119,6 +119,7 @@ inline constexpr BodyListRule kBodyListRules[] = {
     {"energise.joint_torques", abs_le(1e5), "N m", "pitch torques of pairs 1..N", false, false,
      EnergiseType::pulse_joint},
     {"energise.values", any(), "", "unused with type none", false, false, EnergiseType::none},
+    {"energise.values", any(), "", "unused with a table", false, false, EnergiseType::pulse_table},
     {"control.desired_after_squat.roll", abs_le(10), "rad", "", true},
     {"control.desired_after_squat.pitch", abs_le(10), "rad", "", true},
     {"control.desired_after_squat.yaw", abs_le(10), "rad", "", true},
@@ -152,6 +153,14 @@ inline constexpr MomentArmsRule kMomentArmsRule{};
 /// A pulse's ramps within its width (energise.rise + energise.fall <= energise.width): empty,
 /// or the message that says they are not.
 std::string pulse_ramps_error(const EnergiseSpec& e);
+
+/// energise.table's rules: its times (at least two, from 0, increasing, at most 10 s), each
+/// column (a single-joint pair's name, one torque per time, |torque| <= 1e5 N m), and the whole
+/// (each joint once, at least one, energise.width its last time). "" or why not.
+std::string torque_table_time_error(const Eigen::VectorXd& time);
+std::string torque_table_column_error(const Scenario& sc, const JointTorqueColumn& column,
+                                      Eigen::Index times);
+std::string torque_table_error(const Scenario& sc);
 
 /// "" if the limits `l` of control.joint_limits can act in scenario sc, else why not: the joint
 /// names one of the single-joint pairs (the muscles' first N), and each limit is usable

@@ -60,7 +60,8 @@ std::vector<std::string> validate(const Scenario& sc) {
   require_list(detail::body_list_rule("squat.roll"), sc.squat.roll, n);
   require_list(detail::body_list_rule("squat.yaw"), sc.squat.yaw, n);
   require_list(detail::body_list_rule("squat.omega"), sc.squat.omega, n);
-  require_list(detail::energise_rule(sc.energise.type), sc.energise.values, n);
+  const bool table = sc.energise.type == EnergiseType::pulse_table;
+  if (!table) require_list(detail::energise_rule(sc.energise.type), sc.energise.values, n);
   const char* const axes[3] = {"roll", "pitch", "yaw"};  // rows kRoll, kPitch, kYaw
   for (int a = 0; a < 3; ++a)
     require_list(detail::body_list_rule(std::string("control.desired_after_squat.") + axes[a]),
@@ -76,8 +77,11 @@ std::vector<std::string> validate(const Scenario& sc) {
   const std::string below = squat_below_ground(sc);
   require(below.empty(), "squat", below.c_str());
   // The energising.
-  require_finite(sc.energise.values, "energise.values");
-  if (is_pulse(sc.energise.type)) {
+  if (!table) require_finite(sc.energise.values, "energise.values");
+  if (table) {
+    const std::string why = detail::torque_table_error(sc);
+    require(why.empty(), "energise.table", why.c_str());
+  } else if (is_pulse(sc.energise.type)) {
     require_rule("energise.width", sc.energise.width);
     require_rule("energise.rise", sc.energise.rise);
     require_rule("energise.fall", sc.energise.fall);

@@ -153,32 +153,41 @@ TEST(ControllerPlan, MatchesThePairByPairFormula) {
     }
 }
 
-TEST(ControllerPlan, FeedForwardScaleActsAsTheScaledFeedForward) {
-  // A plan whose feed-forward acts at a share s gives the torques of the command with s times
-  // the feed-forward (a pulse's ramps), internal-only pairs included; at s = 1, bit for bit
-  // those of the plan as built.
+TEST(ControllerPlan, FeedForwardRampAddsItsShareOfTheRamp) {
+  // A plan whose feed-forward ramps from F to F + R over [t0, t0 + T] gives at t the torques of
+  // the command whose feed-forward is F + s R, s = (t - t0) / T within [0, 1] (internal-only
+  // pairs included); before the ramp bit for bit those of the command without it.
   const saltus::Model model = saltus::hemami_wyman_2012();
   saltus::Data data;
   for (const Muscles& muscles : {saltus::paper_muscles(), general_muscles()})
     for (const bool internal_only : {false, true}) {
       const ControllerCommand cmd = general_command(muscles.pairs(), internal_only, true, true);
+      ControllerCommand ramped = cmd;
+      ramped.feedforward_ramp = saltus::PairTorques::Zero(3, muscles.pairs());
+      for (int k = 0; k < muscles.pairs(); ++k)
+        ramped.feedforward_ramp.col(k) << 30.0 - 4 * k, -12.0 + k, 8.5;
+      ramped.ramp_start = 0.2;
+      ramped.ramp_length = 0.05;
       const State st = general_state(7);
       saltus::forward_kinematics(model, data, st.U, st.W);
-      ControllerPlan plan(muscles, cmd);
-      ControllerOutput built, unit, part, ref;
-      saltus::controller_torques(model, data, plan, st.U, st.W, built);
-      plan.feedforward_scale = 1.0;
-      saltus::controller_torques(model, data, plan, st.U, st.W, unit);
-      EXPECT_EQ(unit.N, built.N);
-      EXPECT_EQ(unit.u, built.u);
-      plan.feedforward_scale = 0.3;
+      ControllerPlan plan(muscles, ramped);
+      EXPECT_EQ(plan.ramp_share(0.1), 0.0);
+      EXPECT_NEAR(plan.ramp_share(0.215), 0.3, 1e-12);
+      EXPECT_EQ(plan.ramp_share(0.3), 1.0);
+      ControllerOutput before, plain, part, ref;
+      plan.feedforward_scale = plan.ramp_share(0.1);
+      saltus::controller_torques(model, data, plan, st.U, st.W, before);
+      saltus::controller_torques(model, data, ControllerPlan(muscles, cmd), st.U, st.W, plain);
+      EXPECT_EQ(before.N, plain.N);
+      EXPECT_EQ(before.u, plain.u);
+      plan.feedforward_scale = plan.ramp_share(0.215);
       saltus::controller_torques(model, data, plan, st.U, st.W, part);
       ControllerCommand scaled = cmd;
-      scaled.feedforward *= 0.3;
+      scaled.feedforward += 0.3 * ramped.feedforward_ramp;
       saltus::controller_torques(model, data, ControllerPlan(muscles, scaled), st.U, st.W, ref);
       EXPECT_LE(max_rel_diff(part.N, ref.N), 1e-13);
       EXPECT_LE((part.u - ref.u).cwiseAbs().maxCoeff(), 1e-12);
-      EXPECT_GT((part.N - built.N).cwiseAbs().maxCoeff(), 0.1);  // the share matters
+      EXPECT_GT((part.N - plain.N).cwiseAbs().maxCoeff(), 0.1);  // the share matters
     }
 }
 
@@ -189,6 +198,13 @@ TEST(ControllerPlan, RejectsAFeedForwardOfTheWrongWidth) {
   EXPECT_THROW(ControllerPlan(muscles, cmd), std::invalid_argument);
   cmd.feedforward = saltus::PairTorques::Zero(3, 6);
   EXPECT_NO_THROW(ControllerPlan(muscles, cmd));
+  cmd.feedforward_ramp = saltus::PairTorques::Zero(3, 5);
+  cmd.ramp_length = 0.1;
+  EXPECT_THROW(ControllerPlan(muscles, cmd), std::invalid_argument);
+  cmd.feedforward_ramp = saltus::PairTorques::Zero(3, 6);
+  EXPECT_NO_THROW(ControllerPlan(muscles, cmd));
+  cmd.ramp_length = 0.0;  // a ramp over no time
+  EXPECT_THROW(ControllerPlan(muscles, cmd), std::invalid_argument);
 }
 
 }  // namespace

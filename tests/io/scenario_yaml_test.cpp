@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -391,7 +392,7 @@ TEST(ScenarioYaml, UnknownKeys) {
   EXPECT_EQ(e[0].key, "energise.widht");
   EXPECT_EQ(e[0].line, 4);
   EXPECT_TRUE(contains(e[0].message,
-                       "allowed keys: type, pitch_rates, torques, joint_torques, "
+                       "allowed keys: type, pitch_rates, torques, joint_torques, table, "
                        "width"))
       << e[0].message;
   expect_single_error("bodies: [{}, {}, {masss: 1}, {}]\n", "bodies.2.masss", 1, "unknown key");
@@ -473,6 +474,62 @@ TEST(ScenarioYaml, JointLimits) {
   EXPECT_THROW(saltus::validate(code), saltus::ScenarioValueError);
   code.control.joint_limits = {{"knee", knee}};
   EXPECT_NO_THROW(saltus::validate(code));
+}
+
+TEST(ScenarioYaml, TorqueTable) {
+  // Joint torques against time, a column per joint; the last time is the pulse's width.
+  Scenario s;
+  const auto d = check(
+      "energise:\n  type: pulse\n  table:\n    time: [0, 0.02, 0.2, 0.25]\n"
+      "    knee: [0, -300, -300, 0]\n    hip: [100, 300, 300, 0]\n",
+      &s);
+  ASSERT_TRUE(errors_of(d).empty()) << dump(d);
+  EXPECT_EQ(s.energise.type, saltus::EnergiseType::pulse_table);
+  EXPECT_EQ(s.energise.width, 0.25);
+  EXPECT_EQ(s.energise.table.time, Eigen::Vector4d(0, 0.02, 0.2, 0.25));
+  ASSERT_EQ(s.energise.table.joints.size(), 2u);
+  EXPECT_EQ(s.energise.table.joints[0].joint, "knee");
+  EXPECT_EQ(s.energise.table.joints[1].torque, Eigen::Vector4d(100, 300, 300, 0));
+  EXPECT_NO_THROW(saltus::validate(s));
+  // Times not from 0, not increasing, a column of the wrong length, a joint that is no
+  // single-joint pair, a width beside the table, no time, no joint.
+  const std::string head = "energise:\n  type: pulse\n  table:\n";
+  expect_single_error(head + "    time: [0.01, 0.2]\n    knee: [1, 2]\n", "energise.table.time", 4,
+                      "the first time must be 0");
+  expect_single_error(head + "    time: [0, 0.2, 0.2]\n    knee: [1, 2, 3]\n",
+                      "energise.table.time", 4, "times must increase");
+  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2, 3]\n", "energise.table.knee", 5,
+                      "\"knee\" has 3 torques for 2 times");
+  expect_single_error(head + "    time: [0, 0.2]\n    elbow: [1, 2]\n", "energise.table.elbow", 5,
+                      "\"elbow\" is not a single-joint pair (toes, ankle, knee, hip)");
+  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2]\n  width: 0.2\n",
+                      "energise.width", 6, "not allowed with a table");
+  expect_single_error(head + "    knee: [1, 2]\n", "energise.table.time", 3,
+                      "missing required key");
+  expect_single_error(head + "    time: [0, 0.2]\n", "energise.table", 4, "at least one joint");
+  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2e5]\n", "energise.table.knee.1", 5,
+                      "<= 100000 N m");
+  // The validation of a scenario built in code says the same.
+  Scenario code = saltus::paper_pulse_scenario();
+  saltus::TorqueTable t;
+  t.time = Eigen::Vector2d(0, 0.1);
+  t.joints = {{"knee", Eigen::Vector2d(100, 0)}};
+  code.energise = saltus::torque_table_energising(t);
+  EXPECT_NO_THROW(saltus::validate(code));
+  for (const auto& broken :
+       {std::function<void(Scenario&)>(
+            [](Scenario& c) { c.energise.table.joints[0].joint = "elbow"; }),
+        std::function<void(Scenario&)>(
+            [](Scenario& c) { c.energise.table.joints.push_back(c.energise.table.joints[0]); }),
+        std::function<void(Scenario&)>([](Scenario& c) {
+          c.energise.width = 0.2;  // not the last time
+        }),
+        std::function<void(Scenario&)>([](Scenario& c) { c.energise.rise = 0.01; }),
+        std::function<void(Scenario&)>([](Scenario& c) { c.energise.table.time(1) = 0; })}) {
+    Scenario c = code;
+    broken(c);
+    EXPECT_THROW(saltus::validate(c), saltus::ScenarioValueError);
+  }
 }
 
 TEST(ScenarioYaml, RangesAndUnits) {
@@ -836,6 +893,12 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.energise.width, b.energise.width);
   EXPECT_EQ(a.energise.rise, b.energise.rise);
   EXPECT_EQ(a.energise.fall, b.energise.fall);
+  EXPECT_EQ(a.energise.table.time, b.energise.table.time);
+  ASSERT_EQ(a.energise.table.joints.size(), b.energise.table.joints.size());
+  for (std::size_t j = 0; j < a.energise.table.joints.size(); ++j) {
+    EXPECT_EQ(a.energise.table.joints[j].joint, b.energise.table.joints[j].joint);
+    EXPECT_EQ(a.energise.table.joints[j].torque, b.energise.table.joints[j].torque);
+  }
   const auto &c = a.control, &d = b.control;
   EXPECT_EQ(c.velocity_gain_ratio, d.velocity_gain_ratio);
   EXPECT_EQ(c.gain_scale_squat, d.gain_scale_squat);
@@ -995,6 +1058,14 @@ TEST(ResolvedScenario, EveryKeyWithOtherValuesRoundTrips) {
                             }()
                           : s);
   }
+  // A torque table, by the muscles' names.
+  Scenario table = changed;
+  saltus::TorqueTable t;
+  t.time = Eigen::Vector3d(0, 0.01 + 0.02, 0.0625);
+  t.joints = {{"ccc", Eigen::Vector3d(0, 1.0 / 3.0, -250)}, {"aaa", Eigen::Vector3d(7, 7, 0)}};
+  table.energise = saltus::torque_table_energising(t);
+  SCOPED_TRACE(saltus::resolved_scenario_yaml(table));
+  expect_same(round_trip(table), table);
   // Unbounded friction is the absence of friction.mu.
   Scenario unbounded = changed;
   unbounded.friction.mu.reset();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 
 #include "jump_test_util.hpp"
 #include "saltus/core.hpp"
@@ -51,6 +52,87 @@ TEST(JumpInvariants, RampedPulseFollowsItsTrapezoidAndKeepsTheEnergyBalance) {
   auto fed = test::pulse_flight_scenario();
   fed.energise.rise = 0.01;
   fed.energise.fall = 0.015;
+  const auto rf = simulate(fed);
+  test::expect_energy_balance(rf, 1e-6);
+  EXPECT_TRUE(rf.summary.liftoff_time);
+}
+
+TEST(JumpInvariants, TorqueTableIsFollowedLinearlyBetweenItsRows) {
+  // Without feedback after the squat and without gravity compensation the pair torques are the
+  // table's alone: at every sample the linear interpolation of each joint's column, each joint
+  // with its own shape, and zero after the table's end, where the hip's torque steps off.
+  auto sc = test::pulse_flight_scenario();
+  sc.control.gain_scale_after_squat = 0.0;
+  sc.control.gravity_compensation = GravityCompensation::none;
+  sc.stop.time = 0.25;
+  const Eigen::Vector4d time(0, 0.01, 0.03, 0.05);
+  const Eigen::Vector4d peak(300, 800, -1200, 900);  // N m: toes, ankle, knee, hip
+  const std::array<Eigen::Vector4d, 4> shape = {
+      Eigen::Vector4d(0, 1, 0.6, 0.2), Eigen::Vector4d(0.5, 1, 1, 0),
+      Eigen::Vector4d(0, 0.8, 1, 0.4), Eigen::Vector4d(0, 1, 1, 1)};
+  const char* const joints[4] = {"toes", "ankle", "knee", "hip"};
+  TorqueTable table;
+  table.time = time;
+  for (int j = 0; j < 4; ++j) table.joints.push_back({joints[j], peak(j) * shape[j]});
+  sc.energise = torque_table_energising(table);
+  const auto r = simulate(sc);
+  ASSERT_TRUE(r.summary.energise_time && r.summary.pulse_end_time);
+  const double t0 = *r.summary.energise_time, t1 = *r.summary.pulse_end_time;
+  EXPECT_DOUBLE_EQ(t1 - t0, 0.05);
+  auto interpolated = [&](double t) {
+    Eigen::Vector4d u = Eigen::Vector4d::Zero();
+    const double x = t - t0;
+    if (x < 0 || x > time(3)) return u;
+    int k = 0;
+    while (k < 2 && x >= time(k + 1)) ++k;
+    const double a = (x - time(k)) / (time(k + 1) - time(k));
+    for (int j = 0; j < 4; ++j) u(j) = peak(j) * ((1 - a) * shape[j](k) + a * shape[j](k + 1));
+    return u;
+  };
+  int inside = 0, after = 0;
+  for (const auto& s : r.trajectory) {
+    if (s.t <= t0) continue;
+    const Eigen::Vector4d want = s.t > t1 ? Eigen::Vector4d::Zero() : interpolated(s.t);
+    const double off = (s.u_pitch - want).cwiseAbs().maxCoeff();
+    // At t1 the samples on both sides of the step: the table's last row, then zero.
+    if (s.t == t1 && off > 1e-9 * peak.norm()) {
+      EXPECT_LT(s.u_pitch.cwiseAbs().maxCoeff(), 1e-9 * peak.norm()) << "t = " << s.t;
+      continue;
+    }
+    ASSERT_LT(off, 1e-9 * peak.norm()) << "t = " << s.t;
+    ++(s.t < t1 ? inside : after);
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(after, 10);
+
+  // A table of the ramped pulse's corners is that pulse: the joint torques of the link torques
+  // of pulse_flight_scenario(), in the feedback's presence.
+  const Eigen::Vector4d push(2000, 500, 1200, -800);
+  auto ramped = test::pulse_flight_scenario();
+  ramped.energise.type = EnergiseType::pulse_joint;
+  ramped.energise.values = push;
+  ramped.energise.rise = 0.01;
+  ramped.energise.fall = 0.015;
+  TorqueTable corners;
+  corners.time = Eigen::Vector4d(0, 0.01, 0.035, 0.05);
+  for (int j = 0; j < 4; ++j)
+    corners.joints.push_back({joints[j], push(j) * Eigen::Vector4d(0, 1, 1, 0)});
+  auto tabled = ramped;
+  tabled.energise = torque_table_energising(corners);
+  ramped.stop.time = tabled.stop.time = 0.3;
+  const auto a = simulate(ramped), b = simulate(tabled);
+  EXPECT_EQ(a.summary.status, b.summary.status);
+  EXPECT_EQ(a.summary.final_time, b.summary.final_time);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  EXPECT_LT((a.trajectory.back().U - b.trajectory.back().U).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.trajectory.back().W - b.trajectory.back().W).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_GT(std::abs(a.trajectory.back().work), 10.0);  // J: the pulse acted
+
+  // With the feedback, the work the table's torques do keeps energy minus work constant.
+  TorqueTable pushing = table;
+  for (int j = 0; j < 4; ++j) pushing.joints[j].torque = push(j) * shape[j];
+  auto fed = test::pulse_flight_scenario();
+  fed.energise = torque_table_energising(pushing);
   const auto rf = simulate(fed);
   test::expect_energy_balance(rf, 1e-6);
   EXPECT_TRUE(rf.summary.liftoff_time);

@@ -16,6 +16,7 @@
 /// a smooth function of (U, W).
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -42,6 +43,11 @@ struct ControllerCommand {
   bool internal_only = false;        ///< drop external pairs and Nc (flight, "internal")
   /// Feed-forward pair torques (pulses), added to the feedback pair torques; may be empty.
   PairTorques feedforward;
+  /// A linear ramp on top of the feed-forward: feedforward_ramp's pair torques times the share
+  /// (t - ramp_start) / ramp_length, clamped to [0, 1], of ControllerPlanTpl::ramp_share(t).
+  /// May be empty (no ramp).
+  PairTorques feedforward_ramp;
+  double ramp_start = 0.0, ramp_length = 0.0;  ///< s
   /// The limits of each joint's pitch torque (saltus/control/joint_limits.hpp), by the index of
   /// its single-joint pair (the joint of body c, c = 0 the toe pair); none by default.
   std::array<JointLimits, kMaxBodies> joint_limits{};
@@ -115,10 +121,17 @@ struct ControllerPlanTpl {
   void build(const MusclesTpl<N>& muscles, const ControllerCommand& command) {
     pairs = muscles.pairs();
     const bool ff = command.feedforward.cols() == pairs;
+    const bool ramped = command.feedforward_ramp.cols() == pairs;
     if (command.feedforward.cols() != 0 && !ff)
       throw std::invalid_argument("ControllerPlan: the feed-forward has " +
                                   std::to_string(command.feedforward.cols()) + " columns for " +
                                   std::to_string(pairs) + " pairs");
+    if (command.feedforward_ramp.cols() != 0 && !ramped)
+      throw std::invalid_argument("ControllerPlan: the feed-forward's ramp has " +
+                                  std::to_string(command.feedforward_ramp.cols()) +
+                                  " columns for " + std::to_string(pairs) + " pairs");
+    if (ramped && !(command.ramp_length > 0))
+      throw std::invalid_argument("ControllerPlan: a feed-forward ramp needs ramp_length > 0");
     ratio = command.velocity_gain_ratio;
     gravity_compensation = command.gravity_compensation && !command.internal_only;
     nc_pinned = command.nc_pinned;
@@ -144,7 +157,7 @@ struct ControllerPlanTpl {
         const double g = -command.gain_scale * muscles.gain[c](k);
         G.row(k) = g * E.col(k).transpose();
         u0(k) = -G.row(k).dot(desired) + (ff ? command.feedforward(c, k) : 0.0);
-        uff(k) = ff ? command.feedforward(c, k) : 0.0;
+        uff(k) = ramped ? command.feedforward_ramp(c, k) : 0.0;
         if (command.internal_only && muscles.is_external(c, k)) continue;
         int b = -1;
         for (int a = N - 1; a >= 0; --a) {
@@ -170,7 +183,10 @@ struct ControllerPlanTpl {
       this->uff[c] = uff;
       yff[c] = R * uff;
     }
-    feedforward_scale = 1.0;
+    has_ramp = ramped && !command.feedforward_ramp.isZero(0.0);
+    ramp_start = command.ramp_start;
+    ramp_length = command.ramp_length;
+    feedforward_scale = 0.0;
     // The joint limits, on the single-joint pairs' pitch torques.
     joint_stage = false;
     for (int j = 0; j < N; ++j) {
@@ -192,11 +208,19 @@ struct ControllerPlanTpl {
   std::array<Eigen::Matrix<double, kMaxPairs, 1>, 3> u0;
   std::array<Eigen::Matrix<double, kRows, N>, 3> Y;  ///< rows past N + spans are zero
   std::array<Eigen::Matrix<double, kRows, 1>, 3> y0;
-  /// The feed-forward's part of u0 and y0 (where a pair acts), for feedforward_scale.
+  /// The command's feed-forward ramp (where a pair acts), added times feedforward_scale.
   std::array<Eigen::Matrix<double, kMaxPairs, 1>, 3> uff;
   std::array<Eigen::Matrix<double, kRows, 1>, 3> yff;
-  /// The share of the command's feed-forward that acts now (a pulse's ramps); 1 after build().
-  double feedforward_scale = 1.0;
+  bool has_ramp = false;
+  double ramp_start = 0.0, ramp_length = 0.0;  ///< s
+  /// The share of the ramp that acts now; 0 after build(). Set it to ramp_share(t).
+  double feedforward_scale = 0.0;
+
+  /// The ramp's share at time t: (t - ramp_start) / ramp_length within [0, 1]; 0 without one.
+  double ramp_share(double t) const {
+    if (!has_ramp) return 0.0;
+    return std::clamp((t - ramp_start) / ramp_length, 0.0, 1.0);
+  }
   /// Whether any joint has a limit; then each joint's, and the pitch block E_N of the
   /// single-joint pairs with its inverse (joint torques tau = E_N^-1 N, angles q = E_N' Theta).
   bool joint_stage = false;
@@ -263,9 +287,9 @@ void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>
   const int P = plan.pairs, S = plan.spans;
   out.u.resize(3, P);
   std::array<Vector3<Scalar>, Plan::kMaxSpans> reaction;
-  const double ramp = plan.feedforward_scale - 1.0;
+  const double ramp = plan.has_ramp ? plan.feedforward_scale : 0.0;
   for (int c = 0; c < 3; ++c) {
-    // The constant parts, the feed-forward scaled where it does not act in full.
+    // The constant parts, with the feed-forward's ramp where it acts.
     const double* u0 = plan.u0[c].data();
     const double* y0 = plan.y0[c].data();
     Eigen::Matrix<double, kMaxPairs, 1> u0_ramped;

@@ -32,11 +32,14 @@
 ///           | {type: pulse, torques: [N], width: 0.05,  # N m    -> pulse_link
 ///              rise: 0, fall: 0}
 ///           | {type: pulse, joint_torques: [N], width, rise, fall}  # N m -> pulse_joint
+///           | {type: pulse, table: {time: [K], <joint>: [K], ...}}   # s, N m -> pulse_table
 ///           | {type: none}
 ///     # `type` is required when `energise` is given; values finite, |value| <= 1e5; width s,
 ///     # (0, 10], pulse only, default 0.05; rise and fall s, [0, 10], pulse only, default 0,
 ///     # rise + fall <= width: the torques ramp linearly up over the first `rise` seconds and
-///     # down over the last `fall`.
+///     # down over the last `fall`. A table: K >= 2 times from 0, increasing, at most 10 s,
+///     # and per joint (a single-joint pair's name) K pitch torques, linear between the times;
+///     # its last time ends the pulse (no width, rise or fall).
 ///   control: {gravity_compensation: pinned|literal|none, flight: paper|internal,
 ///             gain_scale_squat: 1.0, gain_scale_after_squat: 0.5, velocity_gain_ratio: 0.25,
 ///             desired_after_squat: {pitch: [N], roll: [N], yaw: [N]},   # rad, finite

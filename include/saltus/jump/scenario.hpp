@@ -35,6 +35,7 @@ enum class EnergiseType {
   impulse_torques,  ///< Case 1: impulsive pitch link torques given, N m s
   pulse_link,       ///< constant pitch link torques over a width, N m
   pulse_joint,      ///< constant pitch joint torques (pairs 1..N) over a width, N m
+  pulse_table,      ///< pitch joint torques from a piecewise-linear table in time, N m
 };
 
 /// Whether the energising is an impulse at the squat's end (the rates change at once).
@@ -43,7 +44,8 @@ constexpr bool is_impulse(EnergiseType type) {
 }
 /// Whether the energising is a pulse of torques over energise.width (constant, or with ramps).
 constexpr bool is_pulse(EnergiseType type) {
-  return type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint;
+  return type == EnergiseType::pulse_link || type == EnergiseType::pulse_joint ||
+         type == EnergiseType::pulse_table;
 }
 
 /// Where a run stops before stop.time: at the apex of its flight, at its first touchdown, at
@@ -85,14 +87,42 @@ struct SquatSpec {
   }
 };
 
+/// One joint's column of a TorqueTable: the name of its single-joint pair (one of the muscles'
+/// first N names) and its pitch torque at each of the table's times, N m.
+struct JointTorqueColumn {
+  std::string joint;
+  Eigen::VectorXd torque;
+};
+
+/// Joint torques against time, linear between the rows, as in a controls file: the times (s,
+/// from 0 at the energising, increasing) and a column per joint; a joint without one has none.
+struct TorqueTable {
+  Eigen::VectorXd time;
+  std::vector<JointTorqueColumn> joints;
+};
+
 struct EnergiseSpec {
   EnergiseType type = EnergiseType::impulse_rates;
-  BodyValues values = Eigen::Vector4d(2.70, -2.70, 3.6, -2.70);  ///< rad/s, N m s or N m by type
-  double width = 0.05;                                           ///< s, pulse only
-  /// s, pulse only: the torques rise linearly from zero over the pulse's first `rise` seconds
-  /// and fall linearly to zero over its last `fall` (rise + fall <= width); zero: a step.
+  /// rad/s, N m s or N m by type; unused by none and pulse_table.
+  BodyValues values = Eigen::Vector4d(2.70, -2.70, 3.6, -2.70);
+  double width = 0.05;  ///< s, pulse only; a table's last time for pulse_table
+  /// s, pulse_link and pulse_joint only: the torques rise linearly from zero over the pulse's
+  /// first `rise` seconds and fall linearly to zero over its last `fall` (rise + fall <= width);
+  /// zero: a step.
   double rise = 0.0, fall = 0.0;
+  TorqueTable table;  ///< pulse_table only
 };
+
+/// The energising of a torque table: type pulse_table, its width the table's last time, no
+/// values.
+inline EnergiseSpec torque_table_energising(TorqueTable table) {
+  EnergiseSpec e;
+  e.type = EnergiseType::pulse_table;
+  e.values = BodyValues();
+  e.width = table.time.size() > 0 ? table.time(table.time.size() - 1) : 0.0;
+  e.table = std::move(table);
+  return e;
+}
 
 /// The limits of one joint's pitch torque, by the name of its single-joint pair (one of the
 /// muscles' first N names: "toes", "ankle", "knee", "hip", ...).
