@@ -142,8 +142,7 @@ void JumpRun<N>::user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
     for (int c = 0; c < 3; ++c)
       out.u.row(c).template head<N>() = (Ejinv_[c] * out.N.row(c).transpose()).transpose();
   }
-  out.external_torque.setZero();
-  for (int i = 0; i < N; ++i) out.external_torque += data_.A[i] * out.N.col(i);
+  out.external_torque = external_torque(data_, out.N);
 }
 
 template <int N>

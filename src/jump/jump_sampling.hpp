@@ -178,11 +178,8 @@ void JumpRun<N>::track_joint_limits(double t) {
       }
       it->last_time = t;
       // How far: the joint's torque at the limit, or its angle's depth past the range.
-      double q = 0, tau = 0;
-      for (int i = 0; i < N; ++i) {
-        q += plan_.EN(i, j) * U_(3 + 3 * i + kPitch);
-        tau += plan_.ENinv(j, i) * ctl_.N(kPitch, i);
-      }
+      const double q = joint_pitch_angle(plan_.EN, j, U_);
+      const double tau = joint_pitch_torque(plan_.ENinv, j, ctl_.N);
       const JointRangeLimit& range = plan_.limits[static_cast<std::size_t>(j)].range;
       const double value = torque ? std::abs(tau) : std::max(q - range.upper, range.lower - q);
       it->peak = std::max(it->peak, value);

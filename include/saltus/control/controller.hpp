@@ -229,6 +229,34 @@ struct ControllerPlanTpl {
 };
 using ControllerPlan = ControllerPlanTpl<4>;
 
+/// Joint j's pitch angle q_j = E_N(:, j)' Theta from U, or its rate from W (E_N the single-joint
+/// pairs' pitch block of E).
+template <typename Scalar, int N>
+Scalar joint_pitch_angle(const Eigen::Matrix<double, N, N>& EN, int j,
+                         const VectorU<Scalar, N>& X) {
+  Scalar q = EN(0, j) * X(3 + kPitch);
+  for (int i = 1; i < N; ++i) q += EN(i, j) * X(3 + 3 * i + kPitch);
+  return q;
+}
+
+/// Joint j's pitch torque tau_j = (E_N^-1 N)_j of the link torques Nt.
+template <typename Scalar, int N>
+Scalar joint_pitch_torque(const Eigen::Matrix<double, N, N>& ENinv, int j,
+                          const LinkTorques<Scalar, N>& Nt) {
+  Scalar tau = ENinv(j, 0) * Nt(kPitch, 0);
+  for (int i = 1; i < N; ++i) tau += ENinv(j, i) * Nt(kPitch, i);
+  return tau;
+}
+
+/// sum_i A_i N_i: the torque that the link torques Nt put on the body from outside it, inertial
+/// axes (zero for pairs internal to the body).
+template <typename Scalar, int N>
+Vector3<Scalar> external_torque(const DataTpl<Scalar, N>& data, const LinkTorques<Scalar, N>& Nt) {
+  Vector3<Scalar> sum = data.A[0] * Nt.col(0);
+  for (int i = 1; i < N; ++i) sum += data.A[i] * Nt.col(i);
+  return sum;
+}
+
 /// The joint limits of plan on out.N at (U, W): the joint torques tau = E_N^-1 N (pitch) clamped
 /// to each joint's torque limit at its angle q = E_N' Theta and rate E_N' Omega (pitch), plus
 /// its range limit's torque; then N = E_N tau. Marks the joints in out's bits.
@@ -237,14 +265,9 @@ void limit_joint_torques(const ControllerPlanTpl<N>& plan, const VectorU<Scalar,
                          const VectorU<Scalar, N>& W, ControllerOutputTpl<Scalar, N>& out) {
   Scalar tau[N], q[N], dq[N];
   for (int j = 0; j < N; ++j) {
-    tau[j] = plan.ENinv(j, 0) * out.N(kPitch, 0);
-    q[j] = plan.EN(0, j) * U(3 + kPitch);
-    dq[j] = plan.EN(0, j) * W(3 + kPitch);
-    for (int i = 1; i < N; ++i) {
-      tau[j] += plan.ENinv(j, i) * out.N(kPitch, i);
-      q[j] += plan.EN(i, j) * U(3 + 3 * i + kPitch);
-      dq[j] += plan.EN(i, j) * W(3 + 3 * i + kPitch);
-    }
+    tau[j] = joint_pitch_torque(plan.ENinv, j, out.N);
+    q[j] = joint_pitch_angle(plan.EN, j, U);
+    dq[j] = joint_pitch_angle(plan.EN, j, W);
   }
   for (int j = 0; j < N; ++j) {
     const JointLimits& L = plan.limits[j];
@@ -329,8 +352,7 @@ void controller_torques(const ModelTpl<MScalar>& model, const DataTpl<Scalar, N>
   out.N += out.Nc;
   out.torque_limited = out.range_limited = 0;
   if (plan.joint_stage) limit_joint_torques(plan, U, W, out);
-  out.external_torque.setZero();
-  for (int i = 0; i < N; ++i) out.external_torque += data.A[i] * out.N.col(i);
+  out.external_torque = external_torque(data, out.N);
 }
 
 /// Evaluates the controller at (U, W), whose kinematics data holds, building the command's
