@@ -81,6 +81,7 @@ saltus_add_test(NAME musculotendon_test SOURCES core/musculotendon_test.cpp LABE
 saltus_add_test(NAME controller_test SOURCES control/controller_test.cpp LABELS unit)
 saltus_add_test(NAME joint_limits_test SOURCES control/joint_limits_test.cpp LABELS unit)
 saltus_add_test(NAME muscles_test SOURCES control/muscles_test.cpp LABELS unit)
+saltus_add_test(NAME joint_muscles_test SOURCES control/joint_muscles_test.cpp LABELS unit)
 saltus_add_test(NAME jacobian_test SOURCES control/jacobian_test.cpp
                 LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME tree_controller_test SOURCES control/tree_controller_test.cpp
