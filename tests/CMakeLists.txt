@@ -3,7 +3,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/SaltusTesting.cmake)
 
 # --- infrastructure tests ---------------------------------------------------
 
-saltus_add_test(NAME version_test SOURCES version_test.cpp LABELS unit)
+saltus_add_test(NAME version_test SOURCES version_test.cpp LABELS unit NO_PCH)
 target_compile_definitions(version_test PRIVATE
   SALTUS_EXPECTED_VERSION="${PROJECT_VERSION}")
 
@@ -71,7 +71,7 @@ saltus_add_test(NAME compliant_ground_test SOURCES core/compliant_ground_test.cp
 saltus_add_test(NAME tree_test SOURCES core/tree_test.cpp LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME autodiff_test SOURCES core/autodiff_test.cpp LABELS invariants NO_SANITIZERS)
 saltus_add_test(NAME allocation_test SOURCES core/allocation_test.cpp
-                LABELS invariants NO_SANITIZERS)
+                LABELS invariants NO_SANITIZERS NO_PCH)
 saltus_add_test(NAME model_test SOURCES core/model_test.cpp LABELS unit)
 saltus_add_test(NAME compiled_test SOURCES core/compiled_test.cpp LABELS unit)
 saltus_add_test(NAME musculotendon_test SOURCES core/musculotendon_test.cpp LABELS unit)
@@ -109,7 +109,7 @@ list(JOIN SALTUS_COMPILED_BODY_COUNTS "," _saltus_counts_csv)
 saltus_add_test(NAME body_counts_test SOURCES jump/body_counts_test.cpp LABELS unit)
 target_compile_definitions(body_counts_test PRIVATE
   SALTUS_BODY_COUNTS_CSV="${_saltus_counts_csv}")
-saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli)
+saltus_add_test(NAME cli_test SOURCES cli/cli_test.cpp LABELS cli NO_PCH)
 target_compile_definitions(cli_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SALTUS_BODY_COUNTS_CSV="${_saltus_counts_csv}")
 add_dependencies(cli_test saltus_cli)
