@@ -1305,9 +1305,7 @@ void Reader::check_torque_table(const Scenario& s) {
   if (s.energise.type != EnergiseType::pulse_table) return;
   for (std::size_t i = 0; i < table.joints.size() && i < table_fields_.size(); ++i) {
     const Field& f = table_fields_[i];
-    std::string why = detail::torque_table_column_error(s, table.joints[i], table.time.size());
-    for (std::size_t j = 0; j < i && why.empty(); ++j)
-      if (table.joints[j].joint == table.joints[i].joint) why = "a second column of this joint";
+    const std::string why = detail::torque_table_column_error(s, table, i);
     if (!why.empty()) sink_.error(f.key_at, f.path, why);
   }
 }

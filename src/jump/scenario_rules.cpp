@@ -141,9 +141,12 @@ std::string torque_table_time_error(const Eigen::VectorXd& time) {
   return {};
 }
 
-std::string torque_table_column_error(const Scenario& sc, const JointTorqueColumn& column,
-                                      Eigen::Index times) {
+std::string torque_table_column_error(const Scenario& sc, const TorqueTable& table, std::size_t j) {
+  const JointTorqueColumn& column = table.joints[j];
+  const Eigen::Index times = table.time.size();
   if (std::string e = joint_name_error(sc, column.joint); !e.empty()) return e;
+  for (std::size_t i = 0; i < j; ++i)
+    if (table.joints[i].joint == column.joint) return "\"" + column.joint + "\" has two columns";
   if (column.torque.size() != times)
     return "\"" + column.joint + "\" has " + std::to_string(column.torque.size()) +
            " torques for " + std::to_string(times) + " times";
@@ -158,13 +161,8 @@ std::string torque_table_error(const Scenario& sc) {
   if (table.joints.empty()) return "needs a column of torques for at least one joint";
   if (sc.energise.rise != 0.0 || sc.energise.fall != 0.0)
     return "energise.rise and energise.fall are not for a table (its rows give its ramps)";
-  for (std::size_t j = 0; j < table.joints.size(); ++j) {
-    const JointTorqueColumn& column = table.joints[j];
-    if (std::string e = torque_table_column_error(sc, column, table.time.size()); !e.empty())
-      return e;
-    for (std::size_t i = 0; i < j; ++i)
-      if (table.joints[i].joint == column.joint) return "\"" + column.joint + "\" has two columns";
-  }
+  for (std::size_t j = 0; j < table.joints.size(); ++j)
+    if (std::string e = torque_table_column_error(sc, table, j); !e.empty()) return e;
   const double last = table.time(table.time.size() - 1);
   if (sc.energise.width != last)
     return "energise.width (" + fmt(sc.energise.width) + " s) must be the table's last time (" +

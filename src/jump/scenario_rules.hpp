@@ -154,12 +154,12 @@ inline constexpr MomentArmsRule kMomentArmsRule{};
 /// or the message that says they are not.
 std::string pulse_ramps_error(const EnergiseSpec& e);
 
-/// energise.table's rules: its times (at least two, from 0, increasing, at most 10 s), each
-/// column (a single-joint pair's name, one torque per time, |torque| <= 1e5 N m), and the whole
-/// (each joint once, at least one, energise.width its last time). "" or why not.
+/// energise.table's rules: its times (at least two, from 0, increasing, at most 10 s), its
+/// column j (a single-joint pair's name not taken by an earlier column, one torque per time,
+/// |torque| <= 1e5 N m), and the whole (at least one column, no rise or fall, energise.width its
+/// last time). "" or why not.
 std::string torque_table_time_error(const Eigen::VectorXd& time);
-std::string torque_table_column_error(const Scenario& sc, const JointTorqueColumn& column,
-                                      Eigen::Index times);
+std::string torque_table_column_error(const Scenario& sc, const TorqueTable& table, std::size_t j);
 std::string torque_table_error(const Scenario& sc);
 
 /// "" if the limits `l` of control.joint_limits can act in scenario sc, else why not: the joint

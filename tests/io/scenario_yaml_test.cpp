@@ -493,22 +493,28 @@ TEST(ScenarioYaml, TorqueTable) {
   EXPECT_NO_THROW(saltus::validate(s));
   // Times not from 0, not increasing, a column of the wrong length, a joint that is no
   // single-joint pair, a width beside the table, no time, no joint.
-  const std::string head = "energise:\n  type: pulse\n  table:\n";
-  expect_single_error(head + "    time: [0.01, 0.2]\n    knee: [1, 2]\n", "energise.table.time", 4,
-                      "the first time must be 0");
-  expect_single_error(head + "    time: [0, 0.2, 0.2]\n    knee: [1, 2, 3]\n",
-                      "energise.table.time", 4, "times must increase");
-  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2, 3]\n", "energise.table.knee", 5,
-                      "\"knee\" has 3 torques for 2 times");
-  expect_single_error(head + "    time: [0, 0.2]\n    elbow: [1, 2]\n", "energise.table.elbow", 5,
-                      "\"elbow\" is not a single-joint pair (toes, ankle, knee, hip)");
-  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2]\n  width: 0.2\n",
-                      "energise.width", 6, "not allowed with a table");
-  expect_single_error(head + "    knee: [1, 2]\n", "energise.table.time", 3,
-                      "missing required key");
-  expect_single_error(head + "    time: [0, 0.2]\n", "energise.table", 4, "at least one joint");
-  expect_single_error(head + "    time: [0, 0.2]\n    knee: [1, 2e5]\n", "energise.table.knee.1", 5,
-                      "<= 100000 N m");
+  struct Fault {
+    std::string table, key;
+    int line;
+    std::string part;
+  };
+  const Fault faults[] = {
+      {"    time: [0.01, 0.2]\n    knee: [1, 2]\n", "energise.table.time", 4,
+       "the first time must be 0"},
+      {"    time: [0, 0.2, 0.2]\n    knee: [1, 2, 3]\n", "energise.table.time", 4,
+       "times must increase"},
+      {"    time: [0, 0.2]\n    knee: [1, 2, 3]\n", "energise.table.knee", 5,
+       "\"knee\" has 3 torques for 2 times"},
+      {"    time: [0, 0.2]\n    elbow: [1, 2]\n", "energise.table.elbow", 5,
+       "\"elbow\" is not a single-joint pair (toes, ankle, knee, hip)"},
+      {"    time: [0, 0.2]\n    knee: [1, 2]\n  width: 0.2\n", "energise.width", 6,
+       "not allowed with a table"},
+      {"    knee: [1, 2]\n", "energise.table.time", 3, "missing required key"},
+      {"    time: [0, 0.2]\n", "energise.table", 4, "at least one joint"},
+      {"    time: [0, 0.2]\n    knee: [1, 2e5]\n", "energise.table.knee.1", 5, "<= 100000 N m"},
+  };
+  for (const Fault& f : faults)
+    expect_single_error("energise:\n  type: pulse\n  table:\n" + f.table, f.key, f.line, f.part);
   // The validation of a scenario built in code says the same.
   Scenario code = saltus::paper_pulse_scenario();
   saltus::TorqueTable t;
