@@ -344,6 +344,7 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
   double max_check_s = 0, total_check_s = 0;
   std::string slowest_check;
   int accepted = 0, cli_total = 0;
+  int cli_due = 1;  // the accepted mutation from which the next command-line run is due
   const auto t_start = std::chrono::steady_clock::now();
 
   for (int m = 0; m < count; ++m) {
@@ -469,10 +470,12 @@ TEST(Mutation, ParserSimulatorAndCliSurviveMutatedScenarios) {
       }
     }
 
-    // (c) every ~20th accepted mutation: the command line on the mutated file as it is, when the
-    // file itself bounds the effort (so the 60 s limit holds under sanitizers and load too).
+    // (c) about every 20th accepted mutation: the command line on the mutated file as it is, on
+    // the first from the due one whose file itself bounds the effort (so the 60 s limit holds
+    // under sanitizers and load too).
     const bool bounded = sc.stop.time <= 1.0 && sc.integrator.max_steps <= 100000;
-    if (accepted % kCliEvery == 0 && finite && bounded) {
+    if (accepted >= cli_due && finite && bounded) {
+      cli_due = accepted + kCliEvery;
       ++cs.cli_runs;
       ++cli_total;
       const fs::path file = work / ("m" + std::to_string(m) + ".yaml");
