@@ -1250,8 +1250,7 @@ void Reader::read_torque_table(const Field& f, EnergiseSpec& e) {
     return;
   }
   TorqueTable table;
-  const Field* time = nullptr;
-  std::optional<Field> time_entry;
+  std::optional<Field> time;
   bool ok = true;
   auto vector_of = [](const std::vector<double>& v) {
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())));
@@ -1264,8 +1263,7 @@ void Reader::read_torque_table(const Field& f, EnergiseSpec& e) {
     }
     const Field entry = entry_of(f, it);
     if (it->first.Scalar() == "time") {
-      time_entry = entry;
-      time = &*time_entry;
+      time = entry;
       if (auto v = numbers(entry, -1, closed(0, 10), "s"))
         table.time = vector_of(*v);
       else
