@@ -46,9 +46,18 @@ constexpr QuantityInfo kQuantities[] = {
     {"_v", ColumnKind::per_contact_point},
     {"gamma_", ColumnKind::per_contact_point},
     {"_state", ColumnKind::per_contact_state},
+    {"fiber_work", ColumnKind::muscle_total},
+    {"muscle_work", ColumnKind::muscle_total},
+    {"_excitation", ColumnKind::per_muscle},
+    {"_activation", ColumnKind::per_muscle},
+    {"_force", ColumnKind::per_muscle},
+    {"_fiber_length", ColumnKind::per_muscle},
+    {"_fiber_velocity", ColumnKind::per_muscle},
+    {"_fiber_power", ColumnKind::per_muscle},
+    {"_tendon_energy", ColumnKind::per_muscle},
 };
 constexpr int kQuantityCount = static_cast<int>(std::size(kQuantities));
-static_assert(static_cast<int>(Quantity::contact_state) + 1 == kQuantityCount,
+static_assert(static_cast<int>(Quantity::tendon_energy) + 1 == kQuantityCount,
               "kQuantities lists every Quantity");
 
 const char* const kAxes[3] = {"x", "y", "z"};
@@ -79,11 +88,12 @@ std::string numbered(std::string stem, int k) {
 
 ColumnKind column_kind(Quantity q) { return info(q).kind; }
 
-TrajectoryShape model_shape(const Model& model, int pairs) {
+TrajectoryShape model_shape(const Model& model, int pairs, std::vector<std::string> muscles) {
   if (model.size() == 0) throw std::invalid_argument("model_shape: a model without bodies");
   TrajectoryShape shape;
   shape.bodies = model.size();
   shape.pairs = pairs;
+  shape.muscles = std::move(muscles);
   for (const auto& b : model.bodies) shape.body_names.push_back(b.name);
   // The toe pair, then the joint of every body after the root.
   shape.joints.push_back("toes");
@@ -115,7 +125,11 @@ TrajectoryShape model_shape(const Model& model, int pairs) {
 
 TrajectoryShape chain_shape(int pairs) { return model_shape(hemami_wyman_2012(), pairs); }
 
-std::string scalar_column(Quantity q) { return stem(q, ColumnKind::scalar, "scalar_column"); }
+std::string scalar_column(Quantity q) {
+  // A total of the musculotendons' is one column too, where there are any.
+  if (info(q).kind == ColumnKind::muscle_total) return info(q).stem;
+  return stem(q, ColumnKind::scalar, "scalar_column");
+}
 
 std::string axis_column(Quantity q, int axis) {
   return stem(q, ColumnKind::vector, "axis_column") + axis_name(axis);
@@ -144,6 +158,10 @@ std::string contact_point_column(Quantity q, std::string_view point, int axis) {
 
 std::string contact_state_column(std::string_view point) {
   return std::string(point) + info(Quantity::contact_state).stem;
+}
+
+std::string muscle_column(Quantity q, std::string_view muscle) {
+  return std::string(muscle) + stem(q, ColumnKind::per_muscle, "muscle_column");
 }
 
 std::vector<std::string> body_columns(Quantity q, int bodies) {
@@ -195,6 +213,13 @@ std::vector<TrajectoryColumn> trajectory_layout(const TrajectoryShape& shape) {
       case ColumnKind::per_contact_state:
         for (std::size_t i = 0; i < shape.contact_points.size(); ++i)
           add(q, static_cast<int>(i), 0, contact_state_column(shape.contact_points[i]));
+        break;
+      case ColumnKind::muscle_total:
+        if (!shape.muscles.empty()) add(q, 0, 0, scalar_column(q));
+        break;
+      case ColumnKind::per_muscle:
+        for (std::size_t i = 0; i < shape.muscles.size(); ++i)
+          add(q, static_cast<int>(i), 0, muscle_column(q, shape.muscles[i]));
         break;
     }
   }

@@ -72,13 +72,21 @@ std::string format_time(double t) {
 // Trajectory columns: the names and order of saltus/io/columns.hpp, each read from a Sample.
 // ---------------------------------------------------------------------------
 
-/// The layout of a trajectory of `model` with `pairs` pitch pairs.
-std::vector<TrajectoryColumn> layout_for(const Model& model, int pairs) {
+/// The shape of a trajectory of `model` with `pairs` pitch pairs and the musculotendons
+/// `muscles`.
+TrajectoryShape shape_for(const Model& model, int pairs, std::vector<std::string> muscles = {}) {
   if (pairs < 0 || pairs > kMaxPairs) {
     throw std::invalid_argument("trajectory_columns: pairs must be in [0, " +
                                 std::to_string(kMaxPairs) + "], got " + std::to_string(pairs));
   }
-  return trajectory_layout(model_shape(model, pairs));
+  return model_shape(model, pairs, std::move(muscles));
+}
+
+/// The shape of a trajectory of the scenario's run.
+TrajectoryShape shape_for(const Scenario& sc) {
+  std::vector<std::string> muscles;
+  for (const JointMuscle& m : sc.control.musculotendons) muscles.push_back(m.name);
+  return shape_for(sc.model, sc.control.muscles.pairs(), std::move(muscles));
 }
 
 /// The number column c holds in sample s (the phase column holds none).
@@ -139,6 +147,24 @@ double value(const Sample& s, const TrajectoryColumn& c) {
       return s.contact_force(a, i);
     case Quantity::contact_state:
       break;
+    case Quantity::fiber_work:
+      return s.fiber_work;
+    case Quantity::muscle_work:
+      return s.muscle_work;
+    case Quantity::excitation:
+      return s.muscles[static_cast<std::size_t>(i)].excitation;
+    case Quantity::activation:
+      return s.muscles[static_cast<std::size_t>(i)].activation;
+    case Quantity::muscle_force:
+      return s.muscles[static_cast<std::size_t>(i)].force;
+    case Quantity::fiber_length:
+      return s.muscles[static_cast<std::size_t>(i)].fiber_length;
+    case Quantity::fiber_velocity:
+      return s.muscles[static_cast<std::size_t>(i)].fiber_velocity;
+    case Quantity::fiber_power:
+      return s.muscles[static_cast<std::size_t>(i)].fiber_power;
+    case Quantity::tendon_energy:
+      return s.muscles[static_cast<std::size_t>(i)].tendon_energy;
   }
   throw std::logic_error("trajectory: column '" + c.name + "' holds no number");
 }
@@ -188,6 +214,8 @@ void check_trajectory(const JumpResult& result, const TrajectoryShape& shape,
           "the feet's points");
     sized("foot point forces", s.contact_force.cols(), shape.contact_points.size(),
           "the feet's points");
+    sized("musculotendons", static_cast<Eigen::Index>(s.muscles.size()), shape.muscles.size(),
+          "control.musculotendons");
     for (const TrajectoryColumn& c : cols) {
       const double v = value(s, c);
       if (!std::isfinite(v)) {
@@ -497,6 +525,13 @@ std::string write_summary(std::ostream& os, const JumpResult& result, const Scen
   const Muscles& muscles = scenario.control.muscles;
   for (int k = 0; k < muscles.pairs(); ++k) w.value(muscles.names[static_cast<std::size_t>(k)]);
   w.end_array();
+  // The musculotendons' names, in the order of their trajectory columns (only where there are).
+  if (!scenario.control.musculotendons.empty()) {
+    w.key("musculotendons");
+    w.begin_array(true);
+    for (const JointMuscle& m : scenario.control.musculotendons) w.value(m.name);
+    w.end_array();
+  }
   // The shape the figures draw, for any body but the paper's (whose outputs stay as they were).
   const TrajectoryShape shape = model_shape(scenario.model, 0);
   if (!(shape == chain_shape(0))) write_shape(w, shape);
@@ -654,29 +689,17 @@ void sync_directory(const fs::path& dir) {
   ::close(fd);
 }
 
-std::atomic<unsigned long> temp_counter{0};
-
-}  // namespace
-
-// ---------------------------------------------------------------------------
-// Public API
-// ---------------------------------------------------------------------------
-
-std::vector<std::string> trajectory_columns(const Model& model, int pairs) {
+/// The header of a trajectory of this shape.
+std::vector<std::string> column_names(const TrajectoryShape& shape) {
   std::vector<std::string> names;
-  for (TrajectoryColumn& c : layout_for(model, pairs)) names.push_back(std::move(c.name));
+  for (TrajectoryColumn& c : trajectory_layout(shape)) names.push_back(std::move(c.name));
   return names;
 }
 
-std::vector<std::string> trajectory_columns(int pairs) {
-  return trajectory_columns(hemami_wyman_2012(), pairs);
-}
-
-void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Model& model,
-                          const Muscles& muscles) {
-  const std::vector<TrajectoryColumn> layout = layout_for(model, muscles.pairs());
+/// write_trajectory_csv() for a trajectory of this shape.
+void write_trajectory(std::ostream& os, const JumpResult& result, const TrajectoryShape& shape) {
+  const std::vector<TrajectoryColumn> layout = trajectory_layout(shape);
   const std::vector<TrajectoryColumn> cols = numeric_columns(layout);
-  const TrajectoryShape shape = model_shape(model, muscles.pairs());
   check_trajectory(result, shape, cols);
 
   const StreamFormat format(os, 10);
@@ -698,6 +721,35 @@ void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Mode
   }
 }
 
+std::atomic<unsigned long> temp_counter{0};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public API
+// ---------------------------------------------------------------------------
+
+std::vector<std::string> trajectory_columns(const Model& model, int pairs) {
+  return column_names(shape_for(model, pairs));
+}
+
+std::vector<std::string> trajectory_columns(int pairs) {
+  return trajectory_columns(hemami_wyman_2012(), pairs);
+}
+
+std::vector<std::string> trajectory_columns(const Scenario& scenario) {
+  return column_names(shape_for(scenario));
+}
+
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Model& model,
+                          const Muscles& muscles) {
+  write_trajectory(os, result, shape_for(model, muscles.pairs()));
+}
+
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Scenario& scenario) {
+  write_trajectory(os, result, shape_for(scenario));
+}
+
 void write_summary_json(std::ostream& os, const JumpResult& result, const Scenario& scenario) {
   write_summary(os, result, scenario);
 }
@@ -708,7 +760,7 @@ void write_run_outputs(const fs::path& dir, const JumpResult& result, const Scen
   // Render (and check) everything first: nothing touches the file system unless the whole
   // output is good.
   std::ostringstream csv, json;
-  write_trajectory_csv(csv, result, scenario.model, scenario.control.muscles);
+  write_trajectory_csv(csv, result, scenario);
   const std::string nonfinite = write_summary(json, result, scenario);
   if (!nonfinite.empty()) {
     throw OutputError("summary: non-finite value at '" + nonfinite +

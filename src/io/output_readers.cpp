@@ -412,6 +412,7 @@ RunInfo read_run_info(const fs::path& dir, const Trajectory& tr) {
     // The model's shape if it is not the paper's body.
     const bool described = s.has_texts("model.bodies");
     if (described) info.shape = read_shape(s, summary);
+    info.shape.muscles = s.texts("musculotendons");
     check_bodies(info.shape, tr, dir, described);
     return info;
   }

@@ -39,6 +39,11 @@ constexpr double kCsvResolution = 1e-9;
 constexpr int kGifDelay = 4;
 constexpr double kGifFrameStep = 0.01;
 
+/// The musculotendon's columns that muscles.png draws, in its panels' order.
+constexpr Quantity kMuscleQuantities[] = {Quantity::excitation,     Quantity::activation,
+                                          Quantity::muscle_force,   Quantity::fiber_length,
+                                          Quantity::fiber_velocity, Quantity::fiber_power};
+
 /// What a positive torque of the joint does (README, Conventions), for the legends.
 std::string joint_legend(const std::string& joint) {
   if (joint == "toes") return "toes (+: heel up)";
@@ -145,6 +150,7 @@ class ScriptBuilder {
     cog();
     energy();
     joint_torques();
+    if (!muscles_.empty()) muscles();
     const Points pts = points();
     stick_strip(pts, false);
     if (spatial) stick_strip(pts, true);
@@ -271,6 +277,12 @@ class ScriptBuilder {
     for (Quantity q : {Quantity::roll, Quantity::yaw})
       for (const std::string& n : present(q)) copy(n);
     while (tr_.has(pair_column(shape_.pairs))) copy(pair_column(shape_.pairs++));
+    // The musculotendons that trajectory.csv has columns of.
+    for (const std::string& m : shape_.muscles) {
+      if (!tr_.has(muscle_column(Quantity::activation, m))) continue;
+      muscles_.push_back(m);
+      for (Quantity q : kMuscleQuantities) copy(muscle_column(q, m));
+    }
     // Energy balance: total - work - the ground's work, and its drift from the start.
     const auto& e = tr_.get(scalar_column(Quantity::energy));
     std::vector<double> w = tr_.get(scalar_column(Quantity::work));
@@ -412,6 +424,26 @@ class ScriptBuilder {
       s_ << "set title 'Muscle pair torques (none in this run)'\nunset key\nplot 1/0 notitle\n";
     } else {
       panel("Muscle pair torques (pitch)", "torque (N m)", pairs);
+    }
+    end();
+  }
+
+  /// Each musculotendon's excitation, activation, force and fibre: a panel a quantity.
+  void muscles() {
+    time_figure("muscles.png", 1100, 1100, 3, 2, "Musculotendons", 0.80);
+    const std::pair<const char*, const char*> panels[] = {
+        {"Excitation e", "e"},
+        {"Activation a", "a"},
+        {"Tendon force F_T", "force (N)"},
+        {"Fibre length l_M", "length (m)"},
+        {"Fibre velocity v_M (negative shortening)", "velocity (m/s)"},
+        {"Fibre power (positive shortening)", "power (W)"}};
+    static_assert(std::size(panels) == std::size(kMuscleQuantities));
+    for (std::size_t k = 0; k < std::size(panels); ++k) {
+      std::vector<std::pair<std::string, std::string>> curves;
+      for (const std::string& m : muscles_)
+        curves.emplace_back(muscle_column(kMuscleQuantities[k], m), literal_text(m));
+      panel(panels[k].first, panels[k].second, curves, k == 1);
     }
     end();
   }
@@ -720,6 +752,7 @@ class ScriptBuilder {
   std::vector<Event> events_;
   std::string title_;
   std::vector<std::string> pair_names_;
+  std::vector<std::string> muscles_;  ///< the musculotendons drawn (their columns are there)
   fs::path work_, out_;
   const std::vector<double>& t_;
   double tmax_ = 1;

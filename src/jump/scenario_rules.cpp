@@ -171,7 +171,21 @@ std::string torque_table_error(const Scenario& sc) {
   return {};
 }
 
+std::string column_name_error(std::string_view name) {
+  const auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+  };
+  if (name.empty()) return "a name is empty";
+  if (!std::all_of(name.begin(), name.end(), allowed))
+    return std::string(1, '"').append(name).append(
+        "\": a name of letters, digits, '_', '-' and '.' only");
+  return {};
+}
+
 std::string musculotendons_error(const Scenario& sc) {
+  for (const JointMuscle& m : sc.control.musculotendons)
+    if (std::string e = column_name_error(m.name); !e.empty()) return e;
   try {
     make_muscle_drive(sc.control.musculotendons, sc.model.size());
   } catch (const std::exception& e) {

@@ -161,7 +161,11 @@ std::string pulse_ramps_error(const EnergiseSpec& e);
 std::string torque_table_time_error(const Eigen::VectorXd& time);
 std::string torque_table_column_error(const Scenario& sc, const TorqueTable& table, std::size_t j);
 std::string torque_table_error(const Scenario& sc);
-/// Why sc.control.musculotendons cannot drive the model (make_muscle_drive()), or empty.
+/// Why a name cannot head output columns (a musculotendon's: "<name>_force"), or empty: it must
+/// be letters, digits, '_', '-' and '.', at least one.
+std::string column_name_error(std::string_view name);
+/// Why sc.control.musculotendons cannot drive the model (make_muscle_drive()) or name columns
+/// (column_name_error()), or empty.
 std::string musculotendons_error(const Scenario& sc);
 /// Why sc.energise.excitations is not a table of excitations of the scenario's musculotendons
 /// (its times as a torque table's, each column a muscle's once, as long as the times, values in

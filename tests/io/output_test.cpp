@@ -22,6 +22,7 @@
 #include "saltus/core/points.hpp"
 #include "saltus/io/columns.hpp"
 #include "saltus/io/scenario_yaml.hpp"
+#include "saltus/jump/simulator.hpp"
 #include "saltus/version.hpp"
 
 namespace fs = std::filesystem;
@@ -393,7 +394,7 @@ TEST(TrajectoryCsv, ColumnsMatchTheSpecification) {
 }
 
 TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
-  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1, {}, {}, {}};
+  const TrajectoryShape shape{2, {"ankle", "hip"}, {"toe", "head", "hand"}, 1, {}, {}, {}, {}};
   std::vector<std::string> names;
   for (const TrajectoryColumn& c : trajectory_layout(shape)) names.push_back(c.name);
   const std::vector<std::string> expected = {"t",
@@ -448,9 +449,16 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
                                              "hand_z"};
   EXPECT_EQ(names, expected);
 
-  // Each column says what it holds; the single-column names agree with the layout.
-  const std::vector<TrajectoryColumn> layout = trajectory_layout(chain_shape(kPairs));
-  EXPECT_EQ(layout.size(), kColumns);
+  // Each column says what it holds; the single-column names agree with the layout. With two
+  // musculotendons: their two totals and seven columns each after the others.
+  TrajectoryShape with_muscles = chain_shape(kPairs);
+  with_muscles.muscles = {"soleus", "vasti"};
+  const std::vector<TrajectoryColumn> layout = trajectory_layout(with_muscles);
+  EXPECT_EQ(layout.size(), kColumns + 2 + 7 * 2);
+  EXPECT_EQ(trajectory_layout(chain_shape(kPairs)).size(), kColumns);
+  EXPECT_EQ(layout[kColumns].name, "fiber_work");
+  EXPECT_EQ(layout[kColumns + 3].name, "vasti_excitation");
+  EXPECT_EQ(layout.back().name, "vasti_tendon_energy");
   for (const TrajectoryColumn& c : layout) {
     std::string name;
     switch (column_kind(c.quantity)) {
@@ -478,6 +486,12 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
       case ColumnKind::per_contact_state:
         name = contact_state_column(c.index == 0 ? "toe" : "heel");
         break;
+      case ColumnKind::muscle_total:
+        name = scalar_column(c.quantity);
+        break;
+      case ColumnKind::per_muscle:
+        name = muscle_column(c.quantity, with_muscles.muscles[static_cast<std::size_t>(c.index)]);
+        break;
     }
     EXPECT_EQ(name, c.name);
   }
@@ -486,7 +500,8 @@ TEST(TrajectoryColumns, GeneratedFromTheModelsBodiesJointsAndPoints) {
   EXPECT_THROW(body_column(Quantity::gamma, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::pitch, 0), std::invalid_argument);
   EXPECT_THROW(axis_column(Quantity::com, 3), std::invalid_argument);
-  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0, {}, {}, {}}),
+  EXPECT_THROW(muscle_column(Quantity::pitch, "vasti"), std::invalid_argument);
+  EXPECT_THROW(trajectory_layout(TrajectoryShape{-1, {}, {}, 0, {}, {}, {}, {}}),
                std::invalid_argument);
 }
 
@@ -633,6 +648,101 @@ TEST(TrajectoryCsv, ArmsModelRows) {
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("8 points, expected 9"), std::string::npos) << e.what();
   }
+}
+
+// A run with musculotendons: after the model's columns the two work totals and every muscle's
+// values, each from its sample; the summary names the muscles; the writer without the scenario
+// refuses the muscles' samples.
+TEST(TrajectoryCsv, MusculotendonColumnsHoldEachMusclesValues) {
+  const Scenario sc = muscle_jump_scenario();
+  const JumpResult res = simulate(sc);
+  ASSERT_GT(res.trajectory.size(), 10u);
+  const std::vector<std::string> cols = trajectory_columns(sc);
+  const std::vector<std::string> model_cols =
+      trajectory_columns(sc.model, sc.control.muscles.pairs());
+  const std::size_t muscles = sc.control.musculotendons.size();
+  ASSERT_EQ(cols.size(), model_cols.size() + 2 + 7 * muscles);
+  EXPECT_TRUE(std::equal(model_cols.begin(), model_cols.end(), cols.begin()));
+  EXPECT_EQ(cols[model_cols.size()], "fiber_work");
+  EXPECT_EQ(cols[model_cols.size() + 1], "muscle_work");
+  EXPECT_EQ(cols[model_cols.size() + 2], sc.control.musculotendons[0].name + "_excitation");
+  EXPECT_EQ(cols.back(), sc.control.musculotendons.back().name + "_tendon_energy");
+
+  std::ostringstream os;
+  write_trajectory_csv(os, res, sc);
+  const auto lines = lines_of(os.str());
+  ASSERT_EQ(lines.size(), 1 + res.trajectory.size());
+  EXPECT_EQ(split(lines[0], ','), cols);
+  const std::size_t r = res.trajectory.size() / 3;  // in the push-off
+  const auto row = split(lines[r + 1], ',');
+  ASSERT_EQ(row.size(), cols.size());
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return std::stod(row[static_cast<std::size_t>(it - cols.begin())]);
+  };
+  const Sample& s = res.trajectory[r];
+  const auto near = [](double written, double value) {
+    EXPECT_NEAR(written, value, 1e-9 * std::max(1.0, std::abs(value)));
+  };
+  near(at("fiber_work"), s.fiber_work);
+  near(at("muscle_work"), s.muscle_work);
+  for (std::size_t m = 0; m < muscles; ++m) {
+    const std::string& name = sc.control.musculotendons[m].name;
+    const MuscleSample& v = s.muscles[m];
+    near(at(name + "_excitation"), v.excitation);
+    near(at(name + "_activation"), v.activation);
+    near(at(name + "_force"), v.force);
+    near(at(name + "_fiber_length"), v.fiber_length);
+    near(at(name + "_fiber_velocity"), v.fiber_velocity);
+    near(at(name + "_fiber_power"), v.fiber_power);
+    near(at(name + "_tendon_energy"), v.tendon_energy);
+  }
+  EXPECT_GT(at("vasti_force"), 100.0);  // the extensors pull in the push-off
+
+  // The summary names the muscles in their columns' order.
+  std::ostringstream json;
+  write_summary_json(json, res, sc);
+  EXPECT_NE(json.str().find("\"musculotendons\": [\"soleus\", \"tibialis_anterior\", "
+                            "\"gastrocnemius\", \"vasti\", \"hamstrings\", \"gluteus_maximus\", "
+                            "\"iliopsoas\"]"),
+            std::string::npos)
+      << json.str().substr(0, 600);
+  EXPECT_EQ(json_of(make_result(), make_scenario()).find("musculotendons"), std::string::npos);
+
+  // Without the scenario the writer knows of no muscles, and refuses their samples.
+  std::ostringstream refused;
+  try {
+    write_trajectory_csv(refused, res, sc.model, sc.control.muscles);
+    FAIL() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("7 musculotendons, expected 0"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(refused.str().empty());
+}
+
+// A musculotendon's name heads columns: one that would break the CSV is refused.
+TEST(TrajectoryCsv, MusculotendonNamesAreColumnNames) {
+  for (const char* bad : {"a,b", "two words", "quote\"d", ""}) {
+    Scenario sc = muscle_jump_scenario();
+    sc.control.musculotendons[2].name = bad;
+    sc.energise.excitations.muscles.erase(
+        std::remove_if(sc.energise.excitations.muscles.begin(),
+                       sc.energise.excitations.muscles.end(),
+                       [](const MuscleExcitationColumn& c) { return c.muscle == "gastrocnemius"; }),
+        sc.energise.excitations.muscles.end());
+    try {
+      validate(sc);
+      FAIL() << "accepted \"" << bad << "\"";
+    } catch (const ScenarioValueError& e) {
+      EXPECT_NE(std::string(e.what()).find("control.musculotendons"), std::string::npos)
+          << e.what();
+    }
+  }
+  Scenario ok = muscle_jump_scenario();
+  ok.control.musculotendons[6].name = "Ilio-psoas.2";
+  EXPECT_NO_THROW(validate(ok));
 }
 
 TEST(TrajectoryCsv, BranchedTreeRows) {

@@ -612,6 +612,41 @@ TEST_F(PlotTest, ArmsRunDrawsEveryBody) {
   expect_first_frame_sticks(dir, dir / "work" / "anim_sticks.dat", sc.model);
 }
 
+// A run with musculotendons has muscles.png after joint_torques.png: each muscle in every
+// panel, its columns in series.dat.
+TEST_F(PlotTest, MuscleRunDrawsEveryMuscle) {
+  const fs::path dir = fresh_dir("muscles");
+  const Scenario sc = muscle_jump_scenario();
+  write_run_outputs(dir, simulate(sc), sc);
+  const std::vector<fs::path> files = render_figures(dir, capturing_gnuplot(dir));
+  ASSERT_EQ(files.size(), kExpected.size() + 1);
+  for (const fs::path& p : files) expect_valid_figure(p);
+  EXPECT_EQ(files[6].filename(), "muscles.png");
+  EXPECT_EQ(files[5].filename(), "joint_torques.png");
+
+  const std::string script = script_of(dir, "muscles.png");
+  EXPECT_NE(script.find("layout 3,2"), std::string::npos) << script;
+  const std::string series = read_bytes(dir / "work" / "series.dat");
+  const std::string header = series.substr(0, series.find('\n'));
+  for (const JointMuscle& m : sc.control.musculotendons) {
+    for (const char* q : {"_excitation", "_activation", "_force", "_fiber_length",
+                          "_fiber_velocity", "_fiber_power"})
+      EXPECT_NE(header.find(" " + m.name + q), std::string::npos) << m.name << q;
+    // In each of the six panels' legends.
+    std::string shown;  // as the script quotes it: gnuplot's enhanced text escapes '_'
+    for (char c : m.name) shown += c == '_' ? std::string("\\\\_") : std::string(1, c);
+    const std::string legend = "title \"" + shown + "\"";
+    std::size_t count = 0;
+    for (std::size_t at = script.find(legend); at != std::string::npos;
+         at = script.find(legend, at + 1))
+      ++count;
+    EXPECT_EQ(count, 6u) << m.name;
+  }
+  // A run without them has none.
+  const fs::path plain = copy_run("no-muscles");
+  for (const fs::path& p : render_figures(plain)) EXPECT_NE(p.filename(), "muscles.png");
+}
+
 // A branched tree: every branch drawn from the trunk's hip joint, the leaves to their tips.
 TEST_F(PlotTest, BranchedTreeRunDrawsEveryBranch) {
   const fs::path dir = fresh_dir("tree");

@@ -37,18 +37,28 @@ inline constexpr const char* kScenarioFileName = "scenario.yaml";
 std::vector<std::string> trajectory_columns(const Model& model, int pairs);
 /// The header for the paper's body: trajectory_columns(hemami_wyman_2012(), pairs).
 std::vector<std::string> trajectory_columns(int pairs);
+/// The header of a run of the scenario: its model's, its pairs' and, after those, its
+/// musculotendons' columns (fiber_work, muscle_work, then <muscle>_excitation, _activation,
+/// _force, _fiber_length, _fiber_velocity, _fiber_power and _tendon_energy, each for every
+/// musculotendon; saltus/io/columns.hpp).
+std::vector<std::string> trajectory_columns(const Scenario& scenario);
 
 /// One header row, then one row per Sample of a run of `model`. Numbers with 10 significant
 /// digits (0, never -0; classic locale, default float format; the stream's formatting state is
 /// restored afterwards); the phase as its name. Every sample must be sized for the model (3 + 3N
 /// coordinates, N bodies, the points of body_points(model)) and carry muscles.pairs() pitch pair
 /// torques, and every number must be finite: otherwise OutputError (naming the column or the
-/// size, and the time) is thrown before anything is written.
+/// size, and the time) is thrown before anything is written. This one is for a run without
+/// musculotendons (a sample that has some is refused); the next writes any run of a scenario.
 void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Model& model,
                           const Muscles& muscles);
+/// write_trajectory_csv() of a run of the scenario, with its musculotendons' columns
+/// (trajectory_columns(scenario)); every sample must carry one MuscleSample a musculotendon.
+void write_trajectory_csv(std::ostream& os, const JumpResult& result, const Scenario& scenario);
 
 /// The summary as a pretty-printed JSON object, numbers with 12 significant digits; absent
-/// optionals are null. It records the saltus version (`saltus_version`), for a model other than
+/// optionals are null. It records the saltus version (`saltus_version`), the musculotendons'
+/// names where there are any (`musculotendons`), for a model other than
 /// the paper's body (whose trajectory shape differs from chain_shape()) the shape the figures
 /// need (`model`: `bodies`, `joints` and `points` by name, and the stick figure's `segments`, each
 /// [body, from point, to point]) and, last, the resolved scenario as an object

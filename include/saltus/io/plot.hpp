@@ -27,9 +27,11 @@ inline constexpr const char* kFiguresDirName = "figures";
 
 /// Renders the figures of the run in `run_dir` and returns their paths (inside
 /// run_dir/figures/), in this order: contact_forces.png, pitch_angles.png, pitch_rates.png,
-/// [roll_yaw.png,] cog.png, energy.png, joint_torques.png, stick_strip.png,
-/// [frontal_strip.png,] jump.gif. The bracketed two only for a run with out-of-plane motion (any
-/// |roll_i| or |yaw_i| > 1e-6).
+/// [roll_yaw.png,] cog.png, energy.png, joint_torques.png, [muscles.png,] stick_strip.png,
+/// [frontal_strip.png,] jump.gif. roll_yaw.png and frontal_strip.png only for a run with
+/// out-of-plane motion (any |roll_i| or |yaw_i| > 1e-6); muscles.png (each musculotendon's
+/// excitation, activation, force, fibre length, velocity and power) only for a run with
+/// musculotendons (summary.json's `musculotendons`, and their columns in trajectory.csv).
 ///
 /// gnuplot is checked first: if it cannot be found, PlotError("gnuplot not found: install it
 /// with `apt-get install gnuplot-nox`") is thrown before anything is read or written. Columns are
