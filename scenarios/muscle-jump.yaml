@@ -3,6 +3,8 @@
 # squat by the co-activation feedback through the muscles, then the extensors excited fully:
 # the vasti, gluteus maximus and hamstrings at once, the soleus and gastrocnemius 0.1 s later.
 # The joints' ranges stop the ankle at 40 degrees, the knee straight and the hip at -15 degrees.
+# Near the take-off the ground's force turns from the vertical, and the toe slides its last 2 ms
+# on a ground of friction coefficient 0.8.
 name: muscle-jump
 model: hemami_wyman_2012
 squat:
@@ -23,6 +25,8 @@ control:
     ankle: {range: [0.6981, 2.6]}                    # 40 degrees up to 149
     knee: {range: [-2.6, 0.0]}                       # straight at most
     hip: {range: [-0.2618, 2.6]}                     # -15 degrees up to 149
+friction:
+  mu: 0.8
 stop:
   at: apex
   time: 1.5

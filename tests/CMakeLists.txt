@@ -217,7 +217,7 @@ add_test(NAME muscle_jump_scenario
   COMMAND saltus_cli run ${PROJECT_SOURCE_DIR}/scenarios/muscle-jump.yaml
           --out ${PROJECT_BINARY_DIR}/muscle-jump-out)
 set_tests_properties(muscle_jump_scenario PROPERTIES LABELS regression
-  PASS_REGULAR_EXPRESSION "apex \\(apex reached at t = 0\\.5774[0-9]* s.*lift-off at \\(s\\) +0\\.3589.*peak contact force \\|x\\|, \\|z\\| \\(N\\) +145\\.5, 1496\\.0")
+  PASS_REGULAR_EXPRESSION "apex \\(apex reached at t = 0\\.5776[0-9]* s.*lift-off at \\(s\\) +0\\.3610.*peak contact force \\|x\\|, \\|z\\| \\(N\\) +122\\.2, 1496\\.0")
 
 # The custom-controller example: a PD law of one's own after the paper's squat jumps to its apex.
 if(TARGET custom_controller)

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "../dispatch.hpp"
+#include "jacobian_probe.hpp"
 #include "jump_run.hpp"
 
 namespace saltus::detail {
@@ -24,16 +25,21 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::rhs_cb(double t, N_Vector y, N_Vector ydot,
   double* dv = N_VGetArrayPointer(ydot);
   bool finite = false;
   try {
-    finite = run->evaluate(t, yv);
+    finite = run->rates(t, yv, dv);
   } catch (...) {  // a controller of one's own threw: fail() rethrows it
     run->controller_error_ = std::current_exception();
     return -1;
   }
-  if (!finite) return 1;  // recoverable: CVODE retries with a smaller step
-  run->body_rates(yv, dv);
-  if (run->has_muscles())  // the musculotendons' states and work integrals
-    std::copy_n(run->muscle_rates_.begin(), run->states_ - kStates, dv + kStates);
-  return std::isfinite(dv[kWork]) && run->U_.allFinite() ? 0 : 1;
+  return finite ? 0 : 1;  // recoverable: CVODE retries with a smaller step
+}
+
+template <int N>
+bool JumpRun<N>::rates(double t, const double* y, double* f) {
+  if (!evaluate(t, y)) return false;
+  body_rates(y, f);
+  if (has_muscles())  // the musculotendons' states and work integrals
+    std::copy_n(muscle_rates_.begin(), states_ - kStates, f + kStates);
+  return std::isfinite(f[kWork]) && U_.allFinite();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -125,7 +131,8 @@ int JumpRun<N>::root_values(double t, const double* yv, double* g) {
 /// df/dy of the whole CVODE state: the closed loop's [U; W] block by automatic differentiation,
 /// and the rows of the integrals, power = sum_i Omega_i . N_i and Gamma_1 + m g in contact,
 /// from the same passes (nothing depends on the integrals, so their columns are zero). With the
-/// toe pinned or in the air the ground does no work: its row is zero.
+/// toe pinned or in the air the ground does no work: its row is zero. The paper's controller
+/// takes the tuned passes; a controller of one's own or musculotendons take plain_jacobian().
 template <int N>
 SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*/, SUNMatrix J,
                                             void* self, N_Vector, N_Vector, N_Vector) {
@@ -140,52 +147,20 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*
   if (run->feet_on_ground()) {
     if (!run->landing_jacobian(t, yv, U, W, Jd)) return 1;
     if (muscles) run->muscle_columns(t, yv, Jd);
+    if (jacobian_probe) run->show_jacobian(t, yv, Jd);
     return 0;
   }
   auto& ws = *run->jws_;
   const Contact contact = run->pinned() ? Contact::pinned : Contact::flight;
   BodyJacobian Jm(Jd, Eigen::OuterStride<>(run->states_));
-  // The rows of the two integrals, from each pass's gradients (over the AD variables: the angles
-  // U(3..) then the rates W(3..)): the power as rhs_cb computes it, and Gamma_1 + m g.
-  using Ws = ClosedLoopJacobianWorkspace<N>;
-  using Grad = typename Ws::Gradient;
-  constexpr int V = 3 * N;
-  const auto put_row = [&](int row, int first, const Grad& g) {
-    for (int j = 0; j < Ws::kChunk; ++j) {
-      const int var = first + j;
-      Jm(row, var < V ? kAngles + var : kRates + var - V) = g(j);
-    }
-  };
-  std::array<typename Ws::AD, 2 * kMaxMuscles + 2> muscle_rates;
-  const auto integral_rows = [&](int first) {
-    typename Ws::AD power(0.0, Grad::Zero());
-    for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
-    put_row(kWork, first, power.derivatives());
-    if (contact == Contact::pinned)
-      for (int a = 0; a < 3; ++a) put_row(kImpulse + a, first, ws.data.Gamma1(a).derivatives());
-    if (muscles) run->template muscle_rows_ad<Ws>(muscle_rates.data(), first, Jd);
-  };
   Jm.setZero();
   if (run->user_ || muscles) {
-    // The body's dynamics differentiated exactly, the run's own controller by differences, and
-    // the musculotendons at their states.
-    if (run->user_) run->user_partials(t, yv, U, W, Ws::kFirstVaried);
-    std::array<MuscleValuesTpl<typename Ws::AD>, kMaxMuscles> values;
-    const auto dynamics = [&](Ws & w) -> const auto& {
-      if (contact == Contact::pinned) pin_toe(w.model, w.U, w.W);
-      forward_kinematics(w.model, w.data, w.U, w.W);
-      if (run->user_)
-        run->user_torques_ad(w);
-      else
-        controller_torques(w.model, w.data, run->plan_, w.U, w.W, w.out);
-      if (muscles) run->drive_muscles(t, yv, w.U, w.W, w.out, values.data(), muscle_rates.data());
-      return solve_dynamics(w.model, w.data, w.out.N, contact);
-    };
-    state_jacobian(ws, U, W, dynamics, run->jac_closed_loop_, integral_rows);
-    if (contact == Contact::flight)
-      run->jac_closed_loop_.template block<3, 3>(0, kDof).setIdentity();  // V_1
+    run->plain_jacobian(t, yv, U, W, contact, Jd);
   } else {
-    closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_, integral_rows);
+    using Ws = ClosedLoopJacobianWorkspace<N>;
+    closed_loop_jacobian(ws, run->plan_, U, W, contact, run->jac_closed_loop_, [&](int first) {
+      run->template integral_rows<Ws>(contact, first, nullptr, Jd);
+    });
   }
   for (int c = 0; c < 2 * kDof; ++c)
     for (int r = 0; r < 2 * kDof; ++r)
@@ -195,7 +170,64 @@ SALTUS_JUMP_DISPATCH int JumpRun<N>::jac_cb(double t, N_Vector y, N_Vector /*fy*
   if (contact == Contact::flight) Jm.template block<3, kStates>(kV1, 0).setZero();
   if (!ws.f.allFinite() || !Jm.allFinite()) return 1;
   if (muscles) run->muscle_columns(t, yv, Jd);
+  if (jacobian_probe) run->show_jacobian(t, yv, Jd);
   return 0;
+}
+
+template <int N>
+void JumpRun<N>::show_jacobian(double t, const double* y, const double* J) {
+  jacobian_probe->jacobian(t, y, J, states_,
+                           [&](const double* x, double* f) { return rates(t, x, f); });
+  evaluate(t, y);  // the evaluation back at the state
+}
+
+template <int N>
+template <typename Ws>
+void JumpRun<N>::integral_rows(Contact contact, int first, const typename Ws::AD* muscle_rates,
+                               double* Jd) const {
+  const Ws& ws = *jws_;
+  BodyJacobian Jm(Jd, Eigen::OuterStride<>(states_));
+  using Grad = typename Ws::Gradient;
+  constexpr int V = 3 * N;
+  const auto put_row = [&](int row, const Grad& g) {
+    for (int j = 0; j < Ws::kChunk; ++j) {
+      const int var = first + j;
+      Jm(row, var < V ? kAngles + var : kRates + var - V) = g(j);
+    }
+  };
+  typename Ws::AD power(0.0, Grad::Zero());
+  for (int i = 0; i < N; ++i) power += ws.data.omega[i].dot(ws.out.N.col(i));
+  put_row(kWork, power.derivatives());
+  if (contact == Contact::pinned)
+    for (int a = 0; a < 3; ++a) put_row(kImpulse + a, ws.data.Gamma1(a).derivatives());
+  if (muscle_rates) muscle_rows_ad<Ws>(muscle_rates, first, Jd);
+}
+
+template <int N>
+void JumpRun<N>::plain_jacobian(double t, const double* yv, const Vec15& U, const Vec15& W,
+                                Contact contact, double* Jd) {
+  // The body's dynamics differentiated exactly, the run's own controller by differences, and
+  // the musculotendons at their states.
+  using Ws = ClosedLoopJacobianWorkspace<N>;
+  auto& ws = *jws_;
+  const bool muscles = has_muscles();
+  if (user_) user_partials(t, yv, U, W, Ws::kFirstVaried);
+  std::array<MuscleValuesTpl<typename Ws::AD>, kMaxMuscles> values;
+  std::array<typename Ws::AD, 2 * kMaxMuscles + 2> muscle_rates;
+  const auto dynamics = [&](Ws & w) -> const auto& {
+    if (contact == Contact::pinned) pin_toe(w.model, w.U, w.W);
+    forward_kinematics(w.model, w.data, w.U, w.W);
+    if (user_)
+      user_torques_ad(w);
+    else
+      controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
+    if (muscles) drive_muscles(t, yv, w.U, w.W, w.out, values.data(), muscle_rates.data());
+    return solve_dynamics(w.model, w.data, w.out.N, contact);
+  };
+  state_jacobian(ws, U, W, dynamics, jac_closed_loop_, [&](int first) {
+    integral_rows<Ws>(contact, first, muscles ? muscle_rates.data() : nullptr, Jd);
+  });
+  if (contact == Contact::flight) jac_closed_loop_.template block<3, 3>(0, kDof).setIdentity();
 }
 
 // ---------------------------------------------------------------------------------------------

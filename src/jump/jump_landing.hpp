@@ -280,7 +280,7 @@ Event JumpRun<N>::choose_modes(double t) {
   // The acceleration-level problem under the landing's command.
   const ControllerPlanTpl<N> plan = plan_at(Phase::contact, t);
   ControllerOutputTpl<double, N> out;
-  actuate(Phase::contact, t, plan, U, W, out);
+  actuate_body(Phase::contact, t, plan, U, W, y, out);
   const std::span<const GroundPoint> on_ground(candidates.data(), std::size_t(n));
   detail::factor_for_points(model_, data_, out.N, on_ground, "choose_modes");
   const Vec15 Minv_rhs = data_.llt.solve(data_.rhs);
@@ -319,7 +319,7 @@ Event JumpRun<N>::choose_modes(double t) {
   // Every point leaves the ground, and the air's command takes over: the points, free under it,
   // must not accelerate into the ground.
   const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
-  actuate(Phase::airborne, t, air, U, W, out);
+  actuate_body(Phase::airborne, t, air, U, W, y, out);
   solve_dynamics(model_, data_, out.N, Contact::flight);
   for (int i = 0; i < n; ++i) {
     const GroundPoint& gp = candidates[static_cast<std::size_t>(i)];

@@ -77,11 +77,18 @@ void JumpRun<N>::drive_muscles(double t, const double* y, const VectorU<Scalar, 
   for (int j = 0; j < N; ++j)
     if (drive_.driven[static_cast<std::size_t>(j)]) tau(j) = passive(j);
   Scalar fiber_power(0.0);
+  const bool given = user_ && user_excites();
   for (int m = 0; m < drive_.size(); ++m) {
-    // The feedback's excitation, raised to the energising table's where it is higher.
-    const double pattern = pattern_excitation(m, t);
-    Scalar e = feedback_excitation<Scalar>(drive_, m, demand);
-    if (!std::isnan(pattern) && e < pattern) e = Scalar(pattern);
+    // The run's own controller's excitation; or the feedback's, raised to the energising
+    // table's where that is higher.
+    Scalar e;
+    if (given) {
+      e = user_excitation(m, U, W);
+    } else {
+      const double pattern = pattern_excitation(m, t);
+      e = feedback_excitation<Scalar>(drive_, m, demand);
+      if (!std::isnan(pattern) && e < pattern) e = Scalar(pattern);
+    }
     const int s = drive_.fiber_state[static_cast<std::size_t>(m)];
     const Scalar a(y[kStates + m]), l_M(s >= 0 ? y[kStates + s] : 0.0);
     values[m] = evaluate_muscle(drive_, m, q, dq, e, a, l_M, tau);
@@ -119,7 +126,9 @@ void JumpRun<N>::init_muscle_states(double* y) {
   // At rest under the feedback's excitations at the start.
   const Eigen::Matrix<double, N, 1> demand = joint_pitch_torques(Ejinv_[kPitch], ctl_.N);
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMuscles, 1> e(drive_.size());
-  for (int m = 0; m < drive_.size(); ++m) e(m) = feedback_excitation<double>(drive_, m, demand);
+  for (int m = 0; m < drive_.size(); ++m)
+    e(m) = user_ && user_excites() ? user_out_.excitations(m)
+                                   : feedback_excitation<double>(drive_, m, demand);
   Eigen::Map<Eigen::VectorXd> z(y + kStates, drive_.states());
   const Eigen::Matrix<double, N, 1> q = joint_pitch_angles(EN_pitch_, U);
   try {

@@ -120,6 +120,19 @@ ControllerInput JumpRun<N>::controller_input(Phase p, double t, const Vec15& U, 
   return in;
 }
 
+/// A controller's excitations: none, or one a musculotendon, finite, then clamped to [0, 1].
+inline void check_excitations(Eigen::VectorXd& e, int muscles) {
+  if (e.size() == 0) return;
+  if (e.size() != muscles)
+    throw std::invalid_argument(
+        "JumpController::torques: excitations must be empty or one a "
+        "musculotendon (" +
+        std::to_string(muscles) + "), it gave " + std::to_string(e.size()));
+  if (!e.allFinite())
+    throw std::invalid_argument("JumpController::torques: an excitation is not finite");
+  e = e.cwiseMax(0.0).cwiseMin(1.0);
+}
+
 template <int N>
 void JumpRun<N>::user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
                               ControllerOutputTpl<double, N>& out) {
@@ -127,7 +140,9 @@ void JumpRun<N>::user_torques(Phase p, double t, const Vec15& U, const Vec15& W,
   given.N.setZero(3, N);
   given.gravity_compensation.setZero(3, N);
   given.pairs.resize(3, 0);
+  given.excitations.resize(0);
   user_->torques(controller_input(p, t, U, W), given);
+  check_excitations(given.excitations, drive_.size());
   const int P = muscles_.pairs();
   if (given.N.cols() != N || given.gravity_compensation.cols() != N ||
       (given.pairs.cols() != 0 && given.pairs.cols() != P))
@@ -166,14 +181,22 @@ void JumpRun<N>::user_partials(double t, const double* y, const Vec15& U, const 
   }
   ControllerOutputTpl<double, N> out;
   const bool pin = pinned();
-  const auto torques_at = [&](Vec15 Up, Vec15 Wp) {
+  // Its torques and excitations at a state: the torques stacked, then the excitations.
+  using Given = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * N + kMaxMuscles, 1>;
+  const auto given_at = [&](Vec15 Up, Vec15 Wp) {
     if (pin) pin_toe(model_, Up, Wp);
     position_kinematics(model_, data_, Up, Wp);
     user_torques(phase_, t, Up, Wp, out);
-    return LinkTorques<double, N>(out.N);
+    Given g(3 * N + user_out_.excitations.size());
+    g << Eigen::Map<const Eigen::Matrix<double, 3 * N, 1>>(out.N.data()), user_out_.excitations;
+    return g;
   };
-  user_N0_ = torques_at(U0, W0);
+  const Given g0 = given_at(U0, W0);
+  const Eigen::Index muscles = g0.size() - 3 * N;
+  user_N0_ = Eigen::Map<const LinkTorques<double, N>>(g0.data());
+  user_e0_ = g0.tail(muscles);
   user_dN_.setZero();
+  user_de_.setZero(muscles, 2 * kDof);
   for (int col = 0; col < 2 * kDof; ++col) {
     const int k = col % kDof;
     if (k < first_varied) continue;
@@ -182,9 +205,16 @@ void JumpRun<N>::user_partials(double t, const double* y, const Vec15& U, const 
     const double h = 1e-6 * std::max(1.0, std::abs(xp(k)));
     xp(k) += h;
     xm(k) -= h;
-    const LinkTorques<double, N> d = (torques_at(Up, Wp) - torques_at(Um, Wm)) / (2 * h);
-    user_dN_.col(col) = Eigen::Map<const Eigen::Matrix<double, 3 * N, 1>>(d.data());
+    const Given gp = given_at(Up, Wp), gm = given_at(Um, Wm);
+    if (gp.size() != g0.size() || gm.size() != g0.size())
+      throw std::invalid_argument(
+          "JumpController::torques: it gave excitations at some states of a segment and not at "
+          "others");
+    user_dN_.col(col) = (gp.template head<3 * N>() - gm.template head<3 * N>()) / (2 * h);
+    user_de_.col(col) = (gp.tail(muscles) - gm.tail(muscles)) / (2 * h);
   }
+  // Its last call at the state itself, as an evaluation there leaves it.
+  given_at(U0, W0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -514,7 +544,7 @@ Event JumpRun<N>::release(double t) {
   const Eigen::Vector3d gamma = data_.Gamma1;
   const ControllerPlanTpl<N> air = plan_at(Phase::airborne, t);
   ControllerOutputTpl<double, N> out;
-  actuate(Phase::airborne, t, air, U, W, out);
+  actuate_body(Phase::airborne, t, air, U, W, N_VGetArrayPointer(y_), out);
   solve_dynamics(model_, data_, out.N, Contact::flight);
   const double toe_az = toe_acceleration(model_, data_).z();
   if (toe_az >= 0.0) return Event::liftoff;

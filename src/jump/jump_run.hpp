@@ -96,6 +96,10 @@ class JumpRun {
   /// Runs the jump into the result.
   void run();
 
+  /// f(t, y) of the whole CVODE state (rhs_cb's work): the body's rates, then the muscles'
+  /// states' and work integrals'. False if it is not finite. Inline, for the flattened rhs_cb.
+  inline bool rates(double t, const double* y, double* f);
+
   // CVODE callbacks (jump_callbacks.cpp).
   static int rhs_cb(double t, N_Vector y, N_Vector ydot, void* self);
   static int root_cb(double t, N_Vector y, double* g, void* self);
@@ -128,6 +132,11 @@ class JumpRun {
   /// at t, into out: the scenario's controller by `plan`, or the run's own (opts_.controller).
   void actuate(Phase p, double t, const ControllerPlanTpl<N>& plan, const Vec15& U, const Vec15& W,
                ControllerOutputTpl<double, N>& out);
+  /// actuate(), then with musculotendons their torques at their states in y on the joints they
+  /// cross (drive_muscles(), the evaluation's muscle_values_ left as they were): the link
+  /// torques phase p's dynamics take at (U, W), for the choices of contact at a transition.
+  void actuate_body(Phase p, double t, const ControllerPlanTpl<N>& plan, const Vec15& U,
+                    const Vec15& W, const double* y, ControllerOutputTpl<double, N>& out);
   /// The run's own controller's torques for phase p at t and (U, W), whose kinematics data_
   /// holds, into out (its pair torques, for the outputs, E_N^-1 N unless it gives them). Not
   /// inlined into the flattened callbacks.
@@ -144,6 +153,12 @@ class JumpRun {
   /// derivatives along the pass's variables.
   template <typename Ws>
   void user_torques_ad(Ws& w) const;
+  /// Whether the run's own controller gave muscle m's excitation at its last call, and which.
+  bool user_excites() const { return user_out_.excitations.size() != 0; }
+  /// The excitation it gave muscle m, in the scalar of the evaluation: at the last call in
+  /// double, in an AD pass from user_partials()'s value and derivatives along (U, W)'s.
+  template <typename Scalar>
+  Scalar user_excitation(int m, const VectorU<Scalar, N>& U, const VectorU<Scalar, N>& W) const;
   /// What the run's own controller sees for phase p at t and (U, W), whose kinematics data_
   /// holds.
   ControllerInput controller_input(Phase p, double t, const Vec15& U, const Vec15& W);
@@ -253,6 +268,19 @@ class JumpRun {
   /// (column-major, kStates square): the [U; W] block by automatic differentiation over X_1 and V_1
   /// too (the points' heights and speeds depend on them), and the rows of the power and of the
   /// total ground force plus m g. False if it is not finite. Not inlined, as landing_dynamics().
+  /// On the toe or in the air with a controller of one's own or musculotendons: the [U; W]
+  /// block of df/dy into jac_closed_loop_ by AD passes over the plain dynamics, and the
+  /// integrals' and muscles' rows of J along them. Not inlined into the flattened jac_cb.
+  [[gnu::noinline]] void plain_jacobian(double t, const double* y, const Vec15& U, const Vec15& W,
+                                        Contact contact, double* J);
+  /// In J, from the AD pass on jws_ whose variables start at `first`: the rows of the actuators'
+  /// power and (toe pinned) of Gamma_1 + m g, and with `muscle_rates` (the pass's
+  /// drive_muscles() rates) the muscles' rows.
+  template <typename Ws>
+  void integral_rows(Contact contact, int first, const typename Ws::AD* muscle_rates,
+                     double* J) const;
+  /// Shows the Jacobian J at state y to the thread's jacobian_probe. Not inlined.
+  [[gnu::noinline]] void show_jacobian(double t, const double* y, const double* J);
   [[gnu::noinline]] bool landing_jacobian(double t, const double* y, const Vec15& U, const Vec15& W,
                                           double* J);
   // --- the musculotendons (jump_muscles.hpp) ---
@@ -260,7 +288,8 @@ class JumpRun {
   /// The energising table's excitation of muscle m at t, or NaN where it has none.
   double pattern_excitation(int m, double t) const;
   /// In the scalar of an evaluation (double, or an AD pass's): with the muscles' states in y and
-  /// the controller's torques at (U, W) in out, their values and the rates of their states and
+  /// the controller's torques at (U, W) in out (and the run's own controller's excitations, if
+  /// it gave them), their values and the rates of their states and
   /// work integrals (rates: drive_.states() + 2), and out.N with their torques in place of the
   /// controller's on the joints they cross.
   template <typename Scalar>
@@ -270,7 +299,8 @@ class JumpRun {
   /// drive_muscles() on the evaluation at t (U_, W_, ctl_), into muscle_values_ and
   /// muscle_rates_. Nothing without musculotendons.
   [[gnu::noinline]] void apply_muscles(double t, const double* y);
-  /// The muscles' states in y at rest in the squat y holds, under the feedback's excitations.
+  /// The muscles' states in y at rest in the squat y holds, under the excitations there (the
+  /// feedback's, or the run's own controller's).
   void init_muscle_states(double* y);
   /// In the exact Jacobian J (column-major, states_ square): the muscles' rows along the AD
   /// pass's variables from `first` on, from the rates drive_muscles() gave in it.
@@ -368,7 +398,10 @@ class JumpRun {
   JumpController* user_ = nullptr;  ///< a controller of one's own (opts_.controller), or null
   ControllerTorques user_out_;      ///< its last torques
   LinkTorques<double, N> user_N0_;  ///< user_partials(): its torques ...
-  Eigen::Matrix<double, 3 * N, 2 * kDof> user_dN_;      ///< ... and d vec(N) / d[U; W]
+  Eigen::Matrix<double, 3 * N, 2 * kDof> user_dN_;  ///< ... and d vec(N) / d[U; W]
+  /// user_partials(): its excitations (empty if it gave none) and d e / d[U; W].
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMuscles, 1> user_e0_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2 * kDof, 0, kMaxMuscles, 2 * kDof> user_de_;
   std::array<ContactMode, kMaxContacts> user_modes_{};  ///< the feet's modes, for its input
   /// An exception it threw inside a CVODE callback, rethrown once CVODE returns.
   std::exception_ptr controller_error_;
@@ -465,6 +498,17 @@ void JumpRun<N>::actuate(Phase p, double t, const ControllerPlanTpl<N>& plan, co
 }
 
 template <int N>
+void JumpRun<N>::actuate_body(Phase p, double t, const ControllerPlanTpl<N>& plan, const Vec15& U,
+                              const Vec15& W, const double* y,
+                              ControllerOutputTpl<double, N>& out) {
+  actuate(p, t, plan, U, W, out);
+  if (!has_muscles()) return;
+  std::array<MuscleValuesTpl<double>, kMaxMuscles> values;
+  std::array<double, 2 * kMaxMuscles + 2> rates;
+  drive_muscles<double>(t, y, U, W, out, values.data(), rates.data());
+}
+
+template <int N>
 template <typename Ws>
 void JumpRun<N>::user_torques_ad(Ws& w) const {
   for (int i = 0; i < N; ++i)
@@ -476,6 +520,21 @@ void JumpRun<N>::user_torques_ad(Ws& w) const {
              user_dN_(row, kDof + k) * w.W(k).derivatives();
       w.out.N(c, i) = typename Ws::AD(user_N0_(c, i), g);
     }
+}
+
+template <int N>
+template <typename Scalar>
+Scalar JumpRun<N>::user_excitation(int m, const VectorU<Scalar, N>& U,
+                                   const VectorU<Scalar, N>& W) const {
+  if constexpr (std::is_same_v<Scalar, double>) {
+    return user_out_.excitations(m);
+  } else {
+    auto g = U(0).derivatives();
+    g.setZero();
+    for (int k = 0; k < kDof; ++k)
+      g += user_de_(m, k) * U(k).derivatives() + user_de_(m, kDof + k) * W(k).derivatives();
+    return Scalar(user_e0_(m), g);
+  }
 }
 
 template <int N>

@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "jump_command.hpp"
 #include "saltus/control/controller.hpp"
@@ -30,7 +31,8 @@ class ScenarioControllerOf final : public ScenarioController::Impl {
                                   " entries for " + std::to_string(N) + " bodies");
     const VectorU<double, N> U = in.U(), W = in.W();
     forward_kinematics(sc_.model, data_, U, W);
-    // The segment's plan in its phase, another phase's (a transition's question) built here.
+    // The segment's plan in its phase, another phase's (a transition's question, or any before
+    // the first segment) built here.
     ControllerPlanTpl<N> asked;
     ControllerPlanTpl<N>& plan = in.phase == segment_phase_ ? plan_ : asked;
     if (&plan == &asked) asked.build(muscles_, command(in.phase, in.t, in));
@@ -49,7 +51,7 @@ class ScenarioControllerOf final : public ScenarioController::Impl {
   Scenario sc_;
   MusclesTpl<N> muscles_;
   PulseProfile<N> pulse_;
-  Phase segment_phase_ = Phase::squat;
+  std::optional<Phase> segment_phase_;  ///< the phase of the segment begun last, if one has
   ControllerPlanTpl<N> plan_;
   DataTpl<double, N> data_;
   ControllerOutputTpl<double, N> out_;

@@ -309,6 +309,114 @@ TEST(UserController, AControllersExceptionLeavesSimulateWithNoResult) {
   EXPECT_THROW(simulate(sc, options), std::invalid_argument);
 }
 
+/// The muscle jump's torques by the scenario's controller, and from the energising on its own
+/// excitations: the extensors' full, less as the trunk pitches forward (a function of the state,
+/// so that its derivatives reach the Jacobian), the flexors' none. A fault on request: too few
+/// excitations, or one that is not a number.
+class Exciting final : public JumpController {
+ public:
+  enum class Fault { none, too_few, not_a_number };
+  explicit Exciting(const Scenario& sc, Fault fault = Fault::none)
+      : inner_(sc), muscles_(sc.control.musculotendons), fault_(fault) {}
+
+  void begin_segment(const ControllerInput& in) override { inner_.begin_segment(in); }
+  void torques(const ControllerInput& in, ControllerTorques& out) override {
+    inner_.torques(in, out);
+    if (std::isnan(in.t_energise)) return;  // the squat: the run's feedback
+    out.excitations.resize(static_cast<Eigen::Index>(muscles_.size()));
+    for (std::size_t m = 0; m < muscles_.size(); ++m)
+      out.excitations(static_cast<Eigen::Index>(m)) = excitation(muscles_[m].name, in);
+    if (fault_ == Fault::too_few) out.excitations.conservativeResize(2);
+    if (fault_ == Fault::not_a_number) out.excitations(1) = std::nan("");
+  }
+
+  /// What it gives muscle `name` at `in`, after the energising.
+  static double excitation(const std::string& name, const ControllerInput& in) {
+    if (name == "tibialis_anterior" || name == "iliopsoas") return 0.0;
+    const double trunk_rate = in.W()(3 + 3 * 3 + kPitch);
+    return 0.8 + 0.2 * std::tanh(0.5 * trunk_rate);
+  }
+
+ private:
+  ScenarioController inner_;
+  std::vector<JointMuscle> muscles_;
+  Fault fault_;
+};
+
+TEST(UserController, ItsExcitationsDriveTheMuscles) {
+  Scenario sc = muscle_jump_scenario();
+  Exciting exciting(sc);
+  SimulateOptions options;
+  options.controller = &exciting;
+  options.trajectory = true;
+  const JumpResult r = simulate(sc, options);
+  ASSERT_EQ(r.summary.status, Status::apex) << r.summary.message;
+  const double t0 = *r.summary.energise_time;
+  int given = 0;
+  for (const Sample& s : r.trajectory) {
+    if (s.t <= t0 || s.phase == Phase::squat) continue;
+    ControllerInput in;
+    in.u = s.U.data();
+    in.w = s.W.data();
+    in.dofs = static_cast<int>(s.U.size());
+    for (std::size_t m = 0; m < s.muscles.size(); ++m)
+      ASSERT_NEAR(s.muscles[m].excitation,
+                  Exciting::excitation(sc.control.musculotendons[m].name, in), 1e-12)
+          << sc.control.musculotendons[m].name << " at " << s.t;
+    ++given;
+  }
+  EXPECT_GT(given, 100);
+  test::expect_energy_balance(r, 1e-6);
+  ASSERT_TRUE(r.summary.takeoff_rise);
+  EXPECT_GT(*r.summary.takeoff_rise, 0.1);  // the extensors jump
+
+  // The exact Jacobian carries the excitations' derivatives: entry by entry, every third
+  // Jacobian against the right-hand side's difference quotients.
+  options.trajectory = false;
+  test::JacobianCheck check(3, test::kPaperStates, 7);
+  {
+    // Not in the toe's slide before the take-off (muscle_jump_test.cpp says why).
+    Scenario to_slip = sc;
+    to_slip.stop.at = StopAt::slip;
+    const JumpResult slip = simulate(to_slip, options);
+    ASSERT_EQ(slip.summary.status, Status::slip) << slip.summary.message;
+    check.skip(slip.summary.final_time, *r.summary.liftoff_time);
+  }
+  const JumpResult probed = test::run_probed(sc, check, options);
+  ASSERT_EQ(probed.summary.status, Status::apex) << probed.summary.message;
+  EXPECT_GE(check.checked, 10);
+  EXPECT_LT(check.worst, 1e-5) << check.worst_at;
+  // Kinks at the state: the relaxed flexors' activations at their least, and little else.
+  EXPECT_LE(check.kinked, 3 * check.checked);
+  // And up to the slide (where CVODE's difference quotients fail) it gives their push-off.
+  sc.integrator.rtol = 1e-10;
+  sc.integrator.atol = 1e-12;
+  sc.stop.at = StopAt::slip;
+  const JumpResult exact = simulate(sc, options);
+  sc.integrator.jacobian = JacobianKind::difference;
+  const JumpResult differences = simulate(sc, options);
+  ASSERT_EQ(exact.summary.status, Status::slip) << exact.summary.message;
+  ASSERT_EQ(differences.summary.status, Status::slip) << differences.summary.message;
+  EXPECT_NEAR(exact.summary.final_time, differences.summary.final_time, 1e-7);
+  EXPECT_LE(exact.summary.stats.jac_evals, differences.summary.stats.jac_evals + 5);
+}
+
+TEST(UserController, ExcitationsOfTheWrongSizeOrNotNumbersAreRefused) {
+  const Scenario sc = muscle_jump_scenario();
+  for (const auto fault : {Exciting::Fault::too_few, Exciting::Fault::not_a_number}) {
+    Exciting faulty(sc, fault);
+    SimulateOptions options;
+    options.controller = &faulty;
+    EXPECT_THROW(simulate(sc, options), std::invalid_argument);
+  }
+  // Without musculotendons there is nothing to excite.
+  const Scenario paper = paper_pulse_scenario();
+  Exciting excites(sc);
+  SimulateOptions options;
+  options.controller = &excites;
+  EXPECT_THROW(simulate(paper, options), std::invalid_argument);
+}
+
 TEST(UserController, TheScenariosControllerRefusesAScenarioValidateRefuses) {
   Scenario sc = paper_pulse_scenario();
   TorqueTable table;

@@ -51,7 +51,7 @@ struct ControllerInput {
 };
 
 /// What a controller returns. The run zeroes N and gravity_compensation (3 x bodies) and
-/// empties pairs before each call.
+/// empties pairs and excitations before each call.
 struct ControllerTorques {
   /// The link torques N_i (body frames, columns per body [roll, pitch, yaw]), N m.
   BodyColumns N;
@@ -61,14 +61,21 @@ struct ControllerTorques {
   /// The pair torques for the outputs (3 x pairs of the scenario's muscles); left empty, the
   /// outputs take the single-joint pairs' share of N (E_N^-1 N per axis) and zero for the others.
   PairTorques pairs;
+  /// With control.musculotendons: the muscles' excitations, one each in that order, clamped to
+  /// [0, 1]. Given, they drive the muscles, in place of the excitations the run makes of the
+  /// joint torques in N (the co-activation feedback) and of the energising's excitation table;
+  /// left empty, the run makes them. Either way the muscles' torques replace N's in pitch on the
+  /// joints they cross.
+  Eigen::VectorXd excitations;
 };
 
 /// The torques of a jump, in place of the scenario's controller. The run calls torques() at
 /// every evaluation of the dynamics (right-hand side, root search, sample); between two calls of
 /// begin_segment() they must be a smooth function of (t, U, W) for the integrator. With
-/// integrator.jacobian: exact the body's dynamics are differentiated exactly and the torques by
-/// central differences of torques() (twice per state variable at each Jacobian). An exception
-/// from either function ends the run and leaves simulate(), with no partial result.
+/// integrator.jacobian: exact the body's dynamics are differentiated exactly and the torques (and
+/// excitations) by central differences of torques() (twice per state variable at each
+/// Jacobian); the input holds no muscle state, so excitations depend on (t, U, W) alone. An
+/// exception from either function ends the run and leaves simulate(), with no partial result.
 class JumpController {
  public:
   virtual ~JumpController() = default;
@@ -78,7 +85,9 @@ class JumpController {
   /// The torques at `in`. Besides the current phase's, the run asks for another phase's at the
   /// same state when it decides a transition: the air's where the toe's force reaches zero (can
   /// it lift off?) or every foot point would leave the ground, the landing's where it chooses
-  /// the contact modes at a touchdown; in.phase says which.
+  /// the contact modes at a touchdown; in.phase says which. With musculotendons the run also
+  /// asks once before the first begin_segment(), for the squat's at t = 0, where it sets the
+  /// muscles' starting states.
   virtual void torques(const ControllerInput& in, ControllerTorques& out) = 0;
 };
 

@@ -300,8 +300,9 @@ inline Scenario paper_pulse_scenario() {
 /// hemami_wyman_2012_musculotendons(), from a 90-degree squat held for 0.1 s by the feedback
 /// through the muscles; then the vasti fully excited at once, the gluteus maximus and hamstrings
 /// rising to full over 0.1 s, the soleus and gastrocnemius from 0.1 s to full at 0.15 s; the
-/// joints' ranges stop the ankle at 40 degrees, the knee straight and the hip at -15 degrees; to
-/// the apex, at rtol 1e-8.
+/// joints' ranges stop the ankle at 40 degrees, the knee straight and the hip at -15 degrees; the
+/// ground's friction coefficient 0.8 (the toe slides the push-off's last 2 ms, where the ground
+/// force turns from the vertical); to the apex, at rtol 1e-8.
 inline Scenario muscle_jump_scenario() {
   constexpr double deg = 3.14159265358979323846 / 180.0;
   Scenario s;
@@ -327,6 +328,7 @@ inline Scenario muscle_jump_scenario() {
   };
   s.control.joint_limits = {range("ankle", 0.6981, 2.6), range("knee", -2.6, 0.0),
                             range("hip", -0.2618, 2.6)};
+  s.friction.mu = 0.8;
   s.stop.at = StopAt::apex;
   s.stop.time = 1.5;
   s.integrator.rtol = 1e-8;
