@@ -217,11 +217,7 @@ void JumpRun<N>::plain_jacobian(double t, const double* yv, const Vec15& U, cons
   const auto dynamics = [&](Ws & w) -> const auto& {
     if (contact == Contact::pinned) pin_toe(w.model, w.U, w.W);
     forward_kinematics(w.model, w.data, w.U, w.W);
-    if (user_)
-      user_torques_ad(w);
-    else
-      controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
-    if (muscles) drive_muscles(t, yv, w.U, w.W, w.out, values.data(), muscle_rates.data());
+    actuate_body_ad(w, t, yv, values.data(), muscle_rates.data());
     return solve_dynamics(w.model, w.data, w.out.N, contact);
   };
   state_jacobian(ws, U, W, dynamics, jac_closed_loop_, [&](int first) {

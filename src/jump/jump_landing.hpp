@@ -50,11 +50,7 @@ bool JumpRun<N>::landing_jacobian(double t, const double* y, const Vec15& U, con
   std::array<AD, 2 * kMaxMuscles + 2> muscle_rates;
   const auto dynamics = [&](Ws & w) -> const auto& {
     forward_kinematics(w.model, w.data, w.U, w.W);
-    if (user_)
-      user_torques_ad(w);
-    else
-      controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
-    if (has_muscles()) drive_muscles(t, y, w.U, w.W, w.out, values.data(), muscle_rates.data());
+    actuate_body_ad(w, t, y, values.data(), muscle_rates.data());
     if (compliant_)
       return compliant_dynamics(w.model, w.data, w.out.N, points, compliant_ground_, forces);
     return contact_dynamics(w.model, w.data, w.out.N, points, ground_, forces);

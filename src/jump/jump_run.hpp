@@ -153,6 +153,12 @@ class JumpRun {
   /// derivatives along the pass's variables.
   template <typename Ws>
   void user_torques_ad(Ws& w) const;
+  /// actuate_body() in an AD pass on the Jacobian workspace w, whose kinematics it holds: into
+  /// w.out the segment's controller's torques (or the run's own controller's, from
+  /// user_partials()), then the muscles' (drive_muscles(), into values and rates).
+  template <typename Ws>
+  void actuate_body_ad(Ws& w, double t, const double* y, MuscleValuesTpl<typename Ws::AD>* values,
+                       typename Ws::AD* rates) const;
   /// Whether the run's own controller gave muscle m's excitation at its last call, and which.
   bool user_excites() const { return user_out_.excitations.size() != 0; }
   /// The excitation it gave muscle m, in the scalar of the evaluation: at the last call in
@@ -535,6 +541,18 @@ Scalar JumpRun<N>::user_excitation(int m, const VectorU<Scalar, N>& U,
       g += user_de_(m, k) * U(k).derivatives() + user_de_(m, kDof + k) * W(k).derivatives();
     return Scalar(user_e0_(m), g);
   }
+}
+
+template <int N>
+template <typename Ws>
+void JumpRun<N>::actuate_body_ad(Ws& w, double t, const double* y,
+                                 MuscleValuesTpl<typename Ws::AD>* values,
+                                 typename Ws::AD* rates) const {
+  if (user_)
+    user_torques_ad(w);
+  else
+    controller_torques(w.model, w.data, plan_, w.U, w.W, w.out);
+  if (has_muscles()) drive_muscles(t, y, w.U, w.W, w.out, values, rates);
 }
 
 template <int N>
