@@ -51,6 +51,26 @@ void BM_Jump(benchmark::State& state, bool pulse, saltus::IntegratorMethod metho
   state.counters["jac_evals"] = static_cast<double>(stats.jac_evals);
 }
 
+/// The benchmark's runs of sc, summary only, on one kept simulator into one kept result; the last
+/// run's result. A run that ends otherwise than `expected` stops the benchmark with `error` and
+/// its message.
+saltus::JumpResult run_kept(benchmark::State& state, const saltus::Scenario& sc,
+                            saltus::Status expected, const std::string& error) {
+  saltus::SimulateOptions opts;
+  opts.trajectory = false;
+  saltus::Simulator simulator;
+  saltus::JumpResult r;
+  for (auto _ : state) {
+    simulator.simulate(sc, opts, r);
+    if (r.summary.status != expected) {
+      state.SkipWithError((error + r.summary.message).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(r.summary.final_time);
+  }
+  return r;
+}
+
 /// scenarios/jump-and-land.yaml (a whole jump to rest, friction 0.8) at rtol 1e-8 (atol 1e-10),
 /// summary only, on one kept simulator: on the rigid ground (argument 0) and on the compliant
 /// ground of scenarios/jump-and-land-compliant.yaml (1).
@@ -63,18 +83,7 @@ void BM_JumpAndLand(benchmark::State& state) {
   sc.stop.time = 4.0;
   sc.integrator.rtol = 1e-8;
   sc.integrator.atol = 1e-10;
-  saltus::SimulateOptions opts;
-  opts.trajectory = false;
-  saltus::Simulator simulator;
-  saltus::JumpResult r;
-  for (auto _ : state) {
-    simulator.simulate(sc, opts, r);
-    if (r.summary.status != saltus::Status::rest) {
-      state.SkipWithError(("not at rest: " + r.summary.message).c_str());
-      break;
-    }
-    benchmark::DoNotOptimize(r.summary.final_time);
-  }
+  const saltus::JumpResult r = run_kept(state, sc, saltus::Status::rest, "not at rest: ");
   const auto& contact = r.summary.phase_stats[static_cast<int>(saltus::Phase::contact)];
   state.counters["steps"] = static_cast<double>(r.summary.stats.steps);
   state.counters["rhs_evals"] = static_cast<double>(r.summary.stats.rhs_evals);
@@ -91,18 +100,7 @@ void BM_MuscleJump(benchmark::State& state) {
   saltus::Scenario sc = saltus::muscle_jump_scenario();
   sc.integrator.jacobian =
       state.range(0) != 0 ? saltus::JacobianKind::exact : saltus::JacobianKind::difference;
-  saltus::SimulateOptions opts;
-  opts.trajectory = false;
-  saltus::Simulator simulator;
-  saltus::JumpResult r;
-  for (auto _ : state) {
-    simulator.simulate(sc, opts, r);
-    if (r.summary.status != saltus::Status::apex) {
-      state.SkipWithError(("no apex: " + r.summary.message).c_str());
-      break;
-    }
-    benchmark::DoNotOptimize(r.summary.final_time);
-  }
+  const saltus::JumpResult r = run_kept(state, sc, saltus::Status::apex, "no apex: ");
   state.counters["steps"] = static_cast<double>(r.summary.stats.steps);
   state.counters["rhs_evals"] = static_cast<double>(r.summary.stats.rhs_evals);
   state.counters["jac_evals"] = static_cast<double>(r.summary.stats.jac_evals);
