@@ -3,7 +3,7 @@
 set -euo pipefail
 
 PACKAGES="build-essential cmake libgtest-dev libbenchmark-dev libeigen3-dev libsundials-dev \
-libyaml-cpp-dev gnuplot-nox libsimbody-dev valgrind clang-format"
+libyaml-cpp-dev gnuplot-nox libsimbody-dev valgrind clang-format clang"
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"

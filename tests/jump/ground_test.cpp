@@ -17,8 +17,9 @@ using test::lowest_point;
 double free_toe_acceleration_z(const Scenario& sc, const Sample& s) {
   Data data;
   ControllerOutput out;
-  closed_loop_dynamics(sc.model, data, sc.control.muscles, s.U, s.W,
-                       phase_command(sc, Phase::airborne), Contact::flight, out);
+  const VectorU<double, 4> U = s.U, W = s.W;  // the sample's run-time size, the paper's four bodies
+  closed_loop_dynamics(sc.model, data, sc.control.muscles, U, W, phase_command(sc, Phase::airborne),
+                       Contact::flight, out);
   return toe_acceleration(sc.model, data).z();
 }
 
