@@ -16,6 +16,7 @@ set(SALTUS_SOURCES
   jump/simulator.cpp
   jump/jump_controller.cpp
   jump/validate.cpp
+  jump/sampling.cpp
   jump/sweep.cpp
   jump/analysis.cpp
   jump/plausibility.cpp

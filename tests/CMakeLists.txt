@@ -168,6 +168,7 @@ saltus_label_targets(fuzz TARGETS saltus_cli)
 # --- end robustness tests -----------------------------------------------------
 
 # --- sweep tests ---
+saltus_add_test(NAME sampling_test SOURCES sweep/sampling_test.cpp LABELS unit)
 saltus_add_test(NAME sweep_test SOURCES sweep/sweep_test.cpp LABELS unit)
 target_compile_definitions(sweep_test PRIVATE SALTUS_CLI="$<TARGET_FILE:saltus_cli>"
   SALTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -35,10 +35,13 @@ constexpr Command kCommands[] = {
      saltus::cli::plot_command},
     {"sweep",
      "sweep SCENARIO.yaml --vary KEY=START:STOP:COUNT [--vary ...] --out DIR [--threads N]\n"
-     "       [--metric NAME]",
-     "run a grid of scenarios (KEY a dotted YAML path, e.g. energise.pitch_rates.0);\n"
-     "write DIR/sweep.csv, and for one or two keys DIR/NAME.png, a line plot or a heat\n"
-     "map of that numeric column of sweep.csv (default foot_rise)",
+     "       [--metric NAME]\n"
+     "       saltus sweep SCENARIO.yaml --sample sobol:N|lhs:N [--seed S] --vary KEY=LO:HI\n"
+     "       [--vary ...] --out DIR [--threads N] [--metric NAME]",
+     "run a grid of scenarios (KEY a dotted YAML path, e.g. energise.pitch_rates.0), or\n"
+     "N points of a Sobol sequence or a Latin hypercube over the keys' ranges; write\n"
+     "DIR/sweep.csv, and for one or two keys DIR/NAME.png, a plot or a map of that\n"
+     "numeric column of sweep.csv (default foot_rise)",
      saltus::cli::sweep_command},
 };
 

@@ -1,13 +1,16 @@
-// saltus sweep: a scenario run over a grid of values of dotted YAML keys.
+// saltus sweep: a scenario run over a grid of values of dotted YAML keys, or over a sample of
+// their ranges.
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -28,24 +31,26 @@ std::string read_text(const std::string& file) {
   return os.str();
 }
 
-/// DIR/METRIC.png: the metric against the key, or a heat map over the two keys. The keys' units
-/// are those of the scenario's values at grid point 0. A figure that cannot be drawn is a
-/// message, not a failure of the sweep.
+/// DIR/METRIC.png: the metric against the key, or a map over the two keys (a heat map of a
+/// grid, the points of a sample coloured). The keys' units are those of the scenario's values at
+/// the first point. A figure that cannot be drawn is a message, not a failure of the sweep.
 bool write_sweep_figure(const std::filesystem::path& dir, const std::string& file,
-                        const std::vector<SweepAxis>& axes, const SweepMetric& metric) {
+                        const SweepResult& result, const SweepMetric& metric) {
   SweepFigure f;
   f.csv = dir / "sweep.csv";
   f.metric = metric.name;
   f.metric_unit = metric.unit;
   f.png = dir / (f.metric + ".png");
+  f.sampled = result.sampling.has_value();
   std::map<std::string, std::string> units;
   try {
-    units = scenario_units(sweep_point_yaml(read_text(file), axes, 0));
+    if (!result.rows.empty())
+      units = scenario_units(sweep_point_yaml(read_text(file), result.keys, result.rows[0].values));
   } catch (const SweepError&) {  // the run has set these keys already: not expected
   }
-  for (const SweepAxis& a : axes) {
-    f.keys.push_back(a.key);
-    const auto it = units.find(a.key);
+  for (const std::string& key : result.keys) {
+    f.keys.push_back(key);
+    const auto it = units.find(key);
     f.key_units.push_back(it == units.end() ? "" : it->second);
   }
   try {
@@ -70,15 +75,46 @@ const SweepMetric& metric_named(const std::string& name) {
 }  // namespace
 
 int sweep_command(const std::vector<std::string>& args) {
-  const Args a = parse_args(
-      args, {{"--vary", true}, {"--out", true}, {"--threads", true}, {"--metric", true}});
+  const Args a = parse_args(args, {{"--vary", true},
+                                   {"--out", true},
+                                   {"--threads", true},
+                                   {"--metric", true},
+                                   {"--sample", true},
+                                   {"--seed", true}});
   if (a.positional.empty()) throw UsageError("missing SCENARIO.yaml");
   if (a.positional.size() > 1) throw UsageError("one scenario file only");
   const std::string& file = a.positional.front();
+
+  // A grid (--vary KEY=START:STOP:COUNT) or, with --sample, a sample of ranges (KEY=LO:HI).
+  std::optional<Sampling> sampling;
+  if (a.has("--sample")) {
+    try {
+      sampling = parse_sampling(a.value("--sample"));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  if (a.has("--seed")) {
+    if (!sampling) throw UsageError("--seed needs --sample (a grid has no random numbers)");
+    const std::string v = a.value("--seed");
+    std::uint64_t seed = 0;
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), seed);
+    if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size())
+      throw UsageError("--seed must be an integer in [0, 2^64 - 1] (got '" + v + "')");
+    sampling->seed = seed;
+  }
   std::vector<SweepAxis> axes;
+  std::vector<SweepRange> ranges;
+  std::vector<std::string> keys;
   for (const std::string& spec : a.values("--vary")) {
     try {
-      axes.push_back(parse_sweep_axis(spec));
+      if (sampling) {
+        ranges.push_back(parse_sweep_range(spec));
+        keys.push_back(ranges.back().key);
+      } else {
+        axes.push_back(parse_sweep_axis(spec));
+        keys.push_back(axes.back().key);
+      }
     } catch (const SweepError& e) {
       throw UsageError(e.what());
     }
@@ -96,11 +132,16 @@ int sweep_command(const std::vector<std::string>& args) {
       throw UsageError("--threads must be an integer in [1, 1024] (got '" + v + "')");
     threads = static_cast<int>(n);
   }
-  if (axes.empty()) throw UsageError("missing --vary KEY=START:STOP:COUNT");
+  if (keys.empty())
+    throw UsageError(sampling ? "missing --vary KEY=LO:HI" : "missing --vary KEY=START:STOP:COUNT");
   if (out.empty()) throw UsageError("missing --out DIR");
-  for (std::size_t i = 0; i < axes.size(); ++i)
+  for (std::size_t i = 0; i < keys.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (axes[i].key == axes[j].key) throw UsageError("--vary " + axes[i].key + " given twice");
+      if (keys[i] == keys[j]) throw UsageError("--vary " + keys[i] + " given twice");
+  if (sampling && sampling->design == SamplingDesign::sobol &&
+      static_cast<int>(keys.size()) > kMaxSobolDimensions)
+    throw UsageError("--sample sobol takes at most " + std::to_string(kMaxSobolDimensions) +
+                     " keys (got " + std::to_string(keys.size()) + ")");
 
   // The file itself must be clean: its diagnostics go to stderr, nothing is written.
   {
@@ -128,7 +169,8 @@ int sweep_command(const std::vector<std::string>& args) {
   SweepResult result;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    result = run_sweep(file, axes, threads, progress);
+    result = sampling ? run_sweep(file, ranges, *sampling, threads, progress)
+                      : run_sweep(file, axes, threads, progress);
   } catch (const SweepKeyError& e) {
     throw UsageError(e.what());  // a key no point could take: nothing has run
   } catch (const SweepError& e) {
@@ -153,9 +195,15 @@ int sweep_command(const std::vector<std::string>& args) {
     invalid += r.status == "invalid";
     failed += r.status == "error";
   }
-  std::printf("wrote %s: %zu point%s (%zu invalid, %zu failed)\n", csv.c_str(), result.rows.size(),
+  std::printf("wrote %s: %zu point%s (%zu invalid, %zu failed)", csv.c_str(), result.rows.size(),
               result.rows.size() == 1 ? "" : "s", invalid, failed);
-  if (axes.size() <= 2) write_sweep_figure(out, file, axes, *metric);
+  if (sampling) {
+    std::printf(", sampled by %s", to_string(sampling->design));
+    if (sampling->seed)
+      std::printf(", seed %llu", static_cast<unsigned long long>(*sampling->seed));
+  }
+  std::printf("\n");
+  if (keys.size() <= 2) write_sweep_figure(out, file, result, *metric);
   std::printf(
       "throughput: %.1f runs/s on %d thread%s (%.3f s setting, checking and running the "
       "points; %.3f s in all)\n",

@@ -50,6 +50,64 @@ std::vector<std::vector<double>> sweep_columns(const SweepFigure& f) {
   return cols;
 }
 
+/// The start of a sweep figure's script: the terminal, writing `output`, and the grid.
+std::string figure_start(const fs::path& output) {
+  return "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\nset output " +
+         gq(output) + "\nset grid lc rgb '#dddddd'\n";
+}
+
+/// The data files and the script of a sample's figure, writing `output`: the points with the
+/// metric in `data`, for two keys those without it in `missing`.
+void sample_script(const SweepFigure& f, const std::vector<std::vector<double>>& cols,
+                   const fs::path& data, const fs::path& missing, const fs::path& script,
+                   const fs::path& output) {
+  std::ostringstream d, m;
+  for (std::ostringstream* s : {&d, &m}) {
+    s->imbue(std::locale::classic());
+    *s << std::setprecision(10);
+  }
+  const std::size_t metric = f.keys.size();
+  std::size_t without = 0;
+  for (std::size_t r = 0; r < cols[0].size(); ++r) {
+    const bool has = std::isfinite(cols[metric][r]);
+    if (f.keys.size() == 1) {
+      if (has) d << cols[0][r] << ' ' << cols[1][r] << '\n';
+    } else if (has) {
+      d << cols[1][r] << ' ' << cols[0][r] << ' ' << cols[2][r] << '\n';
+    } else {
+      m << cols[1][r] << ' ' << cols[0][r] << '\n';
+      ++without;
+    }
+  }
+  write_text_file(data, d.str());
+  write_text_file(missing, m.str());
+
+  const std::string name = with_unit(f.metric, f.metric_unit);
+  std::ostringstream g;
+  g << figure_start(output);
+  if (f.keys.size() == 1) {
+    g << "set title " << gq(name + " against " + f.keys[0] + " (a sample)") << "\n"
+      << "set xlabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set ylabel " << gq(name) << "\n"
+      << "plot " << gq(data) << " using 1:2 with points pt 7 ps 0.9 lc rgb '" << kColours[0]
+      << "' notitle\n";
+  } else {
+    g << "set title "
+      << gq(name + " over " + f.keys[0] + " and " + f.keys[1] + " (a sample" +
+            (without ? "; grey: no value)" : ")"))
+      << "\n"
+      << "set xlabel " << gq(with_unit(f.keys[1], f.key_units[1])) << "\n"
+      << "set ylabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
+      << "set cblabel " << gq(name) << "\n"
+      << kViridis << "plot " << gq(data) << " using 1:2:3 with points pt 7 ps 1.2 palette notitle";
+    if (without)
+      g << ", " << gq(missing) << " using 1:2 with points pt 6 ps 1.2 lc rgb '#a0a0a0' notitle";
+    g << "\n";
+  }
+  g << "set output\n";
+  write_text_file(script, g.str());
+}
+
 /// The data file and the script of a sweep figure, writing `output`.
 void sweep_script(const SweepFigure& f, const std::vector<std::vector<double>>& cols,
                   const fs::path& data, const fs::path& script, const fs::path& output) {
@@ -70,9 +128,7 @@ void sweep_script(const SweepFigure& f, const std::vector<std::vector<double>>& 
 
   const std::string metric = with_unit(f.metric, f.metric_unit);
   std::ostringstream g;
-  g << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\n"
-    << "set output " << gq(output) << "\n"
-    << "set grid lc rgb '#dddddd'\n";
+  g << figure_start(output);
   if (f.keys.size() == 1) {
     g << "set title " << gq(metric + " against " + f.keys[0]) << "\n"
       << "set xlabel " << gq(with_unit(f.keys[0], f.key_units[0])) << "\n"
@@ -120,7 +176,10 @@ void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options) 
   const WorkDir work;
   fs::path tmp = figure.png;
   tmp += ".tmp-" + process_tag();
-  sweep_script(figure, cols, work / "sweep.dat", work / "sweep.gp", tmp);
+  if (figure.sampled)
+    sample_script(figure, cols, work / "sweep.dat", work / "missing.dat", work / "sweep.gp", tmp);
+  else
+    sweep_script(figure, cols, work / "sweep.dat", work / "sweep.gp", tmp);
   std::error_code ec;
   try {
     run_gnuplot(gnuplot, work / "sweep.gp", {tmp});

@@ -136,12 +136,12 @@ bool is_key_or_above(const std::string& outer, const std::string& inner) {
 /// The errors of a point's scenario that no value of an axis could mend: structural errors on
 /// an axis key or on a key above it (check_scenario() gives the same for the file).
 std::vector<Diagnostic> axis_key_errors(const YAML::Node& root, const std::string& file,
-                                        const std::vector<SweepAxis>& axes) {
+                                        const std::vector<std::string>& keys) {
   std::vector<Diagnostic> out;
   for (const auto& d : detail::read_scenario_tree(root, file)) {
     if (d.severity != Diagnostic::Severity::error || !d.structural || d.key.empty()) continue;
-    for (const auto& a : axes) {
-      if (is_key_or_above(d.key, a.key)) {
+    for (const auto& key : keys) {
+      if (is_key_or_above(d.key, key)) {
         out.push_back(d);
         break;
       }
@@ -176,25 +176,24 @@ std::string read_file(const std::string& file) {
   return os.str();
 }
 
-/// A scenario file's YAML tree, to which each grid point's values are set in place: every point
-/// sets the same nodes, so the tree after set(k) is that of point k whatever came before. Each
-/// sweep worker has its own tree.
+/// A scenario file's YAML tree, to which each point's values are set in place: every point sets
+/// the same nodes, so the tree after set(values) is that of those values whatever came before.
+/// Each sweep worker has its own tree.
 class PointTree {
  public:
   /// Throws SweepError if the text is not YAML or its top level is not a mapping.
-  PointTree(const std::string& text, const std::vector<SweepAxis>& axes)
-      : PointTree(load(text), axes) {}
+  PointTree(const std::string& text, const std::vector<std::string>& keys)
+      : PointTree(load(text), keys) {}
   /// The same for a tree already parsed (the caller gives it up).
-  PointTree(YAML::Node root, const std::vector<SweepAxis>& axes) : axes_(axes), root_(root) {
+  PointTree(YAML::Node root, const std::vector<std::string>& keys) : keys_(keys), root_(root) {
     if (!root_.IsMap()) throw SweepError("the scenario's top level is not a mapping");
-    for (const auto& a : axes_) parts_.push_back(split(a.key, '.'));
+    for (const auto& k : keys_) parts_.push_back(split(k, '.'));
   }
 
-  /// Sets the values of grid point k. Throws SweepError if a key path cannot be set.
-  void set(std::size_t k) {
-    const auto values = grid_values(axes_, k);
-    for (std::size_t a = 0; a < axes_.size(); ++a)
-      set_path(root_, parts_[a], 0, shortest(values[a]), axes_[a].key);
+  /// Sets the keys to `values` (one per key). Throws SweepError if a key path cannot be set.
+  void set(const std::vector<double>& values) {
+    for (std::size_t a = 0; a < keys_.size(); ++a)
+      set_path(root_, parts_[a], 0, shortest(values[a]), keys_[a]);
   }
 
   const YAML::Node& root() const { return root_; }
@@ -208,7 +207,7 @@ class PointTree {
     }
   }
 
-  const std::vector<SweepAxis>& axes_;
+  const std::vector<std::string>& keys_;
   std::vector<std::vector<std::string>> parts_;
   YAML::Node root_;
 };
@@ -252,12 +251,13 @@ SweepRow run_point(std::unique_ptr<Simulator>& simulator, const Scenario& sc) {
 /// The scenario of point k (the tree with the point's values set), checked, then run. A point
 /// whose scenario is not valid is a row with status "invalid" and the errors.
 SweepRow build_and_run_point(PointTree& tree, std::unique_ptr<Simulator>& simulator,
-                             const std::string& scenario_file, std::size_t k) {
+                             const std::string& scenario_file, std::size_t k,
+                             const std::vector<double>& values) {
   SweepRow row;
   std::string errors;
   Scenario sc;
   try {
-    tree.set(k);
+    tree.set(values);
     const auto diags = detail::read_scenario_tree(
         tree.root(), scenario_file + " [sweep point " + std::to_string(k) + "]", &sc);
     for (const auto& d : diags)
@@ -293,6 +293,31 @@ std::string csv_field(const std::string& s) {
   return s.find_first_of(",\"\r\n") == std::string::npos ? s : csv_quote(s);
 }
 
+/// The KEY of a --vary spec "KEY=...", checked (non-empty, no empty component), into `key`;
+/// returns what follows the '='. `form` names the spec's expected form in the errors.
+std::string vary_key(const std::string& spec, const std::string& form, std::string& key) {
+  const auto eq = spec.rfind('=');
+  if (eq == std::string::npos) throw SweepError("bad --vary '" + spec + "': expected " + form);
+  key = spec.substr(0, eq);
+  if (key.empty()) throw SweepError("bad --vary '" + spec + "': empty KEY");
+  for (const auto& part : split(key, '.'))
+    if (part.empty())
+      throw SweepError("bad --vary '" + spec + "': KEY '" + key + "' has an empty component");
+  return spec.substr(eq + 1);
+}
+
+/// The keys of the axes, in order.
+std::vector<std::string> axis_keys(const std::vector<SweepAxis>& axes) {
+  std::vector<std::string> keys;
+  for (const auto& a : axes) keys.push_back(a.key);
+  return keys;
+}
+
+/// Runs the scenario file at each of `points` (values of `keys`, one per key); see run_sweep().
+SweepResult run_points(const std::string& scenario_file, const std::vector<std::string>& keys,
+                       std::vector<std::vector<double>> points, int threads,
+                       const std::function<void(std::size_t, std::size_t)>& progress);
+
 }  // namespace
 
 SweepKeyError::SweepKeyError(std::vector<Diagnostic> diagnostics)
@@ -307,18 +332,10 @@ SweepKeyError::SweepKeyError(std::vector<Diagnostic> diagnostics)
       diagnostics_(std::move(diagnostics)) {}
 
 SweepAxis parse_sweep_axis(const std::string& spec) {
-  const auto eq = spec.rfind('=');
-  if (eq == std::string::npos)
-    throw SweepError("bad --vary '" + spec + "': expected KEY=START:STOP:COUNT");
+  const std::string form = "KEY=START:STOP:COUNT (or KEY=LO:HI with --sample)";
   SweepAxis a;
-  a.key = spec.substr(0, eq);
-  if (a.key.empty()) throw SweepError("bad --vary '" + spec + "': empty KEY");
-  for (const auto& part : split(a.key, '.'))
-    if (part.empty())
-      throw SweepError("bad --vary '" + spec + "': KEY '" + a.key + "' has an empty component");
-  const auto nums = split(spec.substr(eq + 1), ':');
-  if (nums.size() != 3)
-    throw SweepError("bad --vary '" + spec + "': expected KEY=START:STOP:COUNT");
+  const auto nums = split(vary_key(spec, form, a.key), ':');
+  if (nums.size() != 3) throw SweepError("bad --vary '" + spec + "': expected " + form);
   if (!parse_double(nums[0], a.start))
     throw SweepError("bad --vary '" + spec + "': START '" + nums[0] + "' is not a finite number");
   if (!parse_double(nums[1], a.stop))
@@ -329,6 +346,18 @@ SweepAxis parse_sweep_axis(const std::string& spec) {
                      "' must be an integer in [1, 1000000]");
   a.count = static_cast<int>(n);
   return a;
+}
+
+SweepRange parse_sweep_range(const std::string& spec) {
+  const std::string form = "KEY=LO:HI with --sample";
+  SweepRange r;
+  const auto nums = split(vary_key(spec, form, r.key), ':');
+  if (nums.size() != 2) throw SweepError("bad --vary '" + spec + "': expected " + form);
+  if (!parse_double(nums[0], r.low))
+    throw SweepError("bad --vary '" + spec + "': LO '" + nums[0] + "' is not a finite number");
+  if (!parse_double(nums[1], r.high))
+    throw SweepError("bad --vary '" + spec + "': HI '" + nums[1] + "' is not a finite number");
+  return r;
 }
 
 std::vector<double> sweep_values(const SweepAxis& axis) {
@@ -349,8 +378,13 @@ std::size_t sweep_size(const std::vector<SweepAxis>& axes) {
 
 std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<SweepAxis>& axes,
                              std::size_t index) {
-  PointTree tree(scenario_text, axes);
-  tree.set(index);
+  return sweep_point_yaml(scenario_text, axis_keys(axes), grid_values(axes, index));
+}
+
+std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<std::string>& keys,
+                             const std::vector<double>& values) {
+  PointTree tree(scenario_text, keys);
+  tree.set(values);
   YAML::Emitter out;
   out << tree.root();
   if (!out.good()) throw SweepError(std::string("cannot emit the YAML: ") + out.GetLastError());
@@ -361,11 +395,47 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
                       int threads, std::function<void(std::size_t, std::size_t)> progress) {
   for (const auto& a : axes)
     if (a.count < 1) throw SweepError("--vary " + a.key + ": COUNT must be >= 1");
+  std::vector<std::vector<double>> points(sweep_size(axes));
+  for (std::size_t k = 0; k < points.size(); ++k) points[k] = grid_values(axes, k);
+  return run_points(scenario_file, axis_keys(axes), std::move(points), threads, progress);
+}
+
+std::vector<std::vector<double>> sweep_sample_values(const std::vector<SweepRange>& ranges,
+                                                     const Sampling& sampling) {
+  if (ranges.empty()) throw SweepError("a sample needs at least one --vary KEY=LO:HI");
+  std::vector<std::vector<double>> points;
+  try {
+    points = unit_points(sampling, static_cast<int>(ranges.size()));
+  } catch (const std::invalid_argument& e) {
+    throw SweepError(std::string("--sample ") + to_string(sampling.design) + ": " + e.what());
+  }
+  for (auto& p : points)
+    for (std::size_t a = 0; a < ranges.size(); ++a)
+      p[a] = ranges[a].low + (ranges[a].high - ranges[a].low) * p[a];
+  return points;
+}
+
+SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepRange>& ranges,
+                      const Sampling& sampling, int threads,
+                      std::function<void(std::size_t, std::size_t)> progress) {
+  std::vector<std::string> keys;
+  for (const auto& r : ranges) keys.push_back(r.key);
+  SweepResult result =
+      run_points(scenario_file, keys, sweep_sample_values(ranges, sampling), threads, progress);
+  result.sampling = sampling;
+  return result;
+}
+
+namespace {
+
+SweepResult run_points(const std::string& scenario_file, const std::vector<std::string>& keys,
+                       std::vector<std::vector<double>> points, int threads,
+                       const std::function<void(std::size_t, std::size_t)>& progress) {
   const std::string text = read_file(scenario_file);
-  const std::size_t total = sweep_size(axes);
+  const std::size_t total = points.size();
 
   SweepResult result;
-  for (const auto& a : axes) result.keys.push_back(a.key);
+  result.keys = keys;
   result.rows.resize(total);
 
   // The file is parsed and its text checked once; a file that is not YAML, or not one mapping,
@@ -388,11 +458,11 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   // before anything runs (the paths are the same at every point).
   std::vector<PointTree> trees;
   trees.reserve(static_cast<std::size_t>(threads));
-  trees.emplace_back(std::move(root), axes);
-  for (int i = 1; i < threads; ++i) trees.emplace_back(text, axes);
+  trees.emplace_back(std::move(root), result.keys);
+  for (int i = 1; i < threads; ++i) trees.emplace_back(text, result.keys);
   if (total > 0) {
-    trees[0].set(0);
-    auto key_errors = axis_key_errors(trees[0].root(), scenario_file, axes);
+    trees[0].set(points[0]);
+    auto key_errors = axis_key_errors(trees[0].root(), scenario_file, result.keys);
     if (!key_errors.empty()) throw SweepKeyError(std::move(key_errors));
   }
 
@@ -406,8 +476,8 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
       if (k >= total) return;
       // Each worker sets, checks and runs its own points, on its own tree, and writes only its
       // own rows.
-      SweepRow r = build_and_run_point(tree, simulator, scenario_file, k);
-      r.values = grid_values(axes, k);
+      SweepRow r = build_and_run_point(tree, simulator, scenario_file, k, points[k]);
+      r.values = points[k];
       result.rows[k] = std::move(r);
       // Only the last point wakes the calling thread, which otherwise looks at the count on a
       // timer: a wake-up per point would take a core from the workers thousands of times a
@@ -443,6 +513,8 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+}  // namespace
 
 std::vector<std::string> sweep_csv_header(const std::vector<std::string>& keys) {
   std::vector<std::string> h(keys);

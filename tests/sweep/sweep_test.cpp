@@ -446,3 +446,96 @@ TEST(SweepCli, MetricNamesTheFigure) {
   EXPECT_EQ(run_sweep_cli(file, vary + " --metric", dir / "none"), 2);
   fs::remove_all(dir);
 }
+
+// --- samples of ranges (--sample) ------------------------------------------------------------
+
+TEST(SweepSpec, ParsesRangesAndRefusesOtherForms) {
+  const saltus::SweepRange r = saltus::parse_sweep_range("energise.pitch_rates.0=3.5:-1e-1");
+  EXPECT_EQ(r.key, "energise.pitch_rates.0");
+  EXPECT_EQ(r.low, 3.5);
+  EXPECT_EQ(r.high, -0.1);
+  for (const char* bad : {"", "a", "=1:2", "a..b=1:2", "a=1", "a=1:2:3", "a=x:2", "a=1:nan",
+                          "a=1:", "a=:2", "a=1 :2"})
+    EXPECT_THROW(saltus::parse_sweep_range(bad), SweepError) << "spec '" << bad << "'";
+  // A grid's spec says a range needs --sample.
+  try {
+    saltus::parse_sweep_axis("a=1:2");
+    ADD_FAILURE() << "a range parsed as a grid axis";
+  } catch (const SweepError& e) {
+    EXPECT_NE(std::string(e.what()).find("--sample"), std::string::npos) << e.what();
+  }
+}
+
+// A sample's values are its design's points scaled to the ranges, in the design's order.
+TEST(SweepSample, ValuesAreTheDesignScaledToTheRanges) {
+  const std::vector<saltus::SweepRange> ranges = {{"a", 2.0, 3.0}, {"b", 10.0, 0.0}};
+  for (const char* spec : {"sobol:16", "lhs:16"}) {
+    saltus::Sampling s = saltus::parse_sampling(spec);
+    s.seed = 4;
+    const auto unit = saltus::unit_points(s, 2);
+    const auto values = saltus::sweep_sample_values(ranges, s);
+    ASSERT_EQ(values.size(), 16u) << spec;
+    for (std::size_t i = 0; i < 16; ++i) {
+      EXPECT_EQ(values[i][0], 2.0 + 1.0 * unit[i][0]) << spec << " " << i;
+      EXPECT_EQ(values[i][1], 10.0 - 10.0 * unit[i][1]) << spec << " " << i;
+    }
+  }
+  EXPECT_THROW(saltus::sweep_sample_values({}, saltus::parse_sampling("lhs:4")), SweepError);
+  const std::vector<saltus::SweepRange> many(saltus::kMaxSobolDimensions + 1, {"k", 0, 1});
+  EXPECT_THROW(saltus::sweep_sample_values(many, saltus::parse_sampling("sobol:4")), SweepError);
+  EXPECT_EQ(saltus::sweep_sample_values(many, saltus::parse_sampling("lhs:4")).size(), 4u);
+}
+
+// `saltus sweep --sample` writes one row per point of the design, in its order, every value in
+// its range and in its own interval of it; the same seed writes the same file again; its figure
+// is drawn; a grid's spec with --sample, a range without it, --seed without --sample, and a bad
+// design or seed are usage errors that write nothing.
+TEST(SweepCli, SampleWritesTheDesignsPoints) {
+  const auto dir = temp_dir("sample");
+  const auto file = fast_scenario(dir);
+  const std::string vary =
+      "--vary energise.pitch_rates.0=3.5:4.5 --vary squat.duration=0.1:0.14 --metric apex_time";
+  ASSERT_EQ(run_sweep_cli(file, vary + " --sample lhs:6 --seed 3", dir / "a"), 0);
+  ASSERT_EQ(run_sweep_cli(file, vary + " --sample lhs:6 --seed 3", dir / "b"), 0);
+  const auto lines = lines_of(dir / "a" / "sweep.csv");
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines, lines_of(dir / "b" / "sweep.csv"));
+  EXPECT_TRUE(is_png(dir / "a" / "apex_time.png"));
+  std::vector<int> rate_interval(6, 0), squat_interval(6, 0);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = fields_of(lines[i]);
+    ASSERT_GE(f.size(), 3u) << lines[i];
+    const double rate = std::stod(f[0]), squat = std::stod(f[1]);
+    EXPECT_EQ(f[2], "apex") << lines[i];
+    ASSERT_TRUE(rate >= 3.5 && rate < 4.5) << lines[i];
+    ASSERT_TRUE(squat >= 0.1 && squat < 0.14) << lines[i];
+    ++rate_interval[static_cast<std::size_t>((rate - 3.5) / 1.0 * 6)];
+    ++squat_interval[static_cast<std::size_t>((squat - 0.1) / 0.04 * 6)];
+  }
+  EXPECT_EQ(rate_interval, std::vector<int>(6, 1));
+  EXPECT_EQ(squat_interval, std::vector<int>(6, 1));
+  // The rows are the library's sample, in its order.
+  saltus::Sampling s = saltus::parse_sampling("lhs:6");
+  s.seed = 3;
+  const auto values = saltus::sweep_sample_values(
+      {{"energise.pitch_rates.0", 3.5, 4.5}, {"squat.duration", 0.1, 0.14}}, s);
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(std::stod(fields_of(lines[i + 1])[0]), values[i][0], 1e-9) << i;
+
+  ASSERT_EQ(run_sweep_cli(file, "--vary squat.duration=0.1:0.14 --sample sobol:4", dir / "c"), 0);
+  EXPECT_EQ(lines_of(dir / "c" / "sweep.csv").size(), 5u);
+  EXPECT_EQ(lines_of(dir / "c" / "sweep.csv").at(1).rfind("0.1,", 0), 0u);  // Sobol's origin
+
+  for (const char* bad :
+       {"--vary squat.duration=0.1:0.14:3 --sample lhs:4", "--vary squat.duration=0.1:0.14",
+        "--vary squat.duration=0.1:0.14:3 --seed 2",
+        "--vary squat.duration=0.1:0.14 --sample "
+        "lhs:0",
+        "--vary squat.duration=0.1:0.14 --sample grid:4",
+        "--vary squat.duration=0.1:0.14 --sample lhs:4 --seed -1",
+        "--vary squat.duration=0.1:0.14 --sample lhs:4 --seed x"}) {
+    EXPECT_EQ(run_sweep_cli(file, bad, dir / "bad"), 2) << bad;
+    EXPECT_FALSE(fs::exists(dir / "bad")) << bad;
+  }
+  fs::remove_all(dir);
+}

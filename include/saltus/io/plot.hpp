@@ -67,15 +67,16 @@ struct SweepFigure {
   std::string metric;                  ///< a numeric column of the CSV
   std::string metric_unit;             ///< "" for none
   std::filesystem::path png;           ///< the figure to write
+  bool sampled = false;                ///< the points are a sample (sweep --sample), not a grid
 };
 
 /// Renders figure.png: for one key the metric against it (a line with points), for two a heat
 /// map of the metric (x: the second key, y: the first) in the viridis palette. The axes say
 /// their units. A cell that is empty or not a number (a point without the metric: invalid,
-/// failed) is left out: a gap in the line, a grey cell in the map. Throws PlotError if gnuplot
-/// is missing or fails, the CSV cannot be read or lacks a column, no point has the metric, or
-/// there are not 1 or 2 keys.
-/// Atomic: a temporary next to figure.png, then renamed.
+/// failed) is left out: a gap in the line, a grey cell in the map. A sample's points are drawn
+/// as points (no line; for two keys each point in its metric's colour, grey without one). Throws
+/// PlotError if gnuplot is missing or fails, the CSV cannot be read or lacks a column, no point has
+/// the metric, or there are not 1 or 2 keys. Atomic: a temporary next to figure.png, then renamed.
 void render_sweep_figure(const SweepFigure& figure, const PlotOptions& options = {});
 
 }  // namespace saltus

@@ -1,7 +1,8 @@
 #pragma once
-/// Parameter sweeps: a scenario file run over a cartesian grid of values of dotted YAML keys.
+/// Parameter sweeps: a scenario file run over a cartesian grid of values of dotted YAML keys, or
+/// over a sample of their ranges (a Sobol sequence or a Latin hypercube, saltus/jump/sampling.hpp).
 ///
-/// Every grid point is made by editing the file's YAML tree (yaml-cpp): the node at the dotted
+/// Every point is made by editing the file's YAML tree (yaml-cpp): the node at the dotted
 /// key (list elements by 0-based index) is set to the point's value, the tree is emitted as text
 /// and checked with check_scenario(text, file + " [sweep point k]"), exactly as a file would be.
 /// A point whose scenario has errors becomes a row with status "invalid" and the diagnostics; a
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "saltus/io/scenario_yaml.hpp"
+#include "saltus/jump/sampling.hpp"
 
 namespace saltus {
 
@@ -56,6 +58,22 @@ SweepAxis parse_sweep_axis(const std::string& spec);
 
 /// The values of one axis: start + (stop - start) * i / (count - 1), the last exactly `stop`.
 std::vector<double> sweep_values(const SweepAxis& axis);
+
+/// One key's range for a sample: values low + (high - low) x for the design's x in [0, 1).
+struct SweepRange {
+  std::string key;
+  double low = 0, high = 0;
+};
+
+/// Parses "KEY=LO:HI" (finite numbers, in either order; KEY as for parse_sweep_axis()). Throws
+/// SweepError naming the problem.
+SweepRange parse_sweep_range(const std::string& spec);
+
+/// The values of the sample's points, one vector per point (a value per range, in range order),
+/// in the design's order. Throws SweepError for no ranges or more than the design takes (a Sobol
+/// sequence: kMaxSobolDimensions).
+std::vector<std::vector<double>> sweep_sample_values(const std::vector<SweepRange>& ranges,
+                                                     const Sampling& sampling);
 
 /// One grid point's outcome. A value the run did not reach (no lift-off, no impulse) is absent,
 /// and so is every value of a point that did not run (status "invalid", or an exception).
@@ -107,8 +125,10 @@ std::vector<std::string> sweep_csv_header(const std::vector<std::string>& keys);
 
 struct SweepResult {
   std::vector<std::string> keys;  ///< the varied keys, in axis order
-  std::vector<SweepRow> rows;     ///< grid order: cartesian product, first axis slowest
-  int threads = 1;                ///< threads actually used
+  /// Grid order (cartesian product, first axis slowest), or the sample's order.
+  std::vector<SweepRow> rows;
+  std::optional<Sampling> sampling;  ///< the sample's design; none for a grid
+  int threads = 1;                   ///< threads actually used
   /// Wall time of the workers: setting each point's values in the scenario's tree, checking it
   /// and running it (the file is read, parsed and checked once before).
   double seconds = 0;
@@ -125,6 +145,10 @@ std::size_t sweep_size(const std::vector<SweepAxis>& axes);
 std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<SweepAxis>& axes,
                              std::size_t index);
 
+/// The same for `keys` set to `values` (one per key).
+std::string sweep_point_yaml(const std::string& scenario_text, const std::vector<std::string>& keys,
+                             const std::vector<double>& values);
+
 /// Runs the grid on `threads` std::threads (<= 0: std::thread::hardware_concurrency()), each
 /// point independent; rows come back in grid order whatever the thread count. `progress` (may be
 /// empty) is called from the calling thread with (done, total): about ten times a second while
@@ -138,8 +162,12 @@ SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepA
                       int threads = 0,
                       std::function<void(std::size_t done, std::size_t total)> progress = {});
 
-/// Writes the rows as CSV (header sweep_csv_header(); message RFC 4180 quoted). Numbers with 10
-/// significant digits (0, never -0); absent values are empty. Atomic: a temporary next to
+/// The same over the points of a sample of `ranges` (sweep_sample_values()), rows in the
+/// sample's order; also throws SweepError where sweep_sample_values() does.
+SweepResult run_sweep(const std::string& scenario_file, const std::vector<SweepRange>& ranges,
+                      const Sampling& sampling, int threads = 0,
+                      std::function<void(std::size_t done, std::size_t total)> progress = {});
+
 /// A numeric column of sweep.csv (`saltus sweep --metric` takes any of them).
 using SweepMetric = SweepColumn;
 
@@ -149,6 +177,8 @@ std::span<const SweepMetric> sweep_metrics();
 /// The metric called `name`, or nullptr.
 const SweepMetric* find_sweep_metric(const std::string& name);
 
+/// Writes the rows as CSV (header sweep_csv_header(); message RFC 4180 quoted). Numbers with 10
+/// significant digits (0, never -0); absent values are empty. Atomic: a temporary next to
 /// `path`, then rename. Throws std::runtime_error on an I/O error (the temporary is removed).
 void write_sweep_csv(const std::filesystem::path& path, const SweepResult& result);
 
